@@ -1,0 +1,18 @@
+# Every dependency comes from Debian's packages (see README "Set-up").
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)            # also brings SuiteSparse::CHOLMOD
+find_package(draco REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+# tinygltf: Debian's libtinygltf.so is built without Draco, so we compile its implementation
+# ourselves (libtorqueskin/src/io/tinygltf_impl.cpp) and only need the header.
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+if(TSK_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(TSK_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,81 @@
+// The fitted torque-skinning model: the hub every part of torqueskin reads or writes (fit produces
+// it; the TSK_torque_skinning extension, the CPU evaluator and the GPU packer serialise or read it).
+// Every array holds exactly what the asset stores (float32 values kept as float), so a model
+// evaluated in memory right after fitting and the same model read back from its file agree bit for bit.
+#pragma once
+#include <torqueskin/types.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace tsk {
+
+using Triangle = std::array<uint32_t, 3>;
+
+enum class Formulation {
+  // Default (METHOD.md §8): each triangle's gradient is regressed relative to its linear-blend-skinning
+  // gradient, D = D_lbs(q) · R_E · S_E, on the angles of every joint that moves in the examples.
+  LbsRelative,
+  // The paper as written: absolute gradients D = Q_parent(b)(q) · exp(ρ̃) · S, rotational regression
+  // on the triangle's joint b, scale/shear on b and its parent.
+  Paper,
+};
+const char* formulation_name(Formulation f);
+
+struct TorqueModel {
+  static constexpr int kVersion = 1;
+  Formulation formulation = Formulation::LbsRelative;
+
+  // Where the model sits in its asset.
+  int mesh_node = -1;  // the skinned mesh node
+  int skin = -1;       // its skin
+
+  // Torque: the joint it acts on, its unit and the trained range (τ̂ = (τ − min)/(max − min)).
+  int torque_node = -1;
+  std::string torque_unit = "N*m";
+  double torque_min = 0.0, torque_max = 1.0;
+
+  // Pose features x(q) = [θ̃_0; θ̃_1; …; 1] with θ̃_j = log(R_local,j(q) · R_rest,jᵀ) (axis-angle of the
+  // joint's rotation relative to rest, in its parent's frame). F = 3·#feature_nodes + 1.
+  std::vector<int> feature_nodes;
+  std::vector<Quat> feature_rest_rotation;  // the rest rotations the features are relative to
+  int feature_count() const { return 3 * static_cast<int>(feature_nodes.size()) + 1; }
+
+  // Blend polynomials f_r(τ̂), f_s(τ̂): coefficients c_0..c_d, clamped to [0, 1] at run time.
+  std::vector<double> rotation_blend, scale_blend;
+
+  // The welded surface.
+  uint32_t gltf_vertex_count = 0;
+  std::vector<uint32_t> weld_map;        // per glTF vertex (primitives in order): its welded vertex
+  std::vector<uint32_t> representative;  // per welded vertex: the glTF vertex whose skin weights drive it
+  std::vector<float> rest_positions;     // welded × 3: the rest shape (the mesh skinned at the rest pose)
+  std::vector<Triangle> triangles;       // welded triangles (for normals)
+
+  // Poisson reconstruction (fit/poisson.h): free vertices, the triangles that touch them, incidence,
+  // and the float32 Cholesky factor of the reduced Laplacian.
+  std::vector<uint32_t> free_vertices;        // welded indices, ascending
+  std::vector<uint32_t> active_triangles;     // indices into `triangles`, ascending
+  std::vector<float> area;                    // per active triangle
+  std::vector<uint32_t> incidence_offset;     // #free + 1
+  std::vector<uint32_t> incidence_triangle;   // indices into active_triangles
+  std::vector<uint8_t> incidence_corner;      // 0..2
+  uint32_t factor_n = 0;
+  std::vector<uint32_t> factor_perm, factor_col_ptr, factor_row_index;
+  std::vector<float> factor_values;
+
+  // Per active triangle.
+  std::vector<float> rest_frame_inverse;  // 9 per triangle, column-major V⁻¹
+  // Predictors for minimum and maximum torque: 9 rows (axis-angle rotation 0–2, scale/shear
+  // xx,yy,zz,xy,xz,yz 3–8) × F features per triangle, row-major: [tri][row][feature].
+  std::vector<float> predictor_min, predictor_max;
+  // Paper formulation only: per active triangle, the node whose rotation relative to rest is the
+  // triangle's frame (an index into frame_nodes; frame_nodes[i] = −1 means the identity).
+  std::vector<int> frame_nodes;
+  std::vector<uint16_t> triangle_frame;
+
+  size_t welded_count() const { return representative.size(); }
+  size_t free_count() const { return free_vertices.size(); }
+};
+
+}  // namespace tsk

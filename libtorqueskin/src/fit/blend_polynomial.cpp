@@ -1,0 +1,57 @@
+// Blend polynomials f_r(τ̂), f_s(τ̂) (Kim, Park & Jung, "Statistical Analysis of Parameters for
+// Torque-Integrated Skinning", §III–IV; METHOD.md §4): least-squares fit, clamped evaluation.
+#include "fit/blend_polynomial.h"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace tsk {
+
+std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree) {
+  if (degree < 0) {
+    throw Error("fit_blend_polynomial: the degree must be >= 0 (got " + std::to_string(degree) +
+                "); the paper uses 1, 2 or 3.");
+  }
+  if (t.size() != w.size()) {
+    throw Error("fit_blend_polynomial: got " + std::to_string(t.size()) + " torques but " + std::to_string(w.size()) +
+                " weights; pass one weight per example.");
+  }
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (!std::isfinite(t[i]) || !std::isfinite(w[i])) {
+      throw Error("fit_blend_polynomial: example " + std::to_string(i) +
+                  " has a non-finite torque or weight; check its torque and the fitted blend weights.");
+    }
+  }
+  std::vector<double> sorted = t;
+  std::sort(sorted.begin(), sorted.end());
+  const size_t distinct = static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  const size_t needed = static_cast<size_t>(degree) + 1;
+  if (distinct < needed) {
+    throw Error("fit_blend_polynomial: a degree-" + std::to_string(degree) + " blend polynomial needs at least " +
+                std::to_string(needed) + " distinct torques, but the examples have " + std::to_string(distinct) +
+                "; add examples at more torque levels or lower the degree.");
+  }
+  // Vandermonde least squares, solved by QR (τ̂ lies in about [0, 1], so the system is well scaled).
+  MatX A(t.size(), needed);
+  VecX b(t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    double power = 1.0;
+    for (size_t d = 0; d < needed; ++d) {
+      A(i, d) = power;
+      power *= t[i];
+    }
+    b(i) = w[i];
+  }
+  const VecX c = A.colPivHouseholderQr().solve(b);
+  return std::vector<double>(c.data(), c.data() + c.size());
+}
+
+double evaluate_blend_polynomial(const std::vector<double>& coefficients, double t) {
+  double value = 0.0;
+  for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) value = value * t + *it;  // Horner
+  return std::clamp(value, 0.0, 1.0);
+}
+
+}  // namespace tsk

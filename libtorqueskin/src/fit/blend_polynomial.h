@@ -1,0 +1,19 @@
+// The blend functions f_r(τ̂), f_s(τ̂) of the paper (§III–IV): polynomials of degree 1, 2 or 3 in the
+// normalised torque τ̂ = (τ − τ_min)/(τ_max − τ_min), fitted by least squares to the per-example
+// weights, clamped to [0, 1] at run time.
+#pragma once
+#include <torqueskin/types.h>
+
+#include <vector>
+
+namespace tsk {
+
+// Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i).
+// Throws tsk::Error when there are fewer distinct t_i than degree + 1 (the fit would be singular);
+// the message says how many distinct torques are needed.
+std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
+
+// f(t) clamped to [0, 1].
+double evaluate_blend_polynomial(const std::vector<double>& coefficients, double t);
+
+}  // namespace tsk

@@ -1,0 +1,27 @@
+// Per-triangle deformation gradients (Sumner & Popović 2004, "Deformation transfer for triangle
+// meshes", §3; METHOD.md §2).
+#include "fit/deformation_gradient.h"
+
+#include <cmath>
+
+namespace tsk {
+
+Mat3 triangle_frame(const Vec3& v0, const Vec3& v1, const Vec3& v2) {
+  const Vec3 e1 = v1 - v0;
+  const Vec3 e2 = v2 - v0;
+  const Vec3 n = e1.cross(e2);
+  const double len = n.norm();
+  Mat3 V;
+  V.col(0) = e1;
+  V.col(1) = e2;
+  // n/√|n| has length √|n|: the normal column scales like an edge, so a uniform scale c of the
+  // triangle gives D = c·I rather than stretching the normal by c².
+  V.col(2) = len > 0.0 ? Vec3(n / std::sqrt(len)) : Vec3::Zero();
+  return V;
+}
+
+Mat3 deformation_gradient(const Mat3& rest_frame_inverse, const Vec3& y0, const Vec3& y1, const Vec3& y2) {
+  return triangle_frame(y0, y1, y2) * rest_frame_inverse;
+}
+
+}  // namespace tsk

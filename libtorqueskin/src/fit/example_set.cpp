@@ -1,0 +1,172 @@
+#include "fit/example_set.h"
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/gltf_load.h"
+
+namespace tsk {
+
+double ExampleSet::limb_length() const {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (const auto& p : rest) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return rest.empty() ? 1.0 : (hi - lo).norm();
+}
+
+std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string& file, const Skeleton& rig, std::vector<std::string>* warnings) {
+  std::vector<Mat4> local = rig.rest_local;
+  bool any_named = false;
+  for (const auto& n : rig.name) any_named |= !n.empty();
+  if (!any_named && pose.nodes.size() == rig.size()) {
+    for (size_t i = 0; i < rig.size(); ++i) local[i] = node_local_matrix(pose, static_cast<int>(i));
+    return local;
+  }
+  std::vector<std::string> unknown;
+  for (size_t i = 0; i < pose.nodes.size(); ++i) {
+    const std::string& nm = pose.nodes[i].name;
+    if (nm.empty()) continue;
+    const int r = rig.find(nm, false);
+    if (r < 0) {
+      unknown.push_back(nm);
+      continue;
+    }
+    local[r] = node_local_matrix(pose, static_cast<int>(i));
+  }
+  if (!unknown.empty() && warnings) {
+    std::string list;
+    for (size_t i = 0; i < unknown.size() && i < 5; ++i) list += (i ? ", " : "") + unknown[i];
+    warnings->push_back(file + ": " + std::to_string(unknown.size()) + " node name(s) not in the rig were ignored: " + list + (unknown.size() > 5 ? ", ..." : ""));
+  }
+  return local;
+}
+
+void skin_welded(const ExampleSet& set, const std::vector<Mat4>& local, std::vector<Vec3>& out) {
+  std::vector<Mat4> world, jm;
+  compute_world(set.skeleton, local, world);
+  joint_matrices(set.rig, world, jm);
+  out.resize(set.weld.size());
+  linear_blend_skin(set.rig, jm.data(), set.bind.data(), set.weld.representative.data(), set.weld.size(), out.data());
+}
+
+namespace {
+
+int find_mesh_node(const tinygltf::Model& model, const std::string& file, const std::string& wanted) {
+  const std::vector<int> skinned = skinned_mesh_nodes(model);
+  if (!wanted.empty()) {
+    for (int n : skinned)
+      if (model.nodes[n].name == wanted) return n;
+    std::string list;
+    for (int n : skinned) list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
+    throw Error(file + ": no skinned mesh node is named '" + wanted + "'" + (list.empty() ? " (the asset has no skinned mesh)" : "; candidates: " + list));
+  }
+  if (skinned.empty()) throw Error(file + ": the rig has no node with both a mesh and a skin; torqueskin needs a skinned mesh");
+  if (skinned.size() > 1) {
+    std::string list;
+    for (int n : skinned) list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
+    throw Error(file + ": the rig has several skinned mesh nodes (" + list + "); name one in the manifest's \"mesh\"");
+  }
+  return skinned[0];
+}
+
+}  // namespace
+
+ExampleSet load_example_set(const std::string& manifest_path) {
+  ExampleSet set;
+  set.manifest = read_manifest(manifest_path);
+  const Manifest& m = set.manifest;
+  tinygltf::Model rig;
+  load_gltf(m.rig, rig, &set.warnings);
+  set.skeleton = read_skeleton(rig, m.rig);
+  const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
+  set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
+  if (set.rig.renormalized_vertices)
+    set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) + " vertices had skin weights not summing to 1; renormalized");
+  set.weld = weld_vertices(set.rig.positions, set.rig.triangles);
+  if (set.weld.collapsed_triangles)
+    set.warnings.push_back(m.rig + ": " + std::to_string(set.weld.collapsed_triangles) + " triangles collapse when seam vertices are welded; ignored");
+  set.bind.resize(set.weld.size());
+  for (size_t v = 0; v < set.weld.size(); ++v) set.bind[v] = set.rig.positions[set.weld.representative[v]];
+  skin_welded(set, set.skeleton.rest_local, set.rest);
+
+  // Triangles with zero rest area have no deformation gradient.
+  const double len = set.limb_length();
+  size_t degenerate = 0;
+  int first_bad = -1;
+  for (size_t t = 0; t < set.weld.triangles.size(); ++t) {
+    const Triangle& tri = set.weld.triangles[t];
+    const double a2 = (set.rest[tri[1]] - set.rest[tri[0]]).cross(set.rest[tri[2]] - set.rest[tri[0]]).norm();
+    if (!(a2 > 1e-14 * len * len)) {
+      if (first_bad < 0) first_bad = static_cast<int>(set.weld.source_triangle[t]);
+      ++degenerate;
+      continue;
+    }
+    set.triangles.push_back(tri);
+  }
+  if (set.triangles.empty()) throw Error(m.rig + ": the skinned mesh has no triangle with a non-zero area");
+  if (degenerate)
+    set.warnings.push_back(m.rig + ": " + std::to_string(degenerate) + " degenerate (zero-area) triangles ignored, the first is glTF triangle " +
+                           std::to_string(first_bad) + " of the mesh");
+
+  set.torque_node = set.skeleton.find(m.torque_joint, true);
+  if (set.torque_node < 0)
+    throw Error(m.path + ": /torque/joint: no node named '" + m.torque_joint + "' in the rig " + m.rig + " (use a node name or a node index)");
+  if (std::find(set.rig.joints.begin(), set.rig.joints.end(), set.torque_node) == set.rig.joints.end())
+    throw Error(m.path + ": /torque/joint: node " + set.skeleton.label(set.torque_node) + " is not a joint of the mesh's skin");
+
+  double lo = 1e300, hi = -1e300;
+  for (const auto& e : m.examples) {
+    lo = std::min(lo, e.torque);
+    hi = std::max(hi, e.torque);
+  }
+  set.torque_min = m.torque_min.value_or(lo);
+  set.torque_max = m.torque_max.value_or(hi);
+  if (!(set.torque_min < set.torque_max))
+    throw Error(m.path + ": /torque: the torque range is empty (min " + std::to_string(set.torque_min) + ", max " + std::to_string(set.torque_max) +
+                "); the examples need at least two different torques");
+
+  const std::string mesh_name = rig.nodes[mesh_node].name;
+  for (size_t i = 0; i < m.examples.size(); ++i) {
+    const auto& me = m.examples[i];
+    tinygltf::Model ex;
+    load_gltf(me.file, ex, &set.warnings);
+    Example e;
+    e.file = me.file;
+    e.torque = me.torque;
+    e.local = pose_from_asset(ex, me.file, set.skeleton, &set.warnings);
+    // The example's mesh node: same name as the rig's, or the node with the same index when unnamed.
+    int node = -1;
+    for (size_t n = 0; n < ex.nodes.size(); ++n)
+      if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == mesh_name) node = static_cast<int>(n);
+    if (node < 0 && mesh_name.empty() && mesh_node < static_cast<int>(ex.nodes.size()) && ex.nodes[mesh_node].mesh >= 0) node = mesh_node;
+    if (node < 0) throw Error(me.file + ": has no mesh node named '" + mesh_name + "' (each example needs the rig's mesh node, with the example shape)");
+    const MeshGeometry g = read_mesh_geometry(ex, node, me.file);
+    if (g.vertex_count() != set.rig.vertex_count())
+      throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
+                  std::to_string(set.rig.vertex_count()) + "; examples must keep the rig's primitives and vertex order");
+    const Skeleton exsk = read_skeleton(ex, me.file);
+    std::vector<Mat4> exlocal(exsk.size()), exworld;
+    for (size_t n = 0; n < exsk.size(); ++n) exlocal[n] = exsk.rest_local[n];
+    compute_world(exsk, exlocal, exworld);
+    const std::vector<Vec3> world = world_positions(g, exsk, exworld);
+    e.shape.resize(set.weld.size());
+    for (size_t v = 0; v < set.weld.size(); ++v) e.shape[v] = world[set.weld.representative[v]];
+    skin_welded(set, e.local, e.lbs);
+    set.examples.push_back(std::move(e));
+  }
+  const double eps = 1e-9 * (set.torque_max - set.torque_min);
+  bool has_min = false, has_max = false;
+  for (const auto& e : set.examples) {
+    has_min |= std::abs(e.torque - set.torque_min) <= eps;
+    has_max |= std::abs(e.torque - set.torque_max) <= eps;
+  }
+  if (!has_min) throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
+  if (!has_max) throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
+  return set;
+}
+
+}  // namespace tsk

@@ -1,0 +1,349 @@
+// Mesh reconstruction from deformation gradients: assembly, prefactoring and per-frame solve of the
+// anchored Poisson system (Wang, Pulli & Popović 2007, "Real-time enveloping with rotational
+// regression", §5). The energy, normal equations and factor layout are stated in poisson.h.
+#include "fit/poisson.h"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <numeric>
+#include <string>
+#include <utility>
+
+namespace tsk {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+std::string triangle_text(size_t k, const Triangle& t) {
+  return "triangle " + std::to_string(k) + " (vertices " + std::to_string(t[0]) + ", " + std::to_string(t[1]) +
+         ", " + std::to_string(t[2]) + ")";
+}
+
+// Union-find with path halving; only used once per build to find components without anchors.
+struct DisjointSets {
+  std::vector<uint32_t> parent;
+  explicit DisjointSets(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0u); }
+  uint32_t find(uint32_t v) {
+    while (parent[v] != v) {
+      parent[v] = parent[parent[v]];
+      v = parent[v];
+    }
+    return v;
+  }
+  void unite(uint32_t a, uint32_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);  // deterministic root: the smallest index
+  }
+};
+
+// A free component is pinned iff its connected component of the whole mesh holds an anchor: a path from
+// the component to that anchor leaves the component first through an anchor sharing an active triangle
+// with it, which adds area to that row's diagonal and makes the restricted Laplacian positive definite.
+// Checked before factoring so that the error can name a vertex (a failed Cholesky pivot cannot).
+void check_every_component_is_anchored(const std::vector<Triangle>& triangles, const std::vector<uint8_t>& anchor,
+                                       const std::vector<uint32_t>& free_vertices) {
+  const size_t vertex_count = anchor.size();
+  DisjointSets sets(vertex_count);
+  std::vector<uint8_t> used(vertex_count, 0);
+  for (const Triangle& t : triangles) {
+    sets.unite(t[0], t[1]);
+    sets.unite(t[0], t[2]);
+    used[t[0]] = used[t[1]] = used[t[2]] = 1;
+  }
+  std::vector<uint8_t> root_has_anchor(vertex_count, 0);
+  std::vector<uint32_t> component_size(vertex_count, 0);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    const uint32_t r = sets.find(static_cast<uint32_t>(v));
+    ++component_size[r];
+    if (anchor[v]) root_has_anchor[r] = 1;
+  }
+  // free_vertices is ascending, so the first hit is the smallest free vertex of its component.
+  for (uint32_t f : free_vertices) {
+    if (!used[f]) {
+      throw Error("Poisson system: vertex " + std::to_string(f) +
+                  " is free but belongs to no triangle, so its position is undetermined; mark it as an anchor or "
+                  "remove unreferenced vertices from the welded mesh.");
+    }
+    const uint32_t r = sets.find(f);
+    if (!root_has_anchor[r]) {
+      throw Error("Poisson system: the connected component containing vertex " + std::to_string(f) + " (" +
+                  std::to_string(component_size[r]) +
+                  " vertices) has no anchor vertex, so the gradients fix its shape but not its position (the "
+                  "reduced matrix is singular); mark at least one vertex of that component as an anchor.");
+    }
+  }
+}
+
+}  // namespace
+
+PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest,
+                                   const std::vector<uint8_t>& anchor) {
+  const size_t vertex_count = rest.size();
+  if (anchor.size() != vertex_count) {
+    throw Error("Poisson system: the anchor mask has " + std::to_string(anchor.size()) + " entries but the mesh has " +
+                std::to_string(vertex_count) + " welded vertices; pass one flag per welded vertex.");
+  }
+  if (vertex_count > static_cast<size_t>(std::numeric_limits<int32_t>::max())) {
+    throw Error("Poisson system: the mesh has " + std::to_string(vertex_count) +
+                " vertices, more than the 2^31 - 1 the factor's indices can address; split the mesh.");
+  }
+  for (size_t k = 0; k < triangles.size(); ++k) {
+    for (uint32_t v : triangles[k]) {
+      if (v >= vertex_count) {
+        throw Error("Poisson system: " + triangle_text(k, triangles[k]) + " references vertex " + std::to_string(v) +
+                    " but the mesh has only " + std::to_string(vertex_count) + " welded vertices; fix the index buffer.");
+      }
+    }
+  }
+
+  PoissonSystem s;
+  s.vertex_count = static_cast<uint32_t>(vertex_count);
+  s.free_index.assign(vertex_count, -1);
+  for (size_t v = 0; v < vertex_count; ++v) {
+    if (!anchor[v]) {
+      s.free_index[v] = static_cast<int32_t>(s.free_vertices.size());
+      s.free_vertices.push_back(static_cast<uint32_t>(v));
+    }
+  }
+  const size_t free_count = s.free_vertices.size();
+
+  // Triangles whose three corners are anchors only add a constant to the energy.
+  for (size_t k = 0; k < triangles.size(); ++k) {
+    const Triangle& t = triangles[k];
+    if (s.free_index[t[0]] < 0 && s.free_index[t[1]] < 0 && s.free_index[t[2]] < 0) continue;
+    const double area = 0.5 * (rest[t[1]] - rest[t[0]]).cross(rest[t[2]] - rest[t[0]]).norm();
+    if (!(area > 0.0) || !std::isfinite(area)) {
+      throw Error("Poisson system: " + triangle_text(k, t) +
+                  (std::isfinite(area) ? std::string(" has zero rest area") : std::string(" has a non-finite rest position")) +
+                  ", so its deformation gradient is undefined; remove degenerate triangles from the rest mesh (weld "
+                  "or collapse them) or make all three of its vertices anchors.");
+    }
+    s.active_triangles.push_back(static_cast<uint32_t>(k));
+    s.area.push_back(area);
+  }
+
+  check_every_component_is_anchored(triangles, anchor, s.free_vertices);
+
+  // Incidence CSR by counting sort; filling in active-triangle order keeps each list ascending.
+  s.incidence_offset.assign(free_count + 1, 0);
+  for (uint32_t k : s.active_triangles) {
+    for (uint32_t v : triangles[k]) {
+      if (s.free_index[v] >= 0) ++s.incidence_offset[s.free_index[v] + 1];
+    }
+  }
+  for (size_t f = 0; f < free_count; ++f) s.incidence_offset[f + 1] += s.incidence_offset[f];
+  s.incidence_triangle.resize(s.incidence_offset[free_count]);
+  s.incidence_corner.resize(s.incidence_offset[free_count]);
+  {
+    std::vector<uint32_t> cursor(s.incidence_offset.begin(), s.incidence_offset.end() - 1);
+    for (size_t t = 0; t < s.active_triangles.size(); ++t) {
+      const Triangle& tri = triangles[s.active_triangles[t]];
+      for (uint8_t c = 0; c < 3; ++c) {
+        const int32_t f = s.free_index[tri[c]];
+        if (f < 0) continue;
+        s.incidence_triangle[cursor[f]] = static_cast<uint32_t>(t);
+        s.incidence_corner[cursor[f]] = c;
+        ++cursor[f];
+      }
+    }
+  }
+
+  CholeskyFactor<double>& factor = s.factor;
+  factor.n = static_cast<uint32_t>(free_count);
+  factor.col_ptr.assign(1, 0);
+  if (free_count == 0) return s;
+
+  // L_ff (both triangles stored; the factorisation reads the lower one).
+  std::vector<Eigen::Triplet<double, int>> entries;
+  entries.reserve(s.active_triangles.size() * 9);
+  for (size_t t = 0; t < s.active_triangles.size(); ++t) {
+    const Triangle& tri = triangles[s.active_triangles[t]];
+    const double a = s.area[t];
+    for (int i = 0; i < 3; ++i) {
+      const int32_t fi = s.free_index[tri[i]];
+      if (fi < 0) continue;
+      entries.emplace_back(fi, fi, 2.0 * a);
+      for (int j = 0; j < 3; ++j) {
+        const int32_t fj = s.free_index[tri[j]];
+        if (j != i && fj >= 0) entries.emplace_back(fi, fj, -a);
+      }
+    }
+  }
+  SparseMatrix lff(static_cast<int>(free_count), static_cast<int>(free_count));
+  lff.setFromTriplets(entries.begin(), entries.end());
+
+  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> llt(lff);
+  if (llt.info() != Eigen::Success) {
+    // Every component is anchored, so this is round-off: areas spanning too many orders of magnitude.
+    // Name the free vertex with the least incident area as the likeliest culprit.
+    size_t weakest = 0;
+    for (size_t f = 1; f < free_count; ++f) {
+      if (lff.coeff(static_cast<int>(f), static_cast<int>(f)) < lff.coeff(static_cast<int>(weakest), static_cast<int>(weakest)))
+        weakest = f;
+    }
+    throw Error("Poisson system: the sparse Cholesky factorisation failed (the reduced matrix is numerically not "
+                "positive definite), near vertex " + std::to_string(s.free_vertices[weakest]) +
+                "; remove slivers and near-zero-area triangles from the rest mesh or add anchors near that vertex.");
+  }
+
+  // Eigen factors P_e · L_ff · P_eᵀ with (P_e v)[indices[i]] = v[i]; our convention (P v)[i] = v[perm[i]]
+  // is the same matrix with perm = the indices of P_e⁻¹.
+  const auto& pinv = llt.permutationPinv().indices();
+  factor.perm.resize(free_count);
+  for (size_t i = 0; i < free_count; ++i) factor.perm[i] = static_cast<uint32_t>(pinv[static_cast<Eigen::Index>(i)]);
+
+  const SparseMatrix& l = llt.matrixL().nestedExpression();
+  if (static_cast<uint64_t>(l.nonZeros()) > std::numeric_limits<uint32_t>::max()) {
+    throw Error("Poisson system: the Cholesky factor has " + std::to_string(l.nonZeros()) +
+                " non-zeros, more than 32-bit indices can address; use more anchors or a smaller free region.");
+  }
+  factor.col_ptr.resize(free_count + 1);
+  factor.row_index.reserve(static_cast<size_t>(l.nonZeros()));
+  factor.values.reserve(static_cast<size_t>(l.nonZeros()));
+  std::vector<std::pair<int, double>> column;
+  for (int j = 0; j < l.outerSize(); ++j) {
+    column.clear();
+    for (SparseMatrix::InnerIterator it(l, j); it; ++it) column.emplace_back(static_cast<int>(it.index()), it.value());
+    // Eigen already writes rows ascending with the diagonal first; sorting makes the contract independent of that.
+    std::sort(column.begin(), column.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    if (column.empty() || column.front().first != j || !(column.front().second > 0.0)) {
+      throw Error("internal: Poisson factor column " + std::to_string(j) +
+                  " has no positive diagonal entry; please report this mesh.");
+    }
+    for (const auto& [row, value] : column) {
+      factor.row_index.push_back(static_cast<uint32_t>(row));
+      factor.values.push_back(value);
+    }
+    factor.col_ptr[static_cast<size_t>(j) + 1] = static_cast<uint32_t>(factor.row_index.size());
+  }
+  return s;
+}
+
+void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles,
+                          const std::vector<Vec3>& rest, const Mat3* D, const Vec3* y, double* b) {
+  if (rest.size() != system.vertex_count ||
+      (!system.active_triangles.empty() && system.active_triangles.back() >= triangles.size())) {
+    throw Error("Poisson right-hand side: the mesh (" + std::to_string(rest.size()) + " vertices, " +
+                std::to_string(triangles.size()) + " triangles) is not the one the system was built for (" +
+                std::to_string(system.vertex_count) + " vertices); rebuild the system for this mesh.");
+  }
+  const size_t free_count = system.free_vertices.size();
+  for (size_t f = 0; f < free_count; ++f) {
+    Vec3 acc = Vec3::Zero();
+    for (uint32_t e = system.incidence_offset[f]; e < system.incidence_offset[f + 1]; ++e) {
+      const uint32_t t = system.incidence_triangle[e];
+      const uint8_t c = system.incidence_corner[e];
+      const Triangle& tri = triangles[system.active_triangles[t]];
+      const uint32_t v = tri[c], o1 = tri[(c + 1) % 3], o2 = tri[(c + 2) % 3];
+      // Σ_o D (x̂_f − x̂_o) = D (2 x̂_f − x̂_o1 − x̂_o2); anchors move to the right-hand side.
+      Vec3 term = D[t] * (2.0 * rest[v] - rest[o1] - rest[o2]);
+      if (system.free_index[o1] < 0) term += y[o1];
+      if (system.free_index[o2] < 0) term += y[o2];
+      acc += system.area[t] * term;
+    }
+    b[3 * f + 0] = acc.x();
+    b[3 * f + 1] = acc.y();
+    b[3 * f + 2] = acc.z();
+  }
+}
+
+template <typename Real>
+void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* scratch) {
+  const size_t n = factor.n;
+  if (factor.perm.size() != n || factor.col_ptr.size() != n + 1 || factor.row_index.size() != factor.col_ptr[n] ||
+      factor.values.size() != factor.col_ptr[n]) {
+    throw Error("Poisson solve: the factor's arrays are inconsistent (n = " + std::to_string(n) + ", " +
+                std::to_string(factor.perm.size()) + " permutation entries, " + std::to_string(factor.col_ptr.size()) +
+                " column pointers, " + std::to_string(factor.row_index.size()) + " row indices, " +
+                std::to_string(factor.values.size()) + " values); the factor is corrupt, rebuild it.");
+  }
+  const uint32_t* cp = factor.col_ptr.data();
+  const uint32_t* ri = factor.row_index.data();
+  const Real* lv = factor.values.data();
+  double* x = scratch;
+
+  for (size_t i = 0; i < n; ++i) {  // x = P b
+    const size_t src = 3 * static_cast<size_t>(factor.perm[i]);
+    x[3 * i + 0] = b[src + 0];
+    x[3 * i + 1] = b[src + 1];
+    x[3 * i + 2] = b[src + 2];
+  }
+  // Forward, L z = x, column by column: scale by the diagonal, then scatter into the rows below.
+  for (size_t j = 0; j < n; ++j) {
+    const double inv_d = 1.0 / static_cast<double>(lv[cp[j]]);
+    const double x0 = x[3 * j + 0] *= inv_d;
+    const double x1 = x[3 * j + 1] *= inv_d;
+    const double x2 = x[3 * j + 2] *= inv_d;
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) {
+      const double l = static_cast<double>(lv[p]);
+      double* xr = x + 3 * static_cast<size_t>(ri[p]);
+      xr[0] -= l * x0;
+      xr[1] -= l * x1;
+      xr[2] -= l * x2;
+    }
+  }
+  // Backward, Lᵀ w = z: row j of Lᵀ is column j of L, so each step is a gather over that column.
+  for (size_t j = n; j-- > 0;) {
+    double s0 = x[3 * j + 0], s1 = x[3 * j + 1], s2 = x[3 * j + 2];
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) {
+      const double l = static_cast<double>(lv[p]);
+      const double* xr = x + 3 * static_cast<size_t>(ri[p]);
+      s0 -= l * xr[0];
+      s1 -= l * xr[1];
+      s2 -= l * xr[2];
+    }
+    const double inv_d = 1.0 / static_cast<double>(lv[cp[j]]);
+    x[3 * j + 0] = s0 * inv_d;
+    x[3 * j + 1] = s1 * inv_d;
+    x[3 * j + 2] = s2 * inv_d;
+  }
+  for (size_t i = 0; i < n; ++i) {  // b = Pᵀ w
+    const size_t dst = 3 * static_cast<size_t>(factor.perm[i]);
+    b[dst + 0] = x[3 * i + 0];
+    b[dst + 1] = x[3 * i + 1];
+    b[dst + 2] = x[3 * i + 2];
+  }
+}
+
+template void solve_with_factor<float>(const CholeskyFactor<float>&, double*, double*);
+template void solve_with_factor<double>(const CholeskyFactor<double>&, double*, double*);
+
+CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor) {
+  if (factor.col_ptr.size() != static_cast<size_t>(factor.n) + 1 || factor.values.size() != factor.col_ptr.back()) {
+    throw Error("Poisson factor: the factor's arrays are inconsistent (n = " + std::to_string(factor.n) + ", " +
+                std::to_string(factor.col_ptr.size()) + " column pointers, " + std::to_string(factor.values.size()) +
+                " values); rebuild it with build_poisson_system.");
+  }
+  CholeskyFactor<float> out;
+  out.n = factor.n;
+  out.perm = factor.perm;
+  out.col_ptr = factor.col_ptr;
+  out.row_index = factor.row_index;
+  out.values.resize(factor.values.size());
+  for (size_t p = 0; p < factor.values.size(); ++p) out.values[p] = static_cast<float>(factor.values[p]);
+  // An overflow, or a diagonal flushed to zero, would make the stored factor unusable (tiny off-diagonal
+  // fill flushed to zero is harmless).
+  for (size_t p = 0; p < out.values.size(); ++p) {
+    if (!std::isfinite(out.values[p])) {
+      throw Error("Poisson factor: entry " + std::to_string(p) + " (" + std::to_string(factor.values[p]) +
+                  ") overflows float32; rescale the mesh (e.g. to metres) before fitting.");
+    }
+  }
+  for (uint32_t j = 0; j < out.n; ++j) {
+    if (!(out.values[out.col_ptr[j]] > 0.0f)) {
+      throw Error("Poisson factor: the diagonal of column " + std::to_string(j) + " (" +
+                  std::to_string(factor.values[factor.col_ptr[j]]) +
+                  ") underflows float32; rescale the mesh (e.g. to metres) before fitting.");
+    }
+  }
+  return out;
+}
+
+}  // namespace tsk

@@ -1,0 +1,71 @@
+// Mesh reconstruction from deformation gradients (Wang 2007 §5; the paper §V "Poisson equation"):
+//   y = argmin_y Σ_k a_k Σ_{edges (i,j) of k} ‖(y_j − y_i) − D_k (x̂_j − x̂_i)‖²
+// with x̂ the rest positions, a_k the rest area, and anchor vertices fixed to given positions (their
+// linear-blend-skinning positions) and eliminated. All three edges of each triangle are used (this is
+// symmetric in the vertex labelling; with D_k exact the two-edge and three-edge forms agree).
+// Normal equations on the free vertices f:  L_ff y_f = b_f, where
+//   L_ff[f][f] = Σ_{k ∋ f} 2 a_k,  L_ff[f][g] = −Σ_{k ∋ f,g} a_k   (g free, g ≠ f),
+//   b_f = Σ_{k ∋ f} a_k Σ_{o ∈ k, o ≠ f} ( D_k (x̂_f − x̂_o) + [o is an anchor] y_o ).
+// L_ff depends only on the rest mesh and the anchor set: it is factored once (sparse Cholesky with an
+// AMD fill-reducing ordering); each frame is one right-hand side (3 columns) and two triangular solves.
+#pragma once
+#include <torqueskin/types.h>
+
+#include <array>
+#include <vector>
+
+namespace tsk {
+
+using Triangle = std::array<uint32_t, 3>;
+
+// A lower-triangular sparse factor in compressed-column form (row indices ascending within a column,
+// the diagonal first), and the permutation of the factorisation:  P · L_ff · Pᵀ = L · Lᵀ, where
+// (P v)[i] = v[perm[i]]. Templated on the value type: double at fit time, float as stored in the asset.
+template <typename Real>
+struct CholeskyFactor {
+  uint32_t n = 0;
+  std::vector<uint32_t> perm;       // n entries, a permutation of 0..n-1
+  std::vector<uint32_t> col_ptr;    // n + 1 entries
+  std::vector<uint32_t> row_index;  // nnz entries
+  std::vector<Real> values;         // nnz entries
+};
+
+struct PoissonSystem {
+  uint32_t vertex_count = 0;                // welded vertices
+  std::vector<uint32_t> free_vertices;      // welded indices of the free vertices, ascending
+  std::vector<int32_t> free_index;          // per welded vertex: its index in free_vertices, or −1 (anchor)
+  std::vector<uint32_t> active_triangles;   // indices into the triangle list of the triangles with a free vertex, ascending
+  std::vector<double> area;                 // per active triangle: a_k (rest area)
+  // For the gather-form right-hand side: free vertex f is incident to the active triangles
+  // incidence_triangle[incidence_offset[f] .. incidence_offset[f+1]) (indices into active_triangles),
+  // at corner incidence_corner[...] (0, 1 or 2) of that triangle.
+  std::vector<uint32_t> incidence_offset;   // #free + 1
+  std::vector<uint32_t> incidence_triangle;
+  std::vector<uint8_t> incidence_corner;
+  CholeskyFactor<double> factor;
+};
+
+// Builds and factors the system. `anchor[v]` is 1 for anchors (any non-zero counts). Throws tsk::Error
+// when the reduced matrix is not positive definite (a connected component without anchors, or a free vertex in no
+// triangle), naming a vertex of it; also for a zero-area (or non-finite) active triangle, naming it, an
+// out-of-range index, or an anchor mask of the wrong size. Deterministic (AMD ordering).
+PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest,
+                                   const std::vector<uint8_t>& anchor);
+
+// b (#free × 3, row-major: b[3f + c]) for the given per-active-triangle gradients D (one Mat3 per
+// entry of active_triangles) and current positions y of all welded vertices (only anchors are read).
+// `triangles` and `rest` must be those the system was built from. Allocation-free.
+void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles,
+                          const std::vector<Vec3>& rest, const Mat3* D, const Vec3* y, double* b);
+
+// Solves L_ff x = b in place for 3 right-hand-side columns (b row-major #free × 3), using the
+// factor: x = Pᵀ L⁻ᵀ L⁻¹ P b. `scratch` must hold 3·n doubles. Allocation-free. Accumulates in double.
+// Checks only the array sizes (throws tsk::Error); a factor read from an asset must be validated by the
+// reader (perm a permutation, col_ptr monotone, rows in range, positive diagonal first).
+template <typename Real>
+void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* scratch);
+
+// The float32 copy of a factor (what the asset stores).
+CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor);
+
+}  // namespace tsk

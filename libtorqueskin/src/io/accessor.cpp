@@ -1,0 +1,137 @@
+#include "io/accessor.h"
+
+#include <torqueskin/types.h>
+#include <tiny_gltf.h>
+
+#include <cstring>
+
+namespace tsk {
+
+namespace {
+
+size_t component_size(int ct) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_INT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
+    default: return 0;
+  }
+}
+
+double read_component(const unsigned char* p, int ct, bool normalized) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return normalized ? std::max(v / 127.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_SHORT: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? std::max(v / 32767.0, -1.0) : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return normalized ? v / 65535.0 : v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_INT: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
+  }
+  return 0.0;
+}
+
+// Reads `count` elements of `nc` components from a bufferView into out (row-major).
+void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct, bool normalized,
+               size_t stride_override, const std::string& what, double* out) {
+  if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " does not exist");
+  const auto& view = model.bufferViews[view_index];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " names buffer " + std::to_string(view.buffer) + ", which does not exist");
+  const auto& buffer = model.buffers[view.buffer].data;
+  const size_t cs = component_size(ct);
+  const size_t elem = cs * nc;
+  const size_t stride = stride_override ? stride_override : (view.byteStride ? view.byteStride : elem);
+  if (count == 0) return;
+  const size_t need = byte_offset + stride * (count - 1) + elem;
+  if (need > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
+    throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (needs " + std::to_string(need) +
+                " bytes, the view has " + std::to_string(view.byteLength) + "); the file is truncated or its accessor counts are wrong");
+  const unsigned char* base = buffer.data() + view.byteOffset + byte_offset;
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * stride + c * cs, ct, normalized);
+}
+
+}  // namespace
+
+int accessor_components(const tinygltf::Model& model, int accessor) {
+  const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(model.accessors.at(accessor).type));
+  return nc;
+}
+
+std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int accessor, const std::string& what) {
+  if (accessor < 0 || accessor >= static_cast<int>(model.accessors.size()))
+    throw Error(what + ": accessor " + std::to_string(accessor) + " does not exist");
+  const auto& acc = model.accessors[accessor];
+  const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
+  if (nc <= 0 || component_size(acc.componentType) == 0) throw Error(what + ": accessor " + std::to_string(accessor) + " has an invalid type or componentType");
+  std::vector<double> out(acc.count * nc, 0.0);
+  if (acc.bufferView >= 0)
+    read_view(model, acc.bufferView, acc.byteOffset, acc.count, nc, acc.componentType, acc.normalized, 0, what, out.data());
+  if (acc.sparse.isSparse) {
+    const size_t n = static_cast<size_t>(acc.sparse.count);
+    std::vector<double> idx(n), vals(n * nc);
+    read_view(model, acc.sparse.indices.bufferView, acc.sparse.indices.byteOffset, n, 1, acc.sparse.indices.componentType, false,
+              component_size(acc.sparse.indices.componentType), what + " (sparse indices)", idx.data());
+    read_view(model, acc.sparse.values.bufferView, acc.sparse.values.byteOffset, n, nc, acc.componentType, acc.normalized,
+              component_size(acc.componentType) * nc, what + " (sparse values)", vals.data());
+    for (size_t i = 0; i < n; ++i) {
+      const size_t target = static_cast<size_t>(idx[i]);
+      if (target >= acc.count) throw Error(what + ": sparse index " + std::to_string(target) + " is outside the accessor's count " + std::to_string(acc.count));
+      for (int c = 0; c < nc; ++c) out[target * nc + c] = vals[i * nc + c];
+    }
+  }
+  return out;
+}
+
+std::vector<uint32_t> read_accessor_as_uint(const tinygltf::Model& model, int accessor, const std::string& what) {
+  if (accessor < 0 || accessor >= static_cast<int>(model.accessors.size()))
+    throw Error(what + ": accessor " + std::to_string(accessor) + " does not exist");
+  const auto& acc = model.accessors[accessor];
+  if (acc.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT || acc.componentType == TINYGLTF_COMPONENT_TYPE_DOUBLE || acc.normalized)
+    throw Error(what + ": expected integer data, found a float or normalized accessor");
+  const std::vector<double> d = read_accessor_as_double(model, accessor, what);
+  std::vector<uint32_t> out(d.size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    if (d[i] < 0) throw Error(what + ": negative index " + std::to_string(static_cast<long long>(d[i])) + " at element " + std::to_string(i));
+    out[i] = static_cast<uint32_t>(d[i]);
+  }
+  return out;
+}
+
+}  // namespace tsk

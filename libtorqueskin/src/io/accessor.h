@@ -1,0 +1,25 @@
+// Reading glTF accessors into flat arrays, as glTF defines them: any component type, normalized
+// integers mapped to [0,1] / [-1,1] (KHR_mesh_quantization), byteStride, sparse substitution, and
+// accessors without a bufferView (zeros). Every read is bounds-checked against the buffer.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace tsk {
+
+// count × components values as double. `what` names the accessor in error messages
+// (e.g. "rig.glb: /meshes/0/primitives/0/attributes/POSITION").
+std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int accessor, const std::string& what);
+
+// count × components values as unsigned integers (for indices and JOINTS_n); throws on float data.
+std::vector<uint32_t> read_accessor_as_uint(const tinygltf::Model& model, int accessor, const std::string& what);
+
+// Number of components of the accessor's type.
+int accessor_components(const tinygltf::Model& model, int accessor);
+
+}  // namespace tsk

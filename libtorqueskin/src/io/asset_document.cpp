@@ -1,0 +1,169 @@
+#include "io/asset_document.h"
+
+#include <torqueskin/types.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace tsk {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path + ": cannot open the file for reading");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+uint32_t get32(const std::string& s, size_t at) {
+  uint32_t v;
+  std::memcpy(&v, s.data() + at, 4);
+  return v;
+}
+
+std::string lower_ext(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  for (auto& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace
+
+std::vector<uint8_t> decode_base64(const std::string& text, const std::string& what) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    if (c == '+' || c == '-') return 62;
+    if (c == '/' || c == '_') return 63;
+    return -1;
+  };
+  std::vector<uint8_t> out;
+  out.reserve(text.size() * 3 / 4);
+  uint32_t acc = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=' || c == '\n' || c == '\r') continue;
+    const int v = value(c);
+    if (v < 0) throw Error(what + ": invalid base64 character in a data URI");
+    acc = (acc << 6) | static_cast<uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<uint8_t>((acc >> bits) & 0xFF));
+    }
+  }
+  return out;
+}
+
+AssetDocument load_asset_document(const std::string& path) {
+  AssetDocument doc;
+  doc.source_dir = fs::path(path).parent_path().string();
+  const std::string bytes = read_all(path);
+  std::string json_text;
+  std::string glb_bin;
+  bool has_glb_bin = false;
+  if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
+    if (bytes.size() < 20) throw Error(path + ": GLB header is truncated");
+    const uint32_t total = get32(bytes, 8);
+    if (total > bytes.size()) throw Error(path + ": GLB header says " + std::to_string(total) + " bytes but the file has " + std::to_string(bytes.size()));
+    size_t at = 12;
+    bool first = true;
+    while (at + 8 <= total) {
+      const uint32_t len = get32(bytes, at), type = get32(bytes, at + 4);
+      if (at + 8 + static_cast<size_t>(len) > total) throw Error(path + ": GLB chunk at byte " + std::to_string(at) + " runs past the end of the file");
+      if (first && type != 0x4E4F534Au) throw Error(path + ": the first GLB chunk must be JSON");
+      if (type == 0x4E4F534Au) json_text = bytes.substr(at + 8, len);
+      if (type == 0x004E4942u && !has_glb_bin) {
+        glb_bin = bytes.substr(at + 8, len);
+        has_glb_bin = true;
+      }
+      first = false;
+      at += 8 + static_cast<size_t>(len);
+    }
+  } else {
+    json_text = bytes;
+  }
+  try {
+    doc.json = ojson::parse(json_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(path + ": the glTF JSON does not parse: " + e.what());
+  }
+  if (!doc.json.is_object()) throw Error(path + ": the glTF JSON must be an object");
+  // Merge every buffer into one, 16-byte aligned, and rebase the views.
+  std::vector<size_t> base;
+  if (doc.json.contains("buffers")) {
+    const ojson& buffers = doc.json["buffers"];
+    for (size_t i = 0; i < buffers.size(); ++i) {
+      std::string data;
+      const std::string what = path + ": /buffers/" + std::to_string(i);
+      if (buffers[i].contains("uri")) {
+        const std::string uri = buffers[i]["uri"].get<std::string>();
+        if (uri.rfind("data:", 0) == 0) {
+          const size_t comma = uri.find(',');
+          if (comma == std::string::npos) throw Error(what + ": malformed data URI");
+          const auto d = decode_base64(uri.substr(comma + 1), what);
+          data.assign(d.begin(), d.end());
+        } else {
+          data = read_all((fs::path(doc.source_dir) / uri).string());
+        }
+      } else if (i == 0 && has_glb_bin) {
+        data = glb_bin;
+      } else {
+        throw Error(what + ": has no uri and is not the GLB binary chunk");
+      }
+      const size_t len = buffers[i].value("byteLength", static_cast<size_t>(0));
+      if (data.size() < len) throw Error(what + ": byteLength is " + std::to_string(len) + " but only " + std::to_string(data.size()) + " bytes are there");
+      data.resize(len);
+      while (doc.bin.size() % 16 != 0) doc.bin.push_back(0);
+      base.push_back(doc.bin.size());
+      doc.bin.insert(doc.bin.end(), data.begin(), data.end());
+    }
+  }
+  if (doc.json.contains("bufferViews"))
+    for (auto& view : doc.json["bufferViews"]) {
+      const size_t b = view.value("buffer", static_cast<size_t>(0));
+      if (b >= base.size()) throw Error(path + ": a bufferView names buffer " + std::to_string(b) + ", which does not exist");
+      view["buffer"] = 0;
+      view["byteOffset"] = view.value("byteOffset", static_cast<size_t>(0)) + base[b];
+    }
+  ojson merged = ojson::object();
+  if (!base.empty() && doc.json["buffers"][0].contains("name")) merged["name"] = doc.json["buffers"][0]["name"];
+  merged["byteLength"] = doc.bin.size();
+  doc.json["buffers"] = ojson::array({merged});
+  return doc;
+}
+
+void save_asset_document(AssetDocument doc, const std::string& path) {
+  const fs::path out_dir = fs::absolute(fs::path(path)).parent_path();
+  if (doc.json.contains("images"))
+    for (auto& image : doc.json["images"]) {
+      if (!image.contains("uri")) continue;
+      const std::string uri = image["uri"].get<std::string>();
+      if (uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) continue;
+      const fs::path src = fs::absolute(fs::path(doc.source_dir) / uri).lexically_normal();
+      image["uri"] = src.lexically_relative(out_dir).generic_string();
+    }
+  while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
+  doc.json["buffers"][0]["byteLength"] = doc.bin.size();
+  const std::string ext = lower_ext(path);
+  if (ext == ".glb") {
+    doc.json["buffers"][0].erase("uri");
+    write_glb_atomic(path, doc.json, doc.bin);
+  } else if (ext == ".gltf") {
+    const std::string bin_name = fs::path(path).stem().string() + ".bin";
+    doc.json["buffers"][0]["uri"] = bin_name;
+    write_file_atomic((out_dir / bin_name).string(), std::string(doc.bin.begin(), doc.bin.end()));
+    write_file_atomic(path, doc.json.dump(2) + "\n");
+  } else {
+    throw Error(path + ": the output must end in .glb or .gltf");
+  }
+}
+
+}  // namespace tsk

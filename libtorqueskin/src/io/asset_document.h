@@ -1,0 +1,29 @@
+// An asset as raw JSON plus one binary buffer, for writing outputs that keep everything of the input
+// that this tool does not own: the JSON is nlohmann::ordered_json (key order kept, so output bytes are
+// deterministic), every buffer of the input (GLB BIN chunk, data URIs, external .bin files) is merged
+// into buffer 0 with the bufferViews rebased, and relative image URIs are rewritten for the output's folder.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "util/gltf_builder.h"
+
+namespace tsk {
+
+struct AssetDocument {
+  ojson json;
+  std::vector<uint8_t> bin;  // the bytes of buffer 0 (all buffers merged)
+  std::string source_dir;    // folder of the source file, for relative URIs
+};
+
+// Reads a .gltf or .glb. Throws tsk::Error naming the file and what is wrong.
+AssetDocument load_asset_document(const std::string& path);
+
+// Writes `doc` as .glb (one file) or .gltf (+ "<stem>.bin" beside it), chosen by the extension of
+// `path`, atomically. Relative image URIs are rebased from doc.source_dir to the output's folder.
+void save_asset_document(AssetDocument doc, const std::string& path);
+
+// Standard base64 (RFC 4648) decoding of a data URI's payload; throws tsk::Error on bad input.
+std::vector<uint8_t> decode_base64(const std::string& text, const std::string& what);
+
+}  // namespace tsk

@@ -1,0 +1,17 @@
+// Loading a glTF 2.0 asset (.gltf with external or embedded buffers, or .glb), Draco-compressed
+// primitives decoded (KHR_draco_mesh_compression, bitstreams 2.1 and 2.2). Images are not decoded.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace tsk {
+
+// Loads `path` into `model`. Throws tsk::Error naming the file and tinygltf's reason. Warnings from
+// the parser are appended to `warnings` (may be null).
+void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings = nullptr);
+
+}  // namespace tsk

@@ -1,0 +1,55 @@
+#include "io/posed_mesh_writer.h"
+
+#include <torqueskin/types.h>
+#include <tiny_gltf.h>
+
+#include <filesystem>
+
+#include "runtime/fitted_asset.h"
+#include "util/gltf_builder.h"
+
+namespace tsk {
+
+void write_posed_mesh(const std::string& path, const FittedAsset& asset, const std::vector<float>& positions, const std::vector<float>& normals) {
+  const MeshGeometry& g = asset.geometry;
+  ojson doc;
+  doc["asset"] = {{"version", "2.0"}, {"generator", "torqueskin pose"}};
+  doc["scene"] = 0;
+  doc["scenes"] = ojson::array({ojson{{"nodes", ojson::array({0})}}});
+  std::vector<uint8_t> bin;
+  GltfBuilder b(doc, bin, 0);
+  ojson prims = ojson::array();
+  const size_t np = g.primitive_offset.size() - 1;
+  size_t tri = 0;
+  for (size_t p = 0; p < np; ++p) {
+    const uint32_t v0 = g.primitive_offset[p], v1 = g.primitive_offset[p + 1];
+    std::vector<float> pos(positions.begin() + 3 * v0, positions.begin() + 3 * v1);
+    std::vector<float> nrm(normals.begin() + 3 * v0, normals.begin() + 3 * v1);
+    std::vector<uint32_t> idx;
+    while (tri < g.triangles.size() && g.triangles[tri][0] < v1) {
+      for (uint32_t v : g.triangles[tri]) idx.push_back(v - v0);
+      ++tri;
+    }
+    ojson prim;
+    prim["attributes"] = {{"POSITION", b.add_floats(pos, "VEC3", 34962, true)}, {"NORMAL", b.add_floats(nrm, "VEC3", 34962)}};
+    prim["indices"] = b.add_uint32(idx, "SCALAR", 34963);
+    prim["mode"] = 4;
+    prims.push_back(prim);
+  }
+  b.finish();
+  doc["meshes"] = ojson::array({ojson{{"primitives", prims}}});
+  doc["nodes"] = ojson::array({ojson{{"name", asset.gltf->nodes[asset.model.mesh_node].name}, {"mesh", 0}}});
+  std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".gltf") {
+    const std::string bin_name = std::filesystem::path(path).stem().string() + ".bin";
+    doc["buffers"][0]["uri"] = bin_name;
+    write_file_atomic((std::filesystem::path(path).parent_path() / bin_name).string(), std::string(bin.begin(), bin.end()));
+    write_file_atomic(path, doc.dump(2) + "\n");
+  } else if (ext == ".glb") {
+    write_glb_atomic(path, doc, bin);
+  } else {
+    throw Error(path + ": the output must end in .glb or .gltf");
+  }
+}
+
+}  // namespace tsk

@@ -1,0 +1,414 @@
+#include "synth/limb_samples.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <set>
+#include <system_error>
+
+#include "synth/dual_quaternion_skinning.h"
+#include "util/gltf_builder.h"
+
+namespace tsk::synth {
+
+namespace fs = std::filesystem;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr int kMaxExamples = 10000;
+
+Quat axis_angle(double deg, const Vec3& axis) { return Quat(Eigen::AngleAxisd(deg * kDeg, axis)); }
+
+Mat4 trs(const Vec3& t, const Quat& q) {
+  Mat4 m = Mat4::Identity();
+  m.block<3, 3>(0, 0) = q.normalized().toRotationMatrix();
+  m.block<3, 1>(0, 3) = t;
+  return m;
+}
+
+Mat4 rigid_inverse(const Mat4& m) {
+  Mat4 r = Mat4::Identity();
+  r.block<3, 3>(0, 0) = m.block<3, 3>(0, 0).transpose();
+  r.block<3, 1>(0, 3) = -(m.block<3, 3>(0, 0).transpose() * m.block<3, 1>(0, 3));
+  return r;
+}
+
+// The limb frame is the root joint's rest frame only if the chain is straight along +Y there.
+void check_straight_chain(const LimbDef& d) {
+  double u = 0.0;
+  for (int j = 1; j < 3; ++j) {
+    const Vec3& t = d.joints[j].translation;
+    const Vec3 y = d.joints[j].rotation * Vec3::UnitY();
+    if (std::abs(t.x()) > 0.0 || std::abs(t.z()) > 0.0 || !(t.y() > 0.0) || (y - Vec3::UnitY()).norm() > 1e-12)
+      throw Error("internal: limb '" + d.limb + "': child joints must sit on the parent's +Y and twist about it");
+    u += t.y();
+  }
+  if (!(u < d.tube.length)) throw Error("internal: limb '" + d.limb + "': the end joint lies beyond the tip");
+}
+
+// Integral values print as JSON integers ("torque": 10, not 10.0).
+ojson number(double v) {
+  if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
+  return v;
+}
+
+ojson vec_json(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()}); }
+
+ojson quat_json(Quat q) {
+  if (q.w() < 0.0) q.coeffs() *= -1.0;  // one sign per rotation, so the bytes are canonical
+  return ojson::array({q.x(), q.y(), q.z(), q.w()});
+}
+
+std::vector<float> flatten(const std::vector<Vec3>& v) {
+  std::vector<float> out;
+  out.reserve(v.size() * 3);
+  for (const Vec3& p : v) out.insert(out.end(), {float(p.x()), float(p.y()), float(p.z())});
+  return out;
+}
+
+std::vector<Vec3> round_to_float(const std::vector<Vec3>& v) {
+  std::vector<Vec3> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i) out[i] = v[i].cast<float>().cast<double>();
+  return out;
+}
+
+// asset, scene and the node hierarchy shared by the rig and the examples: node 0 is the mesh node (a
+// root with identity transform), nodes 1..3 the joint chain.
+ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson& extras) {
+  ojson doc;
+  doc["asset"] = {{"generator", "torqueskin synth"}, {"version", "2.0"}};
+  if (!extras.is_null()) doc["asset"]["extras"] = extras;
+  doc["scene"] = 0;
+  doc["scenes"] = ojson::array({ojson{{"nodes", ojson::array({0, 1})}}});
+  ojson mesh_node = {{"name", d.mesh_name}, {"mesh", 0}};
+  if (skinned) mesh_node["skin"] = 0;
+  ojson nodes = ojson::array({mesh_node});
+  for (int j = 0; j < 3; ++j) {
+    ojson n = {{"name", d.joints[j].name}};
+    if (j < 2) n["children"] = ojson::array({j + 2});
+    n["translation"] = vec_json(d.joints[j].translation);
+    n["rotation"] = quat_json(j == 1 ? flexed_rotation(d, flexion) : d.joints[j].rotation);
+    nodes.push_back(n);
+  }
+  doc["nodes"] = nodes;
+  doc["meshes"] = ojson::array();  // placeholders keep the key order; filled once accessors exist
+  if (skinned) doc["skins"] = ojson::array();
+  return doc;
+}
+
+int add_indices(GltfBuilder& b, const std::vector<uint32_t>& indices, size_t vertex_count) {
+  if (vertex_count < 65536) {
+    std::vector<uint16_t> i16(indices.begin(), indices.end());
+    return b.add_uint16(i16, "SCALAR", 34963);
+  }
+  return b.add_uint32(indices, "SCALAR", 34963);
+}
+
+void write_rig(const std::string& path, const LimbRig& rig) {
+  const LimbDef& d = rig.def;
+  const LimbMesh& m = rig.mesh;
+  ojson doc = base_document(d, 0.0, true, ojson());
+  std::vector<uint8_t> bin;
+  GltfBuilder b(doc, bin);
+  const int pos = b.add_floats(flatten(rig.rest), "VEC3", 34962, true);
+  const int nrm = b.add_floats(flatten(rig.rest_normals), "VEC3", 34962);
+  std::vector<float> uv;
+  uv.reserve(m.uvs.size() * 2);
+  for (const auto& t : m.uvs) uv.insert(uv.end(), {t[0], t[1]});
+  const int tex = b.add_floats(uv, "VEC2", 34962);
+  std::vector<uint8_t> jt;
+  std::vector<float> wt;
+  jt.reserve(m.joints.size() * 4);
+  wt.reserve(m.weights.size() * 4);
+  for (size_t v = 0; v < m.joints.size(); ++v) {
+    jt.insert(jt.end(), m.joints[v].begin(), m.joints[v].end());
+    wt.insert(wt.end(), m.weights[v].begin(), m.weights[v].end());
+  }
+  const int joints = b.add_uint8(jt, "VEC4", 34962);
+  const int weights = b.add_floats(wt, "VEC4", 34962);
+  const int idx = add_indices(b, m.indices, rig.rest.size());
+  std::vector<float> ibm;
+  for (const Mat4& g : rig.rest_world) {
+    const Mat4 inv = rigid_inverse(g);
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) ibm.push_back(float(inv(r, c)));  // column-major
+  }
+  const int ibm_acc = b.add_floats(ibm, "MAT4");
+  b.finish();
+  doc["meshes"].push_back({{"name", d.mesh_name},
+                           {"primitives", ojson::array({ojson{{"attributes",
+                                                               {{"POSITION", pos},
+                                                                {"NORMAL", nrm},
+                                                                {"TEXCOORD_0", tex},
+                                                                {"JOINTS_0", joints},
+                                                                {"WEIGHTS_0", weights}}},
+                                                              {"indices", idx},
+                                                              {"mode", 4}}})}});
+  doc["skins"].push_back(
+      {{"name", d.limb + "_skin"}, {"inverseBindMatrices", ibm_acc}, {"joints", ojson::array({1, 2, 3})}, {"skeleton", 1}});
+  write_glb_atomic(path, doc, bin);
+}
+
+void write_example(const std::string& path, const LimbRig& rig, const ExampleSpec& e, const std::vector<Vec3>& world) {
+  const LimbDef& d = rig.def;
+  const ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", number(e.flexion_deg)}, {"torque", number(e.torque)}};
+  ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras);
+  std::vector<uint8_t> bin;
+  GltfBuilder b(doc, bin);
+  const std::vector<Vec3> stored = round_to_float(world);
+  const int pos = b.add_floats(flatten(stored), "VEC3", 34962, true);
+  const int nrm = b.add_floats(flatten(area_weighted_normals(stored, rig.mesh.indices, rig.mesh.weld)), "VEC3", 34962);
+  const int idx = add_indices(b, rig.mesh.indices, stored.size());
+  b.finish();
+  doc["meshes"].push_back(
+      {{"name", d.mesh_name},
+       {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}, {"mode", 4}}})}});
+  write_glb_atomic(path, doc, bin);
+}
+
+void write_manifest(const std::string& path, const LimbDef& d, const std::vector<ExampleSpec>& list) {
+  ojson m;
+  m["rig"] = "rig.glb";
+  m["mesh"] = d.mesh_name;
+  m["torque"] = {{"joint", d.joints[1].name}, {"min", number(d.torque_min)}, {"max", number(d.torque_max)}, {"unit", "N*m"}};
+  ojson ex = ojson::array();
+  for (const ExampleSpec& e : list) ex.push_back({{"file", e.file}, {"torque", number(e.torque)}});
+  m["examples"] = ex;
+  write_file_atomic(path, m.dump(2) + "\n");
+}
+
+std::string numbered(const std::string& folder, int i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%03d.glb", i);
+  return folder + "/" + buf;
+}
+
+void make_dir(const fs::path& p) {
+  std::error_code ec;
+  fs::create_directories(p, ec);
+  if (ec || !fs::is_directory(p)) throw Error(p.string() + ": cannot create the output folder (" + ec.message() + ")");
+}
+
+// NNN.glb files the current plan did not write: left over from a run with more examples.
+void remove_stale(const fs::path& folder, const std::set<std::string>& keep) {
+  std::error_code ec;
+  std::vector<fs::path> stale;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() <= 4 || name.substr(name.size() - 4) != ".glb") continue;
+    const std::string stem = name.substr(0, name.size() - 4);
+    if (!std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    if (!keep.count(it->path().filename().string())) stale.push_back(it->path());
+  }
+  for (const fs::path& p : stale) fs::remove(p, ec);
+}
+}  // namespace
+
+Limb parse_limb(const std::string& name) {
+  if (name == "arm") return Limb::Arm;
+  if (name == "leg") return Limb::Leg;
+  throw Error("synth: unknown limb '" + name + "' (use arm or leg)");
+}
+
+LimbDef limb_def(Limb which) {
+  LimbDef d;
+  const Vec3 Y = Vec3::UnitY(), Z = Vec3::UnitZ();
+  if (which == Limb::Arm) {
+    d.limb = "arm";
+    d.mesh_name = "arm_mesh";
+    // A-pose: the arm points out along +X and 35° down, twisted 40° about itself; elbow and wrist twist too.
+    d.joints = {JointDef{"shoulder", Vec3(0.18, 1.40, 0.0), axis_angle(-125.0, Z) * axis_angle(40.0, Y)},
+                JointDef{"elbow", Vec3(0.0, 0.33, 0.0), axis_angle(25.0, Y)},
+                JointDef{"wrist", Vec3(0.0, 0.27, 0.0), axis_angle(-30.0, Y)}};
+    d.tube.length = 0.794;
+    d.tube.radius_knots = {{0.0, 0.052},  {0.08, 0.050}, {0.18, 0.046}, {0.30, 0.040}, {0.33, 0.039},
+                           {0.40, 0.042}, {0.50, 0.035}, {0.60, 0.028}, {0.68, 0.032}, {0.794, 0.026}};
+    d.tube.root_cap = 0.05;
+    d.tube.tip_cap = 0.025;
+    d.tube.oval = 0.06;
+    d.tube.lobe = 0.025;
+    d.blend_half_width = {0.09, 0.04};
+    MuscleParams& m = d.muscle;
+    m.name = "biceps brachii";
+    m.r0 = 0.020;  // elbow flexor moment arm: ~2 cm extended, ~4.5 cm at 90°
+    m.r1 = 0.025;
+    m.phi_peak = 90.0 * kDeg;
+    m.max_force = 2100.0;
+    m.max_strain = 0.30;
+    m.toe = 0.5;
+    m.excursion_share = 0.7;
+    m.belly_length = 0.22;
+    m.belly_radius = 0.024;
+    m.belly_center = 0.18;
+    m.half_width = 65.0 * kDeg;
+    d.flex_min_deg = 0.0;
+    d.flex_max_deg = 120.0;
+    d.torque_min = 0.0;
+    d.torque_max = 40.0;
+    d.rings = 40;
+    d.segments = 24;
+  } else {
+    d.limb = "leg";
+    d.mesh_name = "leg_mesh";
+    // Hanging down (−Y) with 4° of abduction, twisted −15° about itself; knee and ankle twist too.
+    d.joints = {JointDef{"hip", Vec3(0.09, 1.05, 0.0), axis_angle(176.0, Z) * axis_angle(-15.0, Y)},
+                JointDef{"knee", Vec3(0.0, 0.46, 0.0), axis_angle(-20.0, Y)},
+                JointDef{"ankle", Vec3(0.0, 0.45, 0.0), axis_angle(12.0, Y)}};
+    d.tube.length = 1.015;
+    d.tube.radius_knots = {{0.0, 0.080},  {0.12, 0.076}, {0.26, 0.066}, {0.40, 0.054}, {0.46, 0.050}, {0.54, 0.052},
+                           {0.62, 0.051}, {0.78, 0.038}, {0.91, 0.030}, {0.96, 0.036}, {1.015, 0.034}};
+    d.tube.root_cap = 0.07;
+    d.tube.tip_cap = 0.03;
+    d.tube.oval = 0.07;
+    d.tube.lobe = 0.02;
+    d.blend_half_width = {0.10, 0.05};
+    MuscleParams& m = d.muscle;
+    m.name = "hamstrings";
+    m.r0 = 0.028;  // knee flexor moment arm: ~3 cm extended, ~5 cm near 65°
+    m.r1 = 0.022;
+    m.phi_peak = 65.0 * kDeg;
+    m.max_force = 4500.0;
+    m.max_strain = 0.25;
+    m.toe = 0.5;
+    m.excursion_share = 0.6;
+    m.belly_length = 0.30;
+    m.belly_radius = 0.032;
+    m.belly_center = 0.25;
+    m.half_width = 60.0 * kDeg;
+    d.flex_min_deg = 0.0;
+    d.flex_max_deg = 120.0;
+    d.torque_min = 0.0;
+    d.torque_max = 120.0;
+    d.rings = 48;
+    d.segments = 28;
+  }
+  d.angles = 6;
+  d.torques = 5;
+  // The flexor lies on the side the child bone folds towards: the torque joint's local +Z, seen from
+  // the limb (root) frame.
+  const Vec3 side = d.joints[1].rotation * Z;
+  d.muscle.side_angle = std::atan2(side.x(), side.z());
+  check_straight_chain(d);
+  return d;
+}
+
+Quat flexed_rotation(const LimbDef& def, double flexion) {
+  return def.joints[1].rotation * Quat(Eigen::AngleAxisd(flexion, Vec3::UnitX()));
+}
+
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion) {
+  std::array<Mat4, 3> g;
+  g[0] = trs(def.joints[0].translation, def.joints[0].rotation);
+  g[1] = g[0] * trs(def.joints[1].translation, flexed_rotation(def, flexion));
+  g[2] = g[1] * trs(def.joints[2].translation, def.joints[2].rotation);
+  return g;
+}
+
+LimbRig build_limb_rig(const LimbDef& def, int rings, int segments) {
+  LimbRig rig;
+  rig.def = def;
+  check_straight_chain(def);
+  const double u_mid = def.joints[1].translation.y();
+  const double u_end = u_mid + def.joints[2].translation.y();
+  rig.mesh = build_limb_mesh(def.tube, {JointBlend{u_mid, def.blend_half_width[0]}, JointBlend{u_end, def.blend_half_width[1]}},
+                             rings, segments);
+  rig.rest_world = joint_world(def, 0.0);
+  const Mat4& root = rig.rest_world[0];
+  std::vector<Vec3> world(rig.mesh.positions.size());
+  for (size_t v = 0; v < world.size(); ++v)
+    world[v] = root.block<3, 3>(0, 0) * rig.mesh.positions[v] + root.block<3, 1>(0, 3);
+  rig.rest = round_to_float(world);
+  rig.rest_normals = area_weighted_normals(rig.rest, rig.mesh.indices, rig.mesh.weld);
+  return rig;
+}
+
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque) {
+  const LimbDef& d = rig.def;
+  const BellyState rest = belly_state(d.muscle, 0.0, 0.0);
+  const BellyState now = belly_state(d.muscle, flexion, torque);
+  const Mat3 root = rig.rest_world[0].block<3, 3>(0, 0);
+  std::vector<Vec3> displaced = rig.rest;
+  for (size_t v = 0; v < displaced.size(); ++v) {
+    const double off = skin_offset(d.muscle, now, rest, rig.mesh.axial[v], rig.mesh.around[v]);
+    if (off == 0.0) continue;
+    const double psi = rig.mesh.around[v];
+    displaced[v] += root * Vec3(off * std::sin(psi), 0.0, off * std::cos(psi));
+  }
+  const std::array<Mat4, 3> posed = joint_world(d, flexion);
+  std::vector<Mat4> skin(3);
+  for (int j = 0; j < 3; ++j) skin[j] = posed[j] * rigid_inverse(rig.rest_world[j]);
+  return dual_quaternion_skin(displaced, rig.mesh.joints, rig.mesh.weights, skin);
+}
+
+SamplePlan plan_samples(const LimbDef& def, int angles, int torques) {
+  if (angles < 2) throw Error("synth: --angles must be at least 2 (got " + std::to_string(angles) + ")");
+  if (torques < 2) throw Error("synth: --torques must be at least 2, the minimum and the maximum (got " + std::to_string(torques) + ")");
+  if (int64_t(angles) * torques > kMaxExamples)
+    throw Error("synth: " + std::to_string(angles) + " angles x " + std::to_string(torques) + " torques is more than " +
+                std::to_string(kMaxExamples) + " examples");
+  SamplePlan plan;
+  const double dphi = (def.flex_max_deg - def.flex_min_deg) / (angles - 1);
+  const double dtau = (def.torque_max - def.torque_min) / (torques - 1);
+  for (int k = 0; k < angles; ++k) {
+    // The last angle and torque are set exactly so min and max sit on the grid without rounding.
+    const double phi = k + 1 == angles ? def.flex_max_deg : def.flex_min_deg + k * dphi;
+    for (int j = 0; j < torques; ++j) {
+      const double tau = j + 1 == torques ? def.torque_max : def.torque_min + j * dtau;
+      plan.examples.push_back({numbered("examples", int(plan.examples.size())), phi, tau});
+    }
+  }
+  // Held-out: at the middle of each gap between training angles, two torques inside two different
+  // torque intervals of the training grid, at a fraction f of the interval, rounded to 0.01 N*m.
+  const int gaps = torques - 1;
+  const int hop = std::max(1, gaps / 2);
+  const double fractions[3] = {0.5, 0.25, 0.75};
+  for (int k = 0; k + 1 < angles; ++k) {
+    const double phi = def.flex_min_deg + (k + 0.5) * dphi;
+    for (int i = 0; i < 2; ++i) {
+      const int interval = (k + i * hop) % gaps;
+      const double f = fractions[(k + i) % 3];
+      const double tau = std::round((def.torque_min + (interval + f) * dtau) * 100.0) / 100.0;
+      plan.heldout.push_back({numbered("heldout", int(plan.heldout.size())), phi, tau});
+    }
+  }
+  return plan;
+}
+
+SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& o) {
+  if (dir.empty()) throw Error("synth: no output folder given");
+  if (o.rings < 0 || o.segments < 0 || o.angles < 0 || o.torques < 0) throw Error("synth: sizes must not be negative");
+  const LimbDef def = limb_def(which);
+  const SamplePlan plan = plan_samples(def, o.angles ? o.angles : def.angles, o.torques ? o.torques : def.torques);
+  const LimbRig rig = build_limb_rig(def, o.rings ? o.rings : def.rings, o.segments ? o.segments : def.segments);
+
+  const fs::path root(dir);
+  make_dir(root / "examples");
+  make_dir(root / "heldout");
+  write_rig((root / "rig.glb").string(), rig);
+  std::set<std::string> keep_examples, keep_heldout;
+  for (const ExampleSpec& e : plan.examples) {
+    write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
+    keep_examples.insert(fs::path(e.file).filename().string());
+  }
+  for (const ExampleSpec& e : plan.heldout) {
+    write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
+    keep_heldout.insert(fs::path(e.file).filename().string());
+  }
+  // Manifests last: a manifest on disk means every file it lists is complete.
+  write_manifest((root / "manifest.json").string(), def, plan.examples);
+  write_manifest((root / "heldout.json").string(), def, plan.heldout);
+  remove_stale(root / "examples", keep_examples);
+  remove_stale(root / "heldout", keep_heldout);
+
+  SynthResult r;
+  r.dir = dir;
+  r.vertices = int(rig.rest.size());
+  r.triangles = int(rig.mesh.indices.size() / 3);
+  r.examples = int(plan.examples.size());
+  r.heldout = int(plan.heldout.size());
+  return r;
+}
+
+}  // namespace tsk::synth

@@ -1,0 +1,96 @@
+// The sample limbs (`torqueskin synth arm|leg`): their definitions, posing, and the files the fitter
+// reads (rig.glb, examples/NNN.glb, manifest.json, heldout/NNN.glb, heldout.json). The file contract
+// and the muscle model are documented in samples/README.md.
+//
+// Rig conventions: three joints in a chain, root → torque joint → end (shoulder → elbow → wrist,
+// hip → knee → ankle). Every joint's bone runs along its local +Y; the child joints sit at (0, ℓ, 0) in
+// their parent's frame and have rest rotations that twist about that +Y (non-identity, so fitters must
+// use rest-relative rotations); the root joint's rest rotation orients the whole limb in the world.
+// Flexion φ of the torque joint: local rotation = rest rotation · Rx(φ), which folds the child bone
+// towards the torque joint's local +Z, the side the flexor muscle lies on.
+#pragma once
+#include <torqueskin/types.h>
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "synth/limb_mesh.h"
+#include "synth/muscle_model.h"
+
+namespace tsk::synth {
+
+enum class Limb { Arm, Leg };
+
+// "arm" or "leg"; throws tsk::Error otherwise.
+Limb parse_limb(const std::string& name);
+
+struct JointDef {
+  std::string name;
+  Vec3 translation = Vec3::Zero();   // local, m
+  Quat rotation = Quat::Identity();  // local rest rotation
+};
+
+struct LimbDef {
+  std::string limb;       // "arm" / "leg"
+  std::string mesh_name;  // "arm_mesh" / "leg_mesh"
+  std::array<JointDef, 3> joints;          // root, torque joint, end
+  TubeSpec tube;                           // in the limb frame = the root joint's rest frame
+  std::array<double, 2> blend_half_width;  // skin-weight blend at the torque joint and at the end joint, m
+  MuscleParams muscle;
+  double flex_min_deg = 0, flex_max_deg = 0;  // sampled flexion range of the torque joint
+  double torque_min = 0, torque_max = 0;      // N*m
+  int rings = 0, segments = 0, angles = 0, torques = 0;  // defaults (the shipped samples)
+};
+
+LimbDef limb_def(Limb which);
+
+// Local rotation of the torque joint at flexion φ (rad).
+Quat flexed_rotation(const LimbDef& def, double flexion);
+// World transforms of the three joints at flexion φ (rad); the other joints stay at rest.
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion);
+
+struct LimbRig {
+  LimbDef def;
+  LimbMesh mesh;                     // limb frame
+  std::vector<Vec3> rest;            // world-space rest positions, rounded to float as rig.glb stores them
+  std::vector<Vec3> rest_normals;    // area-weighted, welded across the seam
+  std::array<Mat4, 3> rest_world;    // joints' world transforms at rest (inverse bind = their inverses)
+};
+
+LimbRig build_limb_rig(const LimbDef& def, int rings, int segments);
+
+// Ground truth of one example, world space: the rest skin offset radially by the muscle model's
+// Δ(u, ψ) at (φ, τ), then dual-quaternion skinned with the rig's weights.
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque);
+
+struct ExampleSpec {
+  std::string file;    // relative to the output folder, e.g. "examples/007.glb"
+  double flexion_deg = 0;
+  double torque = 0;   // N*m
+};
+
+struct SamplePlan {
+  std::vector<ExampleSpec> examples;  // angle-major: angles evenly over the range, torques evenly min..max
+  std::vector<ExampleSpec> heldout;   // two per gap between training angles, torques off the training grid
+};
+
+// Throws tsk::Error unless angles ≥ 2, torques ≥ 2 and angles × torques ≤ 10000.
+SamplePlan plan_samples(const LimbDef& def, int angles, int torques);
+
+struct SynthOptions {
+  int rings = 0, segments = 0, angles = 0, torques = 0;  // 0 = the limb's default
+};
+
+struct SynthResult {
+  std::string dir;
+  int vertices = 0, triangles = 0;
+  int examples = 0, heldout = 0;
+};
+
+// Writes dir/rig.glb, dir/examples/NNN.glb, dir/manifest.json, dir/heldout/NNN.glb, dir/heldout.json
+// (creating the folders). Stale NNN.glb files in examples/ and heldout/ from an earlier, larger run are
+// removed. The bytes depend only on the arguments. Throws tsk::Error naming the path on I/O failure.
+SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& options);
+
+}  // namespace tsk::synth

@@ -1,0 +1,5 @@
+file(GLOB TSK_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(torqueskin_cli ${TSK_TOOL_SOURCES})
+set_target_properties(torqueskin_cli PROPERTIES OUTPUT_NAME torqueskin RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_include_directories(torqueskin_cli PRIVATE ${CMAKE_SOURCE_DIR}/libtorqueskin/src)
+target_link_libraries(torqueskin_cli PRIVATE torqueskin CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,91 @@
+// `torqueskin bench MODEL`: per-frame CPU time of the torque-skinning evaluation against plain linear
+// blend skinning of the same mesh, one thread, measured in the same run (machines here are noisy:
+// the ratio is the figure that means something).
+#include <torqueskin/evaluate.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "fit/polar.h"
+#include "log.h"
+#include "runtime/fitted_asset.h"
+
+namespace tsk::cli {
+
+namespace {
+
+// A deterministic animation: every feature joint swings around its rest rotation, torque sweeps the range.
+std::vector<std::vector<Mat4>> make_poses(const FittedAsset& a, int count) {
+  std::vector<std::vector<Mat4>> poses;
+  for (int i = 0; i < count; ++i) {
+    std::vector<Mat4> local = a.skeleton.rest_local;
+    const double phase = 2.0 * M_PI * i / count;
+    for (size_t j = 0; j < a.model.feature_nodes.size(); ++j) {
+      const int n = a.model.feature_nodes[j];
+      const Vec3 axis = Vec3(0.3 * std::sin(phase + j), 0.2, 1.0).normalized();
+      local[n].block<3, 3>(0, 0) = rotation_exp(axis * (0.6 + 0.5 * std::sin(phase))) * local[n].block<3, 3>(0, 0);
+    }
+    poses.push_back(local);
+  }
+  return poses;
+}
+
+template <typename Fn>
+double seconds_per_frame(int frames, Fn fn) {
+  // Best of 5 repetitions: the least disturbed run.
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) fn(f);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames);
+  }
+  return best;
+}
+
+}  // namespace
+
+int run_bench(const GlobalArgs& global, const BenchArgs& args) {
+  try {
+    FittedAsset a = load_fitted_asset(args.model);
+    Evaluator ev(a.model, a.geometry, a.skeleton);
+    const int distinct = 64;
+    const auto poses = make_poses(a, distinct);
+    std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
+    const double lo = a.model.torque_min, hi = a.model.torque_max;
+    // Warm up caches and branch predictors once.
+    ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
+    ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
+    const double t_tsk = seconds_per_frame(args.frames, [&](int f) {
+      ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data());
+    });
+    const double t_lbs = seconds_per_frame(args.frames, [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
+    const double ratio = t_tsk / t_lbs;
+    if (args.format == "json") {
+      nlohmann::ordered_json j = {{"model", args.model},
+                                  {"vertices", a.geometry.vertex_count()},
+                                  {"triangles", a.geometry.triangles.size()},
+                                  {"free_vertices", a.model.free_count()},
+                                  {"active_triangles", a.model.active_triangles.size()},
+                                  {"frames", args.frames},
+                                  {"tsk_ms_per_frame", 1e3 * t_tsk},
+                                  {"lbs_ms_per_frame", 1e3 * t_lbs},
+                                  {"ratio", ratio}};
+      std::printf("%s\n", j.dump(2).c_str());
+    } else {
+      std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", args.model.c_str(), a.geometry.vertex_count(),
+                  a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
+      std::printf("torque skinning  %9.4f ms/frame\n", 1e3 * t_tsk);
+      std::printf("LBS              %9.4f ms/frame\n", 1e3 * t_lbs);
+      std::printf("ratio            %9.2f (one thread, best of 5 x %d frames)\n", ratio, args.frames);
+    }
+    (void)global;
+    return 0;
+  } catch (const Error& e) {
+    return report_error(e.what());
+  }
+}
+
+}  // namespace tsk::cli

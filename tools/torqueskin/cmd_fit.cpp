@@ -1,0 +1,78 @@
+// `torqueskin fit MANIFEST -o OUT`: examples → TSK_torque_skinning asset (the rig, kept as it was, plus
+// the extension).
+#include <torqueskin/fit.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "commands.h"
+#include "extension/tsk_extension.h"
+#include "fit/example_set.h"
+#include "io/asset_document.h"
+#include "log.h"
+
+namespace tsk::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
+  return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
+}
+}  // namespace
+
+int run_fit(const GlobalArgs& global, const FitArgs& args) {
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    ExampleSet set = load_example_set(args.manifest);
+    for (const auto& w : set.warnings) warn(w);
+    // Never overwrite an input.
+    std::vector<std::string> inputs{args.manifest, set.manifest.rig};
+    for (const auto& e : set.manifest.examples) inputs.push_back(e.file);
+    for (const auto& in : inputs)
+      if (same_file(in, args.output)) return report_error(args.output + ": is one of the inputs; choose another output path");
+    const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+    FitOptions opt;
+    opt.formulation = args.formulation == "paper" ? Formulation::Paper : Formulation::LbsRelative;
+    opt.fr_degree = std::stoi(args.fr_degree);
+    opt.fs_degree = std::stoi(args.fs_degree);
+    opt.anchor_threshold = args.anchor_threshold;
+    opt.ridge = args.ridge;
+    opt.threads = args.threads;
+    const bool show_progress = !global.quiet && stderr_is_terminal();
+    opt.progress = [&](const char* stage, double fraction) {
+      if (show_progress)
+        std::fprintf(stderr, "\r%-14s %3.0f%%  %6.2f s", stage, 100.0 * fraction,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    };
+    FitReport report;
+    const TorqueModel model = fit_model(set, opt, &report);
+    if (show_progress) std::fprintf(stderr, "\n");
+
+    const auto tw = std::chrono::steady_clock::now();
+    AssetDocument doc = load_asset_document(set.manifest.rig);
+    GltfBuilder builder(doc.json, doc.bin, 0);
+    write_tsk_extension(doc.json, builder, model);
+    builder.finish();
+    save_asset_document(std::move(doc), args.output);
+    const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
+
+    if (global.verbose) {
+      std::fprintf(stderr, "stage load           %8.3f s\n", load_s);
+      for (const auto& [stage, s] : report.stage_seconds) std::fprintf(stderr, "stage %-14s %8.3f s\n", stage.c_str(), s);
+      std::fprintf(stderr, "stage write          %8.3f s\n", write_s);
+    }
+    log_line(global, "fitted " + std::to_string(set.examples.size()) + " examples: " + std::to_string(set.weld.size()) + " welded vertices, " +
+                         std::to_string(report.free) + " free (" + std::to_string(report.anchors) + " anchored to LBS), " +
+                         std::to_string(report.active_triangles) + " active triangles, formulation " + formulation_name(opt.formulation));
+    log_line(global, "wrote " + args.output);
+    return 0;
+  } catch (const Error& e) {
+    return report_error(e.what());
+  }
+}
+
+}  // namespace tsk::cli

@@ -1,0 +1,32 @@
+// `torqueskin pose MODEL --pose POSE --torque T -o POSED`: one frame on the CPU reference runtime.
+#include <torqueskin/evaluate.h>
+
+#include "commands.h"
+#include "io/posed_mesh_writer.h"
+#include "log.h"
+#include "runtime/fitted_asset.h"
+
+namespace tsk::cli {
+
+int run_pose(const GlobalArgs& global, const PoseArgs& args) {
+  try {
+    FittedAsset asset = load_fitted_asset(args.model);
+    for (const auto& w : asset.warnings) warn(w);
+    std::vector<std::string> warnings;
+    const std::vector<Mat4> local = load_pose(args.pose, asset.skeleton, &warnings);
+    for (const auto& w : warnings) warn(w);
+    if (args.torque < asset.model.torque_min || args.torque > asset.model.torque_max)
+      warn("torque " + std::to_string(args.torque) + " is outside the trained range [" + std::to_string(asset.model.torque_min) + ", " +
+           std::to_string(asset.model.torque_max) + "]; the blend functions clamp it");
+    Evaluator evaluator(asset.model, asset.geometry, asset.skeleton);
+    std::vector<float> positions(3 * asset.geometry.vertex_count()), normals(positions.size());
+    evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+    write_posed_mesh(args.output, asset, positions, normals);
+    log_line(global, "wrote " + args.output);
+    return 0;
+  } catch (const Error& e) {
+    return report_error(e.what());
+  }
+}
+
+}  // namespace tsk::cli
