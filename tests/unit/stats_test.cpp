@@ -69,6 +69,18 @@ TEST(IncompleteBeta, Symmetry) {
       }
 }
 
+TEST(IncompleteBeta, LogBeta) {
+  // B(a, 1) = 1/a and B(a, 2) = 1/(a(a+1)) exactly; small arguments agree with lgamma directly.
+  for (double a : {0.5, 3.0, 12.0, 15156.0, 5e5}) {
+    EXPECT_NEAR(log_beta(a, 1), -std::log(a), 1e-13 * std::max(1.0, std::log(a))) << a;
+    EXPECT_NEAR(log_beta(2, a), -std::log(a) - std::log1p(a), 1e-13 * std::max(1.0, std::log(a))) << a;
+  }
+  for (double a : {0.3, 2.0, 9.5, 11.0, 40.0})
+    for (double b : {0.7, 5.0, 10.0, 33.0})
+      EXPECT_NEAR(log_beta(a, b), std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b), 1e-12) << a << " " << b;
+  EXPECT_NEAR(log_beta(0.5, 0.5), std::log(kPi), 1e-15);  // B(1/2, 1/2) = π
+}
+
 TEST(IncompleteBeta, RejectsBadArguments) {
   EXPECT_THROW(beta_inc(0, 1, 0.5), tsk::Error);
   EXPECT_THROW(beta_inc(1, -2, 0.5), tsk::Error);
@@ -424,6 +436,7 @@ TEST(SamplesCsv, NaturalOrder) {
   EXPECT_EQ(natural_order({"10", "9", "-1.5", "1e1"}), (std::vector<std::size_t>{2, 1, 0, 3}));
   EXPECT_EQ(natural_order({"linear", "quadratic", "cubic"}), (std::vector<std::size_t>{2, 0, 1}));
   EXPECT_EQ(natural_order({"2", "10", "x"}), (std::vector<std::size_t>{1, 0, 2}));
+  EXPECT_EQ(natural_order({"1.0", "1", "0.5"}), (std::vector<std::size_t>{2, 1, 0}));  // ties by text
 }
 
 TEST(SamplesCsv, ErrorsNameFileLineAndColumn) {

@@ -275,7 +275,9 @@ TEST(LimbMesh, WeightsAreNormalisedInFloatAndRigidAwayFromJoints) {
       EXPECT_LE(nonzero, 2);
       const double u = rig.mesh.axial[v];
       const bool in_blend = std::abs(u - u_mid) < d.blend_half_width[0] || std::abs(u - u_end) < d.blend_half_width[1];
-      if (!in_blend) EXPECT_EQ(nonzero, 1) << "u = " << u;
+      if (!in_blend) {
+        EXPECT_EQ(nonzero, 1) << "u = " << u;
+      }
       if (nonzero == 2) ++blended;
     }
     EXPECT_GT(blended, 3 * d.segments);  // several rings blend across each joint
@@ -352,14 +354,12 @@ TEST(LimbRig, LengthsAndRestRotations) {
     for (const Vec3& p : rig.rest) maxd = std::max(maxd, (p - root).dot((rig.rest.back() - root).normalized()));
     EXPECT_NEAR(maxd, length, 1e-6);
     // Joints on a straight chain from the root toward the tip, and non-identity rest rotations.
-    const Vec3 axis = (rig.rest.back() - root).normalized();
+    const Vec3 axis = rig.rest_world[0].block<3, 3>(0, 0) * Vec3::UnitY();  // the root bone's +Y
     for (int j = 0; j < 3; ++j) {
       const Vec3 p = rig.rest_world[j].block<3, 1>(0, 3);
       EXPECT_LT(((p - root) - axis * (p - root).dot(axis)).norm(), 1e-12);
       EXPECT_GT(Eigen::AngleAxisd(d.joints[j].rotation).angle(), 5 * kDeg) << d.joints[j].name;
     }
-    EXPECT_GT(axis.dot(Vec3::UnitY()) * axis.dot(Vec3::UnitY()), 0.0);
-    EXPECT_LT(std::abs(axis.x()) + std::abs(axis.z()) + std::abs(axis.y()), 2.0);
   }
 }
 
@@ -377,7 +377,9 @@ TEST(LimbRig, ExampleGroundTruth) {
   for (size_t v = 0; v < a.size(); ++v) {
     const double e = (b[v] - a[v]).norm();
     if (e > best) best = e, at = v;
-    if (rig.mesh.axial[v] > d.joints[1].translation.y()) EXPECT_EQ(e, 0.0);
+    if (rig.mesh.axial[v] > d.joints[1].translation.y()) {
+      EXPECT_EQ(e, 0.0);
+    }
   }
   EXPECT_GT(best, 2e-3);
   EXPECT_LT(best, 2e-2);
@@ -468,7 +470,7 @@ TEST(SynthFiles, FollowTheContract) {
     const auto& att = prim["attributes"];
     const auto& acc = j["accessors"];
     const size_t nv = acc[att["POSITION"].get<int>()]["count"];
-    EXPECT_EQ(nv, r.vertices);
+    EXPECT_EQ(nv, size_t(r.vertices));
     EXPECT_TRUE(acc[att["POSITION"].get<int>()].contains("min"));
     EXPECT_TRUE(acc[att["POSITION"].get<int>()].contains("max"));
     EXPECT_EQ(acc[att["JOINTS_0"].get<int>()]["componentType"], 5121);

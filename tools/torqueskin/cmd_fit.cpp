@@ -64,6 +64,13 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
       std::fprintf(stderr, "stage load           %8.3f s\n", load_s);
       for (const auto& [stage, s] : report.stage_seconds) std::fprintf(stderr, "stage %-14s %8.3f s\n", stage.c_str(), s);
       std::fprintf(stderr, "stage write          %8.3f s\n", write_s);
+      for (size_t i = 0; i < report.tau_hat.size(); ++i)
+        std::fprintf(stderr, "example %3zu  tau^ %.3f  w_r %8.4f  w_s %8.4f\n", i, report.tau_hat[i], report.w_r[i], report.w_s[i]);
+      std::fprintf(stderr, "f_r coefficients:");
+      for (double c : model.rotation_blend) std::fprintf(stderr, " %.6g", c);
+      std::fprintf(stderr, "\nf_s coefficients:");
+      for (double c : model.scale_blend) std::fprintf(stderr, " %.6g", c);
+      std::fprintf(stderr, "\n");
     }
     log_line(global, "fitted " + std::to_string(set.examples.size()) + " examples: " + std::to_string(set.weld.size()) + " welded vertices, " +
                          std::to_string(report.free) + " free (" + std::to_string(report.anchors) + " anchored to LBS), " +

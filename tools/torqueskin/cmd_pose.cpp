@@ -1,10 +1,15 @@
-// `torqueskin pose MODEL --pose POSE --torque T -o POSED`: one frame on the CPU reference runtime.
+// `torqueskin pose MODEL --pose POSE --torque T -o POSED [--backend cpu|vulkan|gl]`: one frame on the
+// CPU reference runtime, or on the GLSL compute runtime through Vulkan (lavapipe when there is no
+// GPU) or headless OpenGL 4.5 (EGL; llvmpipe when there is no GPU).
 #include <torqueskin/evaluate.h>
 
 #include "commands.h"
 #include "io/posed_mesh_writer.h"
 #include "log.h"
 #include "runtime/fitted_asset.h"
+#ifdef TSK_HAVE_GPU
+#include "gpu_evaluator.h"
+#endif
 
 namespace tsk::cli {
 
@@ -18,9 +23,20 @@ int run_pose(const GlobalArgs& global, const PoseArgs& args) {
     if (args.torque < asset.model.torque_min || args.torque > asset.model.torque_max)
       warn("torque " + std::to_string(args.torque) + " is outside the trained range [" + std::to_string(asset.model.torque_min) + ", " +
            std::to_string(asset.model.torque_max) + "]; the blend functions clamp it");
-    Evaluator evaluator(asset.model, asset.geometry, asset.skeleton);
     std::vector<float> positions(3 * asset.geometry.vertex_count()), normals(positions.size());
-    evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+    if (args.backend == "cpu") {
+      Evaluator evaluator(asset.model, asset.geometry, asset.skeleton);
+      evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+    } else {
+#ifdef TSK_HAVE_GPU
+      const GpuBackend backend = args.backend == "vulkan" ? GpuBackend::Vulkan : GpuBackend::GL;
+      GpuEvaluator evaluator(backend, asset.model, asset.geometry, asset.skeleton);
+      if (global.verbose) log_line(global, "backend: " + evaluator.device_name());
+      evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+#else
+      return report_error("this torqueskin was built without the GLSL runtime (TSK_BUILD_GLSL=OFF or glslc missing); use --backend cpu", 2);
+#endif
+    }
     write_posed_mesh(args.output, asset, positions, normals);
     log_line(global, "wrote " + args.output);
     return 0;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.h"
+#include "log.h"
 #include "stats/anova.h"
 #include "stats/samples_csv.h"
 #include "stats/scheffe.h"
@@ -53,8 +54,10 @@ std::string apa(double x) {
 
 std::string stars(double p) { return p < 0.001 ? "***" : p < 0.01 ? "**" : p < 0.05 ? "*" : "ns"; }
 
-std::string m_sd(const Summary& s) {
-  return format("%.6g", s.mean) + " (" + (std::isfinite(s.sd) ? format("%.6g", s.sd) : std::string("-")) + ")";
+// "M (sd)", with the cell's n appended where the design is unbalanced (the labels carry it otherwise).
+std::string m_sd(const Summary& s, bool with_n) {
+  return format("%.6g", s.mean) + " (" + (std::isfinite(s.sd) ? format("%.6g", s.sd) : std::string("-")) + ")" +
+         (with_n ? " n=" + std::to_string(s.n) : std::string());
 }
 
 std::string pad(const std::string& s, std::size_t width) {
@@ -67,7 +70,8 @@ std::string effect_line(const std::string& label, const Effect& e, double df_res
 }
 
 // The paper's summary of a post hoc test, "[Scheffe post hoc test: quadratic f_s < linear f_s, cubic f_s]":
-// each level, taken in increasing mean, followed by the levels significantly larger than it.
+// each level, taken in increasing mean, followed by the levels significantly larger than it (also in
+// increasing mean).
 std::string scheffe_line(const std::string& factor, const std::vector<std::string>& levels,
                          const std::vector<Summary>& marginal, const std::vector<PairwiseComparison>& comps,
                          double alpha) {
@@ -85,7 +89,7 @@ std::string scheffe_line(const std::string& factor, const std::vector<std::strin
   std::string out;
   for (const std::size_t i : by_mean) {
     std::string rhs;
-    for (std::size_t j = 0; j < k; ++j)
+    for (const std::size_t j : by_mean)
       if (larger[i][j]) rhs += (rhs.empty() ? "" : ", ") + levels[j] + " " + factor;
     if (!rhs.empty()) out += (out.empty() ? "" : "; ") + levels[i] + " " + factor + " < " + rhs;
   }
@@ -96,18 +100,24 @@ std::string scheffe_line(const std::string& factor, const std::vector<std::strin
 std::string text_report(const StatsReport& r) {
   const CellGrid& g = r.grid;
   const std::size_t na = g.a.levels.size(), nb = g.b.levels.size();
-  auto label = [](const std::string& name, std::size_t n) { return name + " (n=" + std::to_string(n) + ")"; };
-  // Columns are A's levels, rows B's, as in the paper's Figs. 5-6 with --factors f_r,f_s.
+  // Columns are A's levels, rows B's, as in the paper's Figs. 5-6 with --factors f_r,f_s. As there, a
+  // balanced table's labels give the n of each cell in that row or column ("linear (n=3369)",
+  // "total (n=10107)"); an unbalanced one gives n inside every cell instead.
+  const bool bal = r.anova.balanced;
+  const std::size_t n_cell = g.cells.front().n;
+  auto label = [&](const std::string& name, std::size_t n) {
+    return bal ? name + " (n=" + std::to_string(n) + ")" : name;
+  };
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> head{g.b.name};
-  for (std::size_t i = 0; i < na; ++i) head.push_back(label(g.a.levels[i], r.marginal_a[i].n));
-  head.push_back(label("total", r.total.n));
+  for (std::size_t i = 0; i < na; ++i) head.push_back(label(g.a.levels[i], n_cell));
+  head.push_back(label("total", n_cell * na));
   table.push_back(head);
   for (std::size_t j = 0; j <= nb; ++j) {
     const bool total_row = j == nb;
-    std::vector<std::string> row{total_row ? label("total", r.total.n) : label(g.b.levels[j], r.marginal_b[j].n)};
-    for (std::size_t i = 0; i < na; ++i) row.push_back(m_sd(total_row ? r.marginal_a[i] : g.cell(i, j)));
-    row.push_back(m_sd(total_row ? r.total : r.marginal_b[j]));
+    std::vector<std::string> row{total_row ? label("total", n_cell * nb) : label(g.b.levels[j], n_cell)};
+    for (std::size_t i = 0; i < na; ++i) row.push_back(m_sd(total_row ? r.marginal_a[i] : g.cell(i, j), !bal));
+    row.push_back(m_sd(total_row ? r.total : r.marginal_b[j], !bal));
     table.push_back(row);
   }
   std::vector<std::size_t> width(head.size(), 0);
@@ -218,11 +228,6 @@ std::string json_report(const StatsReport& r) {
   return j.dump(2) + "\n";
 }
 
-int fail(const std::string& message, int code) {
-  std::fprintf(stderr, "error: %s\n", message.c_str());
-  return code;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -245,13 +250,13 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
     }
     if (comma == std::string::npos || choice.factor_a.empty() || choice.factor_b.empty() ||
         choice.factor_b.find(',') != std::string::npos)
-      return fail(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 1);
+      return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 1);
   }
   // An unreadable file means the command could not run (exit 2), unlike a file with bad content (exit 1).
   if (std::FILE* f = std::fopen(args.csv.c_str(), "rb")) {
     std::fclose(f);
   } else {
-    return fail(args.csv + ": cannot open the file", 2);
+    return report_error(args.csv + ": cannot open the file", 2);
   }
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -259,7 +264,7 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
   try {
     samples = stats::read_two_way_csv(args.csv, choice);
   } catch (const Error& e) {
-    return fail(e.what(), 1);  // the reader's messages already start with the file name
+    return report_error(e.what(), 1);  // the reader's messages already start with the file name
   }
   const double t_read = seconds_since(t0);
 
@@ -281,11 +286,11 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
     if (r.tested_a) r.posthoc_a = stats::scheffe_pairwise(r.marginal_a, ms, df, r.alpha);
     if (r.tested_b) r.posthoc_b = stats::scheffe_pairwise(r.marginal_b, ms, df, r.alpha);
   } catch (const Error& e) {
-    return fail(args.csv + ": " + e.what(), 1);
+    return report_error(args.csv + ": " + e.what(), 1);
   }
-  if (global.verbose && !global.quiet)
-    std::fprintf(stderr, "stats: read %zu rows in %.3f s, analysis in %.3f s\n", samples.value.size(), t_read,
-                 seconds_since(t1));
+  if (global.verbose)
+    log_line(global, "read " + std::to_string(samples.value.size()) + " rows in " + format("%.3f", t_read) +
+                         " s, analysis in " + format("%.3f", seconds_since(t1)) + " s");
 
   const std::string out = args.format == "json" ? json_report(r) : text_report(r);
   std::fwrite(out.data(), 1, out.size(), stdout);

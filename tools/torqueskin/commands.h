@@ -54,7 +54,16 @@ struct StatsArgs {
   double alpha = 0.05;
 };
 
+struct EvalArgs {
+  std::string manifest;
+  std::string heldout;               // a second manifest of examples kept out of the fit
+  std::string protocol = "in-sample";  // in-sample | loo | kfold=K (ignored with --heldout)
+  std::string format = "text";
+  FitArgs fit;                       // the torque model's options (degrees, formulation, ridge, ...)
+};
+
 int run_fit(const GlobalArgs&, const FitArgs&);
+int run_eval(const GlobalArgs&, const EvalArgs&);
 int run_pose(const GlobalArgs&, const PoseArgs&);
 int run_bench(const GlobalArgs&, const BenchArgs&);
 int run_synth(const GlobalArgs&, const SynthArgs&);

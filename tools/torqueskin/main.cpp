@@ -35,13 +35,26 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
 
+  EvalArgs eval;
+  auto* eval_cmd = app.add_subcommand("eval", "Accuracy of the torque model against LBS, the torque-blind predictor, pose-space correctives and the paper's formulation");
+  eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
+  eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
+  eval_cmd->add_option("--protocol", eval.protocol, "in-sample, loo or kfold=K (without --heldout)");
+  eval_cmd->add_option("--format", eval.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
+  eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
+  eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(CLI::Range(0.0, 1.0));
+  eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
+  eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
+  eval_cmd->callback([&] { rc = run_eval(global, eval); });
+
   PoseArgs pose;
   auto* pose_cmd = app.add_subcommand("pose", "Evaluate a fitted asset at a pose and a torque");
   pose_cmd->add_option("model", pose.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->required()->check(CLI::ExistingFile);
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")->required()->check(CLI::ExistingFile);
   pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required();
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")->required();
-  pose_cmd->add_option("--backend", pose.backend, "cpu")->check(CLI::IsMember({"cpu"}));
+  pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
 
   BenchArgs bench;

@@ -36,11 +36,13 @@ struct TorqueModel {
   std::string torque_unit = "N*m";
   double torque_min = 0.0, torque_max = 1.0;
 
-  // Pose features x(q) = [θ̃_0; θ̃_1; …; 1] with θ̃_j = log(R_local,j(q) · R_rest,jᵀ) (axis-angle of the
-  // joint's rotation relative to rest, in its parent's frame). F = 3·#feature_nodes + 1.
+  // Pose features x(q) (fit/pose_features.h): per feature joint j, with θ̃_j = log(R_local,j(q) · R_rest,jᵀ)
+  // (axis-angle of the joint's rotation relative to rest, in its parent's frame), the 9 terms
+  // [θx, θy, θz, θx², θy², θz², θxθy, θxθz, θyθz]; then a constant 1. F = 9·#feature_nodes + 1.
   std::vector<int> feature_nodes;
   std::vector<Quat> feature_rest_rotation;  // the rest rotations the features are relative to
-  int feature_count() const { return 3 * static_cast<int>(feature_nodes.size()) + 1; }
+  static constexpr int kTermsPerJoint = 9;
+  int feature_count() const { return kTermsPerJoint * static_cast<int>(feature_nodes.size()) + 1; }
 
   // Blend polynomials f_r(τ̂), f_s(τ̂): coefficients c_0..c_d, clamped to [0, 1] at run time.
   std::vector<double> rotation_blend, scale_blend;

@@ -25,7 +25,7 @@ void write_tsk_extension(ojson& doc, GltfBuilder& b, const TorqueModel& m) {
   ojson rest_rotations = ojson::array();
   for (const Quat& q : m.feature_rest_rotation)
     rest_rotations.push_back({static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())});
-  ext["features"] = {{"joints", m.feature_nodes}, {"restRotations", rest_rotations}};
+  ext["features"] = {{"terms", "quadratic"}, {"joints", m.feature_nodes}, {"restRotations", rest_rotations}};
   ext["blend"] = {{"rotation", as_floats(m.rotation_blend)}, {"scaleShear", as_floats(m.scale_blend)}};
 
   std::vector<uint32_t> tris;
@@ -167,6 +167,8 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   if (torque.Has("unit") && torque.Get("unit").IsString()) m.torque_unit = torque.Get("unit").Get<std::string>();
 
   const auto& features = r.get(e, "", "features");
+  const auto& terms = r.get(features, "/features", "terms");
+  if (!terms.IsString() || terms.Get<std::string>() != "quadratic") r.fail("/features/terms", "must be \"quadratic\" (the only layout of version 1)");
   const auto& joints = r.get(features, "/features", "joints");
   const auto& rots = r.get(features, "/features", "restRotations");
   if (!joints.IsArray() || !rots.IsArray() || joints.ArrayLen() != rots.ArrayLen())
@@ -264,7 +266,7 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
 
   const auto& predictors = r.get(e, "", "predictors");
   const int F = r.integer(predictors, "/predictors", "featureCount");
-  if (F != m.feature_count()) r.fail("/predictors/featureCount", "must be 3 × #features/joints + 1 = " + std::to_string(m.feature_count()));
+  if (F != m.feature_count()) r.fail("/predictors/featureCount", "must be 9 × #features/joints + 1 = " + std::to_string(m.feature_count()));
   m.rest_frame_inverse = r.floats(predictors, "/predictors", "restFrameInverses", na, "MAT3");
   m.predictor_min = r.floats(predictors, "/predictors", "min", 9 * static_cast<size_t>(F) * na, "SCALAR");
   m.predictor_max = r.floats(predictors, "/predictors", "max", 9 * static_cast<size_t>(F) * na, "SCALAR");

@@ -10,7 +10,8 @@ namespace tsk {
 
 // Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i).
 // Throws tsk::Error when there are fewer distinct t_i than degree + 1 (the fit would be singular);
-// the message says how many distinct torques are needed.
+// the message says how many distinct torques are needed. Also throws for degree < 0, different
+// lengths, or non-finite values.
 std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
 
 // f(t) clamped to [0, 1].

@@ -17,10 +17,16 @@ double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::ve
                                  const std::vector<Quat>& rho_i, const std::vector<double>& area);
 
 // w_s = argmin_w Σ_k a_k ‖(1−w) s_min[k] + w s_max[k] − s_i[k]‖² (6-vectors), solved with Ceres.
+// Not clamped; returns 0 when min and max agree everywhere.
+// Both fits: one parameter, single-threaded, fixed solver options (deterministic), silent; the
+// shorter-arc sign of each (ρ_min, ρ_max) pair is fixed before solving and the sign of ρ_i is
+// irrelevant. Zero-area triangles are ignored. Throws tsk::Error when the vectors differ in length
+// or an area is negative or not finite.
 double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
                               const std::vector<Vec6>& s_i, const std::vector<double>& area);
 
-// The same minimiser in closed form: Σ a (s_i − s_min)·(s_max − s_min) / Σ a ‖s_max − s_min‖².
+// The same minimiser in closed form: Σ a (s_i − s_min)·(s_max − s_min) / Σ a ‖s_max − s_min‖²
+// (0 when the denominator is 0).
 double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
                                       const std::vector<Vec6>& s_i, const std::vector<double>& area);
 

@@ -75,7 +75,7 @@ int find_mesh_node(const tinygltf::Model& model, const std::string& file, const 
 
 }  // namespace
 
-ExampleSet load_example_set(const std::string& manifest_path) {
+ExampleSet load_example_set(const std::string& manifest_path, bool require_extremes) {
   ExampleSet set;
   set.manifest = read_manifest(manifest_path);
   const Manifest& m = set.manifest;
@@ -164,6 +164,7 @@ ExampleSet load_example_set(const std::string& manifest_path) {
     has_min |= std::abs(e.torque - set.torque_min) <= eps;
     has_max |= std::abs(e.torque - set.torque_max) <= eps;
   }
+  if (!require_extremes) return set;
   if (!has_min) throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
   if (!has_max) throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
   return set;

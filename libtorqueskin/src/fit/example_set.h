@@ -46,7 +46,8 @@ struct ExampleSet {
 
 // Loads everything. Throws tsk::Error naming the file and what is wrong (missing file, joint not
 // found, vertex count mismatch, NaN positions, no example at the minimum or maximum torque, ...).
-ExampleSet load_example_set(const std::string& manifest_path);
+// With require_extremes false (held-out sets), examples need not sit at the torque range's ends.
+ExampleSet load_example_set(const std::string& manifest_path, bool require_extremes = true);
 
 // LBS of the welded vertices at the given local transforms (per rig node). Allocation happens in `out`.
 void skin_welded(const ExampleSet& set, const std::vector<Mat4>& local, std::vector<Vec3>& out);

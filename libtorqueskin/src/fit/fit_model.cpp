@@ -139,7 +139,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
   }
   auto feature_column = [&](int node) {
     for (size_t j = 0; j < model.feature_nodes.size(); ++j)
-      if (model.feature_nodes[j] == node) return static_cast<int>(3 * j);
+      if (model.feature_nodes[j] == node) return TorqueModel::kTermsPerJoint * static_cast<int>(j);
     return -1;
   };
 

@@ -15,7 +15,8 @@ Vec6 pack_symmetric(const Mat3& S);
 Mat3 unpack_symmetric(const Vec6& s);
 
 // Axis-angle (rotation vector, |r| = angle in radians, angle in [0, π]) of a rotation matrix, and back.
-// Both are robust near 0 and π.
+// Both are robust near 0 and π (at exactly π either axis sign may come back). quat_exp returns the
+// quaternion with w >= 0 for |r| <= π.
 Vec3 rotation_log(const Mat3& R);
 Mat3 rotation_exp(const Vec3& r);
 Quat quat_exp(const Vec3& r);  // unit quaternion of the rotation vector

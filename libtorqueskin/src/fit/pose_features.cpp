@@ -30,11 +30,18 @@ std::vector<int> moving_joints(const ExampleSet& set, double min_angle) {
 void pose_features(const std::vector<int>& nodes, const std::vector<Quat>& rest_rotation, const Mat4* local, double* x) {
   for (size_t j = 0; j < nodes.size(); ++j) {
     const Vec3 t = relative_rotation(local[nodes[j]], rest_rotation[j]);
-    x[3 * j] = t.x();
-    x[3 * j + 1] = t.y();
-    x[3 * j + 2] = t.z();
+    double* o = x + 9 * j;
+    o[0] = t.x();
+    o[1] = t.y();
+    o[2] = t.z();
+    o[3] = t.x() * t.x();
+    o[4] = t.y() * t.y();
+    o[5] = t.z() * t.z();
+    o[6] = t.x() * t.y();
+    o[7] = t.x() * t.z();
+    o[8] = t.y() * t.z();
   }
-  x[3 * nodes.size()] = 1.0;
+  x[9 * nodes.size()] = 1.0;
 }
 
 }  // namespace tsk

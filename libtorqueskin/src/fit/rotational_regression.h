@@ -17,7 +17,9 @@ struct RotationalRegression {
 
 // argmin over (W, u) of Σ_i ‖u W θ_i − ρ_i‖². Closed form (METHOD.md §8): with M = Σ ρ_i θ_iᵀ,
 // W = Procrustes(sign(det M) · M) (the nearest rotation), u = tr(WᵀM) / Σ‖θ_i‖² (its sign follows
-// det M). When Σ‖θ_i‖² == 0 the joint does not move: W = I, u = 0.
+// det M). When σ3(M) <= 1e-12·σ1(M) (θ in a plane or on one axis, e.g. a hinge) both signs fit
+// equally well and u >= 0 is chosen, so rounding in det M cannot flip it. When Σ‖θ_i‖² == 0 the
+// joint does not move: W = I, u = 0. Throws tsk::Error when the lengths differ.
 // theta, rho: #examples 3-vectors each (same length).
 RotationalRegression fit_rotational_regression(const std::vector<Vec3>& theta, const std::vector<Vec3>& rho);
 

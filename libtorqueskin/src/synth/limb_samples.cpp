@@ -54,11 +54,12 @@ ojson number(double v) {
   return v;
 }
 
-ojson vec_json(const Vec3& v) { return ojson::array({v.x(), v.y(), v.z()}); }
+// `+ 0.0` turns −0.0 (from 0 · negative sine) into 0.0, so the JSON never prints "-0.0".
+ojson vec_json(const Vec3& v) { return ojson::array({v.x() + 0.0, v.y() + 0.0, v.z() + 0.0}); }
 
 ojson quat_json(Quat q) {
   if (q.w() < 0.0) q.coeffs() *= -1.0;  // one sign per rotation, so the bytes are canonical
-  return ojson::array({q.x(), q.y(), q.z(), q.w()});
+  return ojson::array({q.x() + 0.0, q.y() + 0.0, q.z() + 0.0, q.w() + 0.0});
 }
 
 std::vector<float> flatten(const std::vector<Vec3>& v) {

@@ -1,0 +1,71 @@
+#include "eval/method_comparison.h"
+
+#include <torqueskin/evaluate.h>
+
+#include "fit/example_set.h"
+#include "fit/pose_space_baseline.h"
+
+namespace tsk {
+
+double MethodErrors::mean() const {
+  double s = 0.0;
+  size_t n = 0;
+  for (const auto& e : squared)
+    for (double v : e) {
+      s += v;
+      ++n;
+    }
+  return n ? s / n : 0.0;
+}
+
+std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, const ExampleSet& fit_set, const ExampleSet& test_set,
+                                                      const std::vector<size_t>& test) {
+  Evaluator ev(model, fit_set.rig, fit_set.skeleton);
+  std::vector<float> pos(3 * fit_set.rig.vertex_count());
+  std::vector<std::vector<double>> out;
+  for (size_t i : test) {
+    const Example& e = test_set.examples[i];
+    ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
+    const auto& y = ev.welded_positions();
+    std::vector<double> sq(y.size());
+    for (size_t v = 0; v < y.size(); ++v) sq[v] = (y[v] - e.shape[v]).squaredNorm();
+    out.push_back(std::move(sq));
+  }
+  return out;
+}
+
+std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                          const std::vector<size_t>& test, const FitOptions& options) {
+  std::vector<MethodErrors> out;
+  FitOptions opt = options;
+  opt.training = training;
+  opt.progress = nullptr;
+  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt), fit_set, test_set, test)});
+  FitOptions paper = opt;
+  paper.formulation = Formulation::Paper;
+  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper), fit_set, test_set, test)});
+  FitOptions blind = opt;
+  blind.torque_blind = true;
+  out.push_back({"torque-blind", model_squared_errors(fit_model(fit_set, blind), fit_set, test_set, test)});
+  const PoseSpaceBaseline psd = fit_pose_space_baseline(fit_set, training, options.ridge, options.threads);
+  MethodErrors psd_err{"pose-space corrective", {}};
+  MethodErrors lbs_err{"LBS", {}};
+  std::vector<Vec3> y;
+  for (size_t i : test) {
+    const Example& e = test_set.examples[i];
+    const double tau_hat = (e.torque - fit_set.torque_min) / (fit_set.torque_max - fit_set.torque_min);
+    evaluate_pose_space_baseline(psd, fit_set, e.local, tau_hat, y);
+    std::vector<double> a(y.size()), b(y.size());
+    for (size_t v = 0; v < y.size(); ++v) {
+      a[v] = (y[v] - e.shape[v]).squaredNorm();
+      b[v] = (e.lbs[v] - e.shape[v]).squaredNorm();
+    }
+    psd_err.squared.push_back(std::move(a));
+    lbs_err.squared.push_back(std::move(b));
+  }
+  out.push_back(std::move(psd_err));
+  out.push_back(std::move(lbs_err));
+  return out;
+}
+
+}  // namespace tsk

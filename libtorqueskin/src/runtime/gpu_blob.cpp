@@ -1,0 +1,330 @@
+// Packing a fitted model into the GLSL runtime's blob (layout: runtime_glsl/host/tsk_layout.h).
+#include "runtime/gpu_blob.h"
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "skeleton/mesh_geometry.h"
+#include "skeleton/skeleton.h"
+
+namespace tsk {
+
+namespace {
+
+using namespace gpu;
+
+uint32_t float_bits(double v) {
+  const float f = static_cast<float>(v);
+  uint32_t u;
+  std::memcpy(&u, &f, 4);
+  return u;
+}
+
+// Appends sections in order, each 16-byte aligned, recording its offset in the header.
+class Writer {
+ public:
+  explicit Writer(std::vector<uint32_t>& w) : w_(w) { w_.assign(kHeaderWords, 0u); }
+  void begin(Section s) {
+    while (w_.size() % 4) w_.push_back(0u);
+    w_[kHdrSection + s] = static_cast<uint32_t>(w_.size());
+  }
+  void u(uint32_t v) { w_.push_back(v); }
+  void f(double v) { w_.push_back(float_bits(v)); }
+  void finish() {
+    while (w_.size() % 4) w_.push_back(0u);
+    w_[kHdrSection + kSectionCount] = static_cast<uint32_t>(w_.size());
+    w_[kHdrTotalWords] = static_cast<uint32_t>(w_.size());
+  }
+
+ private:
+  std::vector<uint32_t>& w_;
+};
+
+// Level sets of a triangular solve: level[i] = 1 + max level of what row i waits for.
+void level_sets(const std::vector<uint32_t>& level, uint32_t levels, std::vector<uint32_t>& ptr, std::vector<uint32_t>& rows) {
+  ptr.assign(levels + 1, 0u);
+  for (uint32_t l : level) ++ptr[l + 1];
+  for (uint32_t l = 0; l < levels; ++l) ptr[l + 1] += ptr[l];
+  rows.resize(level.size());
+  std::vector<uint32_t> cursor(ptr.begin(), ptr.end() - 1);
+  for (uint32_t i = 0; i < level.size(); ++i) rows[cursor[level[i]]++] = i;
+}
+
+void quat_words(Writer& w, const Quat& q) {
+  w.f(q.x());
+  w.f(q.y());
+  w.f(q.z());
+  w.f(q.w());
+}
+
+}  // namespace
+
+GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
+  const uint32_t nv = m.gltf_vertex_count, nw = static_cast<uint32_t>(m.welded_count());
+  const uint32_t nt = static_cast<uint32_t>(m.triangles.size()), na = static_cast<uint32_t>(m.active_triangles.size());
+  const uint32_t nf = static_cast<uint32_t>(m.free_count()), F = static_cast<uint32_t>(m.feature_count());
+  const uint32_t nfeat = static_cast<uint32_t>(m.feature_nodes.size());
+  const bool paper = m.formulation == Formulation::Paper;
+  const uint32_t nframe = paper ? static_cast<uint32_t>(m.frame_nodes.size()) : 0u;
+  const uint32_t nj = static_cast<uint32_t>(g.joints.size());
+  auto fail = [](const std::string& what) { throw Error("GPU blob: " + what); };
+  if (g.vertex_count() != nv)
+    fail("the model was fitted on a mesh of " + std::to_string(nv) + " vertices, this mesh has " + std::to_string(g.vertex_count()) + "; pass the model's own rig");
+  if (g.influence_offset.size() != g.vertex_count() + 1) fail("the mesh has no skin; the GLSL runtime needs the skinned mesh the model was fitted on");
+  if (m.weld_map.size() != nv || m.rest_positions.size() != 3ull * nw || m.area.size() != na ||
+      m.rest_frame_inverse.size() != 9ull * na || m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != 9ull * F * na ||
+      m.incidence_offset.size() != nf + 1ull || m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull ||
+      m.feature_rest_rotation.size() != nfeat || (paper && m.triangle_frame.size() != na))
+    fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " + std::to_string(nf) +
+         "); read it with read_tsk_extension, which validates them");
+  if (m.rotation_blend.size() > kMaxBlendCoefficients || m.scale_blend.size() > kMaxBlendCoefficients)
+    fail("blend polynomials above degree 3 do not fit the header");
+  for (uint32_t r : m.representative)
+    if (r >= nv) fail("representative vertex " + std::to_string(r) + " is out of range");
+  for (uint32_t w : m.weld_map)
+    if (w >= nw) fail("weld map entry " + std::to_string(w) + " is out of range");
+  if (na >= (1u << 30)) fail("too many active triangles for the packed incidence (2^30)");
+
+  std::vector<int32_t> free_index(nw, -1);
+  for (uint32_t f = 0; f < nf; ++f) free_index[m.free_vertices[f]] = static_cast<int32_t>(f);
+
+  GpuBlob blob;
+  std::vector<uint32_t>& words = blob.words;
+  Writer w(words);
+
+  // Rotations: feature rest rotations and (paper) rest world rotations of the frame nodes.
+  w.begin(kSecFeatureRest);
+  for (const Quat& q : m.feature_rest_rotation) quat_words(w, q.normalized());
+  w.begin(kSecBind);
+  for (uint32_t v = 0; v < nw; ++v) {
+    const Vec3& p = g.positions[m.representative[v]];
+    w.f(p.x());
+    w.f(p.y());
+    w.f(p.z());
+    w.f(1.0);
+  }
+  uint32_t influences = 0;
+  w.begin(kSecInfluenceOffset);
+  for (uint32_t v = 0; v < nw; ++v) {
+    w.u(influences);
+    const uint32_t r = m.representative[v];
+    influences += g.influence_offset[r + 1] - g.influence_offset[r];
+  }
+  w.u(influences);
+  w.begin(kSecInfluence);
+  for (uint32_t v = 0; v < nw; ++v) {
+    const uint32_t r = m.representative[v];
+    for (uint32_t i = g.influence_offset[r]; i < g.influence_offset[r + 1]; ++i) {
+      w.u(g.influence_joint[i]);
+      w.f(g.influence_weight[i]);
+    }
+  }
+  w.begin(kSecRest);
+  for (uint32_t v = 0; v < nw; ++v) {
+    for (int c = 0; c < 3; ++c) w.u(float_bits(m.rest_positions[3 * v + c]));
+    w.f(0.0);
+  }
+  w.begin(kSecTriangle);
+  for (const Triangle& t : m.triangles) {
+    uint32_t mask = 0;
+    for (int c = 0; c < 3; ++c) {
+      if (t[c] >= nw) fail("triangle vertex " + std::to_string(t[c]) + " is out of range");
+      if (free_index[t[c]] >= 0) mask |= 1u << c;
+    }
+    w.u(t[0]);
+    w.u(t[1]);
+    w.u(t[2]);
+    w.u(mask);
+  }
+  w.begin(kSecActive);
+  for (uint32_t k : m.active_triangles) w.u(k);
+  w.begin(kSecArea);
+  for (float a : m.area) w.f(a);
+  w.begin(kSecRestFrameInverse);
+  for (float v : m.rest_frame_inverse) w.f(v);
+  w.begin(kSecPredictorMin);
+  for (float v : m.predictor_min) w.f(v);
+  w.begin(kSecPredictorMax);
+  for (float v : m.predictor_max) w.f(v);
+  w.begin(kSecTriangleFrame);
+  if (paper)
+    for (uint16_t i : m.triangle_frame) w.u(i);
+
+  // The solve, in factor order i: z_i = b[perm[i]].
+  w.begin(kSecSolveFree);
+  for (uint32_t i = 0; i < nf; ++i) w.u(m.factor_perm[i]);
+  w.begin(kSecSolveVertex);
+  for (uint32_t i = 0; i < nf; ++i) w.u(m.free_vertices[m.factor_perm[i]]);
+  w.begin(kSecIncidenceOffset);
+  for (uint32_t o : m.incidence_offset) w.u(o);
+  w.begin(kSecIncidence);
+  for (size_t e = 0; e < m.incidence_triangle.size(); ++e) w.u(m.incidence_triangle[e] << 2 | m.incidence_corner[e]);
+
+  const std::vector<uint32_t>& cp = m.factor_col_ptr;
+  const std::vector<uint32_t>& ri = m.factor_row_index;
+  const std::vector<float>& lv = m.factor_values;
+  if (nf && (cp[nf] != ri.size() || lv.size() != ri.size())) fail("the factor's arrays are inconsistent");
+  // Rows of the strictly-lower factor (CSR): columns come out ascending because columns are walked in order.
+  std::vector<uint32_t> row_count(nf + 1, 0u);
+  for (uint32_t j = 0; j < nf; ++j) {
+    if (cp[j] >= cp[j + 1] || ri[cp[j]] != j) fail("factor column " + std::to_string(j) + " does not start with its diagonal");
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) {
+      if (ri[p] <= j || ri[p] >= nf) fail("factor column " + std::to_string(j) + " has an out-of-order row");
+      ++row_count[ri[p] + 1];
+    }
+  }
+  for (uint32_t i = 0; i < nf; ++i) row_count[i + 1] += row_count[i];
+  const uint32_t off_diagonal = nf ? cp[nf] - nf : 0u;
+  std::vector<uint32_t> row_col(off_diagonal), row_val(off_diagonal);
+  {
+    std::vector<uint32_t> cursor(row_count.begin(), row_count.end() - 1);
+    for (uint32_t j = 0; j < nf; ++j)
+      for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) {
+        const uint32_t q = cursor[ri[p]]++;
+        row_col[q] = j;
+        row_val[q] = float_bits(lv[p]);
+      }
+  }
+  // Forward levels: row i waits for every j with L_ij ≠ 0; backward: column j waits for every such i.
+  std::vector<uint32_t> flevel(nf, 0u), blevel(nf, 0u);
+  uint32_t flevels = nf ? 1u : 0u, blevels = nf ? 1u : 0u;
+  for (uint32_t j = 0; j < nf; ++j)
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) flevel[ri[p]] = std::max(flevel[ri[p]], flevel[j] + 1);
+  for (uint32_t j = nf; j-- > 0;)
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) blevel[j] = std::max(blevel[j], blevel[ri[p]] + 1);
+  for (uint32_t i = 0; i < nf; ++i) {
+    flevels = std::max(flevels, flevel[i] + 1);
+    blevels = std::max(blevels, blevel[i] + 1);
+  }
+  std::vector<uint32_t> fptr, frows, bptr, brows;
+  level_sets(flevel, flevels, fptr, frows);
+  level_sets(blevel, blevels, bptr, brows);
+
+  w.begin(kSecForwardPtr);
+  for (uint32_t v : row_count) w.u(v);
+  w.begin(kSecForward);
+  for (uint32_t q = 0; q < off_diagonal; ++q) {
+    w.u(row_col[q]);
+    w.u(row_val[q]);
+  }
+  w.begin(kSecDiagonal);
+  for (uint32_t j = 0; j < nf; ++j) w.f(lv[cp[j]]);
+  w.begin(kSecForwardLevelPtr);
+  for (uint32_t v : fptr) w.u(v);
+  w.begin(kSecForwardLevelRows);
+  for (uint32_t v : frows) w.u(v);
+  w.begin(kSecBackwardPtr);
+  for (uint32_t j = 0; j <= nf; ++j) w.u(nf ? cp[j] - j : 0u);  // strictly-lower entries only
+  w.begin(kSecBackward);
+  for (uint32_t j = 0; j < nf; ++j)
+    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) {
+      w.u(ri[p]);
+      w.u(float_bits(lv[p]));
+    }
+  w.begin(kSecBackwardLevelPtr);
+  for (uint32_t v : bptr) w.u(v);
+  w.begin(kSecBackwardLevelRows);
+  for (uint32_t v : brows) w.u(v);
+
+  // One-ring of every welded vertex; a triangle listed once per corner it has there (as the CPU adds it).
+  std::vector<uint32_t> ring_offset(nw + 1, 0u);
+  for (const Triangle& t : m.triangles)
+    for (uint32_t v : t) ++ring_offset[v + 1];
+  for (uint32_t v = 0; v < nw; ++v) ring_offset[v + 1] += ring_offset[v];
+  std::vector<uint32_t> ring(ring_offset[nw]);
+  {
+    std::vector<uint32_t> cursor(ring_offset.begin(), ring_offset.end() - 1);
+    for (uint32_t k = 0; k < nt; ++k)
+      for (uint32_t v : m.triangles[k]) ring[cursor[v]++] = k;
+  }
+  w.begin(kSecRingOffset);
+  for (uint32_t v : ring_offset) w.u(v);
+  w.begin(kSecRing);
+  for (uint32_t v : ring) w.u(v);
+  w.begin(kSecWeldMap);
+  for (uint32_t v : m.weld_map) w.u(v);
+  w.finish();
+
+  // Header.
+  words[kHdrMagic] = kMagic;
+  words[kHdrVersion] = kVersion;
+  words[kHdrFormulation] = paper ? 1u : 0u;
+  words[kHdrGltfVertices] = nv;
+  words[kHdrWelded] = nw;
+  words[kHdrTriangles] = nt;
+  words[kHdrActive] = na;
+  words[kHdrFree] = nf;
+  words[kHdrFeatureNodes] = nfeat;
+  words[kHdrFeatureCount] = F;
+  words[kHdrFrameNodes] = nframe;
+  words[kHdrJoints] = nj;
+  words[kHdrForwardLevels] = flevels;
+  words[kHdrBackwardLevels] = blevels;
+  words[kHdrInfluences] = influences;
+  words[kHdrFactorOffDiagonal] = off_diagonal;
+  words[kHdrRingEntries] = ring_offset[nw];
+  words[kHdrTorqueMin] = float_bits(m.torque_min);
+  words[kHdrTorqueMax] = float_bits(m.torque_max);
+  for (size_t c = 0; c < m.rotation_blend.size(); ++c) words[kHdrRotationBlend + c] = float_bits(m.rotation_blend[c]);
+  for (size_t c = 0; c < m.scale_blend.size(); ++c) words[kHdrScaleBlend + c] = float_bits(m.scale_blend[c]);
+  uint32_t work = 0;
+  words[kHdrWorkFeatures] = work;
+  work += 1 + (F + 3) / 4;
+  words[kHdrWorkFrames] = work;
+  work += 3 * nframe;
+  words[kHdrWorkPositions] = work;
+  work += nw;
+  words[kHdrWorkGradients] = work;
+  work += 3 * na;
+  words[kHdrWorkSolve] = work;
+  work += nf;
+  words[kHdrWorkVec4s] = work;
+  uint32_t frame = 0;
+  words[kHdrInTorque] = frame;
+  frame += 1;
+  words[kHdrInJoints] = frame;
+  frame += 3 * nj;
+  words[kHdrInFeatures] = frame;
+  frame += nfeat;
+  words[kHdrInNodes] = frame;
+  frame += nframe;
+  words[kHdrInVec4s] = frame;
+  return blob;
+}
+
+void gpu_frame_input(const GpuBlob& blob, const TorqueModel& m, const MeshGeometry& g, const Skeleton& s, const Mat4* local, double torque,
+                     GpuFrameScratch& scratch, float* frame) {
+  std::vector<Mat4>& world = scratch.world;
+  world.resize(s.size());
+  for (int v : s.order) world[v] = s.parent[v] < 0 ? local[v] : Mat4(world[s.parent[v]] * local[v]);
+  std::fill(frame, frame + 4 * blob.header(gpu::kHdrInVec4s), 0.0f);
+  frame[4 * blob.header(gpu::kHdrInTorque)] = static_cast<float>(torque);
+  float* jm = frame + 4 * blob.header(gpu::kHdrInJoints);
+  for (size_t j = 0; j < g.joints.size(); ++j) {
+    const Mat4 mj = world[g.joints[j]] * g.inverse_bind[j];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) jm[12 * j + 4 * r + c] = static_cast<float>(mj(r, c));
+  }
+  auto put_quat = [](float* out, const Quat& q) {
+    out[0] = static_cast<float>(q.x());
+    out[1] = static_cast<float>(q.y());
+    out[2] = static_cast<float>(q.z());
+    out[3] = static_cast<float>(q.w());
+  };
+  float* fq = frame + 4 * blob.header(gpu::kHdrInFeatures);
+  for (size_t j = 0; j < m.feature_nodes.size(); ++j) put_quat(fq + 4 * j, Quat(rotation_part(local[m.feature_nodes[j]])));
+  // Paper formulation: the frame of node n is R_world(n) · R_rest_world(n)ᵀ (as the CPU evaluator forms it).
+  if (blob.header(gpu::kHdrFrameNodes)) {
+    compute_world(s, s.rest_local, scratch.rest_world);
+    float* nq = frame + 4 * blob.header(gpu::kHdrInNodes);
+    for (size_t i = 0; i < m.frame_nodes.size(); ++i) {
+      const int n = m.frame_nodes[i];
+      const Quat q = n < 0 ? Quat::Identity() : Quat(Mat3(rotation_part(world[n]) * rotation_part(scratch.rest_world[n]).transpose()));
+      put_quat(nq + 4 * i, q);
+    }
+  }
+}
+
+}  // namespace tsk

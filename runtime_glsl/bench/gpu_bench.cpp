@@ -1,0 +1,97 @@
+// tsk_gpu_bench MODEL [--frames N]: per-frame time of the CPU reference, the Vulkan and the OpenGL
+// runtime on one fitted asset, in the same run, plus the Vulkan device time of each pass (timestamp
+// queries). On lavapipe/llvmpipe these are correctness references, not GPU speed (BUILDING.md).
+#include <torqueskin/evaluate.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "fit/polar.h"
+#include "gpu_evaluator.h"
+#include "runtime/fitted_asset.h"
+
+namespace {
+
+using namespace tsk;
+
+std::vector<std::vector<Mat4>> make_poses(const FittedAsset& a, int count) {
+  std::vector<std::vector<Mat4>> poses;
+  for (int i = 0; i < count; ++i) {
+    std::vector<Mat4> local = a.skeleton.rest_local;
+    const double phase = 2.0 * M_PI * i / count;
+    for (size_t j = 0; j < a.model.feature_nodes.size(); ++j) {
+      const int n = a.model.feature_nodes[j];
+      const Vec3 axis = Vec3(0.3 * std::sin(phase + j), 0.2, 1.0).normalized();
+      local[n].block<3, 3>(0, 0) = rotation_exp(axis * (0.6 + 0.5 * std::sin(phase))) * local[n].block<3, 3>(0, 0);
+    }
+    poses.push_back(local);
+  }
+  return poses;
+}
+
+template <typename Fn>
+double ms_per_frame(int frames, Fn fn) {
+  double best = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int f = 0; f < frames; ++f) fn(f);
+    best = std::min(best, 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames);
+  }
+  return best;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: tsk_gpu_bench MODEL.glb [--frames N] [--backends cpu,vulkan,gl]\n");
+    return 2;
+  }
+  int frames = 50;
+  std::string backends = "cpu,vulkan,gl";
+  for (int i = 2; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--frames")) frames = std::max(1, std::atoi(argv[i + 1]));
+    if (!std::strcmp(argv[i], "--backends")) backends = argv[i + 1];
+  }
+  try {
+    const FittedAsset a = load_fitted_asset(argv[1]);
+    const auto poses = make_poses(a, 64);
+    std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
+    const double lo = a.model.torque_min, hi = a.model.torque_max;
+    auto torque = [&](int f) { return lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)); };
+    std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", argv[1], a.geometry.vertex_count(),
+                a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
+    if (backends.find("cpu") != std::string::npos) {
+      Evaluator ev(a.model, a.geometry, a.skeleton);
+      ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
+      const double t = ms_per_frame(frames, [&](int f) { ev.evaluate(poses[f % 64].data(), torque(f), pos.data(), nrm.data()); });
+      std::printf("  %-8s %9.3f ms/frame  (CPU reference, one thread)\n", "cpu", t);
+    }
+    for (GpuBackend b : {GpuBackend::Vulkan, GpuBackend::GL}) {
+      if (backends.find(gpu_backend_name(b)) == std::string::npos) continue;
+      GpuEvaluator ev(b, a.model, a.geometry, a.skeleton);
+      ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());  // first dispatch compiles the shaders
+      std::vector<double> pass_sum(gpu::kPassCount, 0.0);
+      const double t = ms_per_frame(frames, [&](int f) {
+        ev.evaluate(poses[f % 64].data(), torque(f), pos.data(), nrm.data());
+        const auto ms = ev.pass_ms();
+        for (size_t p = 0; p < ms.size(); ++p) pass_sum[p] += ms[p];
+      });
+      std::printf("  %-8s %9.3f ms/frame  (%s, %zu dispatches, %u+%u solve levels)\n", gpu_backend_name(b), t, ev.device_name().c_str(),
+                  ev.dispatches_per_frame(), ev.blob().header(gpu::kHdrForwardLevels), ev.blob().header(gpu::kHdrBackwardLevels));
+      if (!ev.pass_ms().empty()) {
+        std::printf("           device ms per pass:");
+        for (uint32_t p = 0; p < gpu::kPassCount; ++p) std::printf(" %s %.3f", gpu::kPassNames[p], pass_sum[p] / (3.0 * frames));
+        std::printf("\n");
+      }
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

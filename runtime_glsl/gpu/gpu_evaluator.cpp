@@ -1,0 +1,39 @@
+#include "gpu_evaluator.h"
+
+#include <algorithm>
+
+#include "backend.h"
+#include "skeleton/mesh_geometry.h"
+#include "skeleton/skeleton.h"
+
+namespace tsk {
+
+const char* gpu_backend_name(GpuBackend b) { return b == GpuBackend::Vulkan ? "vulkan" : "gl"; }
+
+GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton)
+    : GpuEvaluator(backend, model, rig, skeleton, pack_gpu_blob(model, rig)) {}
+
+GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const GpuBlob& blob)
+    : model_(model), rig_(rig), skeleton_(skeleton), blob_(blob) {
+  if (blob_.words.size() < gpu::kHeaderWords || blob_.header(gpu::kHdrMagic) != gpu::kMagic || blob_.header(gpu::kHdrVersion) != gpu::kVersion)
+    throw Error("GPU evaluator: the blob is not a torqueskin GPU blob of version " + std::to_string(gpu::kVersion) + "; pack it with pack_gpu_blob");
+  frame_.assign(blob_.frame_bytes() / 4, 0.0f);
+  output_.assign(6ull * model.gltf_vertex_count, 0.0f);
+  backend_ = backend == GpuBackend::Vulkan ? make_vulkan_backend(blob_, 4 * output_.size()) : make_gl_backend(blob_, 4 * output_.size());
+}
+
+GpuEvaluator::~GpuEvaluator() = default;
+
+void GpuEvaluator::evaluate(const Mat4* local, double torque, float* positions, float* normals) {
+  gpu_frame_input(blob_, model_, rig_, skeleton_, local, torque, scratch_, frame_.data());
+  backend_->run(frame_.data(), 4 * frame_.size(), output_.data(), 4 * output_.size());
+  const size_t n = 3ull * model_.gltf_vertex_count;
+  std::copy(output_.begin(), output_.begin() + static_cast<std::ptrdiff_t>(n), positions);
+  if (normals) std::copy(output_.begin() + static_cast<std::ptrdiff_t>(n), output_.end(), normals);
+}
+
+std::string GpuEvaluator::device_name() const { return backend_->name(); }
+size_t GpuEvaluator::dispatches_per_frame() const { return backend_->dispatches(); }
+std::vector<double> GpuEvaluator::pass_ms() const { return backend_->pass_ms(); }
+
+}  // namespace tsk

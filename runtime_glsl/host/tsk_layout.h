@@ -1,0 +1,221 @@
+// The byte layout shared by the GPU blob packer (libtorqueskin/src/runtime/gpu_blob.cpp), the GLSL
+// passes (runtime_glsl/shaders/*.comp, which receive the offsets below as push constants) and the host
+// helpers (tsk_vulkan.h, tsk_gl.h). Dependency-free: an engine copies runtime_glsl/host/ as is.
+//
+// Three engine-owned buffers plus the vertex output:
+//   blob   (read-only, uploaded once): 32-bit words. Words [0, kHeaderWords) are the header below;
+//          then sections, each starting on a 4-word (16-byte) boundary, at the word offsets stored in
+//          the header (kSection + s). Section s spans [offset[s], offset[s + 1]). Floats are IEEE
+//          binary32 stored as their bits (the shaders read them with uintBitsToFloat).
+//   frame  (written by the host every frame, vec4 units): torque, skinning matrices, joint rotations.
+//   work   (device scratch, vec4 units): pose features, blend weights, frame rotations, welded
+//          positions, gradients, the solve vector. Never read by the host.
+//   output (written by the last pass): float positions and normals per glTF vertex at a caller-chosen
+//          offset and stride (tight arrays, or interleaved into an engine's vertex buffer).
+#pragma once
+#include <cstdint>
+
+namespace tsk::gpu {
+
+constexpr uint32_t kMagic = 0x47'4B'53'54u;  // "TSKG" little-endian
+constexpr uint32_t kVersion = 1;
+constexpr uint32_t kHeaderWords = 96;
+constexpr uint32_t kWorkgroupSize = 64;
+constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
+
+// Header word indices.
+enum Header : uint32_t {
+  kHdrMagic = 0,
+  kHdrVersion,
+  kHdrTotalWords,
+  kHdrFormulation,  // 0 LBS-relative, 1 paper
+  kHdrGltfVertices,
+  kHdrWelded,
+  kHdrTriangles,
+  kHdrActive,
+  kHdrFree,
+  kHdrFeatureNodes,
+  kHdrFeatureCount,  // F = 3 · feature nodes + 1 (9 · feature nodes + 1 with quadratic features)
+  kHdrFrameNodes,    // paper formulation: frame nodes (0 otherwise)
+  kHdrJoints,        // skin joints
+  kHdrForwardLevels,
+  kHdrBackwardLevels,
+  kHdrInfluences,
+  kHdrFactorOffDiagonal,  // strictly-lower non-zeros of the factor
+  kHdrRingEntries,
+  kHdrTorqueMin,  // float bits
+  kHdrTorqueMax,  // float bits
+  kHdrRotationBlend,                                     // 4 float coefficients c0..c3 (unused = 0)
+  kHdrScaleBlend = kHdrRotationBlend + kMaxBlendCoefficients,  // 4 float coefficients
+  // The work buffer, in vec4 units.
+  kHdrWorkVec4s = kHdrScaleBlend + kMaxBlendCoefficients,
+  kHdrWorkFeatures,  // [0] = (f_r, f_s, 0, 0), then x packed 4 per vec4
+  kHdrWorkFrames,    // paper: 3 vec4 (columns) per frame node
+  kHdrWorkPositions, // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones)
+  kHdrWorkGradients, // 3 vec4 (columns of D) per active triangle
+  kHdrWorkSolve,     // 1 vec4 per free vertex, in factor order: rhs → forward → backward
+  // The frame buffer (per-frame input), in vec4 units.
+  kHdrInVec4s,
+  kHdrInTorque,    // one vec4: (torque, 0, 0, 0)
+  kHdrInJoints,    // 3 vec4 per skin joint: rows 0..2 of world(joint) · inverse_bind
+  kHdrInFeatures,  // 1 vec4 (x, y, z, w) per feature node: its local rotation
+  kHdrInNodes,     // 1 vec4 per frame node (paper): R_world(n) · R_rest_world(n)ᵀ as a quaternion
+  kHdrSection,        // section offsets follow (kSectionCount + 1 words, the last = total words)
+};
+
+// Sections (all 32-bit words; "f" = float bits, "u" = uint).
+enum Section : uint32_t {
+  kSecFeatureRest = 0,  // f ×4 per feature node: rest local rotation quaternion (x, y, z, w)
+  kSecBind,             // f ×4 per welded vertex: bind-space position (x, y, z, 1)
+  kSecInfluenceOffset,  // u, welded + 1: CSR into kSecInfluence
+  kSecInfluence,        // 2 words per influence: u joint, f weight (weights sum to 1 per vertex)
+  kSecRest,             // f ×4 per welded vertex: rest shape x̂ (x, y, z, 0)
+  kSecTriangle,         // u ×4 per welded triangle: v0, v1, v2, mask (bit c set = corner c is free)
+  kSecActive,           // u per active triangle: its welded triangle
+  kSecArea,             // f per active triangle: rest area a_k
+  kSecRestFrameInverse, // f ×9 per active triangle: V⁻¹ column-major
+  kSecPredictorMin,     // f ×9F per active triangle: [tri][row][feature]
+  kSecPredictorMax,     // f ×9F per active triangle
+  kSecTriangleFrame,    // u per active triangle (paper): index of its frame node
+  kSecSolveFree,        // u per factor position i: the free vertex f = perm[i]
+  kSecSolveVertex,      // u per factor position i: the welded vertex free_vertices[perm[i]]
+  kSecIncidenceOffset,  // u, free + 1: per free vertex f, CSR into kSecIncidence
+  kSecIncidence,        // u per entry: active triangle << 2 | corner
+  kSecForwardPtr,       // u, free + 1: per factor row, CSR into kSecForward
+  kSecForward,          // 2 words per strictly-lower entry of row i: u column j (ascending), f L_ij
+  kSecDiagonal,         // f per factor position: L_ii
+  kSecForwardLevelPtr,  // u, forward levels + 1: CSR into kSecForwardLevelRows
+  kSecForwardLevelRows, // u per factor position, grouped by forward level
+  kSecBackwardPtr,      // u, free + 1: per factor column, CSR into kSecBackward
+  kSecBackward,         // 2 words per strictly-lower entry of column j: u row i (ascending), f L_ij
+  kSecBackwardLevelPtr, // u, backward levels + 1
+  kSecBackwardLevelRows,// u per factor position, grouped by backward level
+  kSecRingOffset,       // u, welded + 1: per welded vertex, CSR into kSecRing
+  kSecRing,             // u per entry: incident welded triangle (ascending)
+  kSecWeldMap,          // u per glTF vertex: its welded vertex
+  kSectionCount,
+};
+static_assert(kHdrSection + kSectionCount + 1 <= kHeaderWords, "header too small");
+
+// The passes, in dispatch order. Forward and backward solves are one dispatch per level.
+enum Pass : uint32_t {
+  kPassFeatures = 0,  // pose features, blend weights f_r f_s, frame rotations
+  kPassSkin,          // linear blend skinning of every welded vertex
+  kPassGradient,      // min/max predictors, torque blend, deformation gradient per active triangle
+  kPassRhs,           // right-hand side (gather), written permuted: z = P b
+  kPassForward,       // L z = z, one level
+  kPassBackward,      // Lᵀ w = z, one level; scatters w into the welded positions
+  kPassNormals,       // per glTF vertex: one-ring normal + scatter of position and normal
+  kPassCount,
+};
+constexpr const char* kPassNames[kPassCount] = {"features", "skin", "gradient", "rhs", "solve_forward", "solve_backward", "normals"};
+
+// Push constants (Vulkan) / std140 uniform block at binding 0 (OpenGL): only 32-bit scalars, so the
+// two layouts agree. One struct for every pass (each reads the fields it names); 120 bytes.
+struct PassParams {
+  uint32_t count;    // invocations that do work (threads ≥ count return)
+  uint32_t level;    // solve passes: the level
+  uint32_t pos_offset, nrm_offset, stride;  // normals pass: output floats at offset + stride · vertex
+  uint32_t work_features, work_frames, work_positions, work_gradients, work_solve;
+  uint32_t frame_torque, frame_joints, frame_features, frame_nodes;
+  uint32_t sec[16];  // the pass's blob sections, in the order its shader lists them
+};
+static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes");
+
+// Output placement of positions and normals (floats). Tight arrays by default.
+struct OutputLayout {
+  uint32_t pos_offset = 0, nrm_offset = 0, stride = 3;  // nrm_offset 0 = right after the positions
+};
+
+inline uint32_t groups(uint32_t n) { return (n + kWorkgroupSize - 1) / kWorkgroupSize; }
+
+// Fills the parameters of `pass` (and `level` for the solves) from a host copy of the whole blob
+// (`header` points at its first word; the solve passes read their level sizes from the blob).
+// Returns the invocation count (0: skip the dispatch).
+inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, const OutputLayout& out, PassParams& p) {
+  p = PassParams{};
+  const uint32_t* s = header + kHdrSection;
+  p.level = level;
+  p.work_features = header[kHdrWorkFeatures];
+  p.work_frames = header[kHdrWorkFrames];
+  p.work_positions = header[kHdrWorkPositions];
+  p.work_gradients = header[kHdrWorkGradients];
+  p.work_solve = header[kHdrWorkSolve];
+  p.frame_torque = header[kHdrInTorque];
+  p.frame_joints = header[kHdrInJoints];
+  p.frame_features = header[kHdrInFeatures];
+  p.frame_nodes = header[kHdrInNodes];
+  const uint32_t nv = header[kHdrGltfVertices];
+  p.pos_offset = out.pos_offset;
+  p.stride = out.stride;
+  p.nrm_offset = out.nrm_offset ? out.nrm_offset : out.pos_offset + 3 * nv;
+  switch (pass) {
+    case kPassFeatures:
+      p.count = header[kHdrFeatureNodes] + header[kHdrFrameNodes] + 1;  // +1: bias and blend weights
+      p.sec[0] = s[kSecFeatureRest];
+      p.sec[1] = header[kHdrFeatureNodes];
+      p.sec[2] = header[kHdrFrameNodes];
+      p.sec[3] = header[kHdrFeatureCount];
+      p.sec[4] = header[kHdrTorqueMin];
+      p.sec[5] = header[kHdrTorqueMax];
+      for (uint32_t c = 0; c < kMaxBlendCoefficients; ++c) {
+        p.sec[6 + c] = header[kHdrRotationBlend + c];
+        p.sec[10 + c] = header[kHdrScaleBlend + c];
+      }
+      // Features per node: 3 (θ̃) or 9 (θ̃ and its 6 quadratic products, when the fit uses them).
+      p.sec[14] = header[kHdrFeatureNodes] ? (header[kHdrFeatureCount] - 1) / header[kHdrFeatureNodes] : 3;
+      break;
+    case kPassSkin:
+      p.count = header[kHdrWelded];
+      p.sec[0] = s[kSecBind];
+      p.sec[1] = s[kSecInfluenceOffset];
+      p.sec[2] = s[kSecInfluence];
+      break;
+    case kPassGradient:
+      p.count = header[kHdrFree] ? header[kHdrActive] : 0;
+      p.sec[0] = s[kSecActive];
+      p.sec[1] = s[kSecTriangle];
+      p.sec[2] = s[kSecRestFrameInverse];
+      p.sec[3] = s[kSecPredictorMin];
+      p.sec[4] = s[kSecPredictorMax];
+      p.sec[5] = s[kSecTriangleFrame];
+      p.sec[6] = header[kHdrFeatureCount];
+      p.sec[7] = header[kHdrFormulation];
+      break;
+    case kPassRhs:
+      p.count = header[kHdrFree];
+      p.sec[0] = s[kSecSolveFree];
+      p.sec[1] = s[kSecIncidenceOffset];
+      p.sec[2] = s[kSecIncidence];
+      p.sec[3] = s[kSecActive];
+      p.sec[4] = s[kSecTriangle];
+      p.sec[5] = s[kSecArea];
+      p.sec[6] = s[kSecRest];
+      break;
+    case kPassForward:
+    case kPassBackward: {
+      const bool fwd = pass == kPassForward;
+      const uint32_t lp = s[fwd ? kSecForwardLevelPtr : kSecBackwardLevelPtr];
+      p.count = level < header[fwd ? kHdrForwardLevels : kHdrBackwardLevels] ? header[lp + level + 1] - header[lp + level] : 0;
+      p.sec[0] = lp;
+      p.sec[1] = s[fwd ? kSecForwardLevelRows : kSecBackwardLevelRows];
+      p.sec[2] = s[fwd ? kSecForwardPtr : kSecBackwardPtr];
+      p.sec[3] = s[fwd ? kSecForward : kSecBackward];
+      p.sec[4] = s[kSecDiagonal];
+      p.sec[5] = s[kSecSolveVertex];
+      break;
+    }
+    case kPassNormals:
+      p.count = nv;
+      p.sec[0] = s[kSecWeldMap];
+      p.sec[1] = s[kSecRingOffset];
+      p.sec[2] = s[kSecRing];
+      p.sec[3] = s[kSecTriangle];
+      break;
+    default:
+      p.count = 0;
+  }
+  return p.count;
+}
+
+}  // namespace tsk::gpu

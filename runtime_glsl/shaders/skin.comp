@@ -1,0 +1,52 @@
+#version 450
+// Pass 2 — linear blend skinning of every welded vertex (skeleton/mesh_geometry.cpp linear_blend_skin):
+// anchors keep this position; the LBS-relative gradients of pass 3 are relative to it.
+//
+// Bindings (set 0)                 Push constants / GL uniform block 0 (PassParams)
+//   0 blob  uint[] read              count           welded vertices
+//   1 frame vec4[] read              frame_joints    3 vec4 rows of world(j) · inverse_bind(j) per joint
+//   2 work  vec4[] write             work_positions  1 vec4 per welded vertex
+//                                    sec_bind, sec_influence_offset, sec_influence  (blob words)
+// Dispatch: ceil(welded / 64) groups.
+layout(local_size_x = 64) in;
+
+#ifdef VULKAN
+#define BINDING(b) layout(std430, set = 0, binding = b)
+#else
+#define BINDING(b) layout(std430, binding = b)
+#endif
+BINDING(0) readonly buffer Blob { uint blob[]; };
+BINDING(1) readonly buffer Frame { vec4 frame[]; };
+BINDING(2) buffer Work { vec4 work[]; };
+
+#define TSK_PARAMS \
+  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
+  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
+  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
+  uint sec_bind; uint sec_influence_offset; uint sec_influence;
+#ifdef VULKAN
+layout(push_constant) uniform Params { TSK_PARAMS } pc;
+#else
+layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
+#endif
+
+vec4 blob_vec4(uint w) {
+  return vec4(uintBitsToFloat(blob[w]), uintBitsToFloat(blob[w + 1u]), uintBitsToFloat(blob[w + 2u]), uintBitsToFloat(blob[w + 3u]));
+}
+
+void main() {
+  uint v = gl_GlobalInvocationID.x;
+  if (v >= pc.count) return;
+  // Blend the 3×4 matrices first, then transform once (the CPU's order of operations).
+  vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
+  uint end = blob[pc.sec_influence_offset + v + 1u];
+  for (uint e = blob[pc.sec_influence_offset + v]; e < end; ++e) {
+    uint j = blob[pc.sec_influence + 2u * e];
+    float w = uintBitsToFloat(blob[pc.sec_influence + 2u * e + 1u]);
+    r0 += w * frame[pc.frame_joints + 3u * j];
+    r1 += w * frame[pc.frame_joints + 3u * j + 1u];
+    r2 += w * frame[pc.frame_joints + 3u * j + 2u];
+  }
+  vec4 p = blob_vec4(pc.sec_bind + 4u * v);  // (x, y, z, 1)
+  work[pc.work_positions + v] = vec4(dot(r0, p), dot(r1, p), dot(r2, p), 0.0);
+}
