@@ -28,9 +28,9 @@ bool has_extension(const char* list, const char* name) {
 
 class GlBackend final : public GpuEvaluator::Backend {
  public:
-  GlBackend(const GpuBlob& blob, size_t output_bytes) {
+  GlBackend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
     try {
-      init(blob, output_bytes);
+      init(blob, output_bytes, narrow_level);
     } catch (...) {
       cleanup();
       throw;
@@ -84,7 +84,7 @@ class GlBackend final : public GpuEvaluator::Backend {
     throw Error("EGL: no headless display (neither the surfaceless nor the device platform initialised); install libegl-mesa0");
   }
 
-  void init(const GpuBlob& blob, size_t output_bytes) {
+  void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
     display_ = open_display();
     if (!eglBindAPI(EGL_OPENGL_API)) throw Error("EGL: eglBindAPI(EGL_OPENGL_API) failed");
     EGLConfig config = nullptr;
@@ -114,7 +114,7 @@ class GlBackend final : public GpuEvaluator::Backend {
     gpu::gl::BufferRange ranges[4];
     for (int b = 0; b < 4; ++b) ranges[b] = {buffers_[b], 0, static_cast<GLsizeiptr>(std::max<size_t>(16, sizes[b]))};
     std::string log;
-    if (!runtime_.create(sources, blob.words.data(), ranges[0], ranges[1], ranges[2], ranges[3], {}, &log))
+    if (!runtime_.create(sources, blob.words.data(), ranges[0], ranges[1], ranges[2], ranges[3], {}, &log, narrow_level))
       throw Error("OpenGL: a torqueskin shader did not compile: " + log);
     if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw Error("OpenGL: error 0x" + hex(e) + " while setting up the torqueskin passes");
   }
@@ -140,8 +140,8 @@ class GlBackend final : public GpuEvaluator::Backend {
 
 }  // namespace
 
-std::unique_ptr<GpuEvaluator::Backend> make_gl_backend(const GpuBlob& blob, size_t output_bytes) {
-  return std::make_unique<GlBackend>(blob, output_bytes);
+std::unique_ptr<GpuEvaluator::Backend> make_gl_backend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
+  return std::make_unique<GlBackend>(blob, output_bytes, narrow_level);
 }
 
 }  // namespace tsk

@@ -26,7 +26,10 @@ class GpuEvaluator {
   // created, naming what failed. `model`, `rig` and `skeleton` must outlive the evaluator.
   GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton);
   // Uploads `blob` as given instead of packing (tests use it to check that a corrupted blob is caught).
-  GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const GpuBlob& blob);
+  // narrow_level: solve levels with at most this many rows are chained into one single-workgroup
+  // dispatch (0: one dispatch per level; see tsk_layout.h frame_dispatches).
+  GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const GpuBlob& blob,
+               uint32_t narrow_level = gpu::kNarrowLevel);
   ~GpuEvaluator();
   GpuEvaluator(const GpuEvaluator&) = delete;
   GpuEvaluator& operator=(const GpuEvaluator&) = delete;

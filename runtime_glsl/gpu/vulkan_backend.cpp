@@ -1,6 +1,7 @@
 // Vulkan device plumbing for GpuEvaluator: instance, the CPU device (Mesa lavapipe) when there is one
 // (else the first device), host-visible buffers, one command buffer recorded once by tsk_vulkan.h and
 // resubmitted every frame, timestamps per pass.
+#include <cstdlib>
 #include <cstring>
 
 #include "backend.h"
@@ -24,9 +25,9 @@ struct Buffer {
 
 class VulkanBackend final : public GpuEvaluator::Backend {
  public:
-  VulkanBackend(const GpuBlob& blob, size_t output_bytes) {
+  VulkanBackend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
     try {
-      init(blob, output_bytes);
+      init(blob, output_bytes, narrow_level);
     } catch (...) {
       cleanup();
       throw;
@@ -34,7 +35,7 @@ class VulkanBackend final : public GpuEvaluator::Backend {
   }
   ~VulkanBackend() override { cleanup(); }
 
-  void init(const GpuBlob& blob, size_t output_bytes) {
+  void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
     VkApplicationInfo app{};
     app.sType = VK_STRUCTURE_TYPE_APPLICATION_INFO;
     app.pApplicationName = "torqueskin";
@@ -48,13 +49,22 @@ class VulkanBackend final : public GpuEvaluator::Backend {
     if (!count) throw Error("Vulkan: no physical device; install mesa-vulkan-drivers (lavapipe) for a CPU device");
     std::vector<VkPhysicalDevice> devices(count);
     vkEnumeratePhysicalDevices(instance_, &count, devices.data());
+    // The CPU device (lavapipe) by default: the reference path needs no GPU and no environment.
+    // TSK_VULKAN_DEVICE=gpu prefers a discrete, then an integrated GPU (runtime_glsl/bench/run_gpu_bench.sh).
+    const char* want = std::getenv("TSK_VULKAN_DEVICE");
+    const bool gpu = want && std::strcmp(want, "gpu") == 0;
+    auto rank = [&](VkPhysicalDeviceType t) {
+      if (gpu) return t == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU ? 3 : t == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2 : t == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 1;
+      return t == VK_PHYSICAL_DEVICE_TYPE_CPU ? 3 : 1;
+    };
     physical_ = devices[0];
+    int best = -1;
     for (VkPhysicalDevice d : devices) {
       VkPhysicalDeviceProperties p;
       vkGetPhysicalDeviceProperties(d, &p);
-      if (p.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU) {
+      if (rank(p.deviceType) > best) {
+        best = rank(p.deviceType);
         physical_ = d;
-        break;
       }
     }
     vkGetPhysicalDeviceProperties(physical_, &properties_);
@@ -100,7 +110,7 @@ class VulkanBackend final : public GpuEvaluator::Backend {
       shaders.bytes[p] = bytes[p];
     }
     check(runtime_.create(device_, shaders, blob.words.data(), {blob_.buffer, 0, blob_.size}, {frame_.buffer, 0, frame_.size},
-                          {work_.buffer, 0, work_.size}, {output_.buffer, 0, output_.size}),
+                          {work_.buffer, 0, work_.size}, {output_.buffer, 0, output_.size}, {}, VK_NULL_HANDLE, narrow_level),
           "creating the torqueskin pipelines");
 
     if (timestamps) {
@@ -224,8 +234,8 @@ class VulkanBackend final : public GpuEvaluator::Backend {
 
 }  // namespace
 
-std::unique_ptr<GpuEvaluator::Backend> make_vulkan_backend(const GpuBlob& blob, size_t output_bytes) {
-  return std::make_unique<VulkanBackend>(blob, output_bytes);
+std::unique_ptr<GpuEvaluator::Backend> make_vulkan_backend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
+  return std::make_unique<VulkanBackend>(blob, output_bytes, narrow_level);
 }
 
 }  // namespace tsk

@@ -27,7 +27,8 @@ class Runtime {
   // sources: GLSL text per pass (indexed by tsk::gpu::Pass), each starting with its #version line.
   // blob_words: a host copy of the blob. On failure returns false and puts the compiler log in *log.
   bool create(const char* const sources[kPassCount], const uint32_t* blob_words, BufferRange blob, BufferRange frame, BufferRange work,
-              BufferRange output, const OutputLayout& layout = {}, std::string* log = nullptr) {
+              BufferRange output, const OutputLayout& layout = {}, std::string* log = nullptr,
+              uint32_t narrow_level = kNarrowLevel) {
     ranges_[0] = blob;
     ranges_[1] = frame;
     ranges_[2] = work;
@@ -39,23 +40,16 @@ class Runtime {
     GLint align = 256;
     glGetIntegerv(GL_UNIFORM_BUFFER_OFFSET_ALIGNMENT, &align);
     stride_ = (static_cast<GLsizeiptr>(sizeof(PassParams)) + align - 1) / align * align;
-    std::vector<unsigned char> params;
+    std::vector<DispatchDesc> list;
+    frame_dispatches(blob_words, layout, list, narrow_level);
+    std::vector<unsigned char> params(list.size() * static_cast<size_t>(stride_), 0);
     dispatches_.clear();
-    auto add = [&](Pass pass, uint32_t level) {
-      PassParams pp;
-      if (!pass_params(blob_words, pass, level, layout, pp)) return;
-      dispatches_.push_back({pass, groups(pp.count), static_cast<GLintptr>(params.size())});
-      params.resize(params.size() + static_cast<size_t>(stride_));
-      std::copy(reinterpret_cast<const unsigned char*>(&pp), reinterpret_cast<const unsigned char*>(&pp) + sizeof pp,
-                params.end() - stride_);
-    };
-    add(kPassFeatures, 0);
-    add(kPassSkin, 0);
-    add(kPassGradient, 0);
-    add(kPassRhs, 0);
-    for (uint32_t l = 0; l < blob_words[kHdrForwardLevels]; ++l) add(kPassForward, l);
-    for (uint32_t l = 0; l < blob_words[kHdrBackwardLevels]; ++l) add(kPassBackward, l);
-    add(kPassNormals, 0);
+    for (size_t i = 0; i < list.size(); ++i) {
+      const GLintptr offset = static_cast<GLintptr>(i) * stride_;
+      std::copy(reinterpret_cast<const unsigned char*>(&list[i].params), reinterpret_cast<const unsigned char*>(&list[i].params) + sizeof(PassParams),
+                params.begin() + offset);
+      dispatches_.push_back({list[i].pass, list[i].groups, offset});
+    }
     glGenBuffers(1, &params_buffer_);
     glBindBuffer(GL_UNIFORM_BUFFER, params_buffer_);
     glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(params.size()), params.data(), GL_STATIC_DRAW);

@@ -14,6 +14,7 @@
 //          offset and stride (tight arrays, or interleaved into an engine's vertex buffer).
 #pragma once
 #include <cstdint>
+#include <vector>
 
 namespace tsk::gpu {
 
@@ -22,6 +23,8 @@ constexpr uint32_t kVersion = 1;
 constexpr uint32_t kHeaderWords = 96;
 constexpr uint32_t kWorkgroupSize = 64;
 constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
+// Solve levels with at most this many rows are chained into one single-workgroup dispatch.
+constexpr uint32_t kNarrowLevel = 4 * kWorkgroupSize;
 
 // Header word indices.
 enum Header : uint32_t {
@@ -103,8 +106,8 @@ enum Pass : uint32_t {
   kPassSkin,          // linear blend skinning of every welded vertex
   kPassGradient,      // min/max predictors, torque blend, deformation gradient per active triangle
   kPassRhs,           // right-hand side (gather), written permuted: z = P b
-  kPassForward,       // L z = z, one level
-  kPassBackward,      // Lᵀ w = z, one level; scatters w into the welded positions
+  kPassForward,       // L z = z: one wide level, or a run of narrow levels in one workgroup
+  kPassBackward,      // Lᵀ w = z, likewise; scatters w into the welded positions
   kPassNormals,       // per glTF vertex: one-ring normal + scatter of position and normal
   kPassCount,
 };
@@ -129,10 +132,11 @@ struct OutputLayout {
 
 inline uint32_t groups(uint32_t n) { return (n + kWorkgroupSize - 1) / kWorkgroupSize; }
 
-// Fills the parameters of `pass` (and `level` for the solves) from a host copy of the whole blob
-// (`header` points at its first word; the solve passes read their level sizes from the blob).
-// Returns the invocation count (0: skip the dispatch).
-inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, const OutputLayout& out, PassParams& p) {
+// Fills the parameters of `pass` (and the levels [level, level + level_count) for the solves) from a
+// host copy of the whole blob (`header` points at its first word; the solves read their level sizes
+// from the blob). Returns the invocation count of a single-level dispatch (0: nothing to do).
+inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, const OutputLayout& out, PassParams& p,
+                            uint32_t level_count = 1) {
   p = PassParams{};
   const uint32_t* s = header + kHdrSection;
   p.level = level;
@@ -203,6 +207,8 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[3] = s[fwd ? kSecForward : kSecBackward];
       p.sec[4] = s[kSecDiagonal];
       p.sec[5] = s[kSecSolveVertex];
+      p.sec[6] = level_count;
+      if (level_count > 1) p.count = 1;
       break;
     }
     case kPassNormals:
@@ -216,6 +222,48 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.count = 0;
   }
   return p.count;
+}
+
+// One dispatch of a frame: its pass, its group count and its push constants.
+struct DispatchDesc {
+  Pass pass;
+  uint32_t groups;
+  PassParams params;
+};
+
+// Every dispatch of one frame, in the CPU reference's order; what both host helpers record. Wide solve
+// levels get their own dispatch, runs of narrow ones (≤ kNarrowLevel rows) one single-group dispatch.
+// narrow_level 0 gives every level its own dispatch (tests use it to cover that path).
+inline void frame_dispatches(const uint32_t* blob, const OutputLayout& out, std::vector<DispatchDesc>& list,
+                             uint32_t narrow_level = kNarrowLevel) {
+  list.clear();
+  auto add = [&](Pass pass, uint32_t level, uint32_t level_count) {
+    DispatchDesc d{pass, 0, {}};
+    if (!pass_params(blob, pass, level, out, d.params, level_count)) return;
+    d.groups = level_count > 1 ? 1 : groups(d.params.count);
+    list.push_back(d);
+  };
+  add(kPassFeatures, 0, 1);
+  add(kPassSkin, 0, 1);
+  add(kPassGradient, 0, 1);
+  add(kPassRhs, 0, 1);
+  for (Pass pass : {kPassForward, kPassBackward}) {
+    const bool fwd = pass == kPassForward;
+    const uint32_t levels = blob[fwd ? kHdrForwardLevels : kHdrBackwardLevels];
+    const uint32_t* lp = blob + blob[kHdrSection + (fwd ? kSecForwardLevelPtr : kSecBackwardLevelPtr)];
+    for (uint32_t l = 0; l < levels;) {
+      uint32_t run = 0;
+      while (l + run < levels && lp[l + run + 1] - lp[l + run] <= narrow_level) ++run;
+      if (run > 1) {
+        add(pass, l, run);
+        l += run;
+      } else {
+        add(pass, l, 1);  // a wide level, or a lone narrow one (a plain dispatch is as good)
+        ++l;
+      }
+    }
+  }
+  add(kPassNormals, 0, 1);
 }
 
 }  // namespace tsk::gpu

@@ -48,7 +48,8 @@ class Runtime {
 
   // blob_words: a host copy of the blob (header and level pointers size the dispatches).
   VkResult create(VkDevice device, const Shaders& shaders, const uint32_t* blob_words, BufferRange blob, BufferRange frame,
-                  BufferRange work, BufferRange output, const OutputLayout& layout = {}, VkPipelineCache cache = VK_NULL_HANDLE) {
+                  BufferRange work, BufferRange output, const OutputLayout& layout = {}, VkPipelineCache cache = VK_NULL_HANDLE,
+                  uint32_t narrow_level = kNarrowLevel) {
     device_ = device;
     VkDescriptorSetLayoutBinding bindings[4] = {};
     for (uint32_t b = 0; b < 4; ++b) {
@@ -117,22 +118,7 @@ class Runtime {
       vkDestroyShaderModule(device, module, nullptr);
       if (r != VK_SUCCESS) return r;
     }
-    // The dispatch list, in the CPU reference's order.
-    dispatches_.clear();
-    auto add = [&](Pass pass, uint32_t level) {
-      Dispatch d{pass, 0, {}};
-      if (pass_params(blob_words, pass, level, layout, d.params)) {
-        d.groups = groups(d.params.count);
-        dispatches_.push_back(d);
-      }
-    };
-    add(kPassFeatures, 0);
-    add(kPassSkin, 0);
-    add(kPassGradient, 0);
-    add(kPassRhs, 0);
-    for (uint32_t l = 0; l < blob_words[kHdrForwardLevels]; ++l) add(kPassForward, l);
-    for (uint32_t l = 0; l < blob_words[kHdrBackwardLevels]; ++l) add(kPassBackward, l);
-    add(kPassNormals, 0);
+    frame_dispatches(blob_words, layout, dispatches_, narrow_level);
     return VK_SUCCESS;
   }
 
@@ -146,9 +132,9 @@ class Runtime {
     between.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
     between.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
     between.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    uint32_t bound = kPassCount, stage = 0;
+    uint32_t bound = kPassCount, stage = 0;  // stage: timestamps written so far − 1
     for (size_t i = 0; i < dispatches_.size(); ++i) {
-      const Dispatch& d = dispatches_[i];
+      const DispatchDesc& d = dispatches_[i];
       if (timestamps)
         for (; stage < d.pass; ++stage) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, timestamps, first_query + stage + 1);
       if (d.pass != bound) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[bound = d.pass]);
@@ -184,17 +170,13 @@ class Runtime {
   }
 
  private:
-  struct Dispatch {
-    uint32_t pass, groups;
-    PassParams params;
-  };
   VkDevice device_ = VK_NULL_HANDLE;
   VkDescriptorSetLayout set_layout_ = VK_NULL_HANDLE;
   VkPipelineLayout pipeline_layout_ = VK_NULL_HANDLE;
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkDescriptorSet set_ = VK_NULL_HANDLE;
   VkPipeline pipelines_[kPassCount] = {};
-  std::vector<Dispatch> dispatches_;
+  std::vector<DispatchDesc> dispatches_;
 };
 
 }  // namespace tsk::gpu::vk

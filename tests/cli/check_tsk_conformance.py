@@ -136,7 +136,7 @@ class Checker:
             length = math.sqrt(sum(c * c for c in q))
             if abs(length - 1.0) > 1e-5:
                 self.fail(f"{base}/features/restRotations/{i}", "V4", f"|q| = {length}, not a unit quaternion")
-        F = 3 * len(joints) + 1
+        F = 9 * len(joints) + 1  # 9 terms per feature joint + the constant (README "Pose features")
 
         # Blend.
         for key in ("rotation", "scaleShear"):
@@ -239,7 +239,7 @@ class Checker:
         pr = f"{base}/predictors"
         pred = ext["predictors"]
         if pred["featureCount"] != F:
-            self.fail(f"{pr}/featureCount", "V13", f"is {pred['featureCount']}, 3 × {len(joints)} + 1 = {F}")
+            self.fail(f"{pr}/featureCount", "V13", f"is {pred['featureCount']}, 9 × {len(joints)} + 1 = {F}")
             return
         vinv = self.accessor(pred, pr, "restFrameInverses", FLOAT, "MAT3", A)
         self.accessor(pred, pr, "min", FLOAT, "SCALAR", 9 * F * A)

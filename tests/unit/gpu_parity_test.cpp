@@ -14,6 +14,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <unistd.h>
 
 #include "fit/example_set.h"
 #include "fit/polar.h"
@@ -40,10 +41,13 @@ struct Sample {
 
 int run(const std::string& command) { return std::system(command.c_str()); }
 
-// samples/<name>/manifest.json when shipped, else generated into the scratch dir; fitted there once.
-const Sample& sample(const std::string& name) {
+// samples/<limb>/manifest.json when shipped, else generated into the scratch dir; fitted there once.
+// "<limb>_paper" fits the paper formulation (absolute gradients in joint frames) instead of the default.
+const Sample& sample(const std::string& key) {
   static std::map<std::string, std::unique_ptr<Sample>> cache;
-  auto& slot = cache[name];
+  auto& slot = cache[key];
+  const bool paper = key.size() > 6 && key.compare(key.size() - 6, 6, "_paper") == 0;
+  const std::string name = paper ? key.substr(0, key.size() - 6) : key;
   if (slot) return *slot;
   const fs::path scratch = fs::path(TSK_SCRATCH_DIR);
   fs::create_directories(scratch);
@@ -54,22 +58,29 @@ const Sample& sample(const std::string& name) {
       EXPECT_EQ(run(std::string(TSK_CLI) + " --quiet synth " + name + " -o " + (scratch / name).string()), 0);
     }
   }
-  const fs::path fitted = scratch / (name + "_fitted.glb");
-  if (!fs::exists(fitted) || fs::last_write_time(fitted) < fs::last_write_time(manifest)) {
-    EXPECT_EQ(run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + fitted.string()), 0);
+  const fs::path fitted = scratch / (key + "_fitted.glb");
+  // Refit when the CLI is newer than the fitted file: the asset format may have moved on.
+  if (!fs::exists(fitted) || fs::last_write_time(fitted) < fs::last_write_time(manifest) ||
+      fs::last_write_time(fitted) < fs::last_write_time(fs::path(TSK_CLI))) {
+    // Fitted under a private name, then renamed: test processes running in parallel never see half a file.
+    const fs::path tmp = scratch / (key + "_" + std::to_string(::getpid()) + ".glb");
+    EXPECT_EQ(run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + tmp.string() + (paper ? " --formulation paper" : "")), 0);
+    fs::rename(tmp, fitted);
   }
-  slot = std::make_unique<Sample>();
-  slot->asset = load_fitted_asset(fitted.string());
+  // Built aside and cached only when complete, so a failed load fails every test that needs it.
+  auto s = std::make_unique<Sample>();
+  s->asset = load_fitted_asset(fitted.string());
   const ExampleSet set = load_example_set(manifest.string());
-  const TorqueModel& m = slot->asset.model;
-  slot->lo.assign(m.feature_nodes.size(), Vec3::Constant(1e9));
-  slot->hi.assign(m.feature_nodes.size(), Vec3::Constant(-1e9));
+  const TorqueModel& m = s->asset.model;
+  s->lo.assign(m.feature_nodes.size(), Vec3::Constant(1e9));
+  s->hi.assign(m.feature_nodes.size(), Vec3::Constant(-1e9));
   for (const Example& e : set.examples)
     for (size_t j = 0; j < m.feature_nodes.size(); ++j) {
       const Vec3 t = relative_rotation(e.local[m.feature_nodes[j]], m.feature_rest_rotation[j]);
-      slot->lo[j] = slot->lo[j].cwiseMin(t);
-      slot->hi[j] = slot->hi[j].cwiseMax(t);
+      s->lo[j] = s->lo[j].cwiseMin(t);
+      s->hi[j] = s->hi[j].cwiseMax(t);
     }
+  slot = std::move(s);
   return *slot;
 }
 
@@ -111,11 +122,17 @@ Deviation compare(const std::vector<float>& p_ref, const std::vector<float>& n_r
   return d;
 }
 
-std::unique_ptr<GpuEvaluator> make_gpu(GpuBackend b, const FittedAsset& a, const GpuBlob* blob = nullptr) {
+// nullptr (the test skips) only when the machine has no such device or context; any other failure
+// (packing, shader compilation, pipeline creation) propagates and fails the test.
+std::unique_ptr<GpuEvaluator> make_gpu(GpuBackend b, const FittedAsset& a, const GpuBlob* blob = nullptr, uint32_t narrow_level = gpu::kNarrowLevel) {
+  const GpuBlob packed = blob ? *blob : pack_gpu_blob(a.model, a.geometry);
   try {
-    return blob ? std::make_unique<GpuEvaluator>(b, a.model, a.geometry, a.skeleton, *blob)
-                : std::make_unique<GpuEvaluator>(b, a.model, a.geometry, a.skeleton);
+    return std::make_unique<GpuEvaluator>(b, a.model, a.geometry, a.skeleton, packed, narrow_level);
   } catch (const Error& e) {
+    const std::string what = e.what();
+    const bool no_device = what.rfind("Vulkan: vkCreateInstance", 0) == 0 || what.rfind("Vulkan: no physical device", 0) == 0 ||
+                           what.rfind("EGL:", 0) == 0;
+    if (!no_device) throw;
     std::printf("[ note     ] %s backend unavailable: %s\n", gpu_backend_name(b), e.what());
     return nullptr;
   }
@@ -159,8 +176,28 @@ TEST_P(GpuParity, MatchesCpuReferenceAtRandomPosesAndTorques) {
   EXPECT_LE(d.normal_deg, kMaxNormalDegrees);
 }
 
+// The samples' levels are all narrow, so the default chains them; the same solve with one dispatch per
+// level (the path wide levels take) must agree as well.
+class GpuParityPerLevel : public ::testing::TestWithParam<GpuBackend> {};
+
+TEST_P(GpuParityPerLevel, OneDispatchPerLevelMatchesToo) {
+  const Sample& s = sample("leg");
+  auto gpu = make_gpu(GetParam(), s.asset, nullptr, 0);
+  if (!gpu) GTEST_SKIP() << "no device";
+  const uint32_t levels = gpu->blob().header(gpu::kHdrForwardLevels) + gpu->blob().header(gpu::kHdrBackwardLevels);
+  EXPECT_EQ(gpu->dispatches_per_frame(), 4u + levels + 1u);
+  const Deviation d = worst_over_pairs(s, *gpu, 77);
+  std::printf("[ parity   ] leg %s, one dispatch per level (%zu dispatches): max deviation %.3g x bbox diagonal, %.3g deg\n",
+              gpu_backend_name(GetParam()), gpu->dispatches_per_frame(), d.position, d.normal_deg);
+  EXPECT_LE(d.position, kMaxRelativeDeviation);
+  EXPECT_LE(d.normal_deg, kMaxNormalDegrees);
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, GpuParityPerLevel, ::testing::Values(GpuBackend::Vulkan, GpuBackend::GL),
+                         [](const auto& info) { return std::string(gpu_backend_name(info.param)); });
+
 INSTANTIATE_TEST_SUITE_P(Samples, GpuParity,
-                         ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg")),
+                         ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg"), std::string("arm_paper")),
                                             ::testing::Values(GpuBackend::Vulkan, GpuBackend::GL)),
                          [](const auto& info) {
                            return std::get<0>(info.param) + "_" + gpu_backend_name(std::get<1>(info.param));

@@ -12,6 +12,7 @@ using namespace tsk::cli;
 int main(int argc, char** argv) {
   CLI::App app{"torqueskin: fit, evaluate and validate torque-integrated skinning (TSK_torque_skinning) in glTF"};
   app.require_subcommand(1);
+  app.fallthrough();  // -q / -v are accepted after the subcommand too
   app.set_version_flag("--version", "torqueskin 0.1.0");
   GlobalArgs global;
   app.add_flag("-q,--quiet", global.quiet, "No progress output on stderr");

@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The CLI's main job and its error handling: fit → pose on a generated arm; bad input gets a clear
+# error and a non-zero exit; outputs never overwrite inputs; the same inputs give the same bytes.
+set -uo pipefail
+tsk="$1"; src="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_error() {  # expect_error CODE PATTERN -- command...
+  local code="$1" pattern="$2"; shift 3
+  "$@" >"$work/out.txt" 2>"$work/err.txt"; local rc=$?
+  [ "$rc" = "$code" ] || fail "expected exit $code, got $rc from: $* ($(cat "$work/err.txt"))"
+  grep -q -- "$pattern" "$work/err.txt" || fail "expected '$pattern' in the error of: $* (got: $(cat "$work/err.txt"))"
+}
+
+"$tsk" -q synth arm -o "$work/arm" || fail "synth"
+m="$work/arm/manifest.json"
+"$tsk" -q fit "$m" -o "$work/a.glb" || fail "fit"
+"$tsk" fit "$m" -o "$work/b.glb" -q || fail "fit with -q after the subcommand"
+cmp -s "$work/a.glb" "$work/b.glb" || fail "two fits of the same input differ"
+"$tsk" -q fit "$m" -o "$work/a.gltf" || fail "fit to .gltf"
+[ -f "$work/a.bin" ] || fail ".gltf output has no .bin beside it"
+
+for t in 0 20 40; do
+  "$tsk" -q pose "$work/a.glb" --pose "$work/arm/heldout/003.glb" --torque "$t" -o "$work/posed_$t.glb" || fail "pose at $t"
+done
+cmp -s "$work/posed_0.glb" "$work/posed_40.glb" && fail "torque 0 and 40 give the same posed mesh"
+# A pose file that holds only the node hierarchy (no mesh) works too.
+python3 - "$work/arm/heldout/003.glb" "$work/nodes_only.gltf" <<'PY' || fail "making a nodes-only pose file"
+import json, struct, sys
+data = open(sys.argv[1], 'rb').read()
+n = struct.unpack('<I', data[12:16])[0]
+doc = json.loads(data[20:20 + n])
+nodes = [{k: v for k, v in node.items() if k in ('name', 'translation', 'rotation', 'scale', 'children')} for node in doc['nodes']]
+json.dump({"asset": {"version": "2.0"}, "nodes": nodes, "scenes": [{"nodes": [0]}], "scene": 0}, open(sys.argv[2], 'w'))
+PY
+"$tsk" -q pose "$work/a.glb" --pose "$work/nodes_only.gltf" --torque 40 -o "$work/posed_nodes_only.glb" || fail "pose from a nodes-only file"
+cmp -s "$work/posed_40.glb" "$work/posed_nodes_only.glb" || fail "a nodes-only pose file gives a different result"
+
+# Bad input: clear errors, non-zero exits.
+expect_error 2 "does not exist\|not found" -- "$tsk" fit "$work/nope.json" -o "$work/x.glb"
+expect_error 1 "is one of the inputs" -- "$tsk" fit "$m" -o "$work/arm/rig.glb"
+cp "$m" "$work/arm/bad_joint.json"; sed -i 's/"elbow"/"knee"/' "$work/arm/bad_joint.json"
+expect_error 1 "/torque/joint" -- "$tsk" fit "$work/arm/bad_joint.json" -o "$work/x.glb"
+cp "$m" "$work/arm/bad_file.json"; sed -i 's#examples/004.glb#examples/404.glb#' "$work/arm/bad_file.json"
+expect_error 1 "404.glb: file not found" -- "$tsk" fit "$work/arm/bad_file.json" -o "$work/x.glb"
+expect_error 1 "no node carries TSK_torque_skinning" -- "$tsk" pose "$work/arm/rig.glb" --pose "$work/arm/heldout/003.glb" --torque 1 -o "$work/x.glb"
+expect_error 1 "must end in .glb or .gltf" -- "$tsk" fit "$m" -o "$work/x.obj"
+# NaN in an example's positions is named with its vertex.
+python3 - "$work/arm/examples/007.glb" "$work/arm/examples/nan.glb" <<'PY' || fail "making a NaN example"
+import json, struct, sys
+data = bytearray(open(sys.argv[1], 'rb').read())
+n = struct.unpack('<I', data[12:16])[0]
+doc = json.loads(data[20:20 + n])
+acc = doc['accessors'][doc['meshes'][0]['primitives'][0]['attributes']['POSITION']]
+view = doc['bufferViews'][acc['bufferView']]
+at = 20 + n + 8 + view.get('byteOffset', 0) + acc.get('byteOffset', 0) + 12 * 5
+data[at:at + 4] = struct.pack('<f', float('nan'))
+open(sys.argv[2], 'wb').write(data)
+PY
+cp "$m" "$work/arm/nan.json"; sed -i 's#examples/007.glb#examples/nan.glb#' "$work/arm/nan.json"
+expect_error 1 "vertex 5 is not finite" -- "$tsk" fit "$work/arm/nan.json" -o "$work/x.glb"
+[ ! -e "$work/x.glb" ] || fail "a failed fit left an output file"
+echo "fit_pose_cli: all checks passed"
