@@ -119,6 +119,9 @@ class Checker:
             self.fail(f"{base}/torque", "V3", f"min {torque['min']} must be smaller than max {torque['max']}")
 
         # Features.
+        if ext["features"].get("terms") != "quadratic":
+            self.fail(f"{base}/features/terms", "V4", f"is {ext['features'].get('terms')!r}; version 1 knows only \"quadratic\"")
+            return
         joints = ext["features"]["joints"]
         rots = ext["features"]["restRotations"]
         if len(joints) != len(rots):

@@ -64,6 +64,8 @@ def extension_mutations(ext):
     mutate("version 2", lambda e: e.__setitem__("version", 2))
     mutate("unknown formulation", lambda e: e.__setitem__("formulation", "absolute"))
     mutate("no poisson", lambda e: e.pop("poisson"))
+    mutate("no feature terms", lambda e: e["features"].pop("terms"))
+    mutate("unknown feature terms", lambda e: e["features"].__setitem__("terms", "linear"))
     mutate("negative accessor", lambda e: e["surface"].__setitem__("weldMap", -1))
     mutate("accessor as string", lambda e: e["poisson"]["factor"].__setitem__("values", "3"))
     mutate("five blend coefficients", lambda e: e["blend"].__setitem__("rotation", [0.0, 1.0, 0.0, 0.0, 0.0]))

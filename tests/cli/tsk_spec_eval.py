@@ -226,7 +226,7 @@ def evaluate(asset, pose_json, torque):
         ibm = [mat4_identity() for _ in joints]
     M = [mat4_mul(world[joints[i]], ibm[i]) for i in range(len(joints))]
 
-    # Glтf vertices: morphed bind positions and normalised influences.
+    # glTF vertices: morphed bind positions and normalised influences.
     weights = node.get("weights", mesh.get("weights", []))
     bind, influences = [], []
     for prim in mesh["primitives"]:
@@ -272,6 +272,8 @@ def evaluate(asset, pose_json, torque):
         p.append(tuple(acc))
 
     # Step 3.
+    if ext["features"].get("terms") != "quadratic":
+        raise ValueError(f"features.terms is {ext['features'].get('terms')!r}; the spec's version 1 knows only \"quadratic\"")
     fj = ext["features"]["joints"]
     x = []
     for j, n in enumerate(fj):
