@@ -8,7 +8,6 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
-#include "runtime/predictor.h"
 #include "skeleton/mesh_geometry.h"
 #include "skeleton/skeleton.h"
 
@@ -22,6 +21,10 @@ struct Evaluator::Impl {
   CholeskyFactor<float> factor;
   std::vector<Vec3> rest, bind;
   std::vector<Mat3> vinv;
+  // Both predictors of every active triangle as doubles, feature-major: [tri][feature][18], rows 0–8
+  // the minimum-torque predictor, 9–17 the maximum's. The inner loop over 18 contiguous rows
+  // vectorises, and summing over features in order keeps results identical to apply_predictor.
+  std::vector<double> predictors;
   std::vector<Mat3> rest_world_rotation;  // paper formulation frames
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
@@ -55,6 +58,14 @@ struct Evaluator::Impl {
     factor.row_index = m.factor_row_index;
     factor.values = m.factor_values;
     const size_t na = m.active_triangles.size();
+    const int F = m.feature_count();
+    predictors.resize(na * F * 18);
+    for (size_t k = 0; k < na; ++k)
+      for (int f = 0; f < F; ++f)
+        for (int r = 0; r < 9; ++r) {
+          predictors[(k * F + f) * 18 + r] = m.predictor_min[(9 * k + r) * F + f];
+          predictors[(k * F + f) * 18 + 9 + r] = m.predictor_max[(9 * k + r) * F + f];
+        }
     vinv.resize(na);
     for (size_t k = 0; k < na; ++k)
       for (int c = 0; c < 3; ++c)
@@ -106,9 +117,13 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   }
   const int F = m.feature_count();
   for (size_t k = 0; k < m.active_triangles.size(); ++k) {
-    Eigen::Matrix<double, 9, 1> ymin, ymax;
-    apply_predictor(&m.predictor_min[9 * F * k], s.x.data(), F, ymin.data());
-    apply_predictor(&m.predictor_max[9 * F * k], s.x.data(), F, ymax.data());
+    double y[18] = {};
+    const double* P = &s.predictors[k * F * 18];
+    for (int f = 0; f < F; ++f) {
+      const double xf = s.x[f];
+      for (int r = 0; r < 18; ++r) y[r] += P[18 * f + r] * xf;
+    }
+    const Eigen::Map<const Eigen::Matrix<double, 9, 1>> ymin(y), ymax(y + 9);
     const Quat q = slerp_shortest(quat_exp(ymin.head<3>()), quat_exp(ymax.head<3>()), fr);
     const Mat3 S = unpack_symmetric((1.0 - fs) * ymin.tail<6>() + fs * ymax.tail<6>());
     Mat3 base;
