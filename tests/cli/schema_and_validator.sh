@@ -20,6 +20,7 @@
 # Tools are installed once beside the scratch folder: SCRATCH_DIR/../pyvenv (jsonschema) and
 # SCRATCH_DIR/../npm (gltf-validator). Exit status 0 when every check passes, 1 otherwise.
 set -u -o pipefail
+export PYTHONDONTWRITEBYTECODE=1  # no __pycache__ in the source tree
 
 if [ $# -ne 3 ]; then
   echo "usage: $0 TORQUESKIN SOURCE_DIR SCRATCH_DIR" >&2

@@ -34,17 +34,12 @@ std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, 
   return out;
 }
 
-std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
                                           const std::vector<size_t>& test, const FitOptions& options) {
   std::vector<MethodErrors> out;
-  FitOptions opt = options;
-  opt.training = training;
-  opt.progress = nullptr;
-  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt), fit_set, test_set, test)});
-  FitOptions paper = opt;
-  paper.formulation = Formulation::Paper;
-  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper), fit_set, test_set, test)});
-  FitOptions blind = opt;
+  FitOptions blind = options;
+  blind.training = training;
+  blind.progress = nullptr;
   blind.torque_blind = true;
   out.push_back({"torque-blind", model_squared_errors(fit_model(fit_set, blind), fit_set, test_set, test)});
   const PoseSpaceBaseline psd = fit_pose_space_baseline(fit_set, training, options.ridge, options.threads);
@@ -65,6 +60,20 @@ std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::
   }
   out.push_back(std::move(psd_err));
   out.push_back(std::move(lbs_err));
+  return out;
+}
+
+std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                          const std::vector<size_t>& test, const FitOptions& options) {
+  std::vector<MethodErrors> out;
+  FitOptions opt = options;
+  opt.training = training;
+  opt.progress = nullptr;
+  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt), fit_set, test_set, test)});
+  FitOptions paper = opt;
+  paper.formulation = Formulation::Paper;
+  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper), fit_set, test_set, test)});
+  for (auto& m : baseline_errors(fit_set, training, test_set, test, options)) out.push_back(std::move(m));
   return out;
 }
 

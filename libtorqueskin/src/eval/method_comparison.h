@@ -22,6 +22,11 @@ struct MethodErrors {
 std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, const ExampleSet& fit_set, const ExampleSet& test_set,
                                                       const std::vector<size_t>& test);
 
+// The baselines alone, fitted on `training` and measured on `test`: torque-blind, pose-space
+// corrective, LBS (in that order). `options` are the torque model's (ridge, threads, anchors).
+std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                          const std::vector<size_t>& test, const FitOptions& options);
+
 // Fits every method on `training` of `fit_set` and measures it on `test` of `test_set`. `options`
 // are the torque model's; the variants change only what makes them variants.
 std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,

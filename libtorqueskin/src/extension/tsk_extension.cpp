@@ -158,13 +158,20 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   m.mesh_node = node;
   m.skin = r.integer(e, "", "skin");
   if (m.skin != asset.nodes[node].skin) r.fail("/skin", "must equal the node's skin (" + std::to_string(asset.nodes[node].skin) + ")");
+  if (m.skin < 0 || m.skin >= static_cast<int>(asset.skins.size())) r.fail("/skin", "the node carrying the extension must have a skin");
   const auto& torque = r.get(e, "", "torque");
   m.torque_node = r.integer(torque, "/torque", "joint");
   if (m.torque_node < 0 || m.torque_node >= static_cast<int>(asset.nodes.size())) r.fail("/torque/joint", "node does not exist");
   m.torque_min = r.number(torque, "/torque", "min");
   m.torque_max = r.number(torque, "/torque", "max");
   if (!(m.torque_min < m.torque_max)) r.fail("/torque", "min must be smaller than max");
-  if (torque.Has("unit") && torque.Get("unit").IsString()) m.torque_unit = torque.Get("unit").Get<std::string>();
+  if (torque.Has("unit")) {
+    if (!torque.Get("unit").IsString()) r.fail("/torque/unit", "must be a string such as \"N*m\"");
+    m.torque_unit = torque.Get("unit").Get<std::string>();
+  }
+  const auto& skin_joints = asset.skins.at(m.skin).joints;
+  auto is_skin_joint = [&](int n) { return std::find(skin_joints.begin(), skin_joints.end(), n) != skin_joints.end(); };
+  if (!is_skin_joint(m.torque_node)) r.fail("/torque/joint", "node " + std::to_string(m.torque_node) + " is not a joint of the node's skin");
 
   const auto& features = r.get(e, "", "features");
   const auto& terms = r.get(features, "/features", "terms");
@@ -177,6 +184,8 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
     const auto& j = joints.Get(static_cast<int>(i));
     if (!j.IsInt() || j.Get<int>() < 0 || j.Get<int>() >= static_cast<int>(asset.nodes.size()))
       r.fail("/features/joints/" + std::to_string(i), "must be a node index");
+    if (!is_skin_joint(j.Get<int>()) || std::find(m.feature_nodes.begin(), m.feature_nodes.end(), j.Get<int>()) != m.feature_nodes.end())
+      r.fail("/features/joints/" + std::to_string(i), "must be a joint of the node's skin, listed once");
     m.feature_nodes.push_back(j.Get<int>());
     const auto& q = rots.Get(static_cast<int>(i));
     if (!q.IsArray() || q.ArrayLen() != 4) r.fail("/features/restRotations/" + std::to_string(i), "must be a quaternion [x, y, z, w]");
@@ -194,6 +203,9 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   m.scale_blend = r.numbers(blend, "/blend", "scaleShear");
   if (m.rotation_blend.empty() || m.rotation_blend.size() > 4) r.fail("/blend/rotation", "must hold 1 to 4 coefficients");
   if (m.scale_blend.empty() || m.scale_blend.size() > 4) r.fail("/blend/scaleShear", "must hold 1 to 4 coefficients");
+  for (const auto* coeffs : {&m.rotation_blend, &m.scale_blend})
+    for (double c : *coeffs)
+      if (!std::isfinite(c) || std::abs(c) > 3.4028234663852886e38) r.fail("/blend", "coefficients must be finite float32 numbers");
 
   const auto& surface = r.get(e, "", "surface");
   const int nw = r.integer(surface, "/surface", "vertexCount");
@@ -225,8 +237,11 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   m.active_triangles = r.uints(poisson, "/poisson", "activeTriangles", kAny);
   const size_t na = m.active_triangles.size();
   for (size_t i = 0; i < na; ++i)
-    if (m.active_triangles[i] >= m.triangles.size()) r.fail("/poisson/activeTriangles", "element " + std::to_string(i) + " is out of range");
+    if (m.active_triangles[i] >= m.triangles.size() || (i && m.active_triangles[i] <= m.active_triangles[i - 1]))
+      r.fail("/poisson/activeTriangles", "must be ascending triangle indices in range (element " + std::to_string(i) + ")");
   m.area = r.floats(poisson, "/poisson", "areas", na, "SCALAR");
+  for (size_t i = 0; i < na; ++i)
+    if (!(m.area[i] > 0.f)) r.fail("/poisson/areas", "element " + std::to_string(i) + " must be positive");
   m.incidence_offset = r.uints(poisson, "/poisson", "incidenceOffsets", nf + 1);
   const size_t ni = m.incidence_offset.empty() ? 0 : m.incidence_offset.back();
   for (size_t i = 0; i + 1 < m.incidence_offset.size(); ++i)
@@ -252,7 +267,10 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
     }
   }
   m.factor_col_ptr = r.uints(factor, "/poisson/factor", "columnPointers", nf + 1);
-  const size_t nnz = m.factor_col_ptr.empty() ? 0 : m.factor_col_ptr.back();
+  if (m.factor_col_ptr.empty() || m.factor_col_ptr[0] != 0) r.fail("/poisson/factor/columnPointers", "must start at 0");
+  for (size_t c = 0; c + 1 < m.factor_col_ptr.size(); ++c)
+    if (m.factor_col_ptr[c] > m.factor_col_ptr[c + 1]) r.fail("/poisson/factor/columnPointers", "must be non-decreasing");
+  const size_t nnz = m.factor_col_ptr.back();
   m.factor_row_index = r.uints(factor, "/poisson/factor", "rowIndices", nnz);
   m.factor_values = r.floats(factor, "/poisson/factor", "values", nnz, "SCALAR");
   for (size_t c = 0; c < nf; ++c) {
@@ -273,7 +291,7 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   if (m.formulation == Formulation::Paper) {
     const auto& frames = r.get(predictors, "/predictors", "frames");
     for (double n : r.numbers(frames, "/predictors/frames", "nodes")) {
-      if (n < -1 || n >= static_cast<double>(asset.nodes.size())) r.fail("/predictors/frames/nodes", "must hold node indices or -1");
+      if (n < -1 || n >= static_cast<double>(asset.nodes.size()) || n != std::floor(n)) r.fail("/predictors/frames/nodes", "must hold node indices or -1");
       m.frame_nodes.push_back(static_cast<int>(n));
     }
     const auto tf = r.uints(frames, "/predictors/frames", "triangleFrames", na, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT);

@@ -42,6 +42,8 @@ struct StageTimer {
 
 float to_float(double v) { return static_cast<float>(v); }
 
+constexpr double kWeightLow = -1.0, kWeightHigh = 2.0;
+
 // Per active triangle and training example: the regression target (axis-angle rotation, scale/shear).
 struct GradientSample {
   Vec3 r;
@@ -98,6 +100,9 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
 
   // 2. The Poisson system on the free region, factored once.
   PoissonSystem sys = build_poisson_system(set.triangles, rest, anchor);
+  if (sys.free_vertices.empty())
+    throw Error(set.manifest.path + ": every vertex is within the anchor threshold of its LBS position in all examples, so there is " +
+                "nothing to fit (the examples equal plain skinning); lower --anchor-threshold or check the example shapes");
   const CholeskyFactor<float> f32 = to_float_factor(sys.factor);
   model.free_vertices = sys.free_vertices;
   model.active_triangles = sys.active_triangles;
@@ -123,6 +128,8 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
 
   // 3. Pose features of every training example.
   model.feature_nodes = moving_joints(set);
+  if (model.feature_nodes.empty())
+    throw Error(set.manifest.path + ": no joint of the skin moves in the examples; the predictors need poses that differ from the rest pose");
   for (int j : model.feature_nodes) model.feature_rest_rotation.push_back(Quat(rotation_part(set.skeleton.rest_local[j])).normalized());
   // The asset stores the rest rotations as float32: use the rounded ones from here on.
   for (auto& q : model.feature_rest_rotation) {
@@ -283,8 +290,11 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
         qi[k] = quat_exp(samples[k * nt + t].r);
         si[k] = samples[k * nt + t].s;
       }
-      w_r[t] = fit_rotation_blend_weight(qmin, qmax, qi, area);
-      w_s[t] = fit_scale_blend_weight(smin, smax, si, area);
+      // Where the min and max predictions nearly agree a weight is barely determined and can run off to
+      // huge values that would wreck the polynomial fit; the run-time blend clamps to [0, 1] anyway,
+      // so weights are kept within [kWeightLow, kWeightHigh].
+      w_r[t] = std::clamp(fit_rotation_blend_weight(qmin, qmax, qi, area), kWeightLow, kWeightHigh);
+      w_s[t] = std::clamp(fit_scale_blend_weight(smin, smax, si, area), kWeightLow, kWeightHigh);
     });
     timer.done("weights");
     try {

@@ -1,0 +1,74 @@
+#include "eval/degree_choice.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "stats/scheffe.h"
+
+namespace tsk {
+
+stats::CellGrid degree_grid(const DegreeStudy& study, const std::vector<uint32_t>& weld_map, bool per_vertex) {
+  std::vector<uint32_t> la, lb;
+  std::vector<double> values;
+  for (const DegreeCell& c : study.cells) {
+    const std::vector<double> v = gltf_vertex_errors(c.squared, weld_map, per_vertex);
+    la.insert(la.end(), v.size(), static_cast<uint32_t>(c.fr - 1));
+    lb.insert(lb.end(), v.size(), static_cast<uint32_t>(c.fs - 1));
+    values.insert(values.end(), v.begin(), v.end());
+  }
+  return stats::cell_statistics({"fr_degree", {"1", "2", "3"}}, {"fs_degree", {"1", "2", "3"}}, la, lb, values);
+}
+
+DegreeRecommendation recommend_degrees(const stats::CellGrid& grid, const stats::AnovaTable& anova, double alpha, int fixed_fr,
+                                       int fixed_fs) {
+  if (grid.cells.size() != 9) throw Error("recommend_degrees: expected the 3x3 grid of (deg f_r, deg f_s) cells");
+  if (!(anova.residual.ms > 0.0) || !(anova.residual.df > 0.0))
+    throw Error("recommend_degrees: the residual variance is zero, so no cell can be tested against another");
+  DegreeRecommendation r;
+  r.alpha = alpha;
+  r.p_vs_best.assign(9, std::numeric_limits<double>::quiet_NaN());
+  std::vector<stats::Summary> groups;
+  for (int c = 0; c < 9; ++c) {
+    const int fr = c / 3 + 1, fs = c % 3 + 1;
+    if ((fixed_fr && fr != fixed_fr) || (fixed_fs && fs != fixed_fs)) continue;
+    r.candidate.push_back(c);
+    groups.push_back(grid.cells[c]);
+  }
+  if (r.candidate.empty()) throw Error("recommend_degrees: the fixed degrees leave no candidate cell (degrees are 1..3)");
+  size_t best = 0;
+  for (size_t g = 1; g < groups.size(); ++g)
+    if (groups[g].mean < groups[best].mean) best = g;
+  r.best_fr = r.candidate[best] / 3 + 1;
+  r.best_fs = r.candidate[best] % 3 + 1;
+  r.p_vs_best[r.candidate[best]] = 1.0;
+  if (groups.size() > 1) {
+    for (const stats::PairwiseComparison& pc : stats::scheffe_pairwise(groups, anova.residual.ms, anova.residual.df, alpha)) {
+      if (pc.i == best) r.p_vs_best[r.candidate[pc.j]] = pc.p;
+      if (pc.j == best) r.p_vs_best[r.candidate[pc.i]] = pc.p;
+    }
+  }
+  // Candidates are visited in the tie-break order: total degree, then f_s, then f_r.
+  int chosen = -1;
+  for (int total = 2; total <= 6 && chosen < 0; ++total)
+    for (int fs = 1; fs <= 3 && chosen < 0; ++fs) {
+      const int fr = total - fs;
+      if (fr < 1 || fr > 3) continue;
+      const int c = 3 * (fr - 1) + (fs - 1);
+      const double p = r.p_vs_best[c];
+      if (!std::isnan(p) && (p >= alpha || grid.cells[c].mean <= groups[best].mean)) chosen = c;
+    }
+  r.fr = chosen / 3 + 1;
+  r.fs = chosen % 3 + 1;
+  return r;
+}
+
+std::string recommendation_rule(double alpha) {
+  char a[32];
+  std::snprintf(a, sizeof a, "%g", alpha);
+  return std::string("the lowest degrees whose cell mean is not significantly worse than the best cell's: a cell is acceptable when the ") +
+         "Scheffe test of its difference to the best cell, over the family of candidate cells with the two-way ANOVA's MS_residual, gives p >= " +
+         a + "; among acceptable cells the lowest deg f_r + deg f_s wins, ties to the lower f_s, then the lower f_r";
+}
+
+}  // namespace tsk

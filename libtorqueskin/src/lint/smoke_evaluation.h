@@ -1,0 +1,31 @@
+// The asset as torqueskin itself loads it (tinygltf, the skeleton, the extension reader, the rig) and
+// a smoke evaluation with tsk::Evaluator: at the rest pose and the minimum torque the model must give
+// back restPositions. restPositions are first compared to plain LBS at the rest pose (what the
+// anchors keep), so a changed rig is told apart from a broken model. Run only on assets whose raw
+// checks passed: the loaders trust what those checks established.
+#pragma once
+#include <string>
+
+#include "lint/extension_checks.h"
+
+namespace tsk::lint {
+
+// Tolerances, relative to the bounding-box diagonal of restPositions. Valid fits of the shipped
+// samples reproduce the rest shape to about 1e-6 (README "Lint"); 1e-3 leaves wide margin.
+inline constexpr double kRestPositionsTolerance = 1e-5;
+inline constexpr double kRestShapeTolerance = 1e-3;
+
+struct SmokeResult {
+  bool ran = false;
+  double diagonal = 0.0;
+  double rest_positions_deviation = 0.0;  // max |restPositions − LBS at rest| / diagonal
+  double rest_shape_deviation = 0.0;      // max |evaluated − restPositions| / diagonal
+};
+
+// `bytes`: the whole file; `base_dir`: the folder of a .gltf for external buffers (not read when
+// `allow_external` is false). Reports TSK_LOAD_FAILED, TSK_REST_POSITIONS_MISMATCH,
+// TSK_REST_SHAPE_NOT_REPRODUCED, TSK_EVALUATION_FAILED.
+SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::string& name, const std::string& base_dir, bool allow_external,
+                           const ExtensionFinding& finding, Collector& report);
+
+}  // namespace tsk::lint
