@@ -259,6 +259,8 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
       cols.push_back(F - 1);
       fit_rows(subset, cols, 3, 6, P);
     }
+  }, [&](double f) {
+    if (opt.progress) opt.progress("predictors", std::min(f, 1.0));
   });
   if (opt.formulation == Formulation::Paper) {
     for (size_t k = 0; k < na; ++k) {
@@ -295,6 +297,8 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
       // so weights are kept within [kWeightLow, kWeightHigh].
       w_r[t] = std::clamp(fit_rotation_blend_weight(qmin, qmax, qi, area), kWeightLow, kWeightHigh);
       w_s[t] = std::clamp(fit_scale_blend_weight(smin, smax, si, area), kWeightLow, kWeightHigh);
+    }, [&](double f) {
+      if (opt.progress) opt.progress("weights", std::min(f, 1.0));
     });
     timer.done("weights");
     try {

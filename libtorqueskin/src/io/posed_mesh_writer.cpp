@@ -3,8 +3,8 @@
 #include <torqueskin/types.h>
 #include <tiny_gltf.h>
 
-#include <filesystem>
 
+#include "io/asset_document.h"
 #include "runtime/fitted_asset.h"
 #include "util/gltf_builder.h"
 
@@ -39,17 +39,10 @@ void write_posed_mesh(const std::string& path, const FittedAsset& asset, const s
   b.finish();
   doc["meshes"] = ojson::array({ojson{{"primitives", prims}}});
   doc["nodes"] = ojson::array({ojson{{"name", asset.gltf->nodes[asset.model.mesh_node].name}, {"mesh", 0}}});
-  std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".gltf") {
-    const std::string bin_name = std::filesystem::path(path).stem().string() + ".bin";
-    doc["buffers"][0]["uri"] = bin_name;
-    write_file_atomic((std::filesystem::path(path).parent_path() / bin_name).string(), std::string(bin.begin(), bin.end()));
-    write_file_atomic(path, doc.dump(2) + "\n");
-  } else if (ext == ".glb") {
-    write_glb_atomic(path, doc, bin);
-  } else {
-    throw Error(path + ": the output must end in .glb or .gltf");
-  }
+  AssetDocument out;
+  out.json = std::move(doc);
+  out.bin = std::move(bin);
+  save_asset_document(std::move(out), path);
 }
 
 }  // namespace tsk

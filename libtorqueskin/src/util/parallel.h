@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <exception>
+#include <functional>
 #include <thread>
 #include <vector>
 
@@ -14,11 +15,22 @@ inline int resolve_threads(int requested) {
   return hw ? static_cast<int>(hw) : 1;
 }
 
+// `progress(fraction)`, when given, is called from the first worker about a hundred times: its share of
+// the work stands for the whole (the chunks are equal).
 template <typename Fn>
-void parallel_for(size_t n, int threads, Fn fn) {
+void parallel_for(size_t n, int threads, Fn fn, const std::function<void(double)>& progress = {}) {
   const size_t t = std::min<size_t>(std::max(1, threads), std::max<size_t>(n, 1));
+  const size_t first_chunk = std::max<size_t>(n / t, 1);
+  const size_t step = std::max<size_t>(1, first_chunk / 100);
+  auto run = [&](size_t w) {
+    const size_t begin = n * w / t, end = n * (w + 1) / t;
+    for (size_t i = begin; i < end; ++i) {
+      fn(i);
+      if (w == 0 && progress && (i + 1) % step == 0) progress(static_cast<double>(i + 1) / first_chunk);
+    }
+  };
   if (t <= 1) {
-    for (size_t i = 0; i < n; ++i) fn(i);
+    run(0);
     return;
   }
   std::vector<std::thread> pool;
@@ -26,7 +38,7 @@ void parallel_for(size_t n, int threads, Fn fn) {
   for (size_t w = 0; w < t; ++w)
     pool.emplace_back([&, w] {
       try {
-        for (size_t i = n * w / t; i < n * (w + 1) / t; ++i) fn(i);
+        run(w);
       } catch (...) {
         errors[w] = std::current_exception();
       }
