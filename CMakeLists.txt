@@ -15,8 +15,17 @@ option(TSK_BUILD_BENCH "Build the Google Benchmark suites" ON)
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra)
+include(GNUInstallDirs)
+# Install destinations (the package config below points at the last two).
+set(TSK_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/torqueskin)
+set(TSK_INSTALL_SHADERDIR ${CMAKE_INSTALL_DATADIR}/torqueskin/shaders)
+set(TSK_INSTALL_HOSTDIR ${CMAKE_INSTALL_INCLUDEDIR}/torqueskin/runtime_glsl)
 
 add_subdirectory(libtorqueskin)
+include(cmake/Render.cmake)
+if(TSK_BUILD_RENDER)
+  add_subdirectory(libtorqueskin/render)
+endif()
 find_program(TSK_GLSLC_PROGRAM glslc)
 if(TSK_GLSLC_PROGRAM)
   set(TSK_BUILD_GLSL_DEFAULT ON)
@@ -28,6 +37,17 @@ if(TSK_BUILD_GLSL)
   add_subdirectory(runtime_glsl)
 endif()
 add_subdirectory(tools/torqueskin)
+
+# The CMake package (find_package(torqueskin)): torqueskin::torqueskin plus the shader directory.
+# Each target's own install rules sit next to it; this only writes the config and version files.
+include(CMakePackageConfigHelpers)
+install(EXPORT torqueskinTargets NAMESPACE torqueskin:: DESTINATION ${TSK_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/torqueskinConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/torqueskinConfig.cmake
+  INSTALL_DESTINATION ${TSK_INSTALL_CMAKEDIR} PATH_VARS CMAKE_INSTALL_INCLUDEDIR TSK_INSTALL_SHADERDIR TSK_INSTALL_HOSTDIR)
+# 0.x: a minor version may break the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/torqueskinConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/torqueskinConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/torqueskinConfigVersion.cmake
+  DESTINATION ${TSK_INSTALL_CMAKEDIR})
 if(TSK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

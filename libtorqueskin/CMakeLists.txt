@@ -2,8 +2,13 @@
 file(GLOB_RECURSE TSK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(torqueskin STATIC ${TSK_SOURCES})
 target_include_directories(torqueskin
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TINYGLTF_INCLUDE_DIR})
 target_link_libraries(torqueskin
   PUBLIC Eigen3::Eigen
-  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json PkgConfig::STB draco::draco_static Threads::Threads)
+  # Header-only ones are build-only: the archive's exported link interface keeps just what links.
+  PRIVATE Ceres::ceres $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:PkgConfig::STB> draco::draco_static Threads::Threads)
+
+# Installed for integrators (find_package(torqueskin), see the top-level CMakeLists.txt).
+install(TARGETS torqueskin EXPORT torqueskinTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/torqueskin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

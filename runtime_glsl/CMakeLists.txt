@@ -13,8 +13,10 @@ set(TSK_GLSL_PASSES features skin gradient rhs solve_forward solve_backward norm
 set(TSK_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
 file(MAKE_DIRECTORY ${TSK_SPV_DIR})
 set(TSK_SPV_FILES)
+set(TSK_GLSL_PASSES_SOURCES)
 foreach(pass ${TSK_GLSL_PASSES})
   set(src ${CMAKE_CURRENT_SOURCE_DIR}/shaders/${pass}.comp)
+  list(APPEND TSK_GLSL_PASSES_SOURCES ${src})
   # Vulkan flavour (VULKAN defined by glslc) and the OpenGL flavour (checked here, compiled from
   # source by the GL driver at run time).
   add_custom_command(OUTPUT ${TSK_SPV_DIR}/${pass}.spv ${TSK_SPV_DIR}/${pass}.gl.spv
@@ -29,6 +31,12 @@ add_custom_command(OUTPUT ${TSK_EMBED}
           -DSRC_DIR=${CMAKE_CURRENT_SOURCE_DIR}/shaders -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake
   DEPENDS ${TSK_SPV_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_shaders.cmake VERBATIM)
 add_custom_target(torqueskin_spirv DEPENDS ${TSK_SPV_FILES} ${TSK_EMBED})
+# Installed for engines: the GLSL sources, their SPIR-V and the header-only host helpers. The
+# torqueskin_gpu library is not: its API takes the library's private asset types (it is the CLI's
+# and the tests' plumbing); engines build on host/ and the shaders instead.
+install(FILES ${TSK_GLSL_PASSES_SOURCES} DESTINATION ${TSK_INSTALL_SHADERDIR})
+install(FILES ${TSK_SPV_FILES} DESTINATION ${TSK_INSTALL_SHADERDIR}/spirv)
+install(FILES host/tsk_layout.h host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR})
 
 add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp ${TSK_EMBED})
 add_dependencies(torqueskin_gpu torqueskin_spirv)

@@ -16,6 +16,12 @@ if(TARGET gpu_parity_test AND TARGET torqueskin_gpu)
   target_link_libraries(gpu_parity_test PRIVATE torqueskin_gpu)
   target_compile_definitions(gpu_parity_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
 endif()
+# The render test draws the runtime's output buffer with GL 4.5 itself (EGL, libOpenGL by name: the
+# OpenGL:: targets live in runtime_glsl's scope) and writes PNGs with stb (implemented in libtorqueskin).
+if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
+  target_link_libraries(gpu_render_test PRIVATE torqueskin_gpu OpenGL EGL PkgConfig::STB)
+  target_compile_definitions(gpu_render_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_render")
+endif()
 file(GLOB TSK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(test_sh ${TSK_CLI_TESTS})
   get_filename_component(test_name ${test_sh} NAME_WE)
