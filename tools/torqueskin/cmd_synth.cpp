@@ -1,37 +1,91 @@
 // `torqueskin synth arm|leg -o DIR`: writes a sample limb (rig, examples from the muscle model,
 // manifests); the generator and the file contract are in libtorqueskin/src/synth and samples/README.md.
+// `torqueskin synth --from RIG [--joint J] [--mesh M] -o DIR`: the same muscle model on a joint of any
+// skinned glTF (synth/rig_samples.h); the manifests reference RIG itself.
 #include <torqueskin/types.h>
 
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <string>
 
 #include "commands.h"
 #include "log.h"
 #include "synth/limb_samples.h"
+#include "synth/rig_samples.h"
 
 namespace tsk::cli {
+
+namespace {
+
+std::string fmt_vec(const Vec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
+  return buf;
+}
+
+int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
+  if (args.rings || args.segments) return report_error("synth --from: --rings and --segments apply only to the sample limbs", 2);
+  synth::RigSynthOptions o;
+  o.rig = args.from;
+  o.joint = args.joint;
+  o.mesh = args.mesh;
+  o.angles = args.angles;
+  o.torques = args.torques;
+  o.max_angle_deg = args.max_angle;
+  const synth::RigSynthResult r = synth::write_rig_samples(args.output_dir, o);
+  for (const auto& w : r.warnings) warn(w);
+  const std::string& d = r.dir;
+  log_line(global, "rig " + args.from + ": mesh node " + r.mesh_label + ", " + std::to_string(r.vertices) + " vertices (" + std::to_string(r.welded) +
+                       " welded), " + std::to_string(r.triangles) + " triangles");
+  if (r.joint_chosen)
+    log_line(global, "no --joint given: chose joint " + r.joint_label + " (node " + std::to_string(r.joint_node) + "): " + r.choice_reason);
+  char line[256];
+  std::snprintf(line, sizeof line, "muscle on bone %s -> %s (length %.4g), %zu vertices over it; flexion 0..%g deg about %s",
+                r.parent_label.c_str(), r.joint_label.c_str(), r.bone_length, r.muscle_vertices, r.flex_max_deg, fmt_vec(r.axis).c_str());
+  log_line(global, line);
+  log_line(global, "muscle side " + fmt_vec(r.side) + ": " + r.side_reason);
+  if (r.range_reduced)
+    log_line(global, "the skin folds over itself beyond " + std::to_string(int(std::lround(r.flex_max_deg))) + " deg of flexion, so the range stops there");
+  if (r.footprint_stretched)
+    log_line(global, "the mesh has too few vertices over the belly, so its skin footprint spans the bone from a quarter of its length to past the joint");
+  std::snprintf(line, sizeof line, "largest muscle offset %.4g (%.2f%% of the bone)", r.max_offset, 100.0 * r.max_offset / r.bone_length);
+  log_line(global, line);
+  log_line(global, "wrote " + d + "/manifest.json (rig \"" + r.rig_reference + "\") and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
+  log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+  return 0;
+}
+
+}  // namespace
 
 int run_synth(const GlobalArgs& global, const SynthArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   try {
-    const synth::Limb limb = synth::parse_limb(args.what);
-    synth::SynthOptions options;
-    options.rings = args.rings;
-    options.segments = args.segments;
-    options.angles = args.angles;
-    options.torques = args.torques;
-    const synth::SynthResult r = synth::write_limb_samples(limb, args.output_dir, options);
-    const std::string& d = r.dir;
-    log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) +
-                         " triangles)");
-    log_line(global, "wrote " + d + "/manifest.json and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
-    log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+    int rc = 0;
+    if (!args.from.empty()) {
+      if (!args.what.empty()) return report_error("synth: give either a limb (arm, leg) or --from RIG, not both", 2);
+      rc = run_from_rig(global, args);
+    } else {
+      if (args.what.empty()) return report_error("synth: name a limb (arm or leg) or give --from RIG", 2);
+      if (!args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
+        return report_error("synth: --joint, --mesh and --max-angle need --from RIG", 2);
+      const synth::Limb limb = synth::parse_limb(args.what);
+      synth::SynthOptions options;
+      options.rings = args.rings;
+      options.segments = args.segments;
+      options.angles = args.angles;
+      options.torques = args.torques;
+      const synth::SynthResult r = synth::write_limb_samples(limb, args.output_dir, options);
+      const std::string& d = r.dir;
+      log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) + " triangles)");
+      log_line(global, "wrote " + d + "/manifest.json and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
+      log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+    }
     if (global.verbose) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       std::fprintf(stderr, "synth: %.3f s\n", s);
     }
-    return 0;
+    return rc;
   } catch (const Error& e) {
     return report_error(e.what(), 1);
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include <tiny_gltf.h>
 
 #include <filesystem>
+#include <map>
 
 namespace tsk {
 
@@ -11,6 +12,71 @@ namespace {
 // Images are carried through untouched, never decoded: accept every image as-is.
 bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
   return true;
+}
+
+// tinygltf decodes KHR_draco_mesh_compression into new buffers but (a) labels each new bufferView
+// with the Draco attribute's own stride and offset, although it writes the values tightly packed in
+// the accessor's component type from byte 0 (JOINTS_0 stored by Draco as 32-bit, read as uint16: the
+// legacy 2017 files), (b) ignores a failed decode, leaving accessors without data (which would read as
+// zeros), and (c) decodes a bufferView shared by two primitives only for the first. Decoded counts
+// replace the JSON's (they differ in the legacy files: RiggedFigure 370 -> 367), which is what we want.
+void repair_draco(tinygltf::Model& model, const std::string& path) {
+  struct Decoded {
+    int view = -1, count = 0;
+  };
+  std::map<std::pair<int, std::string>, Decoded> decoded;  // (compressed bufferView, attribute) -> data
+  std::vector<char> fixed(model.bufferViews.size(), 0);
+  // A decoded view is the only view of its own buffer, which it fills; an uncompressed fallback view
+  // (allowed by the extension, used when decoding fails) is left as the file describes it.
+  std::vector<int> views_of_buffer(model.buffers.size(), 0);
+  for (const auto& v : model.bufferViews)
+    if (v.buffer >= 0 && v.buffer < static_cast<int>(views_of_buffer.size())) ++views_of_buffer[v.buffer];
+  auto is_decoded = [&](int view) {
+    const auto& v = model.bufferViews[view];
+    return v.buffer >= 0 && v.buffer < static_cast<int>(model.buffers.size()) && views_of_buffer[v.buffer] == 1 &&
+           model.buffers[v.buffer].uri.empty() && model.buffers[v.buffer].data.size() == v.byteLength;
+  };
+  for (size_t m = 0; m < model.meshes.size(); ++m)
+    for (size_t p = 0; p < model.meshes[m].primitives.size(); ++p) {
+      auto& prim = model.meshes[m].primitives[p];
+      auto ext = prim.extensions.find("KHR_draco_mesh_compression");
+      if (ext == prim.extensions.end()) continue;
+      const std::string where = path + ": /meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p);
+      const auto& bv = ext->second.Get("bufferView");
+      const auto& attrs = ext->second.Get("attributes");
+      if (!bv.IsInt() || !attrs.IsObject()) throw Error(where + "/extensions/KHR_draco_mesh_compression: needs an integer bufferView and an attributes object");
+      const int source = bv.Get<int>();
+      std::vector<std::pair<std::string, int>> wanted;  // accessor of each compressed attribute, and the indices
+      for (const auto& key : attrs.Keys()) {
+        auto it = prim.attributes.find(key);
+        if (it == prim.attributes.end()) throw Error(where + "/extensions/KHR_draco_mesh_compression/attributes/" + key + ": the primitive has no such attribute");
+        wanted.emplace_back(key, it->second);
+      }
+      if (prim.indices >= 0) wanted.emplace_back("(indices)", prim.indices);
+      for (const auto& [key, acc_index] : wanted) {
+        if (acc_index < 0 || acc_index >= static_cast<int>(model.accessors.size())) throw Error(where + ": " + key + " names an accessor that does not exist");
+        auto& acc = model.accessors[acc_index];
+        const auto id = std::make_pair(source, key);
+        if (acc.bufferView < 0) {
+          auto d = decoded.find(id);
+          if (d == decoded.end())
+            throw Error(where + ": the Draco data (bufferView " + std::to_string(source) + ") could not be decoded for " + key +
+                        "; re-export the asset without Draco or with a current encoder");
+          acc.bufferView = d->second.view;  // a compressed bufferView shared with an earlier primitive
+          acc.count = d->second.count;
+          acc.byteOffset = 0;
+          continue;
+        }
+        decoded.emplace(id, Decoded{acc.bufferView, static_cast<int>(acc.count)});
+        if (acc.bufferView >= static_cast<int>(fixed.size()) || !is_decoded(acc.bufferView)) continue;
+        if (!fixed[acc.bufferView]) {
+          model.bufferViews[acc.bufferView].byteStride = 0;  // tightly packed, as decoded
+          model.bufferViews[acc.bufferView].byteOffset = 0;
+          fixed[acc.bufferView] = 1;
+        }
+        acc.byteOffset = 0;
+      }
+    }
 }
 
 bool has_suffix(const std::string& s, const std::string& suffix) {
@@ -44,6 +110,7 @@ void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std:
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw Error(path + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
   }
+  repair_draco(model, path);
 }
 
 }  // namespace tsk
