@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
   fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required();
-  fit_cmd->add_option("--fr-degree", fit.fr_degree, "Degree of the rotation blend polynomial f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
-  fit_cmd->add_option("--fs-degree", fit.fs_degree, "Degree of the scale/shear blend polynomial f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
+  fit_cmd->add_option("--fr-degree", fit.fr_degree, "Degree of the rotation blend polynomial f_r: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")->check(CLI::IsMember({"1", "2", "3", "auto"}));
+  fit_cmd->add_option("--fs-degree", fit.fs_degree, "Degree of the scale/shear blend polynomial f_s: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")->check(CLI::IsMember({"1", "2", "3", "auto"}));
   fit_cmd->add_option("--formulation", fit.formulation,
                       "lbs-relative (default: gradients regressed relative to the LBS gradient, LBS-error anchors) "
                       "or paper (absolute gradients, the paper as written)")
@@ -37,13 +37,19 @@ int main(int argc, char** argv) {
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
 
   EvalArgs eval;
-  auto* eval_cmd = app.add_subcommand("eval", "Accuracy of the torque model against LBS, the torque-blind predictor, pose-space correctives and the paper's formulation");
+  auto* eval_cmd = app.add_subcommand("eval", "The paper's nine (deg f_r, deg f_s) cells with two-way ANOVA and Scheffe tests, beside LBS, the torque-blind predictor and pose-space correctives; recommends degrees");
   eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
   eval_cmd->add_option("--protocol", eval.protocol, "in-sample, loo or kfold=K (without --heldout)");
   eval_cmd->add_option("--format", eval.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  eval_cmd->add_option("--unit", eval.unit, "ANOVA unit: vertex (each vertex's error averaged over the examples, the paper's n) or vertex-example")
+      ->check(CLI::IsMember({"vertex", "vertex-example"}));
+  eval_cmd->add_option("--csv", eval.csv, "Write the nine cells' raw errors (fr_degree,fs_degree,example,vertex,sq_error) for `stats`");
+  eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder");
+  eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")->check(CLI::Range(1e-12, 0.5));
   eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
+  eval_cmd->add_option("--formulation", eval.fit.formulation, "As for fit: lbs-relative or paper")->check(CLI::IsMember({"lbs-relative", "paper"}));
   eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(CLI::Range(0.0, 1.0));
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
   eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
@@ -67,7 +73,11 @@ int main(int argc, char** argv) {
 
   SynthArgs synth;
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
-  synth_cmd->add_option("limb", synth.what, "arm or leg")->required()->check(CLI::IsMember({"arm", "leg"}));
+  synth_cmd->add_option("limb", synth.what, "arm or leg (or give --from RIG)")->check(CLI::IsMember({"arm", "leg"}));
+  synth_cmd->add_option("--from", synth.from, "Make examples for this skinned glTF/GLB instead of a sample limb")->check(CLI::ExistingFile);
+  synth_cmd->add_option("--joint", synth.joint, "With --from: the joint to flex, node name or index (default: a mid-chain joint)");
+  synth_cmd->add_option("--mesh", synth.mesh, "With --from: the skinned mesh node (when the rig has several)");
+  synth_cmd->add_option("--max-angle", synth.max_angle, "With --from: flexion range 0..DEG (default 90)")->check(CLI::Range(0.0, 180.0));
   synth_cmd->add_option("-o,--output", synth.output_dir, "Output folder (created)")->required();
   synth_cmd->add_option("--rings", synth.rings, "Rings along the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));
   synth_cmd->add_option("--segments", synth.segments, "Vertices around the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));
@@ -83,6 +93,38 @@ int main(int argc, char** argv) {
   stats_cmd->add_option("--format", stats.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   stats_cmd->add_option("--alpha", stats.alpha, "Significance level")->check(CLI::Range(1e-12, 0.5));
   stats_cmd->callback([&] { rc = run_stats(global, stats); });
+
+  LintArgs lint;
+  auto* lint_cmd = app.add_subcommand("lint", "Check fitted assets: GLB container, JSON, accessors, skin, TSK_torque_skinning against its schema, "
+                                              "its factor and a smoke evaluation (Khronos glTF-Validator report format; codes in docs/lint-codes.md)");
+  lint_cmd->add_option("files", lint.files, "Assets to check (.gltf or .glb)");
+  lint_cmd->add_option("--format", lint.format, "Standard output: text (one line per message) or json (the validator's report; an array for several files)")
+      ->check(CLI::IsMember({"text", "json"}));
+  lint_cmd->add_option("-o,--output", lint.output, "Also write the JSON report to this file");
+  lint_cmd->add_option("--max-issues", lint.max_issues, "Report at most N messages per file (0 = all)")->check(CLI::Range(0, 1000000000));
+  lint_cmd->add_option("--ignore", lint.ignore, "Codes to leave out, comma-separated")->delimiter(',')->allow_extra_args(false);
+  lint_cmd->add_option("--only", lint.only, "Report only these codes, comma-separated")->delimiter(',')->allow_extra_args(false);
+  lint_cmd->add_option("--override", lint.overrides, "Severity overrides CODE=error|warning|info|hint, comma-separated")->delimiter(',')->allow_extra_args(false);
+  lint_cmd->add_option("--fail-on", lint.fail_on, "Exit 1 on errors (default) or on warnings too")->check(CLI::IsMember({"error", "warning"}));
+  lint_cmd->add_flag("--list-codes", lint.list_codes, "Print every code with its severity, meaning and fix (Markdown) and exit");
+  lint_cmd->callback([&] { rc = run_lint(global, lint); });
+
+  InspectArgs inspect;
+  auto* inspect_cmd = app.add_subcommand("inspect", "What the loader sees in a glTF: meshes, skins, joints, vertices before/after welding, influences, warnings");
+  inspect_cmd->add_option("file", inspect.file, "Asset (.gltf or .glb)")->required()->check(CLI::ExistingFile);
+  inspect_cmd->add_option("--format", inspect.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  inspect_cmd->add_option("--mesh", inspect.mesh, "Only this skinned mesh node (name or index)");
+  inspect_cmd->callback([&] { rc = run_inspect(global, inspect); });
+
+  PreviewArgs preview;
+  auto* preview_cmd = app.add_subcommand("preview", "Shaded renders of a fitted asset at several torques, or an error heat map (runs torqueskin-preview; see its --help)");
+  preview_cmd->prefix_command();  // everything after `preview` goes to torqueskin-preview unparsed
+  preview_cmd->fallthrough(false);
+  preview_cmd->set_help_flag();
+  preview_cmd->callback([&] {
+    preview.args = preview_cmd->remaining();
+    rc = run_preview(global, preview);
+  });
 
   try {
     app.parse(argc, argv);

@@ -1,11 +1,11 @@
-#include "skeleton/mesh_geometry.h"
+#include <torqueskin/mesh_geometry.h>
 
 #include <tiny_gltf.h>
 
 #include <cmath>
 
 #include "io/accessor.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/skeleton.h>
 
 namespace tsk {
 

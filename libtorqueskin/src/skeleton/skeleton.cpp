@@ -1,4 +1,4 @@
-#include "skeleton/skeleton.h"
+#include <torqueskin/skeleton.h>
 
 #include <tiny_gltf.h>
 

@@ -1,0 +1,41 @@
+// The node hierarchy of a glTF asset: parents, names, stored (rest) local transforms, and world
+// transforms for any set of local transforms. glTF's rules: world = world(parent) · local, local from
+// `matrix` or from T·R·S.
+#pragma once
+#include <torqueskin/types.h>
+
+#include <string>
+#include <vector>
+
+namespace tinygltf {
+class Model;
+}
+
+namespace tsk {
+
+struct Skeleton {
+  std::vector<int> parent;            // per node, −1 for roots
+  std::vector<std::string> name;      // per node ("" when unnamed)
+  std::vector<Mat4> rest_local;       // per node: its stored transform (the rest pose)
+  std::vector<int> order;             // all nodes, parents before children
+
+  size_t size() const { return parent.size(); }
+  // Node index with this name, or −1. With `allow_index`, a decimal string is taken as a node index.
+  int find(const std::string& name_or_index, bool allow_index = true) const;
+  // Human-readable label for messages: the name, or "#<index>" when unnamed.
+  std::string label(int node) const;
+};
+
+// Builds the hierarchy; throws tsk::Error (naming `file`) on cycles or a node with two parents.
+Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file);
+
+// Local transform of a glTF node (matrix, or T·R·S).
+Mat4 node_local_matrix(const tinygltf::Model& model, int node);
+
+// world[i] = world[parent] · local[i] for every node.
+void compute_world(const Skeleton& skeleton, const std::vector<Mat4>& local, std::vector<Mat4>& world);
+
+// Rotation part of an affine 4×4 (the polar rotation of its 3×3, so scale is removed).
+Mat3 rotation_part(const Mat4& m);
+
+}  // namespace tsk
