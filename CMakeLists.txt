@@ -15,6 +15,7 @@ option(TSK_BUILD_BENCH "Build the Google Benchmark suites" ON)
 include(cmake/Dependencies.cmake)
 
 add_compile_options(-Wall -Wextra)
+include(cmake/Fuzzing.cmake)  # TSK_BUILD_FUZZERS (OFF): before the targets, whose flags it sets
 include(GNUInstallDirs)
 # Install destinations (the package config below points at the last two).
 set(TSK_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/torqueskin)

@@ -12,7 +12,7 @@
 
 #include "fit/polar.h"
 #include "gpu_evaluator.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 
 namespace {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "backend.h"
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 
 namespace tsk {
 

@@ -19,7 +19,7 @@
 #include "fit/example_set.h"
 #include "fit/polar.h"
 #include "fit/pose_features.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 
 #ifdef TSK_HAVE_GPU
 #include "gpu_evaluator.h"

@@ -21,7 +21,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 
 #ifdef TSK_HAVE_GPU
 #define GL_GLEXT_PROTOTYPES 1

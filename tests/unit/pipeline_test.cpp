@@ -13,7 +13,7 @@
 #include "fit/example_set.h"
 #include "fit/poisson.h"
 #include "io/asset_document.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 #include "synth/limb_samples.h"
 
 namespace fs = std::filesystem;

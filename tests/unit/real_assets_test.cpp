@@ -14,8 +14,8 @@
 #include "io/gltf_load.h"
 #include "mesh/weld.h"
 #include "skeleton/asset_inspection.h"
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 #include "util/gltf_builder.h"
 
 namespace fs = std::filesystem;

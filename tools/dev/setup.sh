@@ -10,6 +10,7 @@ PACKAGES=(
   libgtest-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libtbb-dev libstb-dev
   glslc glslang-tools spirv-tools mesa-vulkan-drivers libvulkan-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
+  libembree-dev libopenimageio-dev openimageio-tools
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

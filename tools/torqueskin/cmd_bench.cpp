@@ -11,7 +11,7 @@
 #include "commands.h"
 #include "fit/polar.h"
 #include "log.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 
 namespace tsk::cli {
 

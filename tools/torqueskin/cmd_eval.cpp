@@ -1,5 +1,6 @@
-// `torqueskin eval MANIFEST [--heldout H] [--protocol ...]`: what the torque model buys over the
-// alternatives, measured on examples kept out of the fit (or in-sample, the paper's protocol).
+// `torqueskin eval MANIFEST [--protocol in-sample|loo|kfold=K] [--heldout H] [--unit ...] [--csv F]
+// [--format text|json] [--report DIR]`: the paper's experiment — nine (deg f_r, deg f_s) cells, two-way
+// ANOVA with Scheffé tests — beside the baselines on the same examples, and a choice of degrees.
 #include <torqueskin/fit.h>
 
 #include <cmath>
@@ -7,82 +8,134 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "eval/method_comparison.h"
+#include "eval/degree_csv.h"
+#include "eval_summary.h"
 #include "fit/example_set.h"
 #include "log.h"
 
 namespace tsk::cli {
+
+namespace {
+
+double gltf_mean(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map) {
+  const std::vector<double> v = gltf_vertex_errors(squared, weld_map, true);
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+}
+
+std::string json_output(const EvalSummary& s, const DegreeStudy& study, const std::string& csv) {
+  nlohmann::ordered_json j;
+  j["manifest"] = s.manifest;
+  j["protocol"] = s.protocol;
+  j["unit"] = s.unit;
+  j["examples_measured"] = s.measured;
+  j["folds"] = study.folds;
+  nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
+  for (const auto& k : study.skipped) skipped.push_back({{"fold", k.fold}, {"reason", k.reason}});
+  j["skipped_folds"] = skipped;
+  j["length"] = s.length;
+  j["anova"] = nlohmann::ordered_json::parse(json_report(s.anova));
+  j["methods"] = nlohmann::ordered_json::array();
+  for (const auto& m : s.methods) {
+    nlohmann::ordered_json row{{"method", m.method}};
+    if (m.fr) row["fr_degree"] = m.fr, row["fs_degree"] = m.fs;
+    row["mse"] = m.mse;
+    row["ratio_to_lbs"] = m.mse / s.lbs_mse();
+    row["rms_over_length"] = std::sqrt(m.mse) / s.length;
+    j["methods"].push_back(row);
+  }
+  const DegreeRecommendation& r = s.recommendation;
+  nlohmann::ordered_json p = nlohmann::ordered_json::array();
+  for (int c = 0; c < 9; ++c) p.push_back({{"fr_degree", c / 3 + 1}, {"fs_degree", c % 3 + 1}, {"p_vs_best", r.p_vs_best[c]}});
+  j["recommendation"] = {{"fr_degree", r.fr}, {"fs_degree", r.fs}, {"best_fr_degree", r.best_fr}, {"best_fs_degree", r.best_fs},
+                         {"alpha", r.alpha}, {"rule", recommendation_rule(r.alpha)}, {"scheffe", p}};
+  if (!csv.empty()) j["csv"] = csv;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
 
 int run_eval(const GlobalArgs& global, const EvalArgs& args) {
   try {
     const ExampleSet set = load_example_set(args.manifest);
     for (const auto& w : set.warnings) warn(w);
     FitOptions opt;
-    opt.fr_degree = std::stoi(args.fit.fr_degree);
-    opt.fs_degree = std::stoi(args.fit.fs_degree);
+    opt.formulation = args.fit.formulation == "paper" ? Formulation::Paper : Formulation::LbsRelative;
+    opt.fr_degree = args.fit.fr_degree == "auto" ? 2 : std::stoi(args.fit.fr_degree);
+    opt.fs_degree = args.fit.fs_degree == "auto" ? 2 : std::stoi(args.fit.fs_degree);
     opt.anchor_threshold = args.fit.anchor_threshold;
     opt.ridge = args.fit.ridge;
     opt.threads = args.fit.threads;
-    std::vector<size_t> all(set.examples.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = i;
 
-    std::vector<MethodErrors> methods;
-    std::string protocol;
+    StudyProtocol protocol = StudyProtocol::InSample;
+    size_t folds = 0;
+    ExampleSet held;
+    std::string protocol_text = "in-sample";
     if (!args.heldout.empty()) {
-      const ExampleSet held = load_example_set(args.heldout, false);
-      std::vector<size_t> test(held.examples.size());
-      for (size_t i = 0; i < test.size(); ++i) test[i] = i;
-      methods = compare_methods(set, all, held, test, opt);
-      protocol = "held-out (" + std::to_string(test.size()) + " examples from " + args.heldout + ")";
-    } else if (args.protocol == "in-sample") {
-      methods = compare_methods(set, all, set, all, opt);
-      protocol = "in-sample";
-    } else {
-      // k-fold over the examples that are not at the torque extremes' only support: fold f holds out
-      // every K-th example; a fold that would remove all min- or max-torque examples is skipped.
-      size_t k = set.examples.size();
-      if (args.protocol.rfind("kfold=", 0) == 0) k = std::stoul(args.protocol.substr(6));
-      else if (args.protocol != "loo") return report_error("--protocol must be in-sample, loo or kfold=K", 2);
-      if (k < 2) return report_error("--protocol kfold=K needs K >= 2", 2);
-      size_t skipped = 0;
-      for (size_t f = 0; f < k; ++f) {
-        std::vector<size_t> train, test;
-        for (size_t i : all) (i % k == f ? test : train).push_back(i);
-        if (test.empty()) continue;
-        std::vector<MethodErrors> fold;
-        try {
-          fold = compare_methods(set, train, set, test, opt);
-        } catch (const Error&) {
-          ++skipped;  // this fold leaves no example at one of the torque extremes
-          continue;
-        }
-        if (methods.empty()) methods = fold;
-        else
-          for (size_t m = 0; m < fold.size(); ++m)
-            methods[m].squared.insert(methods[m].squared.end(), fold[m].squared.begin(), fold[m].squared.end());
+      held = load_example_set(args.heldout, false);
+      for (const auto& w : held.warnings) warn(w);
+      protocol = StudyProtocol::HeldOut;
+      protocol_text = "held-out (" + std::to_string(held.examples.size()) + " examples of " + args.heldout + ")";
+    } else if (args.protocol == "loo") {
+      protocol = StudyProtocol::Folds;
+      folds = set.examples.size();
+      protocol_text = "leave-one-out";
+    } else if (args.protocol.rfind("kfold=", 0) == 0) {
+      protocol = StudyProtocol::Folds;
+      try {
+        folds = std::stoul(args.protocol.substr(6));
+      } catch (const std::exception&) {
+        return report_error("--protocol kfold=K needs a whole number K (got '" + args.protocol + "')", 2);
       }
-      if (methods.empty()) return report_error(args.manifest + ": no fold could be fitted (every fold removes all examples at a torque extreme)");
-      protocol = args.protocol + (skipped ? " (" + std::to_string(skipped) + " folds skipped: they held out every example at a torque extreme)" : "");
+      protocol_text = args.protocol;
+    } else if (args.protocol != "in-sample") {
+      return report_error("--protocol must be in-sample, loo or kfold=K (got '" + args.protocol + "')", 2);
     }
-    const double length = set.limb_length();
-    const double lbs = methods.back().mean();
+
+    const DegreeStudy study = run_degree_study(set, protocol == StudyProtocol::HeldOut ? &held : nullptr, protocol, folds, opt);
+    const ExampleSet& measured_set = protocol == StudyProtocol::HeldOut ? held : set;
+    if (!study.skipped.empty()) {
+      protocol_text += " (" + std::to_string(study.skipped.size()) + " of " + std::to_string(study.folds) + " folds skipped:";
+      for (const auto& k : study.skipped) protocol_text += " fold " + std::to_string(k.fold) + ": " + k.reason + ";";
+      protocol_text.back() = ')';
+      for (const auto& k : study.skipped) warn("fold " + std::to_string(k.fold) + " skipped: " + k.reason);
+    }
+    const std::vector<uint32_t>& weld = set.weld.weld_map;
+    const bool per_vertex = args.unit == "vertex";
+
+    EvalSummary s;
+    s.manifest = args.manifest;
+    s.protocol = protocol_text;
+    s.unit = args.unit;
+    s.measured = study.example.size();
+    s.length = set.limb_length();
+    s.anova = analyse_two_way(args.manifest, "sq_error", degree_grid(study, weld, per_vertex), args.alpha);
+    s.recommendation = recommend_degrees(s.anova.grid, s.anova.anova, args.alpha);
+    for (const DegreeCell& c : study.cells)
+      s.methods.push_back({"f_r deg " + std::to_string(c.fr) + ", f_s deg " + std::to_string(c.fs), c.fr, c.fs, gltf_mean(c.squared, weld)});
+    for (const MethodErrors& m : study.baselines) s.methods.push_back({m.method, 0, 0, gltf_mean(m.squared, weld)});
+
+    if (!args.csv.empty()) write_degree_csv(args.csv, study, weld);
+    if (!args.report_dir.empty()) {
+      std::string cmd = "torqueskin eval " + args.manifest;
+      if (!args.heldout.empty()) cmd += " --heldout " + args.heldout;
+      else cmd += " --protocol " + args.protocol;
+      cmd += " --unit " + args.unit + " --report " + args.report_dir;
+      for (const auto& w : write_eval_report(args.report_dir, s, study, set, measured_set, cmd)) warn(w);
+    }
+
+    std::string out;
     if (args.format == "json") {
-      nlohmann::ordered_json j;
-      j["manifest"] = args.manifest;
-      j["protocol"] = protocol;
-      j["length"] = length;
-      j["methods"] = nlohmann::ordered_json::array();
-      for (const auto& m : methods)
-        j["methods"].push_back({{"method", m.method}, {"mse", m.mean()}, {"ratio_to_lbs", m.mean() / lbs}, {"rms_over_length", std::sqrt(m.mean()) / length}});
-      std::printf("%s\n", j.dump(2).c_str());
+      out = json_output(s, study, args.csv);
     } else {
-      std::printf("%s, protocol %s; length scale (rest bounding-box diagonal) %.4f\n", args.manifest.c_str(), protocol.c_str(), length);
-      std::printf("%-24s %14s %10s %12s\n", "method", "MSE", "MSE/LBS", "RMS/length");
-      for (const auto& m : methods)
-        std::printf("%-24s %14.6e %10.4f %11.4f%%\n", m.method.c_str(), m.mean(), m.mean() / lbs, 100.0 * std::sqrt(m.mean()) / length);
+      out = args.manifest + ": protocol " + protocol_text + "; " + std::to_string(s.measured) + " examples measured; unit " + args.unit +
+            (per_vertex ? " (each glTF vertex's squared error averaged over the measured examples)" : " (every glTF vertex of every measured example)") +
+            "\n\n" + text_report(s.anova) + "\n" + method_table_text(s) + "\n" + recommendation_text(s);
     }
-    (void)global;
-    return 0;
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    if (global.verbose && !args.csv.empty()) log_line(global, "wrote " + args.csv);
+    return std::fflush(stdout) == 0 ? 0 : 2;
   } catch (const Error& e) {
     return report_error(e.what());
   }

@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "eval/blend_degrees.h"
+#include "eval/degree_choice.h"
 #include "extension/tsk_extension.h"
 #include "fit/example_set.h"
 #include "io/asset_document.h"
@@ -37,8 +39,10 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
 
     FitOptions opt;
     opt.formulation = args.formulation == "paper" ? Formulation::Paper : Formulation::LbsRelative;
-    opt.fr_degree = std::stoi(args.fr_degree);
-    opt.fs_degree = std::stoi(args.fs_degree);
+    // "auto": fit once at degree 2, then pick the degrees by eval's rule (in-sample) without refitting.
+    const bool auto_fr = args.fr_degree == "auto", auto_fs = args.fs_degree == "auto";
+    opt.fr_degree = auto_fr ? 2 : std::stoi(args.fr_degree);
+    opt.fs_degree = auto_fs ? 2 : std::stoi(args.fs_degree);
     opt.anchor_threshold = args.anchor_threshold;
     opt.ridge = args.ridge;
     opt.threads = args.threads;
@@ -49,8 +53,14 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
     FitReport report;
-    const TorqueModel model = fit_model(set, opt, &report);
+    TorqueModel model = fit_model(set, opt, &report);
     if (show_progress) std::fprintf(stderr, "\n");
+    if (auto_fr || auto_fs) {
+      const DegreeRecommendation r = choose_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);
+      model = with_blend_degrees(model, report, r.fr, r.fs);
+      log_line(global, "auto degrees (eval's rule, in-sample, alpha 0.05): f_r " + std::to_string(r.fr) + ", f_s " + std::to_string(r.fs) +
+                           " (best cell: f_r " + std::to_string(r.best_fr) + ", f_s " + std::to_string(r.best_fs) + ")");
+    }
 
     const auto tw = std::chrono::steady_clock::now();
     AssetDocument doc = load_asset_document(set.manifest.rig);

@@ -6,7 +6,7 @@
 #include "commands.h"
 #include "io/posed_mesh_writer.h"
 #include "log.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 #ifdef TSK_HAVE_GPU
 #include "gpu_evaluator.h"
 #endif

@@ -44,6 +44,10 @@ struct SynthArgs {
   int segments = 0;
   int angles = 0;    // 0 = default
   int torques = 0;   // per angle, including min and max; 0 = default
+  std::string from;  // --from RIG: examples for this rig instead of a sample limb
+  std::string joint; // --joint NAME|NODE_INDEX (with --from; empty = choose one)
+  std::string mesh;  // --mesh NAME (with --from; the skinned mesh node)
+  double max_angle = 0;  // --max-angle DEG (with --from; 0 = 90)
 };
 
 struct StatsArgs {
@@ -59,14 +63,46 @@ struct EvalArgs {
   std::string heldout;               // a second manifest of examples kept out of the fit
   std::string protocol = "in-sample";  // in-sample | loo | kfold=K (ignored with --heldout)
   std::string format = "text";
+  std::string unit = "vertex";       // vertex (errors averaged over the examples) | vertex-example
+  std::string csv;                   // raw errors of the nine cells, for `stats`
+  std::string report_dir;            // Markdown report with tables, heat maps and the blend plot
+  double alpha = 0.05;
   FitArgs fit;                       // the torque model's options (degrees, formulation, ridge, ...)
 };
 
+// `torqueskin preview ...` runs the separate torqueskin-preview executable (it links Embree and
+// OpenImageIO, which would slow every other command's start): `args` are passed through.
+struct PreviewArgs {
+  std::vector<std::string> args;
+};
+
+// `torqueskin lint FILE...`: exit 0 when no file has a problem at the --fail-on level, 1 when one has,
+// 2 when a file cannot be read or an argument is wrong (see docs/lint-codes.md).
+struct LintArgs {
+  std::vector<std::string> files;
+  std::string format = "text";      // of stdout: "text" (one line per message) or "json" (the validator's report)
+  std::string output;               // also write the JSON report here
+  int max_issues = 0;               // per file; 0 = no limit
+  std::vector<std::string> ignore, only, overrides;  // codes; overrides as CODE=SEVERITY
+  std::string fail_on = "error";    // or "warning"
+  bool list_codes = false;          // print the code table (Markdown) and exit
+};
+
+// `torqueskin inspect FILE`: what the loader sees (meshes, skins, joints, welding, influences, warnings).
+struct InspectArgs {
+  std::string file;
+  std::string format = "text";  // or "json"
+  std::string mesh;             // only this skinned mesh node
+};
+
+int run_inspect(const GlobalArgs&, const InspectArgs&);
 int run_fit(const GlobalArgs&, const FitArgs&);
 int run_eval(const GlobalArgs&, const EvalArgs&);
 int run_pose(const GlobalArgs&, const PoseArgs&);
 int run_bench(const GlobalArgs&, const BenchArgs&);
 int run_synth(const GlobalArgs&, const SynthArgs&);
 int run_stats(const GlobalArgs&, const StatsArgs&);
+int run_preview(const GlobalArgs&, const PreviewArgs&);
+int run_lint(const GlobalArgs&, const LintArgs&);
 
 }  // namespace tsk::cli

@@ -25,7 +25,6 @@ using stats::Effect;
 using stats::PairwiseComparison;
 using stats::Summary;
 
-
 // The paper's (APA) style: three decimals, no leading zero before the point ("F=.546, p=.000").
 std::string apa(double x) {
   std::string s = format("%.3f", x);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "fit/example_set.h"
 #include "stats/scheffe.h"
 
 namespace tsk {
@@ -61,6 +62,15 @@ DegreeRecommendation recommend_degrees(const stats::CellGrid& grid, const stats:
   r.fr = chosen / 3 + 1;
   r.fs = chosen % 3 + 1;
   return r;
+}
+
+DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted, const FitReport& report, double alpha,
+                                              int fixed_fr, int fixed_fs, int threads) {
+  DegreeStudy study;
+  for (size_t i = 0; i < set.examples.size(); ++i) study.example.push_back(i);
+  study.cells = measure_degree_cells(fitted, report, set, set, study.example, threads);
+  const stats::CellGrid grid = degree_grid(study, set.weld.weld_map, true);
+  return recommend_degrees(grid, stats::two_way_anova(grid), alpha, fixed_fr, fixed_fs);
 }
 
 std::string recommendation_rule(double alpha) {

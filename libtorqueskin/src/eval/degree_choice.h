@@ -34,6 +34,11 @@ struct DegreeRecommendation {
 DegreeRecommendation recommend_degrees(const stats::CellGrid& grid, const stats::AnovaTable& anova, double alpha, int fixed_fr = 0,
                                        int fixed_fs = 0);
 
+// `fit --fr-degree auto`: the rule (unit vertex) on the in-sample errors of a fit on every example
+// of `set`, reusing its predictors, exactly as `eval --protocol in-sample` decides.
+DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted, const FitReport& report, double alpha,
+                                              int fixed_fr, int fixed_fs, int threads);
+
 // One sentence stating the rule with its alpha, for reports.
 std::string recommendation_rule(double alpha);
 

@@ -68,13 +68,8 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
     opt.torque_blind = false;
     FitReport report;
     const TorqueModel fitted = fit_model(set, opt, &report);
-    // The nine cells share the fit; each evaluation is independent (one evaluator per cell).
-    std::vector<std::vector<std::vector<double>>> rows(9);
-    parallel_for(9, resolve_threads(options.threads), [&](size_t c) {
-      const TorqueModel m = with_blend_degrees(fitted, report, study.cells[c].fr, study.cells[c].fs);
-      rows[c] = model_squared_errors(m, set, test_set, test);
-    });
-    for (size_t c = 0; c < 9; ++c) append(study.cells[c].squared, std::move(rows[c]));
+    std::vector<DegreeCell> cells = measure_degree_cells(fitted, report, set, test_set, test, options.threads);
+    for (size_t c = 0; c < 9; ++c) append(study.cells[c].squared, std::move(cells[c].squared));
     if (with_baselines) {
       std::vector<MethodErrors> b = baseline_errors(set, train, test_set, test, options);
       if (study.baselines.empty()) {
@@ -98,6 +93,19 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
     throw Error(why + "; use fewer folds or the in-sample protocol");
   }
   return study;
+}
+
+std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const FitReport& report, const ExampleSet& fit_set,
+                                             const ExampleSet& test_set, const std::vector<size_t>& test, int threads) {
+  std::vector<DegreeCell> cells;
+  for (int fr = 1; fr <= 3; ++fr)
+    for (int fs = 1; fs <= 3; ++fs) cells.push_back({fr, fs, {}});
+  // The nine cells share the fit; each evaluation is independent (one evaluator per cell).
+  parallel_for(9, resolve_threads(threads), [&](size_t c) {
+    const TorqueModel m = with_blend_degrees(fitted, report, cells[c].fr, cells[c].fs);
+    cells[c].squared = model_squared_errors(m, fit_set, test_set, test);
+  });
+  return cells;
 }
 
 std::vector<double> gltf_vertex_errors(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map,

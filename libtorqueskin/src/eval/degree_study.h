@@ -55,6 +55,10 @@ struct DegreeStudy {
 DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, StudyProtocol protocol, size_t folds,
                              const FitOptions& options, bool with_baselines = true);
 
+// The nine cells of one fit (f_r-major), measured on `test` of `test_set` (rows in `test` order).
+std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const FitReport& report, const ExampleSet& fit_set,
+                                             const ExampleSet& test_set, const std::vector<size_t>& test, int threads);
+
 // The rows of one method (a cell or a baseline) expanded to glTF vertices through the weld map, in
 // the order the CSV lists them: row-major (row, glTF vertex). `per_vertex` averages each glTF
 // vertex over the rows instead (the paper's n per cell = the vertex count).

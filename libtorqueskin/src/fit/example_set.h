@@ -9,8 +9,8 @@
 
 #include "io/manifest.h"
 #include "mesh/weld.h"
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 
 namespace tinygltf {
 class Model;

@@ -5,7 +5,7 @@
 
 
 #include "io/asset_document.h"
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 #include "util/gltf_builder.h"
 
 namespace tsk {

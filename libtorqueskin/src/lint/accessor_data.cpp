@@ -228,6 +228,8 @@ void GltfData::load_views(const json& doc) {
     view.offset = static_cast<uint64_t>(offset);
     view.length = static_cast<uint64_t>(length);
     view.stride = static_cast<uint64_t>(stride);
+    view.has_stride = v.contains("byteStride");
+    view.has_target = v.contains("target");
     if (buf.byte_length && (view.offset > buf.byte_length || view.length > buf.byte_length - view.offset)) {
       report_.add("BUFFER_VIEW_TOO_LONG", ptr, "BufferView does not fit buffer (" + std::to_string(buffer) + ") byteLength (" + std::to_string(buf.byte_length) + ").");
       continue;
@@ -287,6 +289,8 @@ void GltfData::load_accessors(const json& doc) {
     if (view >= 0) {
       a.has_view = true;
       const View& v = views_[static_cast<size_t>(view)];
+      a.view_has_stride = v.has_stride;
+      a.view_has_target = v.has_target;
       if (static_cast<uint64_t>(offset) % a.component_size != 0)
         report_.add("ACCESSOR_OFFSET_ALIGNMENT", pointer_join(ptr, "byteOffset"), "Offset " + std::to_string(offset) + " is not a multiple of componentType length " + std::to_string(a.component_size) + ".");
       else if ((v.offset + static_cast<uint64_t>(offset)) % a.component_size != 0)

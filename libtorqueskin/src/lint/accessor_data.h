@@ -26,6 +26,7 @@ struct AccessorDesc {
   bool normalized = false;
   bool sparse = false;
   bool has_view = false;
+  bool view_has_stride = false, view_has_target = false;  // the bufferView declares byteStride / target
   // Layout of the dense data (when has_view).
   std::string_view bytes;    // from the accessor's first byte to the end of its bufferView
   size_t stride = 0, component_size = 0;
@@ -62,6 +63,7 @@ class GltfData {
   struct View {
     bool ok = false;
     uint64_t offset = 0, length = 0, stride = 0;
+    bool has_stride = false, has_target = false;
     std::string_view data;  // empty unless the whole view is present
   };
   void load_buffers(const json& doc, const Container& c, const std::string& base_dir, bool allow_external);

@@ -5,15 +5,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 namespace tsk::lint {
 
 namespace {
 
-// The validator's threshold for a sum of weights: one 8-bit quantisation step per two influences
-// beyond the first two (validate_accessors.dart).
-constexpr double kUnitSumThresholdStep = 0.0039216;
+// The threshold of the validator this project checks against (npm gltf-validator 2.0.0-dev.3.10):
+// the float32 sum of a vertex's distinct non-zero weights may differ from 1 by 2e-7 per weight.
+constexpr double kUnitSumThresholdPerWeight = 2e-7;
 // |q| − 1 beyond this is NODE_ROTATION_NON_UNIT (the validator's vec4 unit threshold is looser).
 constexpr double kUnitQuaternionTolerance = 1e-5;
 
@@ -183,7 +184,11 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
       bool counts_equal = true;
       for (const auto& [name, a] : acc) {
         const AccessorDesc& d = *data.accessor(a);
-        if (!d.components) continue;  // invalid accessor: reported there
+        if (!d.components) {  // its own problems are reported on it; its use here is wrong as well
+          if (name == "POSITION" || name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0)
+            report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name), "Accessor " + std::to_string(a) + " is invalid (see /accessors/" + std::to_string(a) + ").");
+          continue;
+        }
         if (count < 0) count = static_cast<int64_t>(d.count);
         else if (count != static_cast<int64_t>(d.count)) counts_equal = false;
         bool ok = true;
@@ -229,7 +234,7 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
       if (props.index(prim, pptr, "indices", false, data.accessor_count(), ind)) {
         const AccessorDesc& d = *data.accessor(ind);
         const std::string ip = pointer_join(pptr, "indices");
-        if (d.components && (d.type != "SCALAR" || d.normalized || (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt))) {
+        if (!d.components || d.type != "SCALAR" || d.normalized || (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt)) {
           report.add("MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", ip, "Invalid indices accessor format '" + format_name(d) + "'. Must be one of ('{UNSIGNED_BYTE, SCALAR}', '{UNSIGNED_SHORT, SCALAR}', '{UNSIGNED_INT, SCALAR}').");
         } else if (d.components) {
           const int64_t n = static_cast<int64_t>(d.count);
@@ -327,7 +332,7 @@ void check_skins(const json& doc, const GltfData& data, const Props& props, Core
     if (props.index(skin, sptr, "inverseBindMatrices", false, data.accessor_count(), ibm)) {
       const AccessorDesc& d = *data.accessor(ibm);
       const std::string ip = pointer_join(sptr, "inverseBindMatrices");
-      if (d.components && (d.type != "MAT4" || d.component_type != kFloat || d.normalized)) {
+      if (!d.components || d.type != "MAT4" || d.component_type != kFloat || d.normalized) {
         report.add("SKIN_IBM_INVALID_FORMAT", ip, "Invalid IBM accessor format '" + format_name(d) + "'. Must be one of ('{FLOAT, MAT4}').");
         ok = false;
       } else if (d.components && joints && d.count != joints->size()) {
@@ -441,10 +446,12 @@ void check_influences(const json& doc, const GltfData& data, const Props& props,
                          "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) + ") is used with zero weight but has non-zero value (" + std::to_string(j) + ").");
             }
           }
-        const double threshold = kUnitSumThresholdStep * static_cast<double>(((used.size() + 1) >> 1) - (used.empty() ? 0 : 1));
-        if (used.empty() || std::abs(static_cast<double>(sum) - 1.0) > threshold)
+        if (std::abs(static_cast<double>(sum) - 1.0) > kUnitSumThresholdPerWeight * static_cast<double>(used.size())) {
+          char buf[32];
+          std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(sum));
           report.add("ACCESSOR_WEIGHTS_NON_NORMALIZED", pointer_join(aptr, "WEIGHTS_0"),
-                     "Weights accessor elements (at indices " + std::to_string(4 * v) + ".." + std::to_string(4 * v + 3) + ") have non-normalized sum: " + std::to_string(sum) + ".");
+                     "Weights accessor elements (at indices " + std::to_string(4 * v) + ".." + std::to_string(4 * v + 3) + ") have non-normalized sum: " + buf + ".");
+        }
       }
     }
   }

@@ -13,9 +13,9 @@ constexpr const char* kName = "TSK_torque_skinning";
 constexpr uint64_t kAny = UINT64_MAX;  // count not derivable (its source is broken: reported there)
 // |q| − 1 of a float32 rest rotation (the reader's tolerance).
 constexpr double kUnitQuaternionTolerance = 1e-5;
-// glTF vertices welded together lie within 1e-6 × the bounding-box diagonal (mesh/weld.h); a tenfold
-// margin tells a real edit from rounding.
-constexpr double kWeldTolerance = 1e-5;
+// glTF vertices welded together lie within 1e-6 × the bounding-box diagonal (mesh/weld.h, spec V6);
+// the small margin covers the rounding of the diagonal itself.
+constexpr double kWeldTolerance = 1e-6 * (1.0 + 1e-6);
 
 const char* ct_name(int ct) {
   switch (ct) {
@@ -49,13 +49,19 @@ class AccessorProps {
     if (!props_.index(obj, ptr, key, true, data_.accessor_count(), index)) return false;
     const std::string p = pointer_join(ptr, key);
     const AccessorDesc& a = *data_.accessor(index);
-    if (!a.components || !a.component_type) return false;  // the accessor itself is invalid: reported there
+    if (!a.components || !a.component_type) {
+      report_.add("TSK_ACCESSOR_INVALID_FORMAT", p, "Accessor " + std::to_string(index) + " is invalid (see /accessors/" + std::to_string(index) + "); the layout requires " + ct_name(ct) + " " + type + ".");
+      return false;
+    }
     if (a.component_type != ct || a.type != type || a.normalized || a.sparse) {
       report_.add("TSK_ACCESSOR_INVALID_FORMAT", p,
                   "Accessor " + std::to_string(index) + " is " + (a.normalized ? "normalized " : "") + (a.sparse ? "sparse " : "") + ct_name(a.component_type) + " " + a.type +
                       "; the layout requires " + ct_name(ct) + " " + type + ", neither normalized nor sparse.");
       return false;
     }
+    if (a.view_has_stride || a.view_has_target)
+      report_.add("TSK_ACCESSOR_INVALID_FORMAT", p,
+                  "Accessor " + std::to_string(index) + "'s bufferView has " + (a.view_has_stride ? "byteStride" : "target") + "; the extension's data is tightly packed non-vertex data (neither byteStride nor target).");
     if (expected != kAny && a.count != expected) {
       report_.add("TSK_ACCESSOR_COUNT_MISMATCH", p,
                   "Accessor " + std::to_string(index) + " has count " + std::to_string(a.count) + "; expected " + std::to_string(expected) + " (" + why + ").");
@@ -85,6 +91,7 @@ class AccessorProps {
 };
 
 bool contains(const std::vector<int64_t>& v, int64_t x) { return std::find(v.begin(), v.end(), x) != v.end(); }
+bool contains_int(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 // A strictly ascending list of values below `limit`; reports the first offender.
 bool ascending_below(const std::vector<uint32_t>& v, uint64_t limit, const std::string& ptr, const std::string& what, Collector& report) {
@@ -345,13 +352,14 @@ void check_predictors(Context& c, const json& e, const std::string& ptr, int64_t
   unknown_properties(*pred, pp, {"featureCount", "restFrameInverses", "min", "max", "frames"}, c.report);
   const uint64_t A = out.poisson_ok || !m.active_triangles.empty() ? m.active_triangles.size() : kAny;
   int64_t F = 0;
-  bool ok = c.props.integer(*pred, pp, "featureCount", true, F, 4, 3 * static_cast<int64_t>(c.facts.node_count) + 1);
-  if (ok && joints >= 0 && F != 3 * joints + 1) {
+  constexpr int64_t terms = TorqueModel::kTermsPerJoint;
+  bool ok = c.props.integer(*pred, pp, "featureCount", true, F, terms + 1, terms * static_cast<int64_t>(c.facts.node_count) + 1);
+  if (ok && joints >= 0 && F != terms * joints + 1) {
     c.report.add("TSK_FEATURE_COUNT_MISMATCH", pointer_join(pp, "featureCount"),
-                 "featureCount is " + std::to_string(F) + "; with " + std::to_string(joints) + " feature joints it must be 3 x " + std::to_string(joints) + " + 1 = " + std::to_string(3 * joints + 1) + ".");
+                 "featureCount is " + std::to_string(F) + "; with " + std::to_string(joints) + " feature joints it must be 9 x " + std::to_string(joints) + " + 1 = " + std::to_string(terms * joints + 1) + ".");
     ok = false;
   }
-  const int64_t f_used = joints >= 0 ? 3 * joints + 1 : F;
+  const int64_t f_used = joints >= 0 ? terms * joints + 1 : F;
   const uint64_t per = f_used > 0 && A != kAny ? 9 * static_cast<uint64_t>(f_used) * A : kAny;
   const bool rf_ok = c.acc.floats(*pred, pp, "restFrameInverses", "MAT3", A, "the count of poisson/activeTriangles", m.rest_frame_inverse);
   const bool mn_ok = c.acc.floats(*pred, pp, "min", "SCALAR", per, "9 x featureCount x #activeTriangles", m.predictor_min);
@@ -376,6 +384,9 @@ void check_predictors(Context& c, const json& e, const std::string& ptr, int64_t
         nodes_ok = false;
       } else if (v < -1 || v >= static_cast<int64_t>(c.facts.node_count)) {
         c.report.add(v < -1 ? "VALUE_NOT_IN_RANGE" : "UNRESOLVED_REFERENCE", p, (v < -1 ? "Value " : "Unresolved reference: ") + std::to_string(v) + " (a node index, or -1 for the identity frame).");
+        nodes_ok = false;
+      } else if (contains_int(m.frame_nodes, static_cast<int>(v))) {
+        c.report.add("DUPLICATE_ELEMENTS", p, "Duplicate element: frame node " + std::to_string(v) + ".");
         nodes_ok = false;
       } else {
         m.frame_nodes.push_back(static_cast<int>(v));
@@ -457,10 +468,16 @@ void check_one(Context& c, int64_t node, ExtensionFinding& out) {
   int64_t joints = -1;
   if (const json* features = c.props.object(e, ptr, "features", true)) {
     const std::string fp = pointer_join(ptr, "features");
-    unknown_properties(*features, fp, {"joints", "restRotations"}, c.report);
+    unknown_properties(*features, fp, {"terms", "joints", "restRotations"}, c.report);
+    std::string terms;
+    bool terms_ok = c.props.string(*features, fp, "terms", true, terms);
+    if (terms_ok && terms != "quadratic") {
+      c.report.add("TSK_FEATURE_TERMS_UNSUPPORTED", pointer_join(fp, "terms"), "features.terms is \"" + terms + "\"; layout version 1 defines only \"quadratic\".");
+      terms_ok = false;
+    }
     const json* js = c.props.array(*features, fp, "joints", true);
     const json* rots = c.props.array(*features, fp, "restRotations", true);
-    bool ok = js && rots;
+    bool ok = js && rots && terms_ok;
     if (js && js->empty()) {
       c.report.add("EMPTY_ENTITY", pointer_join(fp, "joints"), "Entity cannot be empty: a model has at least one feature joint.");
       ok = false;

@@ -197,15 +197,18 @@ bool Props::as_number(const json& v, const std::string& ptr, double& value) cons
   return std::isfinite(value);
 }
 
+// The getters below leave `value` untouched unless they succeed: a caller never sees an unchecked index.
 bool Props::integer(const json& obj, const std::string& ptr, const char* key, bool required, int64_t& value, int64_t min, int64_t max) const {
   const json* v = get(obj, ptr, key, required);
   if (!v) return false;
   const std::string p = pointer_join(ptr, key);
-  if (!as_integer(*v, p, value)) return false;
-  if (value < min || value > max) {
-    report_.add("VALUE_NOT_IN_RANGE", p, "Value " + std::to_string(value) + " is out of range.");
+  int64_t x;
+  if (!as_integer(*v, p, x)) return false;
+  if (x < min || x > max) {
+    report_.add("VALUE_NOT_IN_RANGE", p, "Value " + std::to_string(x) + " is out of range.");
     return false;
   }
+  value = x;
   return true;
 }
 
@@ -213,11 +216,13 @@ bool Props::index(const json& obj, const std::string& ptr, const char* key, bool
   const json* v = get(obj, ptr, key, required);
   if (!v) return false;
   const std::string p = pointer_join(ptr, key);
-  if (!as_integer(*v, p, value)) return false;
-  if (value < 0 || static_cast<uint64_t>(value) >= count) {
-    report_.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(value) + " (there are " + std::to_string(count) + ").");
+  int64_t x;
+  if (!as_integer(*v, p, x)) return false;
+  if (x < 0 || static_cast<uint64_t>(x) >= count) {
+    report_.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(x) + " (there are " + std::to_string(count) + ").");
     return false;
   }
+  value = x;
   return true;
 }
 

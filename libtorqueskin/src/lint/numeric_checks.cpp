@@ -26,7 +26,7 @@ void check_areas(const TorqueModel& m, const std::string& pp, Collector& report)
   if (bad)
     report.add("TSK_AREA_MISMATCH", pointer_join(pp, "areas"),
                "Element " + std::to_string(first) + " is " + std::to_string(first_stored) + " but the rest triangle's area is " + std::to_string(first_rest) + " (" +
-                   std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " differ by more than 1e-4 relative).");
+                   std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " differ by more than 1e-5 relative).");
 }
 
 void check_frames(const TorqueModel& m, const std::string& pp, Collector& report) {

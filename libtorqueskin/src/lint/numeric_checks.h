@@ -10,7 +10,7 @@
 
 namespace tsk::lint {
 
-inline constexpr double kAreaTolerance = 1e-4;     // relative
+inline constexpr double kAreaTolerance = 1e-5;     // relative (spec V10)
 inline constexpr double kFrameTolerance = 1e-5;    // |V·V⁻¹ − I| relative to |V|·|V⁻¹|
 inline constexpr double kFactorTolerance = 1e-5;   // row-wise, see above
 

@@ -10,10 +10,12 @@
 
 namespace tsk::lint {
 
-// Tolerances, relative to the bounding-box diagonal of restPositions. Valid fits of the shipped
-// samples reproduce the rest shape to about 1e-6 (README "Lint"); 1e-3 leaves wide margin.
+// Tolerances, relative to the bounding-box diagonal of restPositions (measurements in
+// docs/lint-codes.md). restPositions match LBS at rest to ~5e-8 (float32 rounding). The model at rest
+// and minimum torque is a regression, not an interpolation: valid fits of the samples give it back to
+// 5e-4 .. 5e-3 (ridge 0 .. 1), 1e-2 at the largest --ridge; a broken model is off by O(1).
 inline constexpr double kRestPositionsTolerance = 1e-5;
-inline constexpr double kRestShapeTolerance = 1e-3;
+inline constexpr double kRestShapeTolerance = 2e-2;
 
 struct SmokeResult {
   bool ran = false;

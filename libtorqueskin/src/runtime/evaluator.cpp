@@ -8,8 +8,8 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 
 namespace tsk {
 

@@ -1,4 +1,4 @@
-#include "runtime/fitted_asset.h"
+#include <torqueskin/fitted_asset.h>
 
 #include <tiny_gltf.h>
 

@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 
 namespace tsk {
 

@@ -11,8 +11,8 @@
 #include "io/gltf_load.h"
 #include "mesh/normals.h"
 #include "mesh/weld.h"
-#include "skeleton/mesh_geometry.h"
-#include "skeleton/skeleton.h"
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"

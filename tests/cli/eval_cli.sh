@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# `torqueskin eval` on samples/leg: the nine cells' CSV has the documented columns and one row per
+# (cell, example, glTF vertex), and `torqueskin stats` on it reproduces eval's own ANOVA (unit
+# vertex-example directly; unit vertex after averaging each vertex over the examples).
+set -uo pipefail
+tsk="$1"; src="$2"; work="$3"
+rm -rf "$work"; mkdir -p "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+m="$src/samples/leg/manifest.json"
+
+"$tsk" -q eval "$m" --unit vertex-example --csv "$work/errors.csv" --format json > "$work/eval_ve.json" || fail "eval --unit vertex-example"
+"$tsk" -q eval "$m" --format json > "$work/eval_v.json" || fail "eval (unit vertex)"
+"$tsk" -q eval "$m" > "$work/eval.txt" || fail "eval text"
+grep -q "^Recommendation: --fr-degree [123] --fs-degree [123]" "$work/eval.txt" || fail "no recommendation line in the text output"
+grep -q "^LBS " "$work/eval.txt" || fail "no LBS row in the text output"
+head -1 "$work/errors.csv" | grep -qx "fr_degree,fs_degree,example,vertex,sq_error" || fail "CSV header: $(head -1 "$work/errors.csv")"
+rows=$(($(wc -l < "$work/errors.csv") - 1))
+[ "$rows" = $((9 * 30 * 1394)) ] || fail "CSV has $rows rows, expected 9 x 30 examples x 1394 glTF vertices"
+"$tsk" stats "$work/errors.csv" --format json > "$work/stats_ve.json" || fail "stats on the CSV"
+python3 - "$work/errors.csv" "$work/per_vertex.csv" <<'PY' || fail "averaging the CSV per vertex"
+import csv, sys
+from collections import defaultdict
+s = defaultdict(float); n = defaultdict(int)
+with open(sys.argv[1]) as f:
+    for r in csv.DictReader(f):
+        k = (r['fr_degree'], r['fs_degree'], int(r['vertex'])); s[k] += float(r['sq_error']); n[k] += 1
+with open(sys.argv[2], 'w') as f:
+    f.write('fr_degree,fs_degree,vertex,sq_error\n')
+    for k in sorted(s): f.write('%s,%s,%d,%.17g\n' % (k[0], k[1], k[2], s[k] / n[k]))
+PY
+"$tsk" stats "$work/per_vertex.csv" --format json > "$work/stats_v.json" || fail "stats on the per-vertex CSV"
+python3 - "$work" <<'PY' || fail "eval's ANOVA and stats' ANOVA disagree"
+import json, sys, math
+w = sys.argv[1]
+def close(a, b, tol):
+    if a is None or b is None: return a == b
+    return abs(a - b) <= tol * max(abs(a), abs(b), 1e-300)
+for unit, tol in (('ve', 1e-12), ('v', 1e-9)):
+    e = json.load(open(f'{w}/eval_{unit}.json'))['anova']; s = json.load(open(f'{w}/stats_{unit}.json'))
+    assert e['input']['n'] == s['input']['n'], (unit, e['input']['n'], s['input']['n'])
+    for x, y in zip(e['anova'], s['anova']):
+        for key in ('ss', 'df', 'ms', 'F', 'p'):
+            assert close(x[key], y[key], tol), (unit, x['effect'], key, x[key], y[key])
+    for x, y in zip(e['cells'], s['cells']):
+        assert x['n'] == y['n'] and close(x['mean'], y['mean'], tol) and close(x['sd'], y['sd'], tol), (unit, x, y)
+print('eval ANOVA == stats ANOVA (vertex-example and vertex)')
+PY
+# Held-out and k-fold protocols run, and a fold without an extreme torque is reported as skipped.
+"$tsk" -q eval "$m" --heldout "$src/samples/leg/heldout.json" > "$work/heldout.txt" || fail "eval --heldout"
+grep -q "held-out (10 examples" "$work/heldout.txt" || fail "held-out protocol line"
+"$tsk" -q eval "$m" --protocol kfold=5 > "$work/kfold.txt" 2> "$work/kfold.err" || fail "eval --protocol kfold=5"
+grep -q "2 of 5 folds skipped" "$work/kfold.txt" || fail "kfold=5 should skip the folds holding out the min and max torques"
+# fit --fr-degree auto --fs-degree auto picks eval's recommendation.
+rec=$(grep "^Recommendation" "$work/eval.txt" | sed 's/Recommendation: --fr-degree \([123]\) --fs-degree \([123]\).*/\1 \2/')
+"$tsk" fit "$m" -o "$work/auto.glb" --fr-degree auto --fs-degree auto 2> "$work/auto.err" || fail "fit auto"
+grep -q "auto degrees.*f_r ${rec% *}, f_s ${rec#* }" "$work/auto.err" || fail "fit auto chose differently from eval ($rec): $(cat "$work/auto.err")"
+echo "eval CLI OK"

@@ -1,0 +1,261 @@
+// torqueskin-preview (run as `torqueskin preview`): ray-cast renders of a fitted asset at several
+// torques side by side, tinted by how far each panel moved from the first torque's shape (the
+// analog of the paper's Figs. 7–8); with --error-against, the per-vertex squared error against an
+// example as a heat map with a colour bar. `--job FILE` draws the images of `eval --report`.
+// A separate executable: it links Embree and OpenImageIO, which the other commands must not load.
+#include <CLI/CLI.hpp>
+#include <torqueskin/evaluate.h>
+
+#include <tiny_gltf.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fit/example_set.h"
+#include "io/gltf_load.h"
+#include "render/colormap.h"
+#include "render/image.h"
+#include "render/plot.h"
+#include "render/raycast.h"
+#include "render/text.h"
+#include <torqueskin/fitted_asset.h>
+
+namespace {
+
+using namespace tsk;
+using namespace tsk::render;
+
+struct Options {
+  std::string model, pose, torques, error_against, output, job;
+  int width = 0, height = 0;  // the sheet; 0 = default
+  double tint_scale_mm = 0.0;  // displacement shown at full tint; 0 = the sheet's largest
+  bool builtin_font = false, quiet = false;
+};
+
+const Rgb kBlack{0.f, 0.f, 0.f};
+
+RenderMesh mesh_of(const std::vector<float>& positions, const MeshGeometry& g) {
+  RenderMesh m;
+  m.positions = positions;
+  for (const auto& t : g.triangles) m.triangles.insert(m.triangles.end(), t.begin(), t.end());
+  return m;
+}
+
+std::vector<double> parse_torques(const std::string& list) {
+  std::vector<double> out;
+  std::stringstream ss(list);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    while (used < item.size() && item[used] == ' ') ++used;
+    if (used != item.size() || !std::isfinite(v)) throw Error("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120)");
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error("--torques: the list is empty");
+  return out;
+}
+
+// The example's shape per glTF vertex (world space), and its torque from asset.extras when present.
+std::vector<float> example_positions(const std::string& path, const FittedAsset& asset, tinygltf::Model& ex, double* torque) {
+  load_gltf(path, ex, nullptr);
+  const std::string name = asset.skeleton.name[asset.model.mesh_node];
+  int node = -1;
+  for (size_t n = 0; n < ex.nodes.size(); ++n)
+    if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == name) node = static_cast<int>(n);
+  if (node < 0) throw Error(path + ": has no mesh node named '" + name + "' (the example must hold the rig's mesh node with its shape)");
+  const MeshGeometry g = read_mesh_geometry(ex, node, path);
+  if (g.vertex_count() != asset.geometry.vertex_count())
+    throw Error(path + ": its mesh has " + std::to_string(g.vertex_count()) + " vertices, the model's " + std::to_string(asset.geometry.vertex_count()));
+  const Skeleton sk = read_skeleton(ex, path);
+  std::vector<Mat4> world;
+  compute_world(sk, sk.rest_local, world);
+  std::vector<float> out;
+  for (const Vec3& p : world_positions(g, sk, world))
+    for (int c = 0; c < 3; ++c) out.push_back(static_cast<float>(p[c]));
+  if (ex.asset.extras.Has("torque") && ex.asset.extras.Get("torque").IsNumber()) *torque = ex.asset.extras.Get("torque").GetNumberAsDouble();
+  return out;
+}
+
+std::string torque_label(double t, const std::string& unit) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "torque %g %s", t, unit.c_str());
+  return buf;
+}
+
+int preview(const Options& o) {
+  const FittedAsset asset = load_fitted_asset(o.model);
+  std::vector<std::string> warnings = asset.warnings;
+  const TextStyle style{12, o.builtin_font};
+  Evaluator ev(asset.model, asset.geometry, asset.skeleton);
+  std::vector<float> pos(3 * asset.geometry.vertex_count());
+  std::vector<Mat4> local = asset.skeleton.rest_local;
+  if (!o.pose.empty()) local = load_pose(o.pose, asset.skeleton, &warnings);
+
+  if (!o.error_against.empty()) {
+    tinygltf::Model ex;
+    double torque = std::numeric_limits<double>::quiet_NaN();
+    const std::vector<float> target = example_positions(o.error_against, asset, ex, &torque);
+    if (!o.torques.empty()) torque = parse_torques(o.torques).front();
+    if (std::isnan(torque)) throw Error(o.error_against + ": has no asset.extras.torque; give the example's torque with --torques T");
+    if (o.pose.empty()) local = pose_from_asset(ex, o.error_against, asset.skeleton, &warnings);
+    ev.evaluate(local.data(), torque, pos.data(), nullptr);
+    RenderMesh m = mesh_of(pos, asset.geometry);
+    std::vector<double> err(asset.geometry.vertex_count());
+    double hi = 0.0;
+    for (size_t v = 0; v < err.size(); ++v) {
+      double s = 0.0;
+      for (int c = 0; c < 3; ++c) s += (double(pos[3 * v + c]) - target[3 * v + c]) * (double(pos[3 * v + c]) - target[3 * v + c]);
+      err[v] = s;
+      hi = std::max(hi, s);
+    }
+    for (double e : err) {
+      const Rgb c = heat_color(hi > 0 ? e / hi : 0.0);
+      m.colors.insert(m.colors.end(), c.begin(), c.end());
+    }
+    const int W = o.width ? o.width : 420, H = o.height ? o.height : 320, bar = std::min(110, W / 3);
+    Image img(W, H);
+    const int top = style.size + 6;
+    render_mesh(m, frame_meshes({&m}, double(W - bar) / (H - top)), img, 0, top, W - bar, H - top);
+    draw_text(img, 4, 2, torque_label(torque, asset.model.torque_unit) + " vs example", kBlack, style);
+    draw_color_bar(img, W - bar + 6, 2, 14, H - 4, 0.0, hi, "sq. err. m^2", style);
+    save_image(img, o.output);
+  } else {
+    std::vector<double> torques;
+    if (o.torques.empty()) {
+      const double lo = asset.model.torque_min, hi = asset.model.torque_max;
+      torques = {lo, 0.5 * (lo + hi), hi};
+    } else {
+      torques = parse_torques(o.torques);
+    }
+    std::vector<RenderMesh> meshes;
+    for (double t : torques) {
+      ev.evaluate(local.data(), t, pos.data(), nullptr);
+      meshes.push_back(mesh_of(pos, asset.geometry));
+    }
+    // Tint: displacement from the first panel's shape, one scale for the sheet.
+    double dmax = 0.0;
+    std::vector<std::vector<double>> disp(meshes.size(), std::vector<double>(pos.size() / 3));
+    for (size_t k = 0; k < meshes.size(); ++k)
+      for (size_t v = 0; v < disp[k].size(); ++v) {
+        double s = 0.0;
+        for (int c = 0; c < 3; ++c) s += std::pow(double(meshes[k].positions[3 * v + c]) - meshes[0].positions[3 * v + c], 2);
+        disp[k][v] = std::sqrt(s);
+        dmax = std::max(dmax, disp[k][v]);
+      }
+    const Rgb base{0.78f, 0.78f, 0.78f}, warm{0.95f, 0.33f, 0.08f};
+    for (size_t k = 0; k < meshes.size(); ++k)
+      for (double d : disp[k]) {
+        const double full = o.tint_scale_mm > 0 ? 1e-3 * o.tint_scale_mm : dmax;
+        const float t = full > 0 ? static_cast<float>(std::min(1.0, d / full)) : 0.f;
+        for (int c = 0; c < 3; ++c) meshes[k].colors.push_back(base[c] + t * (warm[c] - base[c]));
+      }
+    const int n = static_cast<int>(meshes.size());
+    const int W = o.width ? o.width : 256 * n, H = o.height ? o.height : 320, pw = W / n;
+    const int top = style.size + 6, bottom = style.size + 6;
+    Image img(W, H);
+    std::vector<const RenderMesh*> all;
+    for (const auto& m : meshes) all.push_back(&m);
+    const Camera cam = frame_meshes(all, double(pw) / (H - top - bottom));
+    for (int k = 0; k < n; ++k) {
+      render_mesh(meshes[k], cam, img, k * pw, top, pw, H - top - bottom);
+      draw_text(img, k * pw + 4, 2, torque_label(torques[k], asset.model.torque_unit), kBlack, style);
+      if (k) fill_rect(img, k * pw, 0, 1, H, {0.6f, 0.6f, 0.6f});
+    }
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "tint: moved vs first, max %.2f mm", 1000.0 * dmax);  // (keeps its meaning with --tint-scale)
+    draw_text(img, 4, H - bottom + 3, buf, kBlack, style);
+    save_image(img, o.output);
+  }
+  if (!o.quiet)
+    for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return 0;
+}
+
+// eval --report's images: heat maps of given per-vertex values and blend-polynomial plots.
+int run_job(const Options& o) {
+  std::ifstream f(o.job);
+  if (!f) throw Error(o.job + ": cannot read the render job");
+  const nlohmann::json job = nlohmann::json::parse(f);
+  const TextStyle style{13, o.builtin_font};
+  for (const auto& h : job.value("heatmaps", nlohmann::json::array())) {
+    RenderMesh m;
+    m.positions = h.at("positions").get<std::vector<float>>();
+    m.triangles = h.at("triangles").get<std::vector<uint32_t>>();
+    const std::vector<double> values = h.at("values").get<std::vector<double>>();
+    const double lo = h.at("range")[0].get<double>(), hi = h.at("range")[1].get<double>();
+    for (double v : values) {
+      const Rgb c = heat_color(hi > lo ? (v - lo) / (hi - lo) : 0.0);
+      m.colors.insert(m.colors.end(), c.begin(), c.end());
+    }
+    const int W = 460, H = 360, bar = 120, top = style.size + 8;
+    Image img(W, H);
+    render_mesh(m, frame_meshes({&m}, double(W - bar) / (H - top)), img, 0, top, W - bar, H - top);
+    draw_text(img, 4, 3, h.value("title", ""), kBlack, style);
+    draw_color_bar(img, W - bar + 8, 3, 16, H - 6, lo, hi, h.value("value_label", ""), style);
+    save_image(img, h.at("output").get<std::string>());
+  }
+  for (const auto& p : job.value("plots", nlohmann::json::array())) {
+    const auto& panels = p.at("panels");
+    const int pw = 440, H = 330;
+    Image img(pw * static_cast<int>(panels.size()), H);
+    int k = 0;
+    for (const auto& jp : panels) {
+      PlotPanel panel;
+      panel.title = jp.value("title", "");
+      panel.x_label = jp.value("x_label", "");
+      panel.y_label = jp.value("y_label", "");
+      for (const auto& pt : jp.at("points")) panel.points.emplace_back(pt[0].get<double>(), pt[1].get<double>());
+      for (const auto& c : jp.at("curves")) panel.curves.push_back({c.at("label").get<std::string>(), c.at("coefficients").get<std::vector<double>>()});
+      draw_plot_panel(img, k++ * pw, 0, pw, H, panel, style);
+    }
+    save_image(img, p.at("output").get<std::string>());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"torqueskin preview: ray-cast renders of a fitted asset at several torques (PNG/EXR by extension), or an error heat map"};
+  Options o;
+  app.add_option("model", o.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->check(CLI::ExistingFile);
+  app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")->check(CLI::ExistingFile);
+  app.add_option("--torques", o.torques, "Comma-separated torques, one panel each (default: min, middle, max of the trained range)");
+  app.add_option("--error-against", o.error_against, "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
+      ->check(CLI::ExistingFile);
+  app.add_option("-o,--output", o.output, "Output image: .png, .exr, ... (OpenImageIO picks the format by extension)");
+  app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
+  app.add_option("--height", o.height, "Sheet height in pixels (default 320)")->check(CLI::Range(16, 16384));
+  app.add_option("--tint-scale", o.tint_scale_mm, "Displacement (mm) drawn at full tint (default: the sheet's largest), to compare sheets")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_flag("--builtin-font", o.builtin_font, "Label with the built-in bitmap font even where a system font exists (reproducible pixels)");
+  app.add_flag("-q,--quiet", o.quiet, "No warnings on stderr");
+  app.add_option("--job", o.job, "Render the images of an `eval --report` job file (internal)")->check(CLI::ExistingFile);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (!o.job.empty()) return run_job(o);
+    if (o.model.empty() || o.output.empty()) {
+      std::fprintf(stderr, "error: preview needs MODEL and -o SHEET.png (see --help)\n");
+      return 2;
+    }
+    return preview(o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  }
+}

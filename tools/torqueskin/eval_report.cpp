@@ -1,0 +1,128 @@
+// `eval --report DIR`: a self-contained Markdown report (tables, heat maps of the best and worst
+// cells, the fitted f_r and f_s against the per-example weights). The images are drawn by
+// torqueskin-preview from a job file, so this executable never loads OpenImageIO.
+#include <torqueskin/types.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "eval_summary.h"
+#include "fit/blend_polynomial.h"
+#include "fit/example_set.h"
+#include "preview_launcher.h"
+
+namespace tsk::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The heat map of one cell: its per-vertex mean error on the measured example where LBS is worst.
+nlohmann::ordered_json heatmap_job(const std::string& output, const std::string& title, const std::vector<double>& values, double hi,
+                                   const ExampleSet& set, const Example& shown) {
+  nlohmann::ordered_json j;
+  j["output"] = output;
+  j["title"] = title;
+  std::vector<float> pos;
+  for (uint32_t w : set.weld.weld_map)
+    for (int c = 0; c < 3; ++c) pos.push_back(static_cast<float>(shown.shape[w][c]));
+  std::vector<uint32_t> tri;
+  for (const auto& t : set.rig.triangles) tri.insert(tri.end(), t.begin(), t.end());
+  j["positions"] = pos;
+  j["triangles"] = tri;
+  j["values"] = values;
+  j["range"] = {0.0, hi};
+  j["value_label"] = "mean sq. err. m^2";
+  return j;
+}
+
+nlohmann::ordered_json blend_panel(const std::string& title, const std::string& y_label, const std::vector<double>& t,
+                                   const std::vector<double>& w) {
+  nlohmann::ordered_json p;
+  p["title"] = title;
+  p["x_label"] = "normalised torque";
+  p["y_label"] = y_label;
+  nlohmann::ordered_json pts = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < t.size(); ++i) pts.push_back({t[i], w[i]});
+  p["points"] = pts;
+  p["curves"] = nlohmann::ordered_json::array();
+  for (int d = 1; d <= 3; ++d) p["curves"].push_back({{"label", "degree " + std::to_string(d)}, {"coefficients", fit_blend_polynomial(t, w, d)}});
+  return p;
+}
+
+}  // namespace
+
+std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
+                                           const ExampleSet& measured_set, const std::string& command_line) {
+  std::vector<std::string> warnings;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(dir + ": cannot create the report folder (" + ec.message() + ")");
+
+  // Best and worst cells by mean; the example shown is the measured one where LBS errs most.
+  size_t best = 0, worst = 0;
+  for (size_t c = 1; c < study.cells.size(); ++c) {
+    if (study.cells[c].mean() < study.cells[best].mean()) best = c;
+    if (study.cells[c].mean() > study.cells[worst].mean()) worst = c;
+  }
+  const std::vector<double> vb = gltf_vertex_errors(study.cells[best].squared, set.weld.weld_map, true);
+  const std::vector<double> vw = gltf_vertex_errors(study.cells[worst].squared, set.weld.weld_map, true);
+  const double hi = std::max(*std::max_element(vb.begin(), vb.end()), *std::max_element(vw.begin(), vw.end()));
+  size_t shown = 0;
+  double shown_err = -1.0;
+  for (size_t i : study.example) {
+    const Example& e = measured_set.examples[i];
+    double err = 0.0;
+    for (size_t v = 0; v < e.shape.size(); ++v) err += (e.lbs[v] - e.shape[v]).squaredNorm();
+    if (err > shown_err) shown_err = err, shown = i;
+  }
+  auto cell_name = [&](size_t c) { return "f_r deg " + std::to_string(study.cells[c].fr) + ", f_s deg " + std::to_string(study.cells[c].fs); };
+  nlohmann::ordered_json job;
+  job["heatmaps"] = {heatmap_job((fs::path(dir) / "errors_best.png").string(), "best: " + cell_name(best), vb, hi, set, measured_set.examples[shown]),
+                     heatmap_job((fs::path(dir) / "errors_worst.png").string(), "worst: " + cell_name(worst), vw, hi, set, measured_set.examples[shown])};
+  const FitReport& fr = study.first_report;
+  nlohmann::ordered_json plot;
+  plot["output"] = (fs::path(dir) / "blend.png").string();
+  plot["panels"] = {blend_panel("f_r (rotation)", "w_r", fr.tau_hat, fr.w_r), blend_panel("f_s (scale/shear)", "w_s", fr.tau_hat, fr.w_s)};
+  job["plots"] = {plot};
+  const fs::path job_path = fs::path(dir) / "render_job.json";
+  {
+    std::ofstream f(job_path);
+    f << job.dump();
+    if (!f) throw Error(job_path.string() + ": cannot write the render job");
+  }
+  bool images = false;
+  const int rc = run_preview_child({"--job", job_path.string(), "-q"});
+  if (rc == 0) {
+    images = true;
+    fs::remove(job_path, ec);
+  } else if (rc < 0) {
+    warnings.push_back("--report: torqueskin-preview is not built (TSK_BUILD_RENDER), so the report has no images; the job is in " + job_path.string());
+  } else {
+    warnings.push_back("--report: torqueskin-preview failed (exit " + std::to_string(rc) + "); the report has no images; the job is in " + job_path.string());
+  }
+
+  const Example& ex = measured_set.examples[shown];
+  std::string md = "# torqueskin eval: " + s.manifest + "\n\n";
+  md += "Command:\n\n```sh\n" + command_line + "\n```\n\n";
+  md += "Protocol " + s.protocol + "; " + std::to_string(s.measured) + " examples measured; ANOVA unit `" + s.unit + "`.\n\n";
+  md += "## Nine cells: two-way ANOVA of the squared vertex error\n\n```text\n" + text_report(s.anova) + "```\n\n";
+  md += "## Against the baselines\n\n```text\n" + method_table_text(s) + "```\n\n";
+  md += "## Recommendation\n\n```text\n" + recommendation_text(s) + "```\n\n";
+  if (images) {
+    md += "## Error heat maps\n\nPer-vertex squared error averaged over the measured examples, drawn on the measured example where LBS errs most "
+          "(manifest index " + std::to_string(shown) + ", torque " + format("%g", ex.torque) + "); one colour scale for both.\n\n";
+    md += "| best cell | worst cell |\n|---|---|\n| ![best](errors_best.png) | ![worst](errors_worst.png) |\n\n";
+    md += "## Blend functions\n\nThe per-example weights w_r, w_s of the " + std::string(study.folds > 1 ? "first fitted fold" : "fit") +
+          " against the normalised torque, with the fitted polynomials of degree 1, 2 and 3 (clamped to [0, 1] at run time).\n\n![blend](blend.png)\n";
+  }
+  const fs::path md_path = fs::path(dir) / "report.md";
+  std::ofstream f(md_path);
+  f << md;
+  if (!f) throw Error(md_path.string() + ": cannot write the report");
+  return warnings;
+}
+
+}  // namespace tsk::cli

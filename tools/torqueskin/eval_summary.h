@@ -1,0 +1,42 @@
+// What `eval` measured, in the form its text, JSON and Markdown outputs print.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "eval/degree_choice.h"
+#include "eval/degree_study.h"
+#include "stats_report.h"
+
+namespace tsk {
+struct ExampleSet;
+}
+
+namespace tsk::cli {
+
+struct MethodRow {
+  std::string method;
+  int fr = 0, fs = 0;  // the cell's degrees; 0 for a baseline
+  double mse = 0.0;    // mean over measured examples and glTF vertices
+};
+
+struct EvalSummary {
+  std::string manifest, protocol, unit;
+  size_t measured = 0;  // examples measured (rows per cell)
+  double length = 1.0;  // the rest bounding-box diagonal
+  StatsReport anova;
+  std::vector<MethodRow> methods;  // the nine cells, then the baselines (LBS last)
+  DegreeRecommendation recommendation;
+  double lbs_mse() const { return methods.back().mse; }
+};
+
+// Every line of the comparison table and the recommendation as text (shared by text and Markdown).
+std::string method_table_text(const EvalSummary& s);
+std::string recommendation_text(const EvalSummary& s);
+
+// The Markdown report with images rendered by torqueskin-preview (see eval_report.cpp). Returns
+// warnings (e.g. images skipped because torqueskin-preview is not built). Throws tsk::Error when
+// the folder cannot be written.
+std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
+                                           const ExampleSet& measured_set, const std::string& command_line);
+
+}  // namespace tsk::cli
