@@ -51,6 +51,10 @@ assert os.path.samefile(os.path.join(sys.argv[1], m["rig"]), sys.argv[2]), m["ri
 assert not os.path.isabs(m["rig"]), m["rig"]
 PY
   "$tsk" -q fit "$out/manifest.json" -o "$work/$name.fit.glb" 2>"$work/$name.fit.txt" || fail "fit $name: $(cat "$work/$name.fit.txt")"
+  # Lossless: everything of the rig that torqueskin does not own comes out equal (.glb and .gltf).
+  mkdir -p "$work/gltf_out"
+  "$tsk" -q fit "$out/manifest.json" -o "$work/gltf_out/$name.fit.gltf" 2>"$work/$name.fit.txt" || fail "fit $name to .gltf: $(cat "$work/$name.fit.txt")"
+  python3 "$src/tests/cli/check_lossless.py" "$data/$rig" "$work/$name.fit.glb" "$work/gltf_out/$name.fit.gltf" || fail "$name: the fitted asset lost or changed rig data"
   "$tsk" -q pose "$work/$name.fit.glb" --pose "$out/heldout/003.glb" --torque 25 -o "$work/$name.posed.glb" 2>"$work/$name.pose.txt" ||
     fail "pose $name: $(cat "$work/$name.pose.txt")"
   "$tsk" eval "$out/manifest.json" --heldout "$out/heldout.json" --format json >"$work/$name.eval.json" 2>"$work/$name.eval.txt" ||
