@@ -12,6 +12,7 @@
 #include "commands.h"
 #include "log.h"
 #include "synth/limb_samples.h"
+#include "synth/makehuman_sample.h"
 #include "synth/rig_samples.h"
 
 namespace tsk::cli {
@@ -56,19 +57,46 @@ int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
   return 0;
 }
 
+// `synth makehuman --data DIR`: the MakeHuman body and game-engine rig, right-elbow examples.
+int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
+  if (args.rings || args.segments || !args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
+    return report_error("synth makehuman: only --data, --angles and --torques apply", 2);
+  if (args.data.empty()) return report_error("synth makehuman: give the MakeHuman_MPFB2 data folder with --data", 2);
+  synth::MakehumanOptions o;
+  o.data = args.data;
+  o.angles = args.angles;
+  o.torques = args.torques;
+  const synth::MakehumanResult r = synth::write_makehuman_sample(args.output_dir, o);
+  const std::string& d = r.dir;
+  char line[256];
+  std::snprintf(line, sizeof line, "wrote %s/rig.glb (%d vertices, %d triangles, %d joints, up to %d influences)", d.c_str(), r.vertices, r.triangles,
+                r.joints, r.max_influences);
+  log_line(global, line);
+  std::snprintf(line, sizeof line, "muscle target: %d body vertices, up to %.1f mm; rest elbow flexion %.1f deg; largest skin change %.1f mm", r.target_vertices,
+                1e3 * r.target_max_offset, r.rest_flexion_deg, 1e3 * r.max_skin_change);
+  log_line(global, line);
+  log_line(global, "wrote " + d + "/manifest.json and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
+  log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+  return 0;
+}
+
 }  // namespace
 
 int run_synth(const GlobalArgs& global, const SynthArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   try {
     int rc = 0;
-    if (!args.from.empty()) {
+    if (args.what == "makehuman") {
+      if (!args.from.empty()) return report_error("synth: give either makehuman or --from RIG, not both", 2);
+      rc = run_makehuman(global, args);
+    } else if (!args.from.empty()) {
       if (!args.what.empty()) return report_error("synth: give either a limb (arm, leg) or --from RIG, not both", 2);
       rc = run_from_rig(global, args);
     } else {
       if (args.what.empty()) return report_error("synth: name a limb (arm or leg) or give --from RIG", 2);
       if (!args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
         return report_error("synth: --joint, --mesh and --max-angle need --from RIG", 2);
+      if (!args.data.empty()) return report_error("synth: --data applies only to makehuman", 2);
       const synth::Limb limb = synth::parse_limb(args.what);
       synth::SynthOptions options;
       options.rings = args.rings;

@@ -48,6 +48,7 @@ struct SynthArgs {
   std::string joint; // --joint NAME|NODE_INDEX (with --from; empty = choose one)
   std::string mesh;  // --mesh NAME (with --from; the skinned mesh node)
   double max_angle = 0;  // --max-angle DEG (with --from; 0 = 90)
+  std::string data;  // --data DIR (with makehuman: the MakeHuman_MPFB2 folder)
 };
 
 struct StatsArgs {

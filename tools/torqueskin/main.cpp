@@ -73,7 +73,8 @@ int main(int argc, char** argv) {
 
   SynthArgs synth;
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
-  synth_cmd->add_option("limb", synth.what, "arm or leg (or give --from RIG)")->check(CLI::IsMember({"arm", "leg"}));
+  synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")->check(CLI::IsMember({"arm", "leg", "makehuman"}));
+  synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")->check(CLI::ExistingDirectory);
   synth_cmd->add_option("--from", synth.from, "Make examples for this skinned glTF/GLB instead of a sample limb")->check(CLI::ExistingFile);
   synth_cmd->add_option("--joint", synth.joint, "With --from: the joint to flex, node name or index (default: a mid-chain joint)");
   synth_cmd->add_option("--mesh", synth.mesh, "With --from: the skinned mesh node (when the rig has several)");
@@ -107,6 +108,7 @@ int main(int argc, char** argv) {
   lint_cmd->add_option("--override", lint.overrides, "Severity overrides CODE=error|warning|info|hint, comma-separated")->delimiter(',')->allow_extra_args(false);
   lint_cmd->add_option("--fail-on", lint.fail_on, "Exit 1 on errors (default) or on warnings too")->check(CLI::IsMember({"error", "warning"}));
   lint_cmd->add_flag("--list-codes", lint.list_codes, "Print every code with its severity, meaning and fix (Markdown) and exit");
+  lint_cmd->footer("Exit status: 0 no problem at the --fail-on level, 1 problems found, 2 could not run (unreadable file, bad arguments).");
   lint_cmd->callback([&] { rc = run_lint(global, lint); });
 
   InspectArgs inspect;
