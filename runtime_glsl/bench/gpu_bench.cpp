@@ -2,6 +2,7 @@
 // runtime on one fitted asset, in the same run, plus the Vulkan device time of each pass (timestamp
 // queries). On lavapipe/llvmpipe these are correctness references, not GPU speed (BUILDING.md).
 #include <torqueskin/evaluate.h>
+#include <torqueskin/fitted_asset.h>
 
 #include <algorithm>
 #include <chrono>
@@ -10,28 +11,12 @@
 #include <cstring>
 #include <string>
 
-#include "fit/polar.h"
 #include "gpu_evaluator.h"
-#include <torqueskin/fitted_asset.h>
+#include "runtime/bench_poses.h"
 
 namespace {
 
 using namespace tsk;
-
-std::vector<std::vector<Mat4>> make_poses(const FittedAsset& a, int count) {
-  std::vector<std::vector<Mat4>> poses;
-  for (int i = 0; i < count; ++i) {
-    std::vector<Mat4> local = a.skeleton.rest_local;
-    const double phase = 2.0 * M_PI * i / count;
-    for (size_t j = 0; j < a.model.feature_nodes.size(); ++j) {
-      const int n = a.model.feature_nodes[j];
-      const Vec3 axis = Vec3(0.3 * std::sin(phase + j), 0.2, 1.0).normalized();
-      local[n].block<3, 3>(0, 0) = rotation_exp(axis * (0.6 + 0.5 * std::sin(phase))) * local[n].block<3, 3>(0, 0);
-    }
-    poses.push_back(local);
-  }
-  return poses;
-}
 
 template <typename Fn>
 double ms_per_frame(int frames, Fn fn) {
@@ -59,7 +44,7 @@ int main(int argc, char** argv) {
   }
   try {
     const FittedAsset a = load_fitted_asset(argv[1]);
-    const auto poses = make_poses(a, 64);
+    const auto poses = benchmark_poses(a, 64);
     std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
     const double lo = a.model.torque_min, hi = a.model.torque_max;
     auto torque = [&](int f) { return lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)); };

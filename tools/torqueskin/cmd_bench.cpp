@@ -2,6 +2,7 @@
 // blend skinning of the same mesh, one thread, measured in the same run (machines here are noisy:
 // the ratio is the figure that means something).
 #include <torqueskin/evaluate.h>
+#include <torqueskin/fitted_asset.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,29 +10,12 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "fit/polar.h"
 #include "log.h"
-#include <torqueskin/fitted_asset.h>
+#include "runtime/bench_poses.h"
 
 namespace tsk::cli {
 
 namespace {
-
-// A deterministic animation: every feature joint swings around its rest rotation, torque sweeps the range.
-std::vector<std::vector<Mat4>> make_poses(const FittedAsset& a, int count) {
-  std::vector<std::vector<Mat4>> poses;
-  for (int i = 0; i < count; ++i) {
-    std::vector<Mat4> local = a.skeleton.rest_local;
-    const double phase = 2.0 * M_PI * i / count;
-    for (size_t j = 0; j < a.model.feature_nodes.size(); ++j) {
-      const int n = a.model.feature_nodes[j];
-      const Vec3 axis = Vec3(0.3 * std::sin(phase + j), 0.2, 1.0).normalized();
-      local[n].block<3, 3>(0, 0) = rotation_exp(axis * (0.6 + 0.5 * std::sin(phase))) * local[n].block<3, 3>(0, 0);
-    }
-    poses.push_back(local);
-  }
-  return poses;
-}
 
 template <typename Fn>
 double seconds_per_frame(int frames, Fn fn) {
@@ -52,7 +36,7 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     FittedAsset a = load_fitted_asset(args.model);
     Evaluator ev(a.model, a.geometry, a.skeleton);
     const int distinct = 64;
-    const auto poses = make_poses(a, distinct);
+    const auto poses = benchmark_poses(a, distinct);
     std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
     const double lo = a.model.torque_min, hi = a.model.torque_max;
     // Warm up caches and branch predictors once.
