@@ -11,6 +11,7 @@
 #include "extension/tsk_extension.h"
 #include "fit/example_set.h"
 #include "io/asset_document.h"
+#include "io/draco_compress.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -67,6 +68,13 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     GltfBuilder builder(doc.json, doc.bin, 0);
     write_tsk_extension(doc.json, builder, model);
     builder.finish();
+    if (args.draco) {
+      // After the extension is written: its per-vertex data is keyed to the order Draco must keep.
+      const ojson& node = doc.json["nodes"][model.mesh_node];
+      const DracoSummary d = draco_compress_mesh(doc, node.value("mesh", -1), set.manifest.rig);
+      log_line(global, "draco: " + std::to_string(d.primitives) + " primitive(s) compressed, binary " + std::to_string(d.bin_bytes_before) + " -> " +
+                           std::to_string(d.bin_bytes_after) + " bytes");
+    }
     save_asset_document(std::move(doc), args.output);
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
 

@@ -21,6 +21,7 @@ struct FitArgs {
   double anchor_threshold = 0.01;
   double ridge = 1e-2;
   int threads = 0;  // 0 = all cores
+  bool draco = false;  // compress the skinned mesh with KHR_draco_mesh_compression (sequential, lossless)
 };
 
 struct PoseArgs {

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(CLI::Range(0.0, 1e3));
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
+  fit_cmd->add_flag("--draco", fit.draco,
+                    "Compress the skinned mesh with KHR_draco_mesh_compression (Draco's sequential encoder keeps the vertex order; lossless; "
+                    "marks the extension required; refused for meshes with morph targets)");
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
 
   EvalArgs eval;
