@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every valid output of `torqueskin fit` on the shipped samples lints with 0 errors and 0 warnings:
 # arm and leg (samples/<limb>, or freshly synthesised when the repository has none yet), both
-# formulations, as .glb and as .gltf + .bin.
+# formulations, as .glb and as .gltf + .bin, and Draco-compressed (fit --draco).
 # Usage: lint_samples.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
@@ -19,23 +19,25 @@ for limb in arm leg; do
     "$bin" --quiet synth "$limb" -o "$scratch/$limb" || { echo "FAIL: synth $limb" >&2; status=1; continue; }
     manifest="$scratch/$limb/manifest.json"
   fi
-  for formulation in lbs-relative paper; do
-    for ext in glb gltf; do
-      out="$scratch/${limb}_${formulation}.$ext"
-      if ! "$bin" --quiet fit --formulation "$formulation" "$manifest" -o "$out"; then
-        echo "FAIL: fit $limb --formulation $formulation" >&2
-        status=1
-        continue
-      fi
-      report=$("$bin" lint --fail-on warning "$out")
-      rc=$?
-      echo "$report" | tail -1
-      if [ "$rc" != 0 ] || ! echo "$report" | grep -q ": passed: 0 errors, 0 warnings"; then
-        echo "FAIL: $out does not lint clean (exit $rc):" >&2
-        echo "$report" >&2
-        status=1
-      fi
-    done
+  for variant in lbs-relative.glb lbs-relative.gltf paper.glb paper.gltf draco.glb; do
+    case "$variant" in
+      draco.*) options=(--draco) ;;
+      *) options=(--formulation "${variant%.*}") ;;
+    esac
+    out="$scratch/${limb}_${variant}"
+    if ! "$bin" --quiet fit "${options[@]}" "$manifest" -o "$out"; then
+      echo "FAIL: fit $limb ${options[*]}" >&2
+      status=1
+      continue
+    fi
+    report=$("$bin" lint --fail-on warning "$out")
+    rc=$?
+    echo "$report" | tail -1
+    if [ "$rc" != 0 ] || ! echo "$report" | grep -q ": passed: 0 errors, 0 warnings"; then
+      echo "FAIL: $out does not lint clean (exit $rc):" >&2
+      echo "$report" >&2
+      status=1
+    fi
   done
 done
 exit $status

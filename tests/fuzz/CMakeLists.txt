@@ -13,5 +13,6 @@ set(TSK_FUZZ_RUN bash ${CMAKE_CURRENT_SOURCE_DIR}/run_lint_fuzzer.sh $<TARGET_FI
     ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/work)
 add_custom_target(run_lint_fuzzer COMMAND ${TSK_FUZZ_RUN} ${LINT_FUZZ_SECONDS} DEPENDS lint_fuzzer torqueskin_cli USES_TERMINAL)
 if(TSK_BUILD_TESTS)
+  enable_testing()  # this folder is added before the top level enables testing
   add_test(NAME lint_fuzzer_bounded COMMAND ${TSK_FUZZ_RUN} 30)  # a short run in the fuzz build's test suite
 endif()

@@ -126,7 +126,9 @@ TEST(LintCodes, DocumentMatchesTable) {
   for (std::sregex_iterator it(doc.begin(), doc.end(), row), end; it != end; ++it) {
     const CodeInfo* c = find_code((*it)[1]);
     EXPECT_NE(c, nullptr) << "docs/lint-codes.md documents unknown code " << (*it)[1];
-    if (c) EXPECT_EQ(severity_name(c->severity), (*it)[2].str()) << c->code;
+    if (c) {
+      EXPECT_EQ(severity_name(c->severity), (*it)[2].str()) << c->code;
+    }
     documented.insert((*it)[1]);
   }
   for (const CodeInfo& c : code_table()) EXPECT_TRUE(documented.count(c.code)) << c.code << " is not in docs/lint-codes.md";
@@ -209,7 +211,9 @@ TEST(LintContainer, GlbStructure) {
   EXPECT_TRUE(has(lint_text(g.substr(0, g.size() - 2), "a.glb"), "GLB_UNEXPECTED_END_OF_CHUNK_DATA"));
   const LintOutcome o = lint_text(g.substr(0, g.size() - 2), "a.glb");
   for (const Message& m : o.messages.messages())
-    if (m.code.rfind("GLB_", 0) == 0) EXPECT_GE(m.offset, 0) << m.code;
+    if (m.code.rfind("GLB_", 0) == 0) {
+      EXPECT_GE(m.offset, 0) << m.code;
+    }
 }
 
 TEST(LintJson, SyntaxErrorsCarryLineColumnAndOffset) {
@@ -259,7 +263,7 @@ TEST(LintNumeric, FactorTestOnAHandMadeSystem) {
   ExtensionFinding f;
   f.pointer = "/nodes/0/extensions/TSK_torque_skinning";
   f.surface_ok = f.poisson_ok = f.factor_ok = f.predictors_ok = true;
-  TorqueModel& m = f.model;
+  tsk::TorqueModel& m = f.model;
   m.rest_positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};  // centre, then a square's corners
   m.representative = {0, 1, 2, 3, 4};
   m.weld_map = {0, 1, 2, 3, 4};

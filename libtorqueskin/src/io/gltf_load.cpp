@@ -13,6 +13,7 @@ namespace {
 bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
   return true;
 }
+}  // namespace
 
 // tinygltf decodes KHR_draco_mesh_compression into new buffers but (a) labels each new bufferView
 // with the Draco attribute's own stride and offset, although it writes the values tightly packed in
@@ -20,7 +21,7 @@ bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string
 // legacy 2017 files), (b) ignores a failed decode, leaving accessors without data (which would read as
 // zeros), and (c) decodes a bufferView shared by two primitives only for the first. Decoded counts
 // replace the JSON's (they differ in the legacy files: RiggedFigure 370 -> 367), which is what we want.
-void repair_draco(tinygltf::Model& model, const std::string& path) {
+void repair_draco_decoding(tinygltf::Model& model, const std::string& path) {
   struct Decoded {
     int view = -1, count = 0;
   };
@@ -79,6 +80,8 @@ void repair_draco(tinygltf::Model& model, const std::string& path) {
     }
 }
 
+namespace {
+
 bool has_suffix(const std::string& s, const std::string& suffix) {
   if (s.size() < suffix.size()) return false;
   for (size_t i = 0; i < suffix.size(); ++i)
@@ -110,7 +113,7 @@ void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std:
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw Error(path + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
   }
-  repair_draco(model, path);
+  repair_draco_decoding(model, path);
 }
 
 }  // namespace tsk

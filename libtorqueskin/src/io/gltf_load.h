@@ -14,4 +14,8 @@ namespace tsk {
 // the parser are appended to `warnings` (may be null).
 void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings = nullptr);
 
+// Fixes what tinygltf 2.7 gets wrong after decoding KHR_draco_mesh_compression (strides, failed
+// decodes, shared views; see the .cpp). load_gltf calls it; loaders from memory must call it too.
+void repair_draco_decoding(tinygltf::Model& model, const std::string& path);
+
 }  // namespace tsk

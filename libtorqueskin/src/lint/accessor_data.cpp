@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,11 @@ GltfData::GltfData(const json& doc, const Container& c, const std::string& base_
   load_views(doc);
   load_accessors(doc);
   check_floats();
+}
+
+std::string_view GltfData::view_data(int64_t view) const {
+  if (view < 0 || static_cast<uint64_t>(view) >= views_.size() || !views_[static_cast<size_t>(view)].ok) return {};
+  return views_[static_cast<size_t>(view)].data;
 }
 
 const AccessorDesc* GltfData::accessor(int64_t index) const {
@@ -300,11 +306,15 @@ void GltfData::load_accessors(const json& doc) {
         report_.add("ACCESSOR_SMALL_BYTESTRIDE", ptr, "Referenced bufferView's byteStride value " + std::to_string(v.stride) + " is less than accessor element's length " + std::to_string(elem) + ".");
         continue;
       }
-      // count ≤ view length keeps the product below overflow (every element takes at least a byte).
-      const uint64_t need = a.count > v.length ? UINT64_MAX : static_cast<uint64_t>(offset) + a.stride * (a.count - 1) + elem;
-      if (static_cast<uint64_t>(offset) > v.length || need > v.length) {
-        report_.add("ACCESSOR_TOO_LONG", ptr, "Accessor (offset: " + std::to_string(offset) + ", length: " + (need == UINT64_MAX ? std::string("more than the view") : std::to_string(need - offset)) +
-                                                   ") does not fit referenced bufferView [" + std::to_string(view) + "] length " + std::to_string(v.length) + ".");
+      // offset + stride·(count − 1) + elem ≤ length, in a form that cannot overflow.
+      const uint64_t off = static_cast<uint64_t>(offset);
+      const bool fits = off <= v.length && elem <= v.length - off && a.count - 1 <= (v.length - off - elem) / a.stride;
+      if (!fits) {
+        const long double need = static_cast<long double>(a.stride) * static_cast<long double>(a.count - 1) + static_cast<long double>(elem);
+        char length[32];
+        std::snprintf(length, sizeof length, "%.0Lf", need);
+        report_.add("ACCESSOR_TOO_LONG", ptr, "Accessor (offset: " + std::to_string(offset) + ", length: " + length + ") does not fit referenced bufferView [" +
+                                                   std::to_string(view) + "] length " + std::to_string(v.length) + ".");
         continue;
       }
       if (!v.ok) continue;  // its buffer is missing or short: reported there
@@ -340,11 +350,11 @@ void GltfData::load_accessors(const json& doc) {
       const View& vv = views_[static_cast<size_t>(vview)];
       const uint64_t isz = component_size(static_cast<int>(ict));
       const uint64_t n = static_cast<uint64_t>(sc);
-      if (static_cast<uint64_t>(ioff) > iv.length || n * isz > iv.length - ioff) {
+      if (static_cast<uint64_t>(ioff) > iv.length || n > (iv.length - ioff) / isz) {
         report_.add("ACCESSOR_TOO_LONG", ip, "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) + ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
         continue;
       }
-      if (static_cast<uint64_t>(voff) > vv.length || n * elem > vv.length - voff) {
+      if (static_cast<uint64_t>(voff) > vv.length || n > (vv.length - voff) / elem) {
         report_.add("ACCESSOR_TOO_LONG", vp, "Sparse values (offset: " + std::to_string(voff) + ", length: " + std::to_string(n * elem) + ") do not fit referenced bufferView [" + std::to_string(vview) + "] length " + std::to_string(vv.length) + ".");
         continue;
       }

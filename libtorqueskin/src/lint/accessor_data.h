@@ -51,6 +51,9 @@ class GltfData {
   bool read_doubles(int64_t index, std::vector<double>& out) const;
   // count × components unsigned integers; false unless usable, non-normalized UNSIGNED_BYTE/SHORT/INT.
   bool read_uints(int64_t index, std::vector<uint32_t>& out) const;
+  size_t view_count() const { return views_.size(); }
+  // The bytes of a bufferView that passed its checks and whose buffer is all there; empty otherwise.
+  std::string_view view_data(int64_t view) const;
   // Total bytes of the loaded buffers.
   uint64_t buffer_bytes() const { return buffer_bytes_; }
 

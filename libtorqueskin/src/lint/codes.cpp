@@ -107,6 +107,7 @@ const std::vector<CodeInfo>& code_table() {
       {"TSK_NUMBER_NOT_FLOAT32", E, "A JSON number is outside the float32 range (e.g. 1e39): runtimes store it as float32 and read Infinity.", "Write a value within +-3.4028235e38; fitted assets never hold such values: fit again"},
       {"TSK_LOAD_FAILED", E, "torqueskin's own loader rejects the asset although the checks above passed (the message is the loader's).", "Fix what the message names; please report a lint/loader disagreement"},
       {"TSK_CHECKS_SKIPPED", I, "The numeric checks (factor consistency, smoke evaluation) did not run because of the errors above.", "Fix the errors and lint again"},
+      {"TSK_DRACO_INVALID", E, "A KHR_draco_mesh_compression primitive that the loader cannot decode safely: bad bufferView, a bitstream that does not decode, or an attribute id it lacks.", "Re-encode the mesh with a current Draco encoder (or export it uncompressed)"},
       {"TSK_DRACO_NOT_CHECKED", I, "A primitive is Draco-compressed: its vertex data was not checked byte by byte (the loader decodes it).", "None needed; lint the uncompressed asset for a full check"},
       // The extension: placement and schema.
       {"TSK_EXTENSION_MISSING", E, "No node carries TSK_torque_skinning: this is not a fitted asset.", "Run `torqueskin fit` (use --override TSK_EXTENSION_MISSING=info to lint plain rigs)"},

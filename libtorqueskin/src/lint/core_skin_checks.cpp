@@ -1,5 +1,7 @@
 #include "lint/core_skin_checks.h"
 
+#include "lint/draco_checks.h"
+
 #include <Eigen/Core>
 #include <Eigen/SVD>
 
@@ -151,6 +153,7 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
       if (!prim.is_object()) {
         props.mismatch(prim, pptr, "object");
         mf.ok = false;
+        mf.positions.push_back(-1);
         continue;
       }
       int64_t mode = 4;
@@ -209,6 +212,13 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
                      "Invalid accessor format '" + format_name(d) + "' for this attribute semantic. Must be one of (" + want + ").");
       }
       if (!counts_equal) report.add("MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", aptr, "All accessors of the same primitive must have the same count.");
+      uint64_t draco_points = 0;
+      if (draco) {
+        const DracoFacts df = check_draco_primitive(prim, pptr, acc, data, report);
+        mf.ok = mf.ok && df.ok;
+        draco_points = df.points;  // what the loader makes the accessors' counts
+        if (!df.ok) vertices = -1;
+      }
       auto pos = acc.find("POSITION");
       mf.positions.push_back(pos == acc.end() ? -1 : pos->second);
       if (pos == acc.end()) {
@@ -216,7 +226,7 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
         vertices = -1;
         mf.ok = false;
       } else if (vertices >= 0) {
-        vertices += static_cast<int64_t>(data.accessor(pos->second)->count);
+        vertices += static_cast<int64_t>(draco ? draco_points : data.accessor(pos->second)->count);
       }
       // JOINTS_n and WEIGHTS_n pairs.
       std::set<std::string> sets;

@@ -51,6 +51,14 @@ FileReport make_report(const std::string& uri, const std::string& mime_type, con
     ++r.counts[static_cast<int>(m.severity)];
     r.messages.push_back(std::move(m));
   }
+  // Messages the collector bounded out still count.
+  for (const auto& [code, total] : collected.totals()) {
+    if (total <= Collector::kMaxPerCode || options.ignore.count(code) || (!options.only.empty() && !options.only.count(code))) continue;
+    auto o = options.overrides.find(code);
+    const CodeInfo* info = find_code(code);
+    const Severity s = o != options.overrides.end() ? o->second : info ? info->severity : Severity::Error;
+    r.all_counts[static_cast<int>(s)] += total - Collector::kMaxPerCode;
+  }
   return r;
 }
 
@@ -79,7 +87,7 @@ std::string to_text_lines(const FileReport& r) {
   std::string out;
   for (const Message& m : r.messages) {
     out += r.uri + ": " + severity_name(m.severity) + " " + m.code + " ";
-    out += m.offset >= 0 ? "@" + std::to_string(m.offset) : (m.pointer.empty() ? std::string("/") : m.pointer);
+    out += m.offset >= 0 ? "@" + std::to_string(m.offset) : (m.pointer.empty() ? std::string("(root)") : m.pointer);
     out += ": " + m.message + "\n";
   }
   return out;

@@ -36,6 +36,8 @@ class Collector {
   // Number of messages of default severity Error seen so far (kept or dropped).
   size_t errors() const { return errors_; }
   bool has(const std::string& code) const { return per_code_.count(code) != 0; }
+  // Messages seen per code, kept or dropped.
+  const std::map<std::string, size_t>& totals() const { return per_code_; }
 
  private:
   void push(Message m);
@@ -56,7 +58,7 @@ struct FileReport {
   std::vector<Message> messages;  // after the options, at most max_issues
   bool truncated = false;         // messages were dropped (max_issues or the per-code bound)
   size_t counts[4] = {0, 0, 0, 0};  // of the kept messages, per severity (the validator's numErrors...)
-  size_t all_counts[4] = {0, 0, 0, 0};  // before max_issues: what the exit status is decided on
+  size_t all_counts[4] = {0, 0, 0, 0};  // every message after the options, the bounded-out ones too: what the exit status is decided on
   ojson info = ojson::object();
 };
 

@@ -1,6 +1,8 @@
 #include "lint/smoke_evaluation.h"
 
 #include <torqueskin/evaluate.h>
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 #include <tiny_gltf.h>
 
 #include <cmath>
@@ -8,8 +10,7 @@
 
 #include "extension/tsk_extension.h"
 #include "fit/polar.h"
-#include <torqueskin/mesh_geometry.h>
-#include <torqueskin/skeleton.h>
+#include "io/gltf_load.h"
 
 namespace tsk::lint {
 
@@ -42,6 +43,7 @@ void load_tinygltf(const std::string& bytes, bool is_glb, const std::string& nam
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
   }
+  repair_draco_decoding(model, name);
 }
 
 double max_deviation(const std::vector<Vec3>& a, const std::vector<float>& rest, size_t& worst) {
