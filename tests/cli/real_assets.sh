@@ -25,6 +25,8 @@ grep -q "several skinned mesh nodes" "$work/err.txt" || fail "ambiguous mesh err
 
 # name | rig | extra synth args | lint codes to ignore (the rig's own, carried into the fitted asset)
 cases=(
+  # SimpleSkin: joint #2 sits on its parent; the parent's bone runs from its skin's middle to the joint.
+  "simpleskin|SimpleSkin/SimpleSkin.gltf|--joint 2|"
   "simple|RiggedSimple/glTF/RiggedSimple.gltf||"
   "figure|RiggedFigure/glTF/RiggedFigure.gltf||ACCESSOR_WEIGHTS_NON_NORMALIZED"
   "cesium|CesiumMan/glTF/CesiumMan.gltf||ACCESSOR_WEIGHTS_NON_NORMALIZED"

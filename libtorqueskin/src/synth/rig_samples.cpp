@@ -269,7 +269,29 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   if (any_named && sk.find(sk.name[J], false) != J)
     throw Error(file + ": joint name '" + sk.name[J] + "' is used by several nodes; example poses are matched by name, so make it unique");
 
-  const Vec3 cP = origin(rest_world[P]), cJ = origin(rest_world[J]);
+  Vec3 cP = origin(rest_world[P]);
+  const Vec3 cJ = origin(rest_world[J]);
+  if ((cJ - cP).norm() <= 1e-6 * diag) {
+    // A joint placed on its parent (SimpleSkin): the parent's bone runs from the middle of the skin it
+    // carries most to the joint.
+    Vec3 sum = Vec3::Zero();
+    size_t n = 0;
+    for (size_t v = 0; v < weld.size(); ++v) {
+      const uint32_t i = weld.representative[v];
+      double best_w = 0.0;
+      int best_j = -1;
+      for (uint32_t k = g.influence_offset[i]; k < g.influence_offset[i + 1]; ++k)
+        if (g.influence_weight[k] > best_w) {
+          best_w = g.influence_weight[k];
+          best_j = g.joints[g.influence_joint[k]];
+        }
+      if (best_j == P) {
+        sum += rest_welded[v];
+        ++n;
+      }
+    }
+    if (n) cP = sum / static_cast<double>(n);
+  }
   r.bone_length = (cJ - cP).norm();
   if (!(r.bone_length > 1e-6 * diag)) throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label + " (no bone to lie on); choose another --joint");
   const Vec3 bone = (cJ - cP) / r.bone_length;
