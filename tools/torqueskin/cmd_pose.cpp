@@ -2,11 +2,13 @@
 // CPU reference runtime, or on the GLSL compute runtime through Vulkan (lavapipe when there is no
 // GPU) or headless OpenGL 4.5 (EGL; llvmpipe when there is no GPU).
 #include <torqueskin/evaluate.h>
+#include <torqueskin/fitted_asset.h>
+
+#include <cmath>
 
 #include "commands.h"
 #include "io/posed_mesh_writer.h"
 #include "log.h"
-#include <torqueskin/fitted_asset.h>
 #ifdef TSK_HAVE_GPU
 #include "gpu_evaluator.h"
 #endif
@@ -15,6 +17,7 @@ namespace tsk::cli {
 
 int run_pose(const GlobalArgs& global, const PoseArgs& args) {
   try {
+    if (!std::isfinite(args.torque)) return report_error("--torque must be a finite number", 2);
     FittedAsset asset = load_fitted_asset(args.model);
     for (const auto& w : asset.warnings) warn(w);
     std::vector<std::string> warnings;
