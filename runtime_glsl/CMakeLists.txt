@@ -36,7 +36,7 @@ add_custom_target(torqueskin_spirv DEPENDS ${TSK_SPV_FILES} ${TSK_EMBED})
 # and the tests' plumbing); engines build on host/ and the shaders instead.
 install(FILES ${TSK_GLSL_PASSES_SOURCES} DESTINATION ${TSK_INSTALL_SHADERDIR})
 install(FILES ${TSK_SPV_FILES} DESTINATION ${TSK_INSTALL_SHADERDIR}/spirv)
-install(FILES host/tsk_layout.h host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR})
+install(FILES host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR})  # tsk_layout.h: installed with the library
 
 add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp ${TSK_EMBED})
 add_dependencies(torqueskin_gpu torqueskin_spirv)

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "runtime/gpu_blob.h"
+#include <torqueskin/gpu_blob.h>
 
 namespace tsk {
 

@@ -12,7 +12,10 @@
 //          positions, gradients, the solve vector. Never read by the host.
 //   output (written by the last pass): float positions and normals per glTF vertex at a caller-chosen
 //          offset and stride (tight arrays, or interleaved into an engine's vertex buffer).
-#pragma once
+// An include guard, not #pragma once: the header is reachable under two paths in the build tree
+// (runtime_glsl/host/ and its installed name <torqueskin/runtime_glsl/tsk_layout.h>).
+#ifndef TSK_RUNTIME_GLSL_TSK_LAYOUT_H
+#define TSK_RUNTIME_GLSL_TSK_LAYOUT_H
 #include <cstdint>
 #include <vector>
 
@@ -267,3 +270,5 @@ inline void frame_dispatches(const uint32_t* blob, const OutputLayout& out, std:
 }
 
 }  // namespace tsk::gpu
+
+#endif  // TSK_RUNTIME_GLSL_TSK_LAYOUT_H

@@ -29,7 +29,7 @@
 #include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
-#include "runtime/gpu_blob.h"
+#include <torqueskin/gpu_blob.h>
 #include "tsk_gl.h"
 
 // The implementation is compiled once, with tinygltf's, in libtorqueskin/src/io/tinygltf_impl.cpp.

@@ -1,5 +1,5 @@
 // Packing a fitted model into the GLSL runtime's blob (layout: runtime_glsl/host/tsk_layout.h).
-#include "runtime/gpu_blob.h"
+#include <torqueskin/gpu_blob.h>
 
 #include <algorithm>
 #include <cstring>

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "../../../runtime_glsl/host/tsk_layout.h"
+#include <torqueskin/runtime_glsl/tsk_layout.h>
 
 namespace tsk {
 
