@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "synth/dual_quaternion_skinning.h"
+#include "synth/sample_folders.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -186,25 +187,6 @@ std::string numbered(const std::string& folder, int i) {
   return folder + "/" + buf;
 }
 
-void make_dir(const fs::path& p) {
-  std::error_code ec;
-  fs::create_directories(p, ec);
-  if (ec || !fs::is_directory(p)) throw Error(p.string() + ": cannot create the output folder (" + ec.message() + ")");
-}
-
-// NNN.glb files the current plan did not write: left over from a run with more examples.
-void remove_stale(const fs::path& folder, const std::set<std::string>& keep) {
-  std::error_code ec;
-  std::vector<fs::path> stale;
-  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= 4 || name.substr(name.size() - 4) != ".glb") continue;
-    const std::string stem = name.substr(0, name.size() - 4);
-    if (!std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
-    if (!keep.count(it->path().filename().string())) stale.push_back(it->path());
-  }
-  for (const fs::path& p : stale) fs::remove(p, ec);
-}
 }  // namespace
 
 Limb parse_limb(const std::string& name) {
@@ -385,8 +367,8 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   const LimbRig rig = build_limb_rig(def, o.rings ? o.rings : def.rings, o.segments ? o.segments : def.segments);
 
   const fs::path root(dir);
-  make_dir(root / "examples");
-  make_dir(root / "heldout");
+  make_sample_dir(root / "examples");
+  make_sample_dir(root / "heldout");
   write_rig((root / "rig.glb").string(), rig);
   std::set<std::string> keep_examples, keep_heldout;
   for (const ExampleSpec& e : plan.examples) {
@@ -400,8 +382,8 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   // Manifests last: a manifest on disk means every file it lists is complete.
   write_manifest((root / "manifest.json").string(), def, plan.examples);
   write_manifest((root / "heldout.json").string(), def, plan.heldout);
-  remove_stale(root / "examples", keep_examples);
-  remove_stale(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", keep_examples);
+  remove_stale_examples(root / "heldout", keep_heldout);
 
   SynthResult r;
   r.dir = dir;

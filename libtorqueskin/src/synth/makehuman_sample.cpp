@@ -19,6 +19,7 @@
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
+#include "synth/sample_folders.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -321,25 +322,6 @@ int add_indices(GltfBuilder& b, const std::vector<uint32_t>& idx, size_t vertex_
   return b.add_uint32(idx, "SCALAR", 34963);
 }
 
-void make_dir(const fs::path& p) {
-  std::error_code ec;
-  fs::create_directories(p, ec);
-  if (ec || !fs::is_directory(p)) throw Error(p.string() + ": cannot create the output folder (" + ec.message() + ")");
-}
-
-void remove_stale(const fs::path& folder, const std::set<std::string>& keep) {
-  std::error_code ec;
-  std::vector<fs::path> stale;
-  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= 4 || name.substr(name.size() - 4) != ".glb") continue;
-    const std::string stem = name.substr(0, name.size() - 4);
-    if (!std::all_of(stem.begin(), stem.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) continue;
-    if (!keep.count(name)) stale.push_back(it->path());
-  }
-  for (const fs::path& p : stale) fs::remove(p, ec);
-}
-
 }  // namespace
 
 MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOptions& o) {
@@ -485,8 +467,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
 
   // --- Files.
   const fs::path root(dir);
-  make_dir(root / "examples");
-  make_dir(root / "heldout");
+  make_sample_dir(root / "examples");
+  make_sample_dir(root / "heldout");
   {
     ojson doc = base_document(rig, true, -1, Quat::Identity(), ojson());
     std::vector<uint8_t> bin;
@@ -563,8 +545,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   };
   write_file_atomic((root / "manifest.json").string(), manifest(plan.examples));
   write_file_atomic((root / "heldout.json").string(), manifest(plan.heldout));
-  remove_stale(root / "examples", keep_examples);
-  remove_stale(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", keep_examples);
+  remove_stale_examples(root / "heldout", keep_heldout);
 
   r.vertices = int(nv);
   r.triangles = int(tris.size());

@@ -1,6 +1,8 @@
 #include "synth/rig_samples.h"
 
 #include <tiny_gltf.h>
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/skeleton.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,11 +13,10 @@
 #include "io/gltf_load.h"
 #include "mesh/normals.h"
 #include "mesh/weld.h"
-#include <torqueskin/mesh_geometry.h>
-#include <torqueskin/skeleton.h>
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
+#include "synth/sample_folders.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -32,25 +33,6 @@ constexpr double kArmBone = 0.33;
 ojson number(double v) {
   if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
   return v;
-}
-
-void make_dir(const fs::path& p) {
-  std::error_code ec;
-  fs::create_directories(p, ec);
-  if (ec || !fs::is_directory(p)) throw Error(p.string() + ": cannot create the output folder (" + ec.message() + ")");
-}
-
-void remove_stale(const fs::path& folder, const std::set<std::string>& keep) {
-  std::error_code ec;
-  std::vector<fs::path> stale;
-  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    const std::string name = it->path().filename().string();
-    if (name.size() <= 4 || name.substr(name.size() - 4) != ".glb") continue;
-    const std::string stem = name.substr(0, name.size() - 4);
-    if (!std::all_of(stem.begin(), stem.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
-    if (!keep.count(name)) stale.push_back(it->path());
-  }
-  for (const fs::path& p : stale) fs::remove(p, ec);
 }
 
 Vec3 origin(const Mat4& m) { return m.block<3, 1>(0, 3); }
@@ -482,8 +464,8 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
     doc["meshes"].push_back({{"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pa}}}, {"indices", ia}, {"mode", 4}}})}});
     write_glb_atomic((root / e.file).string(), doc, bin);
   };
-  make_dir(root / "examples");
-  make_dir(root / "heldout");
+  make_sample_dir(root / "examples");
+  make_sample_dir(root / "heldout");
   std::set<std::string> keep_examples, keep_heldout;
   for (const ExampleSpec& e : plan.examples) {
     write_one(e);
@@ -516,8 +498,8 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   };
   write_file_atomic((root / "manifest.json").string(), manifest(plan.examples));
   write_file_atomic((root / "heldout.json").string(), manifest(plan.heldout));
-  remove_stale(root / "examples", keep_examples);
-  remove_stale(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", keep_examples);
+  remove_stale_examples(root / "heldout", keep_heldout);
 
   r.vertices = static_cast<int>(g.vertex_count());
   r.welded = static_cast<int>(weld.size());
