@@ -8,7 +8,7 @@
 #include <system_error>
 
 #include "synth/dual_quaternion_skinning.h"
-#include "synth/sample_folders.h"
+#include "synth/sample_files.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -47,12 +47,6 @@ void check_straight_chain(const LimbDef& d) {
     u += t.y();
   }
   if (!(u < d.tube.length)) throw Error("internal: limb '" + d.limb + "': the end joint lies beyond the tip");
-}
-
-// Integral values print as JSON integers ("torque": 10, not 10.0).
-ojson number(double v) {
-  if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
-  return v;
 }
 
 // `+ 0.0` turns −0.0 (from 0 · negative sine) into 0.0, so the JSON never prints "-0.0".
@@ -155,7 +149,7 @@ void write_rig(const std::string& path, const LimbRig& rig) {
 
 void write_example(const std::string& path, const LimbRig& rig, const ExampleSpec& e, const std::vector<Vec3>& world) {
   const LimbDef& d = rig.def;
-  const ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", number(e.flexion_deg)}, {"torque", number(e.torque)}};
+  const ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
   ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras);
   std::vector<uint8_t> bin;
   GltfBuilder b(doc, bin);
@@ -168,17 +162,6 @@ void write_example(const std::string& path, const LimbRig& rig, const ExampleSpe
       {{"name", d.mesh_name},
        {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}}}, {"indices", idx}, {"mode", 4}}})}});
   write_glb_atomic(path, doc, bin);
-}
-
-void write_manifest(const std::string& path, const LimbDef& d, const std::vector<ExampleSpec>& list) {
-  ojson m;
-  m["rig"] = "rig.glb";
-  m["mesh"] = d.mesh_name;
-  m["torque"] = {{"joint", d.joints[1].name}, {"min", number(d.torque_min)}, {"max", number(d.torque_max)}, {"unit", "N*m"}};
-  ojson ex = ojson::array();
-  for (const ExampleSpec& e : list) ex.push_back({{"file", e.file}, {"torque", number(e.torque)}});
-  m["examples"] = ex;
-  write_file_atomic(path, m.dump(2) + "\n");
 }
 
 std::string numbered(const std::string& folder, int i) {
@@ -380,8 +363,8 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
     keep_heldout.insert(fs::path(e.file).filename().string());
   }
   // Manifests last: a manifest on disk means every file it lists is complete.
-  write_manifest((root / "manifest.json").string(), def, plan.examples);
-  write_manifest((root / "heldout.json").string(), def, plan.heldout);
+  write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.heldout);
   remove_stale_examples(root / "examples", keep_examples);
   remove_stale_examples(root / "heldout", keep_heldout);
 

@@ -19,7 +19,7 @@
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
-#include "synth/sample_folders.h"
+#include "synth/sample_files.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -173,11 +173,6 @@ Quat canonical(Quat q) {
   q.normalize();
   if (q.w() < 0.0) q.coeffs() *= -1.0;  // one sign per rotation, so the bytes are canonical
   return q;
-}
-
-ojson number(double v) {
-  if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
-  return v;
 }
 
 struct Bone {
@@ -506,7 +501,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     const Quat q = flexed(e.flexion_deg);
     const std::vector<Vec3> y = ground_truth(e.flexion_deg, e.torque, q);
     for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - rest[i]).norm());
-    const ojson extras = {{"torque_joint", kTorqueJoint}, {"flexion_deg", number(e.flexion_deg)}, {"torque", number(e.torque)},
+    const ojson extras = {{"torque_joint", kTorqueJoint}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)},
                           {"bulge", bulge(e.flexion_deg, e.torque)}};
     ojson doc = base_document(rig, false, J, q, extras);
     std::vector<uint8_t> bin;
@@ -533,18 +528,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     r.copied.push_back(f);
   }
   // Manifests last: a manifest on disk means its files are complete.
-  auto manifest = [&](const std::vector<ExampleSpec>& list) {
-    ojson m;
-    m["rig"] = "rig.glb";
-    m["mesh"] = kMeshName;
-    m["torque"] = {{"joint", kTorqueJoint}, {"min", 0}, {"max", number(kTorqueMax)}, {"unit", "N*m"}};
-    ojson ex = ojson::array();
-    for (const ExampleSpec& e : list) ex.push_back({{"file", e.file}, {"torque", number(e.torque)}});
-    m["examples"] = ex;
-    return m.dump(2) + "\n";
-  };
-  write_file_atomic((root / "manifest.json").string(), manifest(plan.examples));
-  write_file_atomic((root / "heldout.json").string(), manifest(plan.heldout));
+  write_sample_manifest((root / "manifest.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.heldout);
   remove_stale_examples(root / "examples", keep_examples);
   remove_stale_examples(root / "heldout", keep_heldout);
 

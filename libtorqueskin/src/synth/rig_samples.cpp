@@ -16,7 +16,7 @@
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
-#include "synth/sample_folders.h"
+#include "synth/sample_files.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::synth {
@@ -29,11 +29,6 @@ constexpr double kDeg = kPi / 180.0;
 // The arm sample's upper arm: the muscle model's parameters are in metres for this bone length, so
 // they are used in a frame scaled by bone_length / kArmBone.
 constexpr double kArmBone = 0.33;
-
-ojson number(double v) {
-  if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
-  return v;
-}
 
 Vec3 origin(const Mat4& m) { return m.block<3, 1>(0, 3); }
 
@@ -452,7 +447,7 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
       const Vec3 s = mesh_world_inv.block<3, 3>(0, 0) * p + mesh_world_inv.block<3, 1>(0, 3);
       pos.insert(pos.end(), {float(s.x()), float(s.y()), float(s.z())});
     }
-    const ojson extras = {{"torque_joint", J}, {"flexion_deg", number(e.flexion_deg)}, {"torque", number(e.torque)}};
+    const ojson extras = {{"torque_joint", J}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
     ojson doc = example_document(rig, sk, r.mesh_node, J, jl, q_new, extras);
     std::vector<uint8_t> bin;
     GltfBuilder b(doc, bin);
@@ -485,19 +480,9 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   const std::string mesh_name = rig.nodes[r.mesh_node].name;
   if (mesh_name.empty() && skinned_mesh_nodes(rig).size() > 1)
     throw Error(file + ": mesh node " + r.mesh_label + " has no name, and a manifest can select one of several skinned meshes only by name; name it");
-  auto manifest = [&](const std::vector<ExampleSpec>& list) {
-    ojson m;
-    m["rig"] = r.rig_reference;
-    if (!mesh_name.empty()) m["mesh"] = mesh_name;
-    ojson joint = sk.name[J].empty() ? ojson(J) : ojson(sk.name[J]);
-    m["torque"] = {{"joint", joint}, {"min", number(plan_def.torque_min)}, {"max", number(plan_def.torque_max)}, {"unit", "N*m"}};
-    ojson ex = ojson::array();
-    for (const ExampleSpec& e : list) ex.push_back({{"file", e.file}, {"torque", number(e.torque)}});
-    m["examples"] = ex;
-    return m.dump(2) + "\n";
-  };
-  write_file_atomic((root / "manifest.json").string(), manifest(plan.examples));
-  write_file_atomic((root / "heldout.json").string(), manifest(plan.heldout));
+  const ojson joint = sk.name[J].empty() ? ojson(J) : ojson(sk.name[J]);
+  write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.heldout);
   remove_stale_examples(root / "examples", keep_examples);
   remove_stale_examples(root / "heldout", keep_heldout);
 

@@ -1,9 +1,12 @@
-#include "synth/sample_folders.h"
+#include "synth/sample_files.h"
 
 #include <torqueskin/types.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
+
+#include "util/gltf_builder.h"
 
 namespace tsk::synth {
 
@@ -26,6 +29,23 @@ void remove_stale_examples(const fs::path& folder, const std::set<std::string>& 
     if (!keep.count(name)) stale.push_back(it->path());
   }
   for (const fs::path& p : stale) fs::remove(p, ec);
+}
+
+nlohmann::ordered_json json_number(double v) {
+  if (std::abs(v) < 1e15 && v == std::floor(v)) return static_cast<int64_t>(v);
+  return v;
+}
+
+void write_sample_manifest(const std::string& path, const std::string& rig, const std::string& mesh, const nlohmann::ordered_json& joint,
+                           double torque_min, double torque_max, const std::vector<ExampleSpec>& examples) {
+  nlohmann::ordered_json m;
+  m["rig"] = rig;
+  if (!mesh.empty()) m["mesh"] = mesh;
+  m["torque"] = {{"joint", joint}, {"min", json_number(torque_min)}, {"max", json_number(torque_max)}, {"unit", "N*m"}};
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (const ExampleSpec& e : examples) list.push_back({{"file", e.file}, {"torque", json_number(e.torque)}});
+  m["examples"] = list;
+  write_file_atomic(path, m.dump(2) + "\n");
 }
 
 }  // namespace tsk::synth

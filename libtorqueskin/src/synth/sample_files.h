@@ -1,0 +1,29 @@
+// What every sample generator (limb, rig, MakeHuman) writes the same way: the output folders, the
+// removal of numbered example files an earlier, larger run left behind, and the manifests.
+#pragma once
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "synth/limb_samples.h"
+
+namespace tsk::synth {
+
+// Creates `folder` and its parents; throws tsk::Error naming it when that fails.
+void make_sample_dir(const std::filesystem::path& folder);
+
+// Removes the NNN.glb files in `folder` whose names are not in `keep`.
+void remove_stale_examples(const std::filesystem::path& folder, const std::set<std::string>& keep);
+
+// A JSON number that prints as an integer when the value is one (manifests read "torque": 10).
+nlohmann::ordered_json json_number(double v);
+
+// Writes a manifest (schemas/examples.schema.json, 2-space indent, keys in the schema's order)
+// atomically. `mesh` empty leaves "mesh" out; `joint` is a node name or a node index.
+void write_sample_manifest(const std::string& path, const std::string& rig, const std::string& mesh, const nlohmann::ordered_json& joint,
+                           double torque_min, double torque_max, const std::vector<ExampleSpec>& examples);
+
+}  // namespace tsk::synth
