@@ -89,7 +89,7 @@ void main() {
   mat3 S = mat3(vec3(s[0], s[3], s[4]), vec3(s[3], s[1], s[5]), vec3(s[4], s[5], s[2]));
   mat3 base;
   if (pc.formulation == 0u) {
-    // D_lbs = [e1, e2, n/√|n|] · V⁻¹ on the skinned triangle (fit/deformation_gradient.cpp).
+    // D_lbs = [e1, e2, n/√|n|] · V⁻¹ on the skinned triangle (fit/deformation_gradient.h).
     uint t = blob[pc.sec_active + k];
     vec3 y0 = work[pc.work_positions + blob[pc.sec_triangle + 4u * t]].xyz;
     vec3 y1 = work[pc.work_positions + blob[pc.sec_triangle + 4u * t + 1u]].xyz;

@@ -1,5 +1,6 @@
 #include <torqueskin/evaluate.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "fit/blend_polynomial.h"
@@ -8,6 +9,8 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
+#include "runtime/predictor_basis.h"
+#include "runtime/triangle_kernel.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
@@ -17,20 +20,24 @@ struct Evaluator::Impl {
   const TorqueModel& model;
   const MeshGeometry& rig;
   const Skeleton& skeleton;
-  PoissonSystem system;  // incidence + active triangles (the double factor stays empty)
   CholeskyFactor<float> factor;
   std::vector<Vec3> rest, bind;
-  std::vector<Mat3> vinv;
-  // Both predictors of every active triangle as doubles, feature-major: [tri][feature][18], rows 0–8
-  // the minimum-torque predictor, 9–17 the maximum's. The inner loop over 18 contiguous rows
-  // vectorises, and summing over features in order keeps results identical to apply_predictor.
-  std::vector<double> predictors;
+  // Both predictor sets in their shared low-rank bases (predictor_basis.h), and the per-triangle step.
+  PredictorBasis basis_min, basis_max;
+  std::unique_ptr<TriangleKernel> kernel;
   std::vector<Mat3> rest_world_rotation;  // paper formulation frames
+  // Right-hand side in gather form (poisson.h's b_f, regrouped): each active triangle k contributes
+  // D_k·a_k(2x̂_c − x̂_o1 − x̂_o2) (the kernel's contribution[3k + c]) to the free vertex at its corner
+  // c; the anchors next to a free vertex add Σ a_k y_o, merged per (free vertex, anchor) into
+  // anchor_weight.
+  std::vector<uint32_t> rhs_offset, rhs_slot;  // per free vertex: slots 3k + c of contribution
+  std::vector<uint32_t> anchor_offset, anchor_vertex;
+  std::vector<double> anchor_weight;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
-  std::vector<Vec3> y, welded_normals;
-  std::vector<double> x, rhs, solve_scratch;
-  std::vector<Mat3> D, frame;
+  std::vector<Vec3> y, welded_normals, contribution;
+  std::vector<double> x, zmin, zmax, rhs, solve_scratch;
+  std::vector<Mat3> frame;
   std::vector<Vec3> lbs_rest_normals;
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
@@ -43,15 +50,6 @@ struct Evaluator::Impl {
       rest[v] = Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
       bind[v] = g.positions[m.representative[v]];
     }
-    system.vertex_count = static_cast<uint32_t>(nw);
-    system.free_vertices = m.free_vertices;
-    system.free_index.assign(nw, -1);
-    for (size_t f = 0; f < m.free_vertices.size(); ++f) system.free_index[m.free_vertices[f]] = static_cast<int32_t>(f);
-    system.active_triangles = m.active_triangles;
-    system.area.assign(m.area.begin(), m.area.end());
-    system.incidence_offset = m.incidence_offset;
-    system.incidence_triangle = m.incidence_triangle;
-    system.incidence_corner = m.incidence_corner;
     factor.n = m.factor_n;
     factor.perm = m.factor_perm;
     factor.col_ptr = m.factor_col_ptr;
@@ -59,17 +57,12 @@ struct Evaluator::Impl {
     factor.values = m.factor_values;
     const size_t na = m.active_triangles.size();
     const int F = m.feature_count();
-    predictors.resize(na * F * 18);
-    for (size_t k = 0; k < na; ++k)
-      for (int f = 0; f < F; ++f)
-        for (int r = 0; r < 9; ++r) {
-          predictors[(k * F + f) * 18 + r] = m.predictor_min[(9 * k + r) * F + f];
-          predictors[(k * F + f) * 18 + 9 + r] = m.predictor_max[(9 * k + r) * F + f];
-        }
-    vinv.resize(na);
-    for (size_t k = 0; k < na; ++k)
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r) vinv[k](r, c) = m.rest_frame_inverse[9 * k + 3 * c + r];
+    basis_min = derive_predictor_basis(m.predictor_min, na, F);
+    basis_max = derive_predictor_basis(m.predictor_max, na, F);
+    kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest);
+    zmin.resize(basis_min.rank);
+    zmax.resize(basis_max.rank);
+    build_rhs_gather();
     std::vector<Mat4> rest_world;
     compute_world(s, s.rest_local, rest_world);
     rest_world_rotation.resize(rest_world.size());
@@ -78,10 +71,10 @@ struct Evaluator::Impl {
     joint.resize(g.joints.size());
     y.resize(nw);
     welded_normals.resize(nw);
+    contribution.resize(3 * na);
     x.resize(m.feature_count());
     rhs.resize(3 * m.free_count());
     solve_scratch.resize(3 * m.free_count());
-    D.resize(na);
     frame.resize(m.frame_nodes.size());
     if (g.normals.empty()) {
       lbs_rest_normals.resize(g.vertex_count());
@@ -89,9 +82,52 @@ struct Evaluator::Impl {
     }
   }
 
+  void build_rhs_gather() {
+    const TorqueModel& m = model;
+    std::vector<int32_t> free_index(m.welded_count(), -1);
+    for (size_t f = 0; f < m.free_vertices.size(); ++f) free_index[m.free_vertices[f]] = static_cast<int32_t>(f);
+    rhs_offset.assign(1, 0);
+    anchor_offset.assign(1, 0);
+    std::vector<std::pair<uint32_t, double>> anchors;
+    for (size_t f = 0; f < m.free_count(); ++f) {
+      anchors.clear();
+      for (uint32_t e = m.incidence_offset[f]; e < m.incidence_offset[f + 1]; ++e) {
+        const uint32_t k = m.incidence_triangle[e], c = m.incidence_corner[e];
+        rhs_slot.push_back(3 * k + c);
+        const Triangle& t = m.triangles[m.active_triangles[k]];
+        for (uint32_t o : {t[(c + 1) % 3], t[(c + 2) % 3]})
+          if (free_index[o] < 0) anchors.emplace_back(o, m.area[k]);
+      }
+      std::sort(anchors.begin(), anchors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (size_t i = 0; i < anchors.size(); ++i) {
+        if (i && anchors[i].first == anchors[i - 1].first) {
+          anchor_weight.back() += anchors[i].second;
+          continue;
+        }
+        anchor_vertex.push_back(anchors[i].first);
+        anchor_weight.push_back(anchors[i].second);
+      }
+      rhs_offset.push_back(static_cast<uint32_t>(rhs_slot.size()));
+      anchor_offset.push_back(static_cast<uint32_t>(anchor_vertex.size()));
+    }
+  }
+
   void pose_skeleton(const Mat4* local) {
     for (int v : skeleton.order) world[v] = skeleton.parent[v] < 0 ? local[v] : Mat4(world[skeleton.parent[v]] * local[v]);
     for (size_t j = 0; j < rig.joints.size(); ++j) joint[j] = world[rig.joints[j]] * rig.inverse_bind[j];
+  }
+
+  // The pose features' coordinates in each predictor set's basis.
+  void project_features() {
+    const int F = model.feature_count();
+    for (int e = 0; e < basis_min.rank; ++e) {
+      zmin[e] = 0.0;
+      for (int f = 0; f < F; ++f) zmin[e] += basis_min.basis[static_cast<size_t>(e) * F + f] * x[f];
+    }
+    for (int e = 0; e < basis_max.rank; ++e) {
+      zmax[e] = 0.0;
+      for (int f = 0; f < F; ++f) zmax[e] += basis_max.basis[static_cast<size_t>(e) * F + f] * x[f];
+    }
   }
 };
 
@@ -115,28 +151,15 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     const int n = m.frame_nodes[i];
     s.frame[i] = n < 0 ? Mat3::Identity() : Mat3(rotation_part(s.world[n]) * s.rest_world_rotation[n].transpose());
   }
-  const int F = m.feature_count();
-  for (size_t k = 0; k < m.active_triangles.size(); ++k) {
-    double y[18] = {};
-    const double* P = &s.predictors[k * F * 18];
-    for (int f = 0; f < F; ++f) {
-      const double xf = s.x[f];
-      for (int r = 0; r < 18; ++r) y[r] += P[18 * f + r] * xf;
-    }
-    const Eigen::Map<const Eigen::Matrix<double, 9, 1>> ymin(y), ymax(y + 9);
-    const Quat q = slerp_shortest(quat_exp(ymin.head<3>()), quat_exp(ymax.head<3>()), fr);
-    const Mat3 S = unpack_symmetric((1.0 - fs) * ymin.tail<6>() + fs * ymax.tail<6>());
-    Mat3 base;
-    if (m.formulation == Formulation::LbsRelative) {
-      const Triangle& t = m.triangles[m.active_triangles[k]];
-      base = deformation_gradient(s.vinv[k], s.y[t[0]], s.y[t[1]], s.y[t[2]]);
-    } else {
-      base = s.frame[m.triangle_frame[k]];
-    }
-    s.D[k] = base * q.toRotationMatrix() * S;
-  }
+  s.project_features();
+  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.contribution.data());
   if (m.free_count()) {
-    assemble_poisson_rhs(s.system, m.triangles, s.rest, s.D.data(), s.y.data(), s.rhs.data());
+    for (size_t f = 0; f < m.free_count(); ++f) {
+      Vec3 acc = Vec3::Zero();
+      for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += s.contribution[s.rhs_slot[e]];
+      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) acc += s.anchor_weight[e] * s.y[s.anchor_vertex[e]];
+      for (int c = 0; c < 3; ++c) s.rhs[3 * f + c] = acc[c];
+    }
     solve_with_factor(s.factor, s.rhs.data(), s.solve_scratch.data());
     for (size_t f = 0; f < m.free_count(); ++f) s.y[m.free_vertices[f]] = Vec3(s.rhs[3 * f], s.rhs[3 * f + 1], s.rhs[3 * f + 2]);
   }

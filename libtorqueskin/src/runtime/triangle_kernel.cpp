@@ -1,0 +1,197 @@
+#include "runtime/triangle_kernel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fit/deformation_gradient.h"
+#include "fit/polar.h"
+#include "runtime/rotation_blend.h"
+
+namespace tsk {
+
+namespace {
+
+constexpr int L = TriangleKernel::kLanes;
+
+// float32-accurate series (remainders below 2e-9) on the ranges run() accepts.
+inline float sinc4(float x2) { return 1.f + x2 * (-1.f / 6 + x2 * (1.f / 120 + x2 * (-1.f / 5040))); }    // sin(x)/x, x² <= 0.16
+inline float cos4(float x2) { return 1.f + x2 * (-0.5f + x2 * (1.f / 24 + x2 * (-1.f / 720))); }           // cos(x), x² <= 0.0625
+inline float atanc4(float r2) { return 1.f + r2 * (-1.f / 3 + r2 * (1.f / 5 + r2 * (-1.f / 7))); }        // atan(r)/r, r² <= 0.01
+
+}  // namespace
+
+TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest)
+    : model_(m),
+      count_(m.active_triangles.size()),
+      blocks_((count_ + L - 1) / L),
+      rank_min_(min.rank),
+      rank_max_(max.rank),
+      lbs_relative_(m.formulation == Formulation::LbsRelative) {
+  const int RT = rank_min_ + rank_max_;
+  coef_.assign(blocks_ * RT * 9 * L, 0.f);
+  vinv_.assign(blocks_ * 9 * L, 0.f);
+  edge_.assign(blocks_ * 9 * L, 0.f);
+  corner_.assign(blocks_ * 3 * L, 0);
+  frame_.assign(blocks_ * L, 0);
+  for (size_t b = 0; b < blocks_; ++b)
+    for (int l = 0; l < L; ++l) {
+      const size_t k = b * L + l < count_ ? b * L + l : b * L;
+      for (int e = 0; e < RT; ++e)
+        for (int r = 0; r < 9; ++r) {
+          const double c = e < rank_min_ ? min.coefficients[(k * rank_min_ + e) * 9 + r]
+                                         : max.coefficients[(k * rank_max_ + e - rank_min_) * 9 + r];
+          coef_[((b * RT + e) * 9 + r) * L + l] = static_cast<float>(c);
+        }
+      for (int i = 0; i < 9; ++i) vinv_[(b * 9 + i) * L + l] = m.rest_frame_inverse[9 * k + i];
+      const Triangle& t = m.triangles[m.active_triangles[k]];
+      for (int c = 0; c < 3; ++c) {
+        corner_[(b * 3 + c) * L + l] = t[c];
+        const Vec3 e = m.area[k] * (2.0 * rest[t[c]] - rest[t[(c + 1) % 3]] - rest[t[(c + 2) % 3]]);
+        for (int i = 0; i < 3; ++i) edge_[(b * 9 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
+      }
+      if (!lbs_relative_) frame_[b * L + l] = m.triangle_frame[k];
+    }
+}
+
+void TriangleKernel::predict(size_t k, const double* zmin, const double* zmax, double* ymin, double* ymax) const {
+  const int RT = rank_min_ + rank_max_;
+  const size_t b = k / L, l = k % L;
+  for (int r = 0; r < 9; ++r) {
+    double a = 0.0, c = 0.0;
+    for (int e = 0; e < rank_min_; ++e) a += static_cast<double>(coef_[((b * RT + e) * 9 + r) * L + l]) * zmin[e];
+    for (int e = 0; e < rank_max_; ++e) c += static_cast<double>(coef_[((b * RT + rank_min_ + e) * 9 + r) * L + l]) * zmax[e];
+    ymin[r] = a;
+    ymax[r] = c;
+  }
+}
+
+void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+                               Vec3* contribution) const {
+  const size_t b = k / L, l = k % L;
+  double ymin[9], ymax[9];
+  predict(k, zmin, zmax, ymin, ymax);
+  const Mat3 R = blend_rotation(ymin, ymax, fr);
+  Vec6 sv;
+  for (int r = 0; r < 6; ++r) sv[r] = (1.0 - fs) * ymin[3 + r] + fs * ymax[3 + r];
+  Mat3 base;
+  if (lbs_relative_) {
+    Mat3 vinv;
+    for (int i = 0; i < 9; ++i) vinv(i % 3, i / 3) = vinv_[(b * 9 + i) * L + l];
+    base = deformation_gradient(vinv, y[corner_[(b * 3) * L + l]], y[corner_[(b * 3 + 1) * L + l]], y[corner_[(b * 3 + 2) * L + l]]);
+  } else {
+    base = frames[frame_[b * L + l]];
+  }
+  const Mat3 D = base * R * unpack_symmetric(sv);
+  for (int c = 0; c < 3; ++c) {
+    Vec3 e;
+    for (int i = 0; i < 3; ++i) e[i] = edge_[(b * 9 + 3 * c + i) * L + l];
+    contribution[3 * k + c] = D * e;
+  }
+}
+
+// On x86-64 the loop is also compiled for AVX2 (8 lanes per instruction instead of 4) and picked at
+// load time; the lanes' arithmetic is the same in both (no FMA contraction), so are the results.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const Vec3* y, const Mat3* frames,
+                         Vec3* contribution) const {
+  const int RT = rank_min_ + rank_max_;
+  const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
+  for (size_t b = 0; b < blocks_; ++b) {
+    // Predictors: every lane's 18 outputs from the set's coordinates z.
+    alignas(32) float p[18][L] = {};
+    const float* C = &coef_[b * RT * 9 * L];
+    for (int e = 0; e < RT; ++e) {
+      const float z = static_cast<float>(e < rank_min_ ? zmin[e] : zmax[e - rank_min_]);
+      float* out = e < rank_min_ ? p[0] : p[9];
+      for (int i = 0; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * z;
+    }
+    // The base gradient, per lane.
+    alignas(32) float B[9][L];
+    if (lbs_relative_) {
+      alignas(32) float e1[3][L], e2[3][L];
+      for (int l = 0; l < L; ++l) {
+        const Vec3& y0 = y[corner_[(b * 3) * L + l]];
+        const Vec3 d1 = y[corner_[(b * 3 + 1) * L + l]] - y0, d2 = y[corner_[(b * 3 + 2) * L + l]] - y0;
+        for (int i = 0; i < 3; ++i) {
+          e1[i][l] = static_cast<float>(d1[i]);
+          e2[i][l] = static_cast<float>(d2[i]);
+        }
+      }
+      const float* vi = &vinv_[b * 9 * L];
+      for (int l = 0; l < L; ++l) {
+        // V = [e1, e2, n/√|n|] (deformation_gradient.h), base = V · V̂⁻¹.
+        const float n0 = e1[1][l] * e2[2][l] - e1[2][l] * e2[1][l];
+        const float n1 = e1[2][l] * e2[0][l] - e1[0][l] * e2[2][l];
+        const float n2 = e1[0][l] * e2[1][l] - e1[1][l] * e2[0][l];
+        const float len2 = n0 * n0 + n1 * n1 + n2 * n2;
+        // 1/√|n| without a branch (so the loop vectorises): a degenerate triangle has n = 0 anyway.
+        const float s = 1.f / std::sqrt(std::sqrt(std::max(len2, 1e-30f)));
+        const float V[3][3] = {{e1[0][l], e2[0][l], n0 * s}, {e1[1][l], e2[1][l], n1 * s}, {e1[2][l], e2[2][l], n2 * s}};
+        for (int r = 0; r < 3; ++r)
+          for (int c = 0; c < 3; ++c) B[3 * r + c][l] = V[r][0] * vi[(3 * c) * L + l] + V[r][1] * vi[(3 * c + 1) * L + l] + V[r][2] * vi[(3 * c + 2) * L + l];
+      }
+    } else {
+      for (int l = 0; l < L; ++l) {
+        const Mat3& F = frames[frame_[b * L + l]];
+        for (int i = 0; i < 9; ++i) B[i][l] = static_cast<float>(F(i / 3, i % 3));
+      }
+    }
+    // Blend, compose, and the right-hand-side shares.
+    alignas(32) float out[9][L];
+    alignas(32) int ok[L];
+    const float* ed = &edge_[b * 9 * L];
+    for (int l = 0; l < L; ++l) {
+      const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
+      const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
+      const float sa = 0.5f * sinc4(0.25f * a2), sb = 0.5f * sinc4(0.25f * b2);
+      const float qa[4] = {sa * ax, sa * ay, sa * az, cos4(0.25f * a2)};
+      float qb[4] = {sb * bx, sb * by, sb * bz, cos4(0.25f * b2)};
+      const float dot = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
+      const float sign = dot < 0.f ? -1.f : 1.f;  // the shorter arc
+      float d2 = 0.f, s2 = 0.f;
+      for (int i = 0; i < 4; ++i) {
+        qb[i] *= sign;
+        d2 += (qa[i] - qb[i]) * (qa[i] - qb[i]);
+        s2 += (qa[i] + qb[i]) * (qa[i] + qb[i]);
+      }
+      // φ = 2·atan(|qa − qb| / |qa + qb|); only φ² is needed, and sin(uφ)/sin φ ∝ u·sinc(uφ) up to
+      // the common 1/sinc φ, which the normalisation below removes.
+      const float r2 = d2 / s2;
+      const float at = atanc4(r2);
+      const float phi2 = 4.f * r2 * at * at;
+      const float u = 1.f - fr;
+      const float up2 = u * u * phi2, tp2 = fr * fr * phi2;
+      const float wa = u * sinc4(up2), wb = fr * sinc4(tp2);
+      const float qx = wa * qa[0] + wb * qb[0], qy = wa * qa[1] + wb * qb[1], qz = wa * qa[2] + wb * qb[2], qw = wa * qa[3] + wb * qb[3];
+      const float k2 = 2.f / (qx * qx + qy * qy + qz * qz + qw * qw);
+      const float R[3][3] = {{1.f - k2 * (qy * qy + qz * qz), k2 * (qx * qy - qz * qw), k2 * (qx * qz + qy * qw)},
+                             {k2 * (qx * qy + qz * qw), 1.f - k2 * (qx * qx + qz * qz), k2 * (qy * qz - qx * qw)},
+                             {k2 * (qx * qz - qy * qw), k2 * (qy * qz + qx * qw), 1.f - k2 * (qx * qx + qy * qy)}};
+      ok[l] = (a2 <= 0.25f) & (b2 <= 0.25f) & (r2 <= 0.01f) & (up2 <= 0.16f) & (tp2 <= 0.16f);
+      float sv[6];
+      for (int i = 0; i < 6; ++i) sv[i] = (1.f - fs) * p[3 + i][l] + fs * p[12 + i][l];
+      const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
+      float M[3][3], D[3][3];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) M[r][c] = R[r][0] * S[0][c] + R[r][1] * S[1][c] + R[r][2] * S[2][c];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) D[r][c] = B[3 * r][l] * M[0][c] + B[3 * r + 1][l] * M[1][c] + B[3 * r + 2][l] * M[2][c];
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+          out[3 * c + r][l] = D[r][0] * ed[(3 * c) * L + l] + D[r][1] * ed[(3 * c + 1) * L + l] + D[r][2] * ed[(3 * c + 2) * L + l];
+    }
+    for (int l = 0; l < L; ++l) {
+      const size_t k = b * L + l;
+      if (k >= count_) break;
+      if (!ok[l]) {
+        reference(k, zmin, zmax, fr_d, fs_d, y, frames, contribution);
+        continue;
+      }
+      for (int c = 0; c < 3; ++c) contribution[3 * k + c] = Vec3(out[3 * c][l], out[3 * c + 1][l], out[3 * c + 2][l]);
+    }
+  }
+}
+
+}  // namespace tsk

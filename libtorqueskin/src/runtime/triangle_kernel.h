@@ -1,0 +1,55 @@
+// The per-triangle step of a frame (the paper Fig. 3, "predict, blend, compose"), eight active
+// triangles at a time in float32 lanes so the compiler vectorises it:
+//   y_min, y_max = C_k z_min, C_k z_max          (predictors in their shared bases, predictor_basis.h)
+//   R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r),   S = (1 − f_s) S_min + f_s S_max
+//   D = base · R · S,   base = D_lbs (default) or the frame node's rotation (paper formulation)
+//   contribution[3k + c] = D · edge[3k + c]      (its share of the Poisson right-hand side, poisson.h)
+// exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
+// run time spends almost all of its triangles; a lane outside that range is recomputed in double
+// with the reference quat_exp / slerp_shortest. float32 is what the stored predictors and the GPU
+// runtime carry; edges are differenced in double before rounding, so no precision is lost to
+// cancellation between nearby positions.
+#pragma once
+#include <torqueskin/model.h>
+
+#include <vector>
+
+#include "runtime/predictor_basis.h"
+
+namespace tsk {
+
+class TriangleKernel {
+ public:
+  static constexpr int kLanes = 8;
+
+  // rest: welded rest positions (x̂); the bases must be those of model.predictor_min / _max.
+  TriangleKernel(const TorqueModel& model, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest);
+
+  // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
+  // welded vertices (LBS). frames: the paper formulation's per-frame-node rotations (unused by the
+  // default). contribution: 3 per active triangle. Allocation-free.
+  void run(const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+           Vec3* contribution) const;
+
+  // The same step for one triangle in double with the reference functions: the fallback, and what
+  // the tests hold run() to.
+  void reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+                 Vec3* contribution) const;
+
+ private:
+  void predict(size_t k, const double* zmin, const double* zmax, double* ymin, double* ymax) const;
+
+  const TorqueModel& model_;
+  size_t count_ = 0, blocks_ = 0;
+  int rank_min_ = 0, rank_max_ = 0;
+  bool lbs_relative_ = true;
+  // Per block of kLanes triangles, lane-minor: [block][...][lane]. The last block's unused lanes
+  // repeat its first triangle and are never written back.
+  std::vector<float> coef_;   // [block][e < rank_min + rank_max][9][lane]
+  std::vector<float> vinv_;   // [block][9 (column-major)][lane]
+  std::vector<float> edge_;   // [block][3 corners × 3][lane]
+  std::vector<uint32_t> corner_;  // [block][3][lane] welded vertex indices
+  std::vector<uint16_t> frame_;   // [block][lane]
+};
+
+}  // namespace tsk
