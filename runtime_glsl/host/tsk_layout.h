@@ -22,7 +22,8 @@
 namespace tsk::gpu {
 
 constexpr uint32_t kMagic = 0x47'4B'53'54u;  // "TSKG" little-endian
-constexpr uint32_t kVersion = 1;
+// 2: LBS normals turned by the torque model's change of the one-ring (kSecRestNormal, kHdrWorkLbs).
+constexpr uint32_t kVersion = 2;
 constexpr uint32_t kHeaderWords = 96;
 constexpr uint32_t kWorkgroupSize = 64;
 constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
@@ -60,6 +61,7 @@ enum Header : uint32_t {
   kHdrWorkPositions, // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones)
   kHdrWorkGradients, // 3 vec4 (columns of D) per active triangle
   kHdrWorkSolve,     // 1 vec4 per free vertex, in factor order: rhs → forward → backward
+  kHdrWorkLbs,       // 1 vec4 per welded vertex: its LBS position (kept for the normals pass)
   // The frame buffer (per-frame input), in vec4 units.
   kHdrInVec4s,
   kHdrInTorque,    // one vec4: (torque, 0, 0, 0)
@@ -99,6 +101,7 @@ enum Section : uint32_t {
   kSecRingOffset,       // u, welded + 1: per welded vertex, CSR into kSecRing
   kSecRing,             // u per entry: incident welded triangle (ascending)
   kSecWeldMap,          // u per glTF vertex: its welded vertex
+  kSecRestNormal,       // f ×4 per glTF vertex: bind-space normal N_v (x, y, z, 0)
   kSectionCount,
 };
 static_assert(kHdrSection + kSectionCount + 1 <= kHeaderWords, "header too small");
@@ -111,7 +114,7 @@ enum Pass : uint32_t {
   kPassRhs,           // right-hand side (gather), written permuted: z = P b
   kPassForward,       // L z = z: one wide level, or a run of narrow levels in one workgroup
   kPassBackward,      // Lᵀ w = z, likewise; scatters w into the welded positions
-  kPassNormals,       // per glTF vertex: one-ring normal + scatter of position and normal
+  kPassNormals,       // per glTF vertex: LBS normal turned by the one-ring's change + scatter
   kPassCount,
 };
 constexpr const char* kPassNames[kPassCount] = {"features", "skin", "gradient", "rhs", "solve_forward", "solve_backward", "normals"};
@@ -177,6 +180,7 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[0] = s[kSecBind];
       p.sec[1] = s[kSecInfluenceOffset];
       p.sec[2] = s[kSecInfluence];
+      p.sec[3] = header[kHdrWorkLbs];
       break;
     case kPassGradient:
       p.count = header[kHdrFree] ? header[kHdrActive] : 0;
@@ -220,6 +224,10 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[1] = s[kSecRingOffset];
       p.sec[2] = s[kSecRing];
       p.sec[3] = s[kSecTriangle];
+      p.sec[4] = s[kSecRestNormal];
+      p.sec[5] = s[kSecInfluenceOffset];
+      p.sec[6] = s[kSecInfluence];
+      p.sec[7] = header[kHdrWorkLbs];
       break;
     default:
       p.count = 0;

@@ -1,12 +1,13 @@
 #version 450
-// Pass 2 — linear blend skinning of every welded vertex (skeleton/mesh_geometry.cpp linear_blend_skin):
-// anchors keep this position; the LBS-relative gradients of pass 3 are relative to it.
+// Pass 2 — linear blend skinning of every welded vertex (Evaluator::Impl::skin): anchors keep this
+// position; the LBS-relative gradients of pass 3 are relative to it; the normals pass reads the copy.
 //
 // Bindings (set 0)                 Push constants / GL uniform block 0 (PassParams)
 //   0 blob  uint[] read              count           welded vertices
 //   1 frame vec4[] read              frame_joints    3 vec4 rows of world(j) · inverse_bind(j) per joint
 //   2 work  vec4[] write             work_positions  1 vec4 per welded vertex
 //                                    sec_bind, sec_influence_offset, sec_influence  (blob words)
+//                                    work_lbs        the same positions, kept for the normals pass
 // Dispatch: ceil(welded / 64) groups.
 layout(local_size_x = 64) in;
 
@@ -23,7 +24,7 @@ BINDING(2) buffer Work { vec4 work[]; };
   uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
   uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
   uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_bind; uint sec_influence_offset; uint sec_influence;
+  uint sec_bind; uint sec_influence_offset; uint sec_influence; uint work_lbs;
 #ifdef VULKAN
 layout(push_constant) uniform Params { TSK_PARAMS } pc;
 #else
@@ -48,5 +49,7 @@ void main() {
     r2 += w * frame[pc.frame_joints + 3u * j + 2u];
   }
   vec4 p = blob_vec4(pc.sec_bind + 4u * v);  // (x, y, z, 1)
-  work[pc.work_positions + v] = vec4(dot(r0, p), dot(r1, p), dot(r2, p), 0.0);
+  vec4 y = vec4(dot(r0, p), dot(r1, p), dot(r2, p), 0.0);
+  work[pc.work_positions + v] = y;
+  work[pc.work_lbs + v] = y;
 }

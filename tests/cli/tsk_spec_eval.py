@@ -63,8 +63,18 @@ def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
 def length(a):
     return math.sqrt(sum(x * x for x in a))
+
+
+def normalize(a):
+    """a / |a|, or (0, 0, 1) when a is zero (the spec's convention for normals)."""
+    n = length(a)
+    return tuple(c / n for c in a) if n > 0 else (0.0, 0.0, 1.0)
 
 
 def quat_to_mat(q):
@@ -226,12 +236,18 @@ def evaluate(asset, pose_json, torque):
         ibm = [mat4_identity() for _ in joints]
     M = [mat4_mul(world[joints[i]], ibm[i]) for i in range(len(joints))]
 
-    # glTF vertices: morphed bind positions and normalised influences.
+    # glTF vertices: morphed bind positions, normalised influences, and the authored NORMAL (as stored;
+    # None for the vertices of a primitive without one).
     weights = node.get("weights", mesh.get("weights", []))
-    bind, influences = [], []
+    bind, influences, authored = [], [], []
     for prim in mesh["primitives"]:
         pos = asset.read(prim["attributes"]["POSITION"])
         nv = len(pos) // 3
+        if "NORMAL" in prim["attributes"]:
+            nrm = asset.read(prim["attributes"]["NORMAL"])
+            authored.extend(tuple(nrm[3 * i:3 * i + 3]) for i in range(nv))
+        else:
+            authored.extend([None] * nv)
         pts = [list(pos[3 * i:3 * i + 3]) for i in range(nv)]
         for t, target in enumerate(prim.get("targets", [])):
             if t < len(weights) and weights[t] != 0 and "POSITION" in target:
@@ -259,17 +275,22 @@ def evaluate(asset, pose_json, torque):
     tf = asset.read(surface["triangles"])
     tris = [tuple(tf[3 * t:3 * t + 3]) for t in range(len(tf) // 3)]
 
-    # Step 2.
-    p = []
+    # Step 2 (and M̄_w of step 9: the upper-left 3x3 parts of the same joint matrices, same weights).
+    # p stays the LBS positions of all welded vertices; step 8 copies it into y.
+    p, Mbar = [], []
     for w in range(W):
         r = reps[w]
         acc = [0.0, 0.0, 0.0]
+        mb = [[0.0, 0.0, 0.0] for _ in range(3)]
         b = bind[r]
         for j, om in influences[r]:
             m = M[j]
             for row in range(3):
                 acc[row] += om * (m[row][0] * b[0] + m[row][1] * b[1] + m[row][2] * b[2] + m[row][3])
+                for col in range(3):
+                    mb[row][col] += om * m[row][col]
         p.append(tuple(acc))
+        Mbar.append(mb)
 
     # Step 3.
     if ext["features"].get("terms") != "quadratic":
@@ -372,19 +393,44 @@ def evaluate(asset, pose_json, torque):
         y[v] = tuple(Y[f])
 
     # Step 9.
-    nsum = [[0.0, 0.0, 0.0] for _ in range(W)]
-    for c0, c1, c2 in tris:
-        fn = cross(sub(y[c1], y[c0]), sub(y[c2], y[c0]))
-        for v in (c0, c1, c2):
-            for r in range(3):
-                nsum[v][r] += fn[r]
+    def one_ring(q):
+        """Per welded vertex: the sum over the welded triangles with a corner at it of (q1 - q0) x (q2 - q0)."""
+        acc = [[0.0, 0.0, 0.0] for _ in range(W)]
+        for c0, c1, c2 in tris:
+            fn = cross(sub(q[c1], q[c0]), sub(q[c2], q[c0]))
+            for v in (c0, c1, c2):
+                for r in range(3):
+                    acc[v][r] += fn[r]
+        return [tuple(a) for a in acc]
+
+    if len(authored) != len(weld):
+        raise ValueError(f"the mesh has {len(authored)} vertices, surface.weldMap {len(weld)}")
+    s0 = one_ring(p)  # LBS positions (step 2)
+    s1 = one_ring(y)  # final positions (step 8)
+    # NORMAL counts only when every primitive has it; otherwise the bind shape's one-ring normals.
+    bind_normals = None
+    if any(a is None for a in authored):
+        bind_normals = [normalize(a) for a in one_ring([bind[reps[u]] for u in range(W)])]
     normals = []
-    for s in nsum:
-        n = length(s)
-        normals.append(tuple(c / n for c in s) if n > 0 else (0.0, 0.0, 1.0))
+    for v in range(len(weld)):
+        w = weld[v]
+        n0 = authored[v] if bind_normals is None else bind_normals[w]
+        m = normalize(mat3_vec(Mbar[w], n0))
+        n = m
+        l0, l1 = length(s0[w]), length(s1[w])
+        if l0 > 0 and l1 > 0:
+            a_hat = tuple(c / l0 for c in s0[w])
+            b_hat = tuple(c / l1 for c in s1[w])
+            g = dot(a_hat, b_hat)
+            k = cross(a_hat, b_hat)
+            if 1 + g > 1e-6:
+                km = cross(k, m)
+                kd = dot(k, m) / (1 + g)
+                n = normalize(tuple(g * m[r] + km[r] + k[r] * kd for r in range(3)))
+        normals.append(n)
 
     # Step 10.
-    return [y[weld[v]] for v in range(len(weld))], [normals[weld[v]] for v in range(len(weld))], xhat
+    return [y[weld[v]] for v in range(len(weld))], normals, xhat
 
 
 def main():

@@ -10,6 +10,7 @@
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
 #include "runtime/predictor_basis.h"
+#include "runtime/rest_normals.h"
 #include "runtime/triangle_kernel.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
@@ -35,10 +36,19 @@ struct Evaluator::Impl {
   std::vector<double> anchor_weight;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
-  std::vector<Vec3> y, welded_normals, contribution;
+  std::vector<Vec3> y, y_lbs, contribution;
   std::vector<double> x, zmin, zmax, rhs, solve_scratch;
   std::vector<Mat3> frame;
-  std::vector<Vec3> lbs_rest_normals;
+  // Normals (schemas/README.md step 9): every glTF vertex gets its LBS normal m_v = M_w N_v; the
+  // vertices whose one-ring holds a free vertex ("near": the corners of active triangles) then turn it
+  // by the smallest rotation taking the ring's LBS normal to its final one. Elsewhere the two rings
+  // coincide and the LBS normal is the answer, so only the near rings are summed.
+  std::vector<Vec3> rest_normal;                   // N_v per glTF vertex (bind space)
+  std::vector<uint32_t> copy_offset, copy_vertex;  // per welded vertex: its glTF vertices
+  std::vector<uint32_t> ring_triangle;             // triangles in the near rings, ascending
+  std::vector<uint8_t> ring_triangle_active;       // has a free corner (its LBS and final normals differ)
+  std::vector<uint32_t> near_vertex, near_offset, near_slot;  // per near vertex: slots of ring_triangle
+  std::vector<Vec3> face_final, face_lbs;          // per ring_triangle slot, this frame
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
@@ -70,15 +80,106 @@ struct Evaluator::Impl {
     world.resize(s.size());
     joint.resize(g.joints.size());
     y.resize(nw);
-    welded_normals.resize(nw);
+    y_lbs.resize(nw);
     contribution.resize(3 * na);
     x.resize(m.feature_count());
     rhs.resize(3 * m.free_count());
     solve_scratch.resize(3 * m.free_count());
     frame.resize(m.frame_nodes.size());
-    if (g.normals.empty()) {
-      lbs_rest_normals.resize(g.vertex_count());
-      vertex_normals(g.positions.data(), g.vertex_count(), g.triangles, lbs_rest_normals.data());
+    build_normal_rings();
+  }
+
+  void build_normal_rings() {
+    const TorqueModel& m = model;
+    const size_t nw = m.welded_count();
+    rest_normal = rest_normals(m, rig);
+    copy_offset.assign(nw + 1, 0);
+    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) ++copy_offset[m.weld_map[v] + 1];
+    for (size_t w = 0; w < nw; ++w) copy_offset[w + 1] += copy_offset[w];
+    copy_vertex.resize(m.gltf_vertex_count);
+    std::vector<uint32_t> fill(copy_offset.begin(), copy_offset.end() - 1);
+    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) copy_vertex[fill[m.weld_map[v]]++] = v;
+
+    std::vector<uint8_t> is_free(nw, 0), is_near(nw, 0);
+    for (uint32_t f : m.free_vertices) is_free[f] = 1;
+    for (uint32_t t : m.active_triangles)
+      for (uint32_t c : m.triangles[t]) is_near[c] = 1;
+    // Rings of the near vertices, ascending triangle order per ring (the spec's sum order).
+    std::vector<std::vector<uint32_t>> ring(nw);
+    std::vector<int32_t> slot_of(m.triangles.size(), -1);
+    for (uint32_t t = 0; t < m.triangles.size(); ++t) {
+      bool used = false;
+      for (uint32_t c : m.triangles[t])
+        if (is_near[c]) {
+          ring[c].push_back(t);
+          used = true;
+        }
+      if (!used) continue;
+      slot_of[t] = static_cast<int32_t>(ring_triangle.size());
+      ring_triangle.push_back(t);
+      const Triangle& tri = m.triangles[t];
+      ring_triangle_active.push_back(is_free[tri[0]] | is_free[tri[1]] | is_free[tri[2]]);
+    }
+    near_offset.assign(1, 0);
+    for (uint32_t w = 0; w < nw; ++w) {
+      if (!is_near[w]) continue;
+      near_vertex.push_back(w);
+      for (uint32_t t : ring[w]) near_slot.push_back(static_cast<uint32_t>(slot_of[t]));
+      near_offset.push_back(static_cast<uint32_t>(near_slot.size()));
+    }
+    face_final.resize(ring_triangle.size());
+    face_lbs.resize(ring_triangle.size());
+  }
+
+  // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
+  // written to all its glTF vertices with their LBS normals.
+  void skin(float* positions, float* normals) {
+    const size_t nw = model.welded_count();
+    for (size_t w = 0; w < nw; ++w) {
+      const uint32_t r = model.representative[w];
+      Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
+      for (uint32_t i = rig.influence_offset[r]; i < rig.influence_offset[r + 1]; ++i) M += rig.influence_weight[i] * joint[rig.influence_joint[i]].topRows<3>();
+      const Vec3 p = M.leftCols<3>() * bind[w] + M.col(3);
+      y[w] = y_lbs[w] = p;
+      for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
+        const uint32_t v = copy_vertex[e];
+        for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
+        if (!normals) continue;
+        const Vec3 n = M.leftCols<3>() * rest_normal[v];
+        const double len = n.norm();
+        const Vec3 u = len > 0.0 ? Vec3(n / len) : Vec3(0.0, 0.0, 1.0);
+        for (int c = 0; c < 3; ++c) normals[3 * v + c] = static_cast<float>(u[c]);
+      }
+    }
+  }
+
+  // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal.
+  void correct_normals(float* normals) {
+    for (size_t i = 0; i < ring_triangle.size(); ++i) {
+      const Triangle& t = model.triangles[ring_triangle[i]];
+      face_final[i] = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
+      face_lbs[i] = ring_triangle_active[i] ? Vec3((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]])) : face_final[i];
+    }
+    for (size_t i = 0; i < near_vertex.size(); ++i) {
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      for (uint32_t e = near_offset[i]; e < near_offset[i + 1]; ++e) {
+        a += face_lbs[near_slot[e]];
+        b += face_final[near_slot[e]];
+      }
+      const double la = a.norm(), lb = b.norm();
+      if (!(la > 0.0) || !(lb > 0.0)) continue;
+      a /= la;
+      b /= lb;
+      const double c = a.dot(b);
+      if (!(1.0 + c > 1e-6)) continue;
+      const Vec3 k = a.cross(b);
+      const uint32_t w = near_vertex[i];
+      for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
+        float* out = normals + 3 * copy_vertex[e];
+        const Vec3 mv(out[0], out[1], out[2]);
+        const Vec3 n = (c * mv + k.cross(mv) + k * (k.dot(mv) / (1.0 + c))).normalized();
+        for (int j = 0; j < 3; ++j) out[j] = static_cast<float>(n[j]);
+      }
     }
   }
 
@@ -141,8 +242,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   Impl& s = *impl_;
   const TorqueModel& m = s.model;
   s.pose_skeleton(local);
-  // LBS of every welded vertex: the anchors keep it, the free region's gradients are relative to it.
-  linear_blend_skin(s.rig, s.joint.data(), s.bind.data(), m.representative.data(), m.welded_count(), s.y.data());
+  s.skin(positions, normals);
   pose_features(m.feature_nodes, m.feature_rest_rotation, local, s.x.data());
   const double tau_hat = (torque - m.torque_min) / (m.torque_max - m.torque_min);
   const double fr = evaluate_blend_polynomial(m.rotation_blend, tau_hat);
@@ -161,23 +261,21 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
       for (int c = 0; c < 3; ++c) s.rhs[3 * f + c] = acc[c];
     }
     solve_with_factor(s.factor, s.rhs.data(), s.solve_scratch.data());
-    for (size_t f = 0; f < m.free_count(); ++f) s.y[m.free_vertices[f]] = Vec3(s.rhs[3 * f], s.rhs[3 * f + 1], s.rhs[3 * f + 2]);
-  }
-  if (normals) vertex_normals(s.y.data(), s.y.size(), m.triangles, s.welded_normals.data());
-  for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) {
-    const uint32_t w = m.weld_map[v];
-    for (int c = 0; c < 3; ++c) {
-      positions[3 * v + c] = static_cast<float>(s.y[w][c]);
-      if (normals) normals[3 * v + c] = static_cast<float>(s.welded_normals[w][c]);
+    for (size_t f = 0; f < m.free_count(); ++f) {
+      const uint32_t w = m.free_vertices[f];
+      s.y[w] = Vec3(s.rhs[3 * f], s.rhs[3 * f + 1], s.rhs[3 * f + 2]);
+      for (uint32_t e = s.copy_offset[w]; e < s.copy_offset[w + 1]; ++e)
+        for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = static_cast<float>(s.y[w][c]);
     }
   }
+  if (normals) s.correct_normals(normals);
 }
 
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {
   Impl& s = *impl_;
   s.pose_skeleton(local);
   const MeshGeometry& g = s.rig;
-  const std::vector<Vec3>& rest_n = g.normals.empty() ? s.lbs_rest_normals : g.normals;
+  const std::vector<Vec3>& rest_n = s.rest_normal;
   for (size_t v = 0; v < g.vertex_count(); ++v) {
     Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
     for (uint32_t i = g.influence_offset[v]; i < g.influence_offset[v + 1]; ++i) M += g.influence_weight[i] * s.joint[g.influence_joint[i]].topRows<3>();

@@ -9,6 +9,8 @@
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
+#include "runtime/rest_normals.h"
+
 namespace tsk {
 
 namespace {
@@ -245,6 +247,11 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
   for (uint32_t v : ring) w.u(v);
   w.begin(kSecWeldMap);
   for (uint32_t v : m.weld_map) w.u(v);
+  w.begin(kSecRestNormal);
+  for (const Vec3& n : rest_normals(m, g)) {
+    for (int c = 0; c < 3; ++c) w.f(n[c]);
+    w.f(0.0);
+  }
   w.finish();
 
   // Header.
@@ -280,6 +287,8 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
   work += 3 * na;
   words[kHdrWorkSolve] = work;
   work += nf;
+  words[kHdrWorkLbs] = work;
+  work += nw;
   words[kHdrWorkVec4s] = work;
   uint32_t frame = 0;
   words[kHdrInTorque] = frame;
