@@ -9,6 +9,7 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
+#include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rest_normals.h"
 #include "runtime/triangle_kernel.h"
@@ -37,7 +38,9 @@ struct Evaluator::Impl {
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
   std::vector<Vec3> y, y_lbs, contribution;
-  std::vector<double> x, zmin, zmax, rhs, solve_scratch;
+  std::vector<double> x, zmin, zmax;
+  std::unique_ptr<PackedSolver> solver;
+  std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution
   std::vector<Mat3> frame;
   // Normals (schemas/README.md step 9): every glTF vertex gets its LBS normal m_v = M_w N_v; the
   // vertices whose one-ring holds a free vertex ("near": the corners of active triangles) then turn it
@@ -45,10 +48,11 @@ struct Evaluator::Impl {
   // coincide and the LBS normal is the answer, so only the near rings are summed.
   std::vector<Vec3> rest_normal;                   // N_v per glTF vertex (bind space)
   std::vector<uint32_t> copy_offset, copy_vertex;  // per welded vertex: its glTF vertices
-  std::vector<uint32_t> ring_triangle;             // triangles in the near rings, ascending
-  std::vector<uint8_t> ring_triangle_active;       // has a free corner (its LBS and final normals differ)
-  std::vector<uint32_t> near_vertex, near_offset, near_slot;  // per near vertex: slots of ring_triangle
-  std::vector<Vec3> face_final, face_lbs;          // per ring_triangle slot, this frame
+  std::vector<uint32_t> ring_triangle;        // triangles with a near corner, ascending
+  std::vector<uint8_t> ring_triangle_near;    // bit c: corner c is near
+  std::vector<uint8_t> ring_triangle_active;  // has a free corner (its LBS and final normals differ)
+  std::vector<uint32_t> near_vertex;          // ascending
+  std::vector<Vec3> ring_lbs, ring_final;     // per welded vertex (near ones used): the ring sums
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
@@ -83,8 +87,8 @@ struct Evaluator::Impl {
     y_lbs.resize(nw);
     contribution.resize(3 * na);
     x.resize(m.feature_count());
-    rhs.resize(3 * m.free_count());
-    solve_scratch.resize(3 * m.free_count());
+    solver = std::make_unique<PackedSolver>(factor);
+    packed.resize(4 * static_cast<size_t>(m.free_count()));
     frame.resize(m.frame_nodes.size());
     build_normal_rings();
   }
@@ -104,31 +108,18 @@ struct Evaluator::Impl {
     for (uint32_t f : m.free_vertices) is_free[f] = 1;
     for (uint32_t t : m.active_triangles)
       for (uint32_t c : m.triangles[t]) is_near[c] = 1;
-    // Rings of the near vertices, ascending triangle order per ring (the spec's sum order).
-    std::vector<std::vector<uint32_t>> ring(nw);
-    std::vector<int32_t> slot_of(m.triangles.size(), -1);
     for (uint32_t t = 0; t < m.triangles.size(); ++t) {
-      bool used = false;
-      for (uint32_t c : m.triangles[t])
-        if (is_near[c]) {
-          ring[c].push_back(t);
-          used = true;
-        }
-      if (!used) continue;
-      slot_of[t] = static_cast<int32_t>(ring_triangle.size());
-      ring_triangle.push_back(t);
       const Triangle& tri = m.triangles[t];
+      const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
+      if (!near) continue;
+      ring_triangle.push_back(t);
+      ring_triangle_near.push_back(near);
       ring_triangle_active.push_back(is_free[tri[0]] | is_free[tri[1]] | is_free[tri[2]]);
     }
-    near_offset.assign(1, 0);
-    for (uint32_t w = 0; w < nw; ++w) {
-      if (!is_near[w]) continue;
-      near_vertex.push_back(w);
-      for (uint32_t t : ring[w]) near_slot.push_back(static_cast<uint32_t>(slot_of[t]));
-      near_offset.push_back(static_cast<uint32_t>(near_slot.size()));
-    }
-    face_final.resize(ring_triangle.size());
-    face_lbs.resize(ring_triangle.size());
+    for (uint32_t w = 0; w < nw; ++w)
+      if (is_near[w]) near_vertex.push_back(w);
+    ring_lbs.resize(nw);
+    ring_final.resize(nw);
   }
 
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
@@ -153,19 +144,22 @@ struct Evaluator::Impl {
     }
   }
 
-  // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal.
+  // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal. Face normals
+  // are scattered to their near corners in ascending triangle order (the spec's sum order).
   void correct_normals(float* normals) {
+    for (uint32_t w : near_vertex) ring_lbs[w] = ring_final[w] = Vec3::Zero();
     for (size_t i = 0; i < ring_triangle.size(); ++i) {
       const Triangle& t = model.triangles[ring_triangle[i]];
-      face_final[i] = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
-      face_lbs[i] = ring_triangle_active[i] ? Vec3((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]])) : face_final[i];
+      const Vec3 ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
+      const Vec3 fl = ring_triangle_active[i] ? Vec3((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]])) : ff;
+      for (int c = 0; c < 3; ++c)
+        if (ring_triangle_near[i] >> c & 1) {
+          ring_final[t[c]] += ff;
+          ring_lbs[t[c]] += fl;
+        }
     }
-    for (size_t i = 0; i < near_vertex.size(); ++i) {
-      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-      for (uint32_t e = near_offset[i]; e < near_offset[i + 1]; ++e) {
-        a += face_lbs[near_slot[e]];
-        b += face_final[near_slot[e]];
-      }
+    for (uint32_t w : near_vertex) {
+      Vec3 a = ring_lbs[w], b = ring_final[w];
       const double la = a.norm(), lb = b.norm();
       if (!(la > 0.0) || !(lb > 0.0)) continue;
       a /= la;
@@ -173,7 +167,6 @@ struct Evaluator::Impl {
       const double c = a.dot(b);
       if (!(1.0 + c > 1e-6)) continue;
       const Vec3 k = a.cross(b);
-      const uint32_t w = near_vertex[i];
       for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
         float* out = normals + 3 * copy_vertex[e];
         const Vec3 mv(out[0], out[1], out[2]);
@@ -254,18 +247,21 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   s.project_features();
   s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.contribution.data());
   if (m.free_count()) {
-    for (size_t f = 0; f < m.free_count(); ++f) {
+    // Right-hand side straight into factor order, then the packed float32 solve.
+    for (uint32_t i = 0; i < s.factor.n; ++i) {
+      const uint32_t f = s.factor.perm[i];
       Vec3 acc = Vec3::Zero();
       for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += s.contribution[s.rhs_slot[e]];
       for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) acc += s.anchor_weight[e] * s.y[s.anchor_vertex[e]];
-      for (int c = 0; c < 3; ++c) s.rhs[3 * f + c] = acc[c];
+      for (int c = 0; c < 3; ++c) s.packed[4 * i + c] = static_cast<float>(acc[c]);
+      s.packed[4 * i + 3] = 0.f;
     }
-    solve_with_factor(s.factor, s.rhs.data(), s.solve_scratch.data());
-    for (size_t f = 0; f < m.free_count(); ++f) {
-      const uint32_t w = m.free_vertices[f];
-      s.y[w] = Vec3(s.rhs[3 * f], s.rhs[3 * f + 1], s.rhs[3 * f + 2]);
+    s.solver->solve(s.packed.data());
+    for (uint32_t i = 0; i < s.factor.n; ++i) {
+      const uint32_t w = m.free_vertices[s.factor.perm[i]];
+      s.y[w] = Vec3(s.packed[4 * i], s.packed[4 * i + 1], s.packed[4 * i + 2]);
       for (uint32_t e = s.copy_offset[w]; e < s.copy_offset[w + 1]; ++e)
-        for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = static_cast<float>(s.y[w][c]);
+        for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = s.packed[4 * i + c];
     }
   }
   if (normals) s.correct_normals(normals);

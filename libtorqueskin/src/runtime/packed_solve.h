@@ -1,0 +1,29 @@
+// The run-time Poisson solve (poisson.h: x = Pᵀ L⁻ᵀ L⁻¹ P b) on the stored float32 factor with the
+// three right-hand-side columns packed as one 4-float row per unknown, in factor order: each factor
+// entry is one 4-wide multiply-subtract, which the compiler vectorises (the GPU runtime solves in
+// float32 the same way). The caller writes b already permuted (row i = b[perm[i]]) and reads the
+// solution back through the same permutation, so no separate permutation passes are needed.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "fit/poisson.h"
+
+namespace tsk {
+
+class PackedSolver {
+ public:
+  explicit PackedSolver(const CholeskyFactor<float>& factor);
+  uint32_t size() const { return n_; }
+  // x: 4·size() floats, row i = (b_x, b_y, b_z, ·) of unknown perm[i]; overwritten by the solution.
+  void solve(float* x) const;
+
+ private:
+  uint32_t n_ = 0;
+  std::vector<uint32_t> col_ptr_;  // strictly-lower entries only, per column
+  std::vector<uint32_t> row_;
+  std::vector<float> value_;
+  std::vector<float> inv_diagonal_;
+};
+
+}  // namespace tsk

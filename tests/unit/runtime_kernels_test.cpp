@@ -1,0 +1,195 @@
+// The CPU runtime's fast paths against their references: the low-rank predictor basis, the
+// eight-lane per-triangle kernel (series exp/slerp) with its double fallback, the packed float32
+// solve, and the normals rule (rings without a free vertex keep the LBS normal).
+#include <gtest/gtest.h>
+#include <torqueskin/evaluate.h>
+#include <torqueskin/fit.h>
+
+#include <filesystem>
+#include <random>
+
+#include "fit/example_set.h"
+#include "fit/poisson.h"
+#include "fit/polar.h"
+#include "fit/pose_features.h"
+#include "runtime/packed_solve.h"
+#include "runtime/predictor_basis.h"
+#include "runtime/rotation_blend.h"
+#include "runtime/triangle_kernel.h"
+#include "synth/limb_samples.h"
+
+namespace {
+
+struct Fitted {
+  tsk::ExampleSet set;
+  tsk::TorqueModel model;
+};
+
+const Fitted& fitted(tsk::Formulation formulation) {
+  static std::map<tsk::Formulation, Fitted> cache;
+  auto it = cache.find(formulation);
+  if (it != cache.end()) return it->second;
+  namespace fs = std::filesystem;
+  const std::string dir = (fs::temp_directory_path() / ("tsk_kernels_" + std::to_string(::getpid()))).string();
+  if (!fs::exists(dir + "/manifest.json")) tsk::synth::write_limb_samples(tsk::synth::Limb::Arm, dir, {});
+  Fitted f{tsk::load_example_set(dir + "/manifest.json"), {}};
+  tsk::FitOptions opt;
+  opt.formulation = formulation;
+  f.model = tsk::fit_model(f.set, opt);
+  return cache.emplace(formulation, std::move(f)).first->second;
+}
+
+}  // namespace
+
+// Ridge predictors of one set share the span of its 6 training examples' features: the basis finds
+// it and reproduces every stored entry.
+TEST(PredictorBasis, RidgePredictorsHaveTheExampleCountAsRank) {
+  const Fitted& f = fitted(tsk::Formulation::LbsRelative);
+  const size_t na = f.model.active_triangles.size();
+  const int F = f.model.feature_count();
+  for (const auto* P : {&f.model.predictor_min, &f.model.predictor_max}) {
+    const tsk::PredictorBasis b = tsk::derive_predictor_basis(*P, na, F);
+    EXPECT_LE(b.rank, 6) << "F = " << F;
+    EXPECT_LT(b.rank, F);
+    EXPECT_LE(b.max_reconstruction_error, tsk::PredictorBasis::kTolerance);
+    // Independent check of one triangle's rows: C_k Vᵀ == P_k.
+    const size_t k = na / 2;
+    for (int r = 0; r < 9; ++r)
+      for (int c = 0; c < F; ++c) {
+        double v = 0.0;
+        for (int e = 0; e < b.rank; ++e) v += b.coefficients[(k * b.rank + e) * 9 + r] * b.basis[static_cast<size_t>(e) * F + c];
+        EXPECT_NEAR(v, (*P)[(9 * k + r) * F + c], 1e-6 * (std::abs((*P)[(9 * k + r) * F + c]) + 1e-3));
+      }
+  }
+}
+
+// Random full-rank predictors have no smaller basis: the identity comes back and is exact.
+TEST(PredictorBasis, FullRankPredictorsKeepTheIdentity) {
+  std::mt19937 rng(7);
+  std::normal_distribution<float> g;
+  const size_t na = 50;
+  const int F = 10;
+  std::vector<float> P(9 * F * na);
+  for (float& v : P) v = g(rng);
+  const tsk::PredictorBasis b = tsk::derive_predictor_basis(P, na, F);
+  EXPECT_EQ(b.rank, F);
+  EXPECT_EQ(b.coefficients[(3 * F + 2) * 9 + 4], P[(9 * 3 + 4) * F + 2]);
+}
+
+// The series path of blend_rotation agrees with quat_exp + slerp_shortest to double precision,
+// small angles and large (the fallback), t inside and outside [0, 1].
+TEST(RotationBlend, MatchesTheReferenceFunctions) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (double scale : {1e-6, 1e-3, 0.05, 0.2, 0.3, 1.5, 3.0}) {
+    for (int i = 0; i < 200; ++i) {
+      const double a[3] = {scale * u(rng), scale * u(rng), scale * u(rng)};
+      const double b[3] = {a[0] + 0.3 * scale * u(rng), a[1] + 0.3 * scale * u(rng), a[2] + 0.3 * scale * u(rng)};
+      const double t = 1.5 * u(rng) + 0.5;
+      const tsk::Mat3 ref = tsk::slerp_shortest(tsk::quat_exp(tsk::Vec3(a[0], a[1], a[2])), tsk::quat_exp(tsk::Vec3(b[0], b[1], b[2])), t).toRotationMatrix();
+      EXPECT_LT((tsk::blend_rotation(a, b, t) - ref).cwiseAbs().maxCoeff(), 1e-13) << "scale " << scale << " t " << t;
+    }
+  }
+}
+
+// The eight-lane float32 kernel against its own double reference on every active triangle, both
+// formulations, at the examples' poses and torques beyond the trained range.
+TEST(TriangleKernel, LanesMatchTheDoubleReference) {
+  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper}) {
+    const Fitted& f = fitted(formulation);
+    const tsk::TorqueModel& m = f.model;
+    const size_t na = m.active_triangles.size();
+    const tsk::PredictorBasis bmin = tsk::derive_predictor_basis(m.predictor_min, na, m.feature_count());
+    const tsk::PredictorBasis bmax = tsk::derive_predictor_basis(m.predictor_max, na, m.feature_count());
+    std::vector<tsk::Vec3> rest(m.welded_count());
+    for (size_t v = 0; v < rest.size(); ++v) rest[v] = tsk::Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
+    const tsk::TriangleKernel kernel(m, bmin, bmax, rest);
+    std::vector<tsk::Vec3> fast(3 * na), slow(3 * na);
+    std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
+    std::vector<tsk::Mat3> frames(m.frame_nodes.size(), tsk::Mat3::Identity());
+    for (size_t i = 0; i < f.set.examples.size(); i += 7) {
+      const tsk::Example& e = f.set.examples[i];
+      tsk::pose_features(m.feature_nodes, m.feature_rest_rotation, e.local.data(), x.data());
+      for (int r = 0; r < bmin.rank; ++r) {
+        zmin[r] = 0.0;
+        for (int c = 0; c < m.feature_count(); ++c) zmin[r] += bmin.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
+      }
+      for (int r = 0; r < bmax.rank; ++r) {
+        zmax[r] = 0.0;
+        for (int c = 0; c < m.feature_count(); ++c) zmax[r] += bmax.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
+      }
+      for (double fr : {0.0, 0.4, 1.0, 1.8}) {
+        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), fast.data());
+        double worst = 0.0, size = 0.0;
+        for (size_t k = 0; k < na; ++k) {
+          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), slow.data());
+          for (int c = 0; c < 3; ++c) {
+            worst = std::max(worst, (fast[3 * k + c] - slow[3 * k + c]).norm());
+            size = std::max(size, slow[3 * k + c].norm());
+          }
+        }
+        EXPECT_GT(size, 0.0);
+        EXPECT_LT(worst, 2e-6 * size) << tsk::formulation_name(formulation) << " example " << i << " f_r " << fr;
+      }
+    }
+  }
+}
+
+// The packed float32 solve against the double-precision solve on the fitted factor.
+TEST(PackedSolver, MatchesTheDoubleSolve) {
+  const tsk::TorqueModel& m = fitted(tsk::Formulation::LbsRelative).model;
+  tsk::CholeskyFactor<float> factor;
+  factor.n = m.factor_n;
+  factor.perm = m.factor_perm;
+  factor.col_ptr = m.factor_col_ptr;
+  factor.row_index = m.factor_row_index;
+  factor.values = m.factor_values;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> b(3 * factor.n), scratch(3 * factor.n);
+  for (double& v : b) v = u(rng);
+  std::vector<float> packed(4 * factor.n);
+  for (uint32_t i = 0; i < factor.n; ++i)
+    for (int c = 0; c < 3; ++c) packed[4 * i + c] = static_cast<float>(b[3 * factor.perm[i] + c]);
+  tsk::solve_with_factor(factor, b.data(), scratch.data());
+  tsk::PackedSolver(factor).solve(packed.data());
+  double worst = 0.0, size = 0.0;
+  for (uint32_t i = 0; i < factor.n; ++i)
+    for (int c = 0; c < 3; ++c) {
+      worst = std::max(worst, std::abs(packed[4 * i + c] - b[3 * factor.perm[i] + c]));
+      size = std::max(size, std::abs(b[3 * factor.perm[i] + c]));
+    }
+  EXPECT_GT(size, 0.0);
+  EXPECT_LT(worst, 1e-5 * size);
+}
+
+// Normals: where no vertex of the ring is free the result is the LBS normal; next to the free region
+// the torque model turns it (the maximum-torque bulge is visible in the normals too).
+TEST(EvaluatorNormals, LbsNormalAwayFromTheFreeRegionTurnedNearIt) {
+  const Fitted& f = fitted(tsk::Formulation::LbsRelative);
+  const tsk::TorqueModel& m = f.model;
+  tsk::Evaluator ev(m, f.set.rig, f.set.skeleton);
+  const size_t nv = f.set.rig.vertex_count();
+  std::vector<float> pos(3 * nv), nrm(3 * nv), lpos(3 * nv), lnrm(3 * nv);
+  const tsk::Example& e = f.set.examples.back();
+  ev.evaluate(e.local.data(), m.torque_max, pos.data(), nrm.data());
+  ev.evaluate_lbs(e.local.data(), lpos.data(), lnrm.data());
+  std::vector<uint8_t> near(m.welded_count(), 0);
+  for (uint32_t t : m.active_triangles)
+    for (uint32_t c : m.triangles[t]) near[c] = 1;
+  double far_worst = 0.0, near_largest = 0.0;
+  size_t far = 0;
+  for (size_t v = 0; v < nv; ++v) {
+    const tsk::Vec3 a(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]), b(lnrm[3 * v], lnrm[3 * v + 1], lnrm[3 * v + 2]);
+    EXPECT_NEAR(a.norm(), 1.0, 1e-6);
+    if (near[m.weld_map[v]]) {
+      near_largest = std::max(near_largest, (a - b).norm());
+    } else {
+      far_worst = std::max(far_worst, (a - b).norm());
+      ++far;
+    }
+  }
+  EXPECT_GT(far, nv / 4);
+  EXPECT_LT(far_worst, 1e-6);
+  EXPECT_GT(near_largest, 1e-3);
+}
