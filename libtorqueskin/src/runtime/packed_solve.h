@@ -20,9 +20,12 @@ class PackedSolver {
 
  private:
   uint32_t n_ = 0;
-  std::vector<uint32_t> col_ptr_;  // strictly-lower entries only, per column
+  std::vector<uint32_t> col_ptr_;  // strictly-lower entries only, per column (backward pass)
   std::vector<uint32_t> row_;
   std::vector<float> value_;
+  std::vector<uint32_t> row_ptr_;  // the same entries per row (forward pass)
+  std::vector<uint32_t> column_;
+  std::vector<float> row_value_;
   std::vector<float> inv_diagonal_;
 };
 

@@ -126,8 +126,9 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         const float n1 = e1[2][l] * e2[0][l] - e1[0][l] * e2[2][l];
         const float n2 = e1[0][l] * e2[1][l] - e1[1][l] * e2[0][l];
         const float len2 = n0 * n0 + n1 * n1 + n2 * n2;
-        // 1/√|n| without a branch (so the loop vectorises): a degenerate triangle has n = 0 anyway.
-        const float s = 1.f / std::sqrt(std::sqrt(std::max(len2, 1e-30f)));
+        // 1/√|n| without a branch or select (either stops the loop vectorising): a degenerate triangle
+        // has n = 0 anyway, and 1e-30 is below float resolution of any real |n|².
+        const float s = 1.f / std::sqrt(std::sqrt(len2 + 1e-30f));
         const float V[3][3] = {{e1[0][l], e2[0][l], n0 * s}, {e1[1][l], e2[1][l], n1 * s}, {e1[2][l], e2[2][l], n2 * s}};
         for (int r = 0; r < 3; ++r)
           for (int c = 0; c < 3; ++c) B[3 * r + c][l] = V[r][0] * vi[(3 * c) * L + l] + V[r][1] * vi[(3 * c + 1) * L + l] + V[r][2] * vi[(3 * c + 2) * L + l];
