@@ -53,6 +53,11 @@ struct Evaluator::Impl {
   std::vector<uint8_t> ring_triangle_active;  // has a free corner (its LBS and final normals differ)
   std::vector<uint32_t> near_vertex;          // ascending
   std::vector<Vec3> ring_lbs, ring_final;     // per welded vertex (near ones used): the ring sums
+  // Skinning, streamed in welded order: influences (representative's), float bind positions, the
+  // glTF copies' rest normals in copy order, and this frame's joint matrices as 3 × 4 row-major.
+  std::vector<uint32_t> skin_offset, skin_joint;
+  std::vector<double> skin_weight, joint34;
+  std::vector<float> bind_f, copy_normal;
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
@@ -120,28 +125,64 @@ struct Evaluator::Impl {
       if (is_near[w]) near_vertex.push_back(w);
     ring_lbs.resize(nw);
     ring_final.resize(nw);
+    // The skinning inputs in welded / copy order.
+    bind_f.resize(3 * nw);
+    skin_offset.assign(1, 0);
+    for (size_t w = 0; w < nw; ++w) {
+      for (int c = 0; c < 3; ++c) bind_f[3 * w + c] = static_cast<float>(bind[w][c]);
+      const uint32_t r = m.representative[w];
+      for (uint32_t i = rig.influence_offset[r]; i < rig.influence_offset[r + 1]; ++i) {
+        skin_joint.push_back(rig.influence_joint[i]);
+        skin_weight.push_back(rig.influence_weight[i]);
+      }
+      skin_offset.push_back(static_cast<uint32_t>(skin_joint.size()));
+    }
+    copy_normal.resize(3 * copy_vertex.size());
+    for (size_t e = 0; e < copy_vertex.size(); ++e)
+      for (int c = 0; c < 3; ++c) copy_normal[3 * e + c] = static_cast<float>(rest_normal[copy_vertex[e]][c]);
+    joint34.resize(12 * joint.size());
   }
 
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
-  // written to all its glTF vertices with their LBS normals.
+  // written to all its glTF vertices with their LBS normals. Streams its inputs in welded order, in
+  // float32 where glTF stores them so (bind positions, normals); the matrices stay double.
   void skin(float* positions, float* normals) {
+    for (size_t j = 0; j < joint.size(); ++j)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) joint34[12 * j + 4 * r + c] = joint[j](r, c);
     const size_t nw = model.welded_count();
     for (size_t w = 0; w < nw; ++w) {
-      const uint32_t r = model.representative[w];
-      Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
-      for (uint32_t i = rig.influence_offset[r]; i < rig.influence_offset[r + 1]; ++i) M += rig.influence_weight[i] * joint[rig.influence_joint[i]].topRows<3>();
-      const Vec3 p = M.leftCols<3>() * bind[w] + M.col(3);
-      y[w] = y_lbs[w] = p;
+      double M[12] = {};
+      for (uint32_t i = skin_offset[w]; i < skin_offset[w + 1]; ++i) {
+        const double wt = skin_weight[i];
+        const double* J = &joint34[12 * static_cast<size_t>(skin_joint[i])];
+        for (int k = 0; k < 12; ++k) M[k] += wt * J[k];
+      }
+      const float* bp = &bind_f[3 * w];
+      const Vec3 p(M[0] * bp[0] + M[1] * bp[1] + M[2] * bp[2] + M[3], M[4] * bp[0] + M[5] * bp[1] + M[6] * bp[2] + M[7],
+                   M[8] * bp[0] + M[9] * bp[1] + M[10] * bp[2] + M[11]);
+      y[w] = p;
       for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
         const uint32_t v = copy_vertex[e];
         for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
         if (!normals) continue;
-        const Vec3 n = M.leftCols<3>() * rest_normal[v];
-        const double len = n.norm();
-        const Vec3 u = len > 0.0 ? Vec3(n / len) : Vec3(0.0, 0.0, 1.0);
-        for (int c = 0; c < 3; ++c) normals[3 * v + c] = static_cast<float>(u[c]);
+        const float* rn = &copy_normal[3 * e];
+        const double n0 = M[0] * rn[0] + M[1] * rn[1] + M[2] * rn[2], n1 = M[4] * rn[0] + M[5] * rn[1] + M[6] * rn[2],
+                     n2 = M[8] * rn[0] + M[9] * rn[1] + M[10] * rn[2];
+        const double len2 = n0 * n0 + n1 * n1 + n2 * n2;
+        float* out = normals + 3 * v;
+        if (len2 > 0.0) {
+          const double inv = 1.0 / std::sqrt(len2);
+          out[0] = static_cast<float>(n0 * inv);
+          out[1] = static_cast<float>(n1 * inv);
+          out[2] = static_cast<float>(n2 * inv);
+        } else {
+          out[0] = out[1] = 0.f;
+          out[2] = 1.f;
+        }
       }
     }
+    for (uint32_t w : near_vertex) y_lbs[w] = y[w];  // the normals pass compares against these
   }
 
   // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal. Face normals
