@@ -104,7 +104,8 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     std::vector<tsk::Vec3> rest(m.welded_count());
     for (size_t v = 0; v < rest.size(); ++v) rest[v] = tsk::Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
     const tsk::TriangleKernel kernel(m, bmin, bmax, rest);
-    std::vector<tsk::Vec3> fast(3 * na), slow(3 * na);
+    std::vector<float> fast(12 * na), faces(3 * na);
+    tsk::Vec3 slow[3];
     std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
     std::vector<tsk::Mat3> frames(m.frame_nodes.size(), tsk::Mat3::Identity());
     for (size_t i = 0; i < f.set.examples.size(); i += 7) {
@@ -119,15 +120,23 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
         for (int c = 0; c < m.feature_count(); ++c) zmax[r] += bmax.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
       }
       for (double fr : {0.0, 0.4, 1.0, 1.8}) {
-        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), fast.data());
-        double worst = 0.0, size = 0.0;
+        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), fast.data(), faces.data());
+        double worst = 0.0, size = 0.0, face_worst = 0.0;
         for (size_t k = 0; k < na; ++k) {
-          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), slow.data());
+          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), slow);
           for (int c = 0; c < 3; ++c) {
-            worst = std::max(worst, (fast[3 * k + c] - slow[3 * k + c]).norm());
-            size = std::max(size, slow[3 * k + c].norm());
+            const tsk::Vec3 got(fast[12 * k + 4 * c], fast[12 * k + 4 * c + 1], fast[12 * k + 4 * c + 2]);
+            worst = std::max(worst, (got - slow[c]).norm());
+            size = std::max(size, slow[c].norm());
+            EXPECT_EQ(fast[12 * k + 4 * c + 3], 0.f);
+          }
+          if (formulation == tsk::Formulation::LbsRelative) {
+            const tsk::Triangle& t = m.triangles[m.active_triangles[k]];
+            const tsk::Vec3 n = (e.lbs[t[1]] - e.lbs[t[0]]).cross(e.lbs[t[2]] - e.lbs[t[0]]);
+            face_worst = std::max(face_worst, (tsk::Vec3(faces[3 * k], faces[3 * k + 1], faces[3 * k + 2]) - n).norm() / n.norm());
           }
         }
+        EXPECT_LT(face_worst, 1e-5);
         EXPECT_GT(size, 0.0);
         EXPECT_LT(worst, 2e-6 * size) << tsk::formulation_name(formulation) << " example " << i << " f_r " << fr;
       }

@@ -9,9 +9,11 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
+#include "runtime/packed_row.h"
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rest_normals.h"
+#include "runtime/skin_stream.h"
 #include "runtime/triangle_kernel.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
@@ -34,10 +36,12 @@ struct Evaluator::Impl {
   // anchor_weight.
   std::vector<uint32_t> rhs_offset, rhs_slot;  // per free vertex: slots 3k + c of contribution
   std::vector<uint32_t> anchor_offset, anchor_vertex;
-  std::vector<double> anchor_weight;
+  std::vector<float> anchor_weight;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
-  std::vector<Vec3> y, y_lbs, contribution;
+  std::vector<Vec3> y, y_lbs;
+  std::vector<float> contribution;   // the kernel's: 3 packed rows of 4 floats per active triangle
+  std::vector<float> lbs_face;       // the kernel's LBS face normals, 3 floats per active triangle
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
   std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution
@@ -50,14 +54,10 @@ struct Evaluator::Impl {
   std::vector<uint32_t> copy_offset, copy_vertex;  // per welded vertex: its glTF vertices
   std::vector<uint32_t> ring_triangle;        // triangles with a near corner, ascending
   std::vector<uint8_t> ring_triangle_near;    // bit c: corner c is near
-  std::vector<uint8_t> ring_triangle_active;  // has a free corner (its LBS and final normals differ)
   std::vector<uint32_t> near_vertex;          // ascending
-  std::vector<Vec3> ring_lbs, ring_final;     // per welded vertex (near ones used): the ring sums
-  // Skinning, streamed in welded order: influences (representative's), float bind positions, the
-  // glTF copies' rest normals in copy order, and this frame's joint matrices as 3 × 4 row-major.
-  std::vector<uint32_t> skin_offset, skin_joint;
-  std::vector<double> skin_weight, joint34;
-  std::vector<float> bind_f, copy_normal;
+  std::vector<int32_t> ring_active;           // its index among the active triangles, or −1
+  std::vector<Eigen::Vector3f> ring_lbs, ring_final;  // per welded vertex (near ones used): the ring sums
+  SkinStream welded_stream, lbs_stream;  // skin_stream.h
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
@@ -90,7 +90,8 @@ struct Evaluator::Impl {
     joint.resize(g.joints.size());
     y.resize(nw);
     y_lbs.resize(nw);
-    contribution.resize(3 * na);
+    contribution.resize(12 * na);
+    lbs_face.resize(3 * na);
     x.resize(m.feature_count());
     solver = std::make_unique<PackedSolver>(factor);
     packed.resize(4 * static_cast<size_t>(m.free_count()));
@@ -109,8 +110,9 @@ struct Evaluator::Impl {
     std::vector<uint32_t> fill(copy_offset.begin(), copy_offset.end() - 1);
     for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) copy_vertex[fill[m.weld_map[v]]++] = v;
 
-    std::vector<uint8_t> is_free(nw, 0), is_near(nw, 0);
-    for (uint32_t f : m.free_vertices) is_free[f] = 1;
+    std::vector<uint8_t> is_near(nw, 0);
+    std::vector<int32_t> active_index(m.triangles.size(), -1);
+    for (size_t k = 0; k < m.active_triangles.size(); ++k) active_index[m.active_triangles[k]] = static_cast<int32_t>(k);
     for (uint32_t t : m.active_triangles)
       for (uint32_t c : m.triangles[t]) is_near[c] = 1;
     for (uint32_t t = 0; t < m.triangles.size(); ++t) {
@@ -119,80 +121,49 @@ struct Evaluator::Impl {
       if (!near) continue;
       ring_triangle.push_back(t);
       ring_triangle_near.push_back(near);
-      ring_triangle_active.push_back(is_free[tri[0]] | is_free[tri[1]] | is_free[tri[2]]);
+      ring_active.push_back(active_index[t]);
     }
     for (uint32_t w = 0; w < nw; ++w)
       if (is_near[w]) near_vertex.push_back(w);
     ring_lbs.resize(nw);
     ring_final.resize(nw);
-    // The skinning inputs in welded / copy order.
-    bind_f.resize(3 * nw);
-    skin_offset.assign(1, 0);
+    // The skinning streams: welded vertices with their seam copies, and plain per-glTF-vertex LBS.
+    std::vector<uint32_t> sources(nw), all(m.gltf_vertex_count);
+    std::vector<std::vector<uint32_t>> copies(nw), own(m.gltf_vertex_count);
     for (size_t w = 0; w < nw; ++w) {
-      for (int c = 0; c < 3; ++c) bind_f[3 * w + c] = static_cast<float>(bind[w][c]);
-      const uint32_t r = m.representative[w];
-      for (uint32_t i = rig.influence_offset[r]; i < rig.influence_offset[r + 1]; ++i) {
-        skin_joint.push_back(rig.influence_joint[i]);
-        skin_weight.push_back(rig.influence_weight[i]);
-      }
-      skin_offset.push_back(static_cast<uint32_t>(skin_joint.size()));
+      sources[w] = m.representative[w];
+      copies[w].assign(copy_vertex.begin() + copy_offset[w], copy_vertex.begin() + copy_offset[w + 1]);
     }
-    copy_normal.resize(3 * copy_vertex.size());
-    for (size_t e = 0; e < copy_vertex.size(); ++e)
-      for (int c = 0; c < 3; ++c) copy_normal[3 * e + c] = static_cast<float>(rest_normal[copy_vertex[e]][c]);
-    joint34.resize(12 * joint.size());
+    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) {
+      all[v] = v;
+      own[v] = {v};
+    }
+    welded_stream = make_skin_stream(rig, sources, copies, rest_normal);
+    lbs_stream = make_skin_stream(rig, all, own, rest_normal);
   }
 
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
-  // written to all its glTF vertices with their LBS normals. Streams its inputs in welded order, in
-  // float32 where glTF stores them so (bind positions, normals); the matrices stay double.
+  // written to all its glTF vertices with their LBS normals.
   void skin(float* positions, float* normals) {
-    for (size_t j = 0; j < joint.size(); ++j)
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 4; ++c) joint34[12 * j + 4 * r + c] = joint[j](r, c);
-    const size_t nw = model.welded_count();
-    for (size_t w = 0; w < nw; ++w) {
-      double M[12] = {};
-      for (uint32_t i = skin_offset[w]; i < skin_offset[w + 1]; ++i) {
-        const double wt = skin_weight[i];
-        const double* J = &joint34[12 * static_cast<size_t>(skin_joint[i])];
-        for (int k = 0; k < 12; ++k) M[k] += wt * J[k];
-      }
-      const float* bp = &bind_f[3 * w];
-      const Vec3 p(M[0] * bp[0] + M[1] * bp[1] + M[2] * bp[2] + M[3], M[4] * bp[0] + M[5] * bp[1] + M[6] * bp[2] + M[7],
-                   M[8] * bp[0] + M[9] * bp[1] + M[10] * bp[2] + M[11]);
-      y[w] = p;
-      for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
-        const uint32_t v = copy_vertex[e];
-        for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
-        if (!normals) continue;
-        const float* rn = &copy_normal[3 * e];
-        const double n0 = M[0] * rn[0] + M[1] * rn[1] + M[2] * rn[2], n1 = M[4] * rn[0] + M[5] * rn[1] + M[6] * rn[2],
-                     n2 = M[8] * rn[0] + M[9] * rn[1] + M[10] * rn[2];
-        const double len2 = n0 * n0 + n1 * n1 + n2 * n2;
-        float* out = normals + 3 * v;
-        if (len2 > 0.0) {
-          const double inv = 1.0 / std::sqrt(len2);
-          out[0] = static_cast<float>(n0 * inv);
-          out[1] = static_cast<float>(n1 * inv);
-          out[2] = static_cast<float>(n2 * inv);
-        } else {
-          out[0] = out[1] = 0.f;
-          out[2] = 1.f;
-        }
-      }
-    }
+    skin_stream(welded_stream, joint, positions, normals, y.data());
     for (uint32_t w : near_vertex) y_lbs[w] = y[w];  // the normals pass compares against these
   }
 
   // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal. Face normals
-  // are scattered to their near corners in ascending triangle order (the spec's sum order).
+  // are scattered to their near corners in ascending triangle order (the spec's sum order); active
+  // triangles' LBS faces come from the kernel (the default formulation computes them anyway).
   void correct_normals(float* normals) {
-    for (uint32_t w : near_vertex) ring_lbs[w] = ring_final[w] = Vec3::Zero();
+    using Vec3f = Eigen::Vector3f;
+    for (uint32_t w : near_vertex) ring_lbs[w] = ring_final[w] = Vec3f::Zero();
+    const bool kernel_faces = model.formulation == Formulation::LbsRelative;
     for (size_t i = 0; i < ring_triangle.size(); ++i) {
       const Triangle& t = model.triangles[ring_triangle[i]];
-      const Vec3 ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
-      const Vec3 fl = ring_triangle_active[i] ? Vec3((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]])) : ff;
+      const Vec3f ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]).cast<float>();
+      const int32_t k = ring_active[i];
+      Vec3f fl = ff;  // no free corner: the LBS and final faces coincide
+      if (k >= 0)
+        fl = kernel_faces ? Vec3f(Eigen::Map<const Vec3f>(&lbs_face[3 * static_cast<size_t>(k)]))
+                          : Vec3f((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]]).cast<float>());
       for (int c = 0; c < 3; ++c)
         if (ring_triangle_near[i] >> c & 1) {
           ring_final[t[c]] += ff;
@@ -200,19 +171,25 @@ struct Evaluator::Impl {
         }
     }
     for (uint32_t w : near_vertex) {
-      Vec3 a = ring_lbs[w], b = ring_final[w];
-      const double la = a.norm(), lb = b.norm();
-      if (!(la > 0.0) || !(lb > 0.0)) continue;
-      a /= la;
-      b /= lb;
-      const double c = a.dot(b);
-      if (!(1.0 + c > 1e-6)) continue;
-      const Vec3 k = a.cross(b);
+      // The smallest rotation taking A to B as the unnormalised quaternion (|A||B| + A·B, A × B);
+      // rotating by it scales by its squared norm, which the final normalisation removes
+      // (schemas/README.md step 9: the same rotation, condition 1 + â·b̂ > 1e-6).
+      const Vec3f& A = ring_lbs[w];
+      const Vec3f& B = ring_final[w];
+      const float a2 = A.squaredNorm(), b2 = B.squaredNorm();
+      if (!(a2 > 0.f) || !(b2 > 0.f)) continue;
+      const float ab = std::sqrt(a2 * b2);
+      const float qw = ab + A.dot(B);
+      if (!(qw > 1e-6f * ab)) continue;
+      const Vec3f qv = A.cross(B);
+      const float scale = qw * qw - qv.squaredNorm();
       for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
-        float* out = normals + 3 * copy_vertex[e];
-        const Vec3 mv(out[0], out[1], out[2]);
-        const Vec3 n = (c * mv + k.cross(mv) + k * (k.dot(mv) / (1.0 + c))).normalized();
-        for (int j = 0; j < 3; ++j) out[j] = static_cast<float>(n[j]);
+        float* out = normals + 3 * static_cast<size_t>(copy_vertex[e]);
+        const Vec3f mv(out[0], out[1], out[2]);
+        const Vec3f n = (scale * mv + (2.f * qv.dot(mv)) * qv + (2.f * qw) * qv.cross(mv)).normalized();
+        out[0] = n[0];
+        out[1] = n[1];
+        out[2] = n[2];
       }
     }
   }
@@ -224,6 +201,7 @@ struct Evaluator::Impl {
     rhs_offset.assign(1, 0);
     anchor_offset.assign(1, 0);
     std::vector<std::pair<uint32_t, double>> anchors;
+    std::vector<double> merged;  // summed in double, stored as float
     for (size_t f = 0; f < m.free_count(); ++f) {
       anchors.clear();
       for (uint32_t e = m.incidence_offset[f]; e < m.incidence_offset[f + 1]; ++e) {
@@ -236,15 +214,16 @@ struct Evaluator::Impl {
       std::sort(anchors.begin(), anchors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       for (size_t i = 0; i < anchors.size(); ++i) {
         if (i && anchors[i].first == anchors[i - 1].first) {
-          anchor_weight.back() += anchors[i].second;
+          merged.back() += anchors[i].second;
           continue;
         }
         anchor_vertex.push_back(anchors[i].first);
-        anchor_weight.push_back(anchors[i].second);
+        merged.push_back(anchors[i].second);
       }
       rhs_offset.push_back(static_cast<uint32_t>(rhs_slot.size()));
       anchor_offset.push_back(static_cast<uint32_t>(anchor_vertex.size()));
     }
+    anchor_weight.assign(merged.begin(), merged.end());
   }
 
   void pose_skeleton(const Mat4* local) {
@@ -286,16 +265,19 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     s.frame[i] = n < 0 ? Mat3::Identity() : Mat3(rotation_part(s.world[n]) * s.rest_world_rotation[n].transpose());
   }
   s.project_features();
-  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.contribution.data());
+  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.contribution.data(), s.lbs_face.data());
   if (m.free_count()) {
     // Right-hand side straight into factor order, then the packed float32 solve.
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t f = s.factor.perm[i];
-      Vec3 acc = Vec3::Zero();
-      for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += s.contribution[s.rhs_slot[e]];
-      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) acc += s.anchor_weight[e] * s.y[s.anchor_vertex[e]];
-      for (int c = 0; c < 3; ++c) s.packed[4 * i + c] = static_cast<float>(acc[c]);
-      s.packed[4 * i + 3] = 0.f;
+      PackedRow acc = {0.f, 0.f, 0.f, 0.f};
+      for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += load_row(&s.contribution[4 * static_cast<size_t>(s.rhs_slot[e])]);
+      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) {
+        const Vec3& a = s.y[s.anchor_vertex[e]];
+        const PackedRow ya = {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]), 0.f};
+        acc += s.anchor_weight[e] * ya;
+      }
+      store_row(&s.packed[4 * i], acc);
     }
     s.solver->solve(s.packed.data());
     for (uint32_t i = 0; i < s.factor.n; ++i) {
@@ -311,18 +293,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {
   Impl& s = *impl_;
   s.pose_skeleton(local);
-  const MeshGeometry& g = s.rig;
-  const std::vector<Vec3>& rest_n = s.rest_normal;
-  for (size_t v = 0; v < g.vertex_count(); ++v) {
-    Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
-    for (uint32_t i = g.influence_offset[v]; i < g.influence_offset[v + 1]; ++i) M += g.influence_weight[i] * s.joint[g.influence_joint[i]].topRows<3>();
-    const Vec3 p = M.leftCols<3>() * g.positions[v] + M.col(3);
-    for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
-    if (normals) {
-      const Vec3 n = (M.leftCols<3>() * rest_n[v]).normalized();
-      for (int c = 0; c < 3; ++c) normals[3 * v + c] = static_cast<float>(n[c]);
-    }
-  }
+  skin_stream(s.lbs_stream, s.joint, positions, normals, nullptr);
 }
 
 }  // namespace tsk

@@ -1,23 +1,8 @@
 #include "runtime/packed_solve.h"
 
-#include <cstring>
+#include "runtime/packed_row.h"
 
 namespace tsk {
-
-namespace {
-
-// One packed row: GCC/Clang vector extensions give one 4-wide instruction per operation on every
-// target (SSE on x86-64, NEON on ARM); the compiler did not find that on its own.
-typedef float Row __attribute__((vector_size(16)));
-
-inline Row load(const float* p) {
-  Row r;
-  std::memcpy(&r, p, sizeof r);
-  return r;
-}
-inline void store(float* p, Row r) { std::memcpy(p, &r, sizeof r); }
-
-}  // namespace
 
 PackedSolver::PackedSolver(const CholeskyFactor<float>& f) : n_(f.n) {
   col_ptr_.assign(1, 0);
@@ -48,15 +33,15 @@ void PackedSolver::solve(float* x) const {
   // Forward, L z = b, by rows: a gather over the solved rows to the left, accumulated in a register
   // (a scatter by columns would make every update wait on the previous store to the same row).
   for (uint32_t i = 0; i < n_; ++i) {
-    Row s = load(x + 4 * static_cast<size_t>(i));
-    for (uint32_t p = row_ptr_[i]; p < row_ptr_[i + 1]; ++p) s -= row_value_[p] * load(x + 4 * static_cast<size_t>(column_[p]));
-    store(x + 4 * static_cast<size_t>(i), s * inv_diagonal_[i]);
+    PackedRow s = load_row(x + 4 * static_cast<size_t>(i));
+    for (uint32_t p = row_ptr_[i]; p < row_ptr_[i + 1]; ++p) s -= row_value_[p] * load_row(x + 4 * static_cast<size_t>(column_[p]));
+    store_row(x + 4 * static_cast<size_t>(i), s * inv_diagonal_[i]);
   }
   // Backward, Lᵀ w = z: row j of Lᵀ is column j of L, a gather.
   for (uint32_t j = n_; j-- > 0;) {
-    Row s = load(x + 4 * static_cast<size_t>(j));
-    for (uint32_t p = col_ptr_[j]; p < col_ptr_[j + 1]; ++p) s -= value_[p] * load(x + 4 * static_cast<size_t>(row_[p]));
-    store(x + 4 * static_cast<size_t>(j), s * inv_diagonal_[j]);
+    PackedRow s = load_row(x + 4 * static_cast<size_t>(j));
+    for (uint32_t p = col_ptr_[j]; p < col_ptr_[j + 1]; ++p) s -= value_[p] * load_row(x + 4 * static_cast<size_t>(row_[p]));
+    store_row(x + 4 * static_cast<size_t>(j), s * inv_diagonal_[j]);
   }
 }
 

@@ -66,7 +66,7 @@ void TriangleKernel::predict(size_t k, const double* zmin, const double* zmax, d
 }
 
 void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
-                               Vec3* contribution) const {
+                               Vec3* contribution) const {  // contribution: this triangle's 3
   const size_t b = k / L, l = k % L;
   double ymin[9], ymax[9];
   predict(k, zmin, zmax, ymin, ymax);
@@ -85,7 +85,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
   for (int c = 0; c < 3; ++c) {
     Vec3 e;
     for (int i = 0; i < 3; ++i) e[i] = edge_[(b * 9 + 3 * c + i) * L + l];
-    contribution[3 * k + c] = D * e;
+    contribution[c] = D * e;
   }
 }
 
@@ -95,7 +95,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
 __attribute__((target_clones("avx2", "default")))
 #endif
 void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const Vec3* y, const Mat3* frames,
-                         Vec3* contribution) const {
+                         float* contribution, float* lbs_face_normal) const {
   const int RT = rank_min_ + rank_max_;
   const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
   for (size_t b = 0; b < blocks_; ++b) {
@@ -109,6 +109,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     }
     // The base gradient, per lane.
     alignas(32) float B[9][L];
+    alignas(32) float fn[3][L];  // the LBS face normals (cross of the edges), for the normals step
     if (lbs_relative_) {
       alignas(32) float e1[3][L], e2[3][L];
       for (int l = 0; l < L; ++l) {
@@ -125,6 +126,9 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         const float n0 = e1[1][l] * e2[2][l] - e1[2][l] * e2[1][l];
         const float n1 = e1[2][l] * e2[0][l] - e1[0][l] * e2[2][l];
         const float n2 = e1[0][l] * e2[1][l] - e1[1][l] * e2[0][l];
+        fn[0][l] = n0;
+        fn[1][l] = n1;
+        fn[2][l] = n2;
         const float len2 = n0 * n0 + n1 * n1 + n2 * n2;
         // 1/√|n| without a branch or select (either stops the loop vectorising): a degenerate triangle
         // has n = 0 anyway, and 1e-30 is below float resolution of any real |n|².
@@ -186,11 +190,22 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     for (int l = 0; l < L; ++l) {
       const size_t k = b * L + l;
       if (k >= count_) break;
+      if (lbs_relative_)
+        for (int i = 0; i < 3; ++i) lbs_face_normal[3 * k + i] = fn[i][l];
+      float* dst = contribution + 12 * k;
       if (!ok[l]) {
-        reference(k, zmin, zmax, fr_d, fs_d, y, frames, contribution);
+        Vec3 ref[3];
+        reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
+        for (int c = 0; c < 3; ++c) {
+          for (int i = 0; i < 3; ++i) dst[4 * c + i] = static_cast<float>(ref[c][i]);
+          dst[4 * c + 3] = 0.f;
+        }
         continue;
       }
-      for (int c = 0; c < 3; ++c) contribution[3 * k + c] = Vec3(out[3 * c][l], out[3 * c + 1][l], out[3 * c + 2][l]);
+      for (int c = 0; c < 3; ++c) {
+        for (int i = 0; i < 3; ++i) dst[4 * c + i] = out[3 * c + i][l];
+        dst[4 * c + 3] = 0.f;
+      }
     }
   }
 }

@@ -3,7 +3,7 @@
 //   y_min, y_max = C_k z_min, C_k z_max          (predictors in their shared bases, predictor_basis.h)
 //   R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r),   S = (1 − f_s) S_min + f_s S_max
 //   D = base · R · S,   base = D_lbs (default) or the frame node's rotation (paper formulation)
-//   contribution[3k + c] = D · edge[3k + c]      (its share of the Poisson right-hand side, poisson.h)
+//   contribution[k][c] = D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h)
 // exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
 // run time spends almost all of its triangles; a lane outside that range is recomputed in double
 // with the reference quat_exp / slerp_shortest. float32 is what the stored predictors and the GPU
@@ -27,12 +27,15 @@ class TriangleKernel {
 
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
   // welded vertices (LBS). frames: the paper formulation's per-frame-node rotations (unused by the
-  // default). contribution: 3 per active triangle. Allocation-free.
+  // default). contribution: 3 packed rows (x, y, z, 0) per active triangle, 12 floats, for the
+  // right-hand side. lbs_face_normal: 3 floats per active triangle, (y1 − y0) × (y2 − y0) on the LBS
+  // positions, a by-product of the default formulation's base gradient (untouched by the paper
+  // formulation). Allocation-free.
   void run(const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
-           Vec3* contribution) const;
+           float* contribution, float* lbs_face_normal) const;
 
-  // The same step for one triangle in double with the reference functions: the fallback, and what
-  // the tests hold run() to.
+  // The same step for triangle k in double with the reference functions (its 3 contributions): the
+  // fallback, and what the tests hold run() to.
   void reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
                  Vec3* contribution) const;
 

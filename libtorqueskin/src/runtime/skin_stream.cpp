@@ -1,0 +1,50 @@
+#include "runtime/skin_stream.h"
+
+#include <cmath>
+
+namespace tsk {
+
+SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources,
+                            const std::vector<std::vector<uint32_t>>& copies, const std::vector<Vec3>& normals) {
+  SkinStream s;
+  s.influence_offset.assign(1, 0);
+  s.copy_offset.assign(1, 0);
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const uint32_t r = sources[i];
+    for (uint32_t k = rig.influence_offset[r]; k < rig.influence_offset[r + 1]; ++k) {
+      s.influence_joint.push_back(rig.influence_joint[k]);
+      s.influence_weight.push_back(rig.influence_weight[k]);
+    }
+    s.influence_offset.push_back(static_cast<uint32_t>(s.influence_joint.size()));
+    s.bind.push_back(rig.positions[r]);
+    for (uint32_t v : copies[i]) {
+      s.copy_vertex.push_back(v);
+      s.normal.push_back(normals[v]);
+    }
+    s.copy_offset.push_back(static_cast<uint32_t>(s.copy_vertex.size()));
+  }
+  return s;
+}
+
+void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, Vec3* y) {
+  const size_t count = s.influence_offset.size() - 1;
+  for (size_t i = 0; i < count; ++i) {
+    Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
+    for (uint32_t k = s.influence_offset[i]; k < s.influence_offset[i + 1]; ++k)
+      M += s.influence_weight[k] * joint[s.influence_joint[k]].topRows<3>();
+    const Vec3 p = M.leftCols<3>() * s.bind[i] + M.col(3);
+    if (y) y[i] = p;
+    for (uint32_t e = s.copy_offset[i]; e < s.copy_offset[i + 1]; ++e) {
+      const size_t v = s.copy_vertex[e];
+      for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
+      if (!normals) continue;
+      // The normal by the blended matrix, as engines skin it (not its inverse transpose).
+      const Vec3 n = M.leftCols<3>() * s.normal[e];
+      const double len2 = n.squaredNorm();
+      const Vec3 u = len2 > 0.0 ? Vec3(n / std::sqrt(len2)) : Vec3(0.0, 0.0, 1.0);
+      for (int c = 0; c < 3; ++c) normals[3 * v + c] = static_cast<float>(u[c]);
+    }
+  }
+}
+
+}  // namespace tsk

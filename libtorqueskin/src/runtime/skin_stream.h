@@ -1,0 +1,34 @@
+// Linear blend skinning of positions and normals, the one code path behind both the evaluator's
+// first step and the LBS baseline `torqueskin bench` compares it with: the same arithmetic per vertex,
+// so the benchmark's ratio measures what the torque model adds and nothing else.
+//
+// A stream skins "source" vertices (glTF vertices for plain LBS; welded vertices, with their
+// representative's influences, for the evaluator) and writes each result to its output copies (one
+// per glTF vertex; a welded vertex has one per seam copy). Inputs are laid out in source order and
+// in double like the rest of the CPU runtime.
+#pragma once
+#include <torqueskin/mesh_geometry.h>
+#include <torqueskin/types.h>
+
+#include <vector>
+
+namespace tsk {
+
+struct SkinStream {
+  std::vector<uint32_t> influence_offset, influence_joint;  // per source vertex (CSR)
+  std::vector<double> influence_weight;
+  std::vector<Vec3> bind;                              // per source vertex (bind space)
+  std::vector<uint32_t> copy_offset, copy_vertex;      // per source vertex: its output vertices
+  std::vector<Vec3> normal;                            // per copy: the bind-space normal N_v
+};
+
+// sources[i] is the glTF vertex whose position and influences source i uses; copies[i] its output
+// vertices. normals: per glTF vertex (N_v).
+SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources,
+                            const std::vector<std::vector<uint32_t>>& copies, const std::vector<Vec3>& normals);
+
+// joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
+// (normals may be null). y: the source vertices' positions in double (may be null). Allocation-free.
+void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, Vec3* y);
+
+}  // namespace tsk
