@@ -186,10 +186,11 @@ struct Evaluator::Impl {
       for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
         float* out = normals + 3 * static_cast<size_t>(copy_vertex[e]);
         const Vec3f mv(out[0], out[1], out[2]);
-        const Vec3f n = (scale * mv + (2.f * qv.dot(mv)) * qv + (2.f * qw) * qv.cross(mv)).normalized();
-        out[0] = n[0];
-        out[1] = n[1];
-        out[2] = n[2];
+        const Vec3f n = scale * mv + (2.f * qv.dot(mv)) * qv + (2.f * qw) * qv.cross(mv);
+        const float inv = 1.f / n.norm();  // one division, not three
+        out[0] = n[0] * inv;
+        out[1] = n[1] * inv;
+        out[2] = n[2] * inv;
       }
     }
   }
@@ -270,13 +271,15 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     // Right-hand side straight into factor order, then the packed float32 solve.
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t f = s.factor.perm[i];
-      PackedRow acc = {0.f, 0.f, 0.f, 0.f};
+      // Two partial sums (gradients, anchors): independent add chains.
+      PackedRow acc = {0.f, 0.f, 0.f, 0.f}, anchors = acc;
       for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += load_row(&s.contribution[4 * static_cast<size_t>(s.rhs_slot[e])]);
       for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) {
         const Vec3& a = s.y[s.anchor_vertex[e]];
         const PackedRow ya = {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]), 0.f};
-        acc += s.anchor_weight[e] * ya;
+        anchors += s.anchor_weight[e] * ya;
       }
+      acc += anchors;
       store_row(&s.packed[4 * i], acc);
     }
     s.solver->solve(s.packed.data());

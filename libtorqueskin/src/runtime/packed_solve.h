@@ -20,12 +20,14 @@ class PackedSolver {
 
  private:
   uint32_t n_ = 0;
-  std::vector<uint32_t> col_ptr_;  // strictly-lower entries only, per column (backward pass)
-  std::vector<uint32_t> row_;
-  std::vector<float> value_;
+  struct Entry {
+    uint32_t index;  // the other row / column of a strictly-lower entry
+    float value;
+  };
+  std::vector<uint32_t> col_ptr_;  // strictly-lower entries per column (backward pass)
+  std::vector<Entry> by_column_;
   std::vector<uint32_t> row_ptr_;  // the same entries per row (forward pass)
-  std::vector<uint32_t> column_;
-  std::vector<float> row_value_;
+  std::vector<Entry> by_row_;
   std::vector<float> inv_diagonal_;
 };
 

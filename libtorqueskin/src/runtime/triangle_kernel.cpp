@@ -100,12 +100,22 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
   const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
   for (size_t b = 0; b < blocks_; ++b) {
     // Predictors: every lane's 18 outputs from the set's coordinates z.
-    alignas(32) float p[18][L] = {};
+    alignas(32) float p[18][L];
     const float* C = &coef_[b * RT * 9 * L];
-    for (int e = 0; e < RT; ++e) {
-      const float z = static_cast<float>(e < rank_min_ ? zmin[e] : zmax[e - rank_min_]);
-      float* out = e < rank_min_ ? p[0] : p[9];
-      for (int i = 0; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * z;
+    for (int set = 0; set < 2; ++set) {
+      const int first = set ? rank_min_ : 0, end = set ? RT : rank_min_;
+      const double* z = set ? zmax - rank_min_ : zmin;
+      float* out = p[9 * set];
+      if (first == end) {
+        for (int i = 0; i < 9 * L; ++i) out[i] = 0.f;
+        continue;
+      }
+      const float z0 = static_cast<float>(z[first]);
+      for (int i = 0; i < 9 * L; ++i) out[i] = C[first * 9 * L + i] * z0;  // the first term assigns
+      for (int e = first + 1; e < end; ++e) {
+        const float ze = static_cast<float>(z[e]);
+        for (int i = 0; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * ze;
+      }
     }
     // The base gradient, per lane.
     alignas(32) float B[9][L];
