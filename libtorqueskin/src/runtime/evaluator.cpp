@@ -56,7 +56,7 @@ struct Evaluator::Impl {
   std::vector<uint8_t> ring_triangle_near;    // bit c: corner c is near
   std::vector<uint32_t> near_vertex;          // ascending
   std::vector<int32_t> ring_active;           // its index among the active triangles, or −1
-  std::vector<Eigen::Vector3f> ring_lbs, ring_final;  // per welded vertex (near ones used): the ring sums
+  std::vector<float> ring_sums;  // per welded vertex (near ones used): final ring sum, pad, LBS ring sum, pad
   SkinStream welded_stream, lbs_stream;  // skin_stream.h
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
@@ -125,8 +125,7 @@ struct Evaluator::Impl {
     }
     for (uint32_t w = 0; w < nw; ++w)
       if (is_near[w]) near_vertex.push_back(w);
-    ring_lbs.resize(nw);
-    ring_final.resize(nw);
+    ring_sums.resize(8 * nw);
     // The skinning streams: welded vertices with their seam copies, and plain per-glTF-vertex LBS.
     std::vector<uint32_t> sources(nw), all(m.gltf_vertex_count);
     std::vector<std::vector<uint32_t>> copies(nw), own(m.gltf_vertex_count);
@@ -154,7 +153,11 @@ struct Evaluator::Impl {
   // triangles' LBS faces come from the kernel (the default formulation computes them anyway).
   void correct_normals(float* normals) {
     using Vec3f = Eigen::Vector3f;
-    for (uint32_t w : near_vertex) ring_lbs[w] = ring_final[w] = Vec3f::Zero();
+    const PackedRow zero = {0.f, 0.f, 0.f, 0.f};
+    for (uint32_t w : near_vertex) {
+      store_row(&ring_sums[8 * static_cast<size_t>(w)], zero);
+      store_row(&ring_sums[8 * static_cast<size_t>(w) + 4], zero);
+    }
     const bool kernel_faces = model.formulation == Formulation::LbsRelative;
     for (size_t i = 0; i < ring_triangle.size(); ++i) {
       const Triangle& t = model.triangles[ring_triangle[i]];
@@ -164,18 +167,19 @@ struct Evaluator::Impl {
       if (k >= 0)
         fl = kernel_faces ? Vec3f(Eigen::Map<const Vec3f>(&lbs_face[3 * static_cast<size_t>(k)]))
                           : Vec3f((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]]).cast<float>());
+      const PackedRow rf = {ff[0], ff[1], ff[2], 0.f}, rl = {fl[0], fl[1], fl[2], 0.f};
       for (int c = 0; c < 3; ++c)
         if (ring_triangle_near[i] >> c & 1) {
-          ring_final[t[c]] += ff;
-          ring_lbs[t[c]] += fl;
+          float* acc = &ring_sums[8 * static_cast<size_t>(t[c])];
+          store_row(acc, load_row(acc) + rf);
+          store_row(acc + 4, load_row(acc + 4) + rl);
         }
     }
     for (uint32_t w : near_vertex) {
       // The smallest rotation taking A to B as the unnormalised quaternion (|A||B| + A·B, A × B);
       // rotating by it scales by its squared norm, which the final normalisation removes
       // (schemas/README.md step 9: the same rotation, condition 1 + â·b̂ > 1e-6).
-      const Vec3f& A = ring_lbs[w];
-      const Vec3f& B = ring_final[w];
+      const Eigen::Map<const Vec3f> B(&ring_sums[8 * static_cast<size_t>(w)]), A(&ring_sums[8 * static_cast<size_t>(w) + 4]);
       const float a2 = A.squaredNorm(), b2 = B.squaredNorm();
       if (!(a2 > 0.f) || !(b2 > 0.f)) continue;
       const float ab = std::sqrt(a2 * b2);
