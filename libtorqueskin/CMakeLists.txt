@@ -19,8 +19,8 @@ install(TARGETS torqueskin EXPORT torqueskinTargets ARCHIVE DESTINATION ${CMAKE_
 install(DIRECTORY include/torqueskin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${TSK_LAYOUT_HEADER} DESTINATION ${TSK_INSTALL_HOSTDIR})
 
-# The per-triangle kernel vectorises its lane loops only when sqrt need not set errno (nothing here
-# reads errno).
+# The CPU runtime's lane loops (triangle kernel, normals) vectorise only when sqrt need not set errno
+# (nothing here reads errno).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  set_source_files_properties(src/runtime/triangle_kernel.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+  set_source_files_properties(src/runtime/triangle_kernel.cpp src/runtime/normal_correction.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
 endif()

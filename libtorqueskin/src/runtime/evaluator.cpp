@@ -10,6 +10,7 @@
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
 #include "runtime/packed_row.h"
+#include "runtime/normal_correction.h"
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rest_normals.h"
@@ -52,11 +53,7 @@ struct Evaluator::Impl {
   // coincide and the LBS normal is the answer, so only the near rings are summed.
   std::vector<Vec3> rest_normal;                   // N_v per glTF vertex (bind space)
   std::vector<uint32_t> copy_offset, copy_vertex;  // per welded vertex: its glTF vertices
-  std::vector<uint32_t> ring_triangle;        // triangles with a near corner, ascending
-  std::vector<uint8_t> ring_triangle_near;    // bit c: corner c is near
-  std::vector<uint32_t> near_vertex;          // ascending
-  std::vector<int32_t> ring_active;           // its index among the active triangles, or −1
-  std::vector<float> ring_sums;  // per welded vertex (near ones used): final ring sum, pad, LBS ring sum, pad
+  std::unique_ptr<NormalCorrection> normal_correction;
   SkinStream welded_stream, lbs_stream;  // skin_stream.h
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
@@ -110,22 +107,7 @@ struct Evaluator::Impl {
     std::vector<uint32_t> fill(copy_offset.begin(), copy_offset.end() - 1);
     for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) copy_vertex[fill[m.weld_map[v]]++] = v;
 
-    std::vector<uint8_t> is_near(nw, 0);
-    std::vector<int32_t> active_index(m.triangles.size(), -1);
-    for (size_t k = 0; k < m.active_triangles.size(); ++k) active_index[m.active_triangles[k]] = static_cast<int32_t>(k);
-    for (uint32_t t : m.active_triangles)
-      for (uint32_t c : m.triangles[t]) is_near[c] = 1;
-    for (uint32_t t = 0; t < m.triangles.size(); ++t) {
-      const Triangle& tri = m.triangles[t];
-      const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
-      if (!near) continue;
-      ring_triangle.push_back(t);
-      ring_triangle_near.push_back(near);
-      ring_active.push_back(active_index[t]);
-    }
-    for (uint32_t w = 0; w < nw; ++w)
-      if (is_near[w]) near_vertex.push_back(w);
-    ring_sums.resize(8 * nw);
+    normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex);
     // The skinning streams: welded vertices with their seam copies, and plain per-glTF-vertex LBS.
     std::vector<uint32_t> sources(nw), all(m.gltf_vertex_count);
     std::vector<std::vector<uint32_t>> copies(nw), own(m.gltf_vertex_count);
@@ -145,58 +127,7 @@ struct Evaluator::Impl {
   // written to all its glTF vertices with their LBS normals.
   void skin(float* positions, float* normals) {
     skin_stream(welded_stream, joint, positions, normals, y.data());
-    for (uint32_t w : near_vertex) y_lbs[w] = y[w];  // the normals pass compares against these
-  }
-
-  // The near vertices' normals: m_v turned from the ring's LBS normal to its final normal. Face normals
-  // are scattered to their near corners in ascending triangle order (the spec's sum order); active
-  // triangles' LBS faces come from the kernel (the default formulation computes them anyway).
-  void correct_normals(float* normals) {
-    using Vec3f = Eigen::Vector3f;
-    const PackedRow zero = {0.f, 0.f, 0.f, 0.f};
-    for (uint32_t w : near_vertex) {
-      store_row(&ring_sums[8 * static_cast<size_t>(w)], zero);
-      store_row(&ring_sums[8 * static_cast<size_t>(w) + 4], zero);
-    }
-    const bool kernel_faces = model.formulation == Formulation::LbsRelative;
-    for (size_t i = 0; i < ring_triangle.size(); ++i) {
-      const Triangle& t = model.triangles[ring_triangle[i]];
-      const Vec3f ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]).cast<float>();
-      const int32_t k = ring_active[i];
-      Vec3f fl = ff;  // no free corner: the LBS and final faces coincide
-      if (k >= 0)
-        fl = kernel_faces ? Vec3f(Eigen::Map<const Vec3f>(&lbs_face[3 * static_cast<size_t>(k)]))
-                          : Vec3f((y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]]).cast<float>());
-      const PackedRow rf = {ff[0], ff[1], ff[2], 0.f}, rl = {fl[0], fl[1], fl[2], 0.f};
-      for (int c = 0; c < 3; ++c)
-        if (ring_triangle_near[i] >> c & 1) {
-          float* acc = &ring_sums[8 * static_cast<size_t>(t[c])];
-          store_row(acc, load_row(acc) + rf);
-          store_row(acc + 4, load_row(acc + 4) + rl);
-        }
-    }
-    for (uint32_t w : near_vertex) {
-      // The smallest rotation taking A to B as the unnormalised quaternion (|A||B| + A·B, A × B);
-      // rotating by it scales by its squared norm, which the final normalisation removes
-      // (schemas/README.md step 9: the same rotation, condition 1 + â·b̂ > 1e-6).
-      const Eigen::Map<const Vec3f> B(&ring_sums[8 * static_cast<size_t>(w)]), A(&ring_sums[8 * static_cast<size_t>(w) + 4]);
-      const float a2 = A.squaredNorm(), b2 = B.squaredNorm();
-      if (!(a2 > 0.f) || !(b2 > 0.f)) continue;
-      const float ab = std::sqrt(a2 * b2);
-      const float qw = ab + A.dot(B);
-      if (!(qw > 1e-6f * ab)) continue;
-      const Vec3f qv = A.cross(B);
-      const float scale = qw * qw - qv.squaredNorm();
-      for (uint32_t e = copy_offset[w]; e < copy_offset[w + 1]; ++e) {
-        float* out = normals + 3 * static_cast<size_t>(copy_vertex[e]);
-        const Vec3f mv(out[0], out[1], out[2]);
-        const Vec3f n = scale * mv + (2.f * qv.dot(mv)) * qv + (2.f * qw) * qv.cross(mv);
-        const float inv = 1.f / n.norm();  // one division, not three
-        out[0] = n[0] * inv;
-        out[1] = n[1] * inv;
-        out[2] = n[2] * inv;
-      }
-    }
+    for (uint32_t w : normal_correction->near_vertices()) y_lbs[w] = y[w];  // the normals step compares against these
   }
 
   void build_rhs_gather() {
@@ -294,7 +225,8 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
         for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = s.packed[4 * i + c];
     }
   }
-  if (normals) s.correct_normals(normals);
+  if (normals)
+    s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative ? s.lbs_face.data() : nullptr, normals);
 }
 
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {

@@ -1,0 +1,127 @@
+#include "runtime/normal_correction.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/packed_row.h"
+
+namespace tsk {
+
+namespace {
+constexpr int L = NormalCorrection::kLanes;
+size_t whole_lanes(size_t n) { return (n + L - 1) / L * L; }
+}  // namespace
+
+NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint32_t>& copy_offset, const std::vector<uint32_t>& copy_vertex)
+    : model_(m) {
+  const size_t nw = m.welded_count();
+  std::vector<uint8_t> is_near(nw, 0);
+  std::vector<int32_t> active_index(m.triangles.size(), -1);
+  for (size_t k = 0; k < m.active_triangles.size(); ++k) {
+    active_index[m.active_triangles[k]] = static_cast<int32_t>(k);
+    for (uint32_t c : m.triangles[m.active_triangles[k]]) is_near[c] = 1;
+  }
+  for (uint32_t t = 0; t < m.triangles.size(); ++t) {
+    const Triangle& tri = m.triangles[t];
+    const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
+    if (!near) continue;
+    ring_triangle_.push_back(t);
+    ring_near_.push_back(near);
+    ring_active_.push_back(active_index[t]);
+  }
+  near_slot_.assign(nw, 0);
+  for (uint32_t w = 0; w < nw; ++w)
+    if (is_near[w]) {
+      near_slot_[w] = static_cast<uint32_t>(near_vertex_.size());
+      near_vertex_.push_back(w);
+    }
+  for (size_t i = 0; i < near_vertex_.size(); ++i)
+    for (uint32_t e = copy_offset[near_vertex_[i]]; e < copy_offset[near_vertex_[i] + 1]; ++e) {
+      copy_vertex_.push_back(copy_vertex[e]);
+      copy_near_.push_back(static_cast<uint32_t>(i));
+    }
+  copies_ = copy_vertex_.size();
+  // Padding lanes repeat the first copy: computed, never written back.
+  copy_vertex_.resize(whole_lanes(copies_), copies_ ? copy_vertex_[0] : 0);
+  copy_near_.resize(whole_lanes(copies_), 0);
+  sums_.assign(8 * whole_lanes(near_vertex_.size()), 0.f);
+  rotation_.assign(8 * std::max<size_t>(1, near_vertex_.size()), 0.f);
+}
+
+void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_face, float* normals) {
+  const size_t nn = near_vertex_.size();
+  if (!nn) return;
+  std::fill(sums_.begin(), sums_.end(), 0.f);
+  // 1. Face normals (y1 − y0) × (y2 − y0), differenced in double, into the near corners' sums.
+  for (size_t i = 0; i < ring_triangle_.size(); ++i) {
+    const Triangle& t = model_.triangles[ring_triangle_[i]];
+    const Vec3 ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
+    const PackedRow rf = {static_cast<float>(ff[0]), static_cast<float>(ff[1]), static_cast<float>(ff[2]), 0.f};
+    PackedRow rl = rf;  // no free corner: the LBS and final faces coincide
+    const int32_t k = ring_active_[i];
+    if (k >= 0 && lbs_face) {
+      const float* f = lbs_face + 3 * static_cast<size_t>(k);
+      rl = PackedRow{f[0], f[1], f[2], 0.f};
+    } else if (k >= 0) {
+      const Vec3 fl = (y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]]);
+      rl = PackedRow{static_cast<float>(fl[0]), static_cast<float>(fl[1]), static_cast<float>(fl[2]), 0.f};
+    }
+    for (int c = 0; c < 3; ++c)
+      if (ring_near_[i] >> c & 1) {
+        float* acc = &sums_[8 * static_cast<size_t>(near_slot_[t[c]])];
+        store_row(acc, load_row(acc) + rf);
+        store_row(acc + 4, load_row(acc + 4) + rl);
+      }
+  }
+  // 2. Per near vertex the rotation from A to B; where the spec keeps m_v (a zero sum, or A and B
+  // opposite) the identity (0, 0, 0, 1) with scale 1, so pass 3 needs no branch.
+  for (size_t b = 0; b < nn; b += L) {
+    alignas(32) float q[5][L];
+    const float* s = &sums_[8 * b];
+    for (int l = 0; l < L; ++l) {
+      const float* S = s + 8 * l;
+      const float bx = S[0], by = S[1], bz = S[2], ax = S[4], ay = S[5], az = S[6];
+      const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
+      const float ab = std::sqrt(a2 * b2);
+      const float qw = ab + ax * bx + ay * by + az * bz;
+      const float qx = ay * bz - az * by, qy = az * bx - ax * bz, qz = ax * by - ay * bx;
+      const float keep = static_cast<float>((a2 > 0.f) & (b2 > 0.f) & (qw > 1e-6f * ab));  // 1: rotate
+      q[0][l] = keep * qx;
+      q[1][l] = keep * qy;
+      q[2][l] = keep * qz;
+      q[3][l] = keep * qw + (1.f - keep);
+      q[4][l] = keep * (qw * qw - (qx * qx + qy * qy + qz * qz)) + (1.f - keep);
+    }
+    for (int l = 0; l < L && b + l < nn; ++l)
+      for (int c = 0; c < 5; ++c) rotation_[8 * (b + l) + c] = q[c][l];
+  }
+  // 3. Per glTF copy: n = scale·m + 2(q·m) q + 2 q_w (q × m), renormalised (the rotation by the
+  // unnormalised quaternion is scaled by its squared norm).
+  for (size_t b = 0; b < copies_; b += L) {
+    alignas(32) float m[3][L], r[5][L], out[3][L];
+    for (int l = 0; l < L; ++l) {
+      const float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + l]);
+      const float* R = &rotation_[8 * static_cast<size_t>(copy_near_[b + l])];
+      for (int c = 0; c < 3; ++c) m[c][l] = n[c];
+      for (int c = 0; c < 5; ++c) r[c][l] = R[c];
+    }
+    for (int l = 0; l < L; ++l) {
+      const float qx = r[0][l], qy = r[1][l], qz = r[2][l], qw = r[3][l], scale = r[4][l];
+      const float mx = m[0][l], my = m[1][l], mz = m[2][l];
+      const float d = 2.f * (qx * mx + qy * my + qz * mz), h = 2.f * qw;
+      const float nx = scale * mx + d * qx + h * (qy * mz - qz * my);
+      const float ny = scale * my + d * qy + h * (qz * mx - qx * mz);
+      const float nz = scale * mz + d * qz + h * (qx * my - qy * mx);
+      const float inv = 1.f / std::sqrt(nx * nx + ny * ny + nz * nz);
+      out[0][l] = nx * inv;
+      out[1][l] = ny * inv;
+      out[2][l] = nz * inv;
+    }
+    for (int l = 0; l < L && b + l < copies_; ++l) {
+      float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + l]);
+      for (int c = 0; c < 3; ++c) n[c] = out[c][l];
+    }
+  }
+}
+
+}  // namespace tsk

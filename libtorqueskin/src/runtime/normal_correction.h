@@ -1,0 +1,47 @@
+// The normals step (schemas/README.md, Evaluation step 9) for the vertices whose one-ring holds a
+// free vertex ("near": the corners of active triangles): their LBS normals m_v, already written by the
+// skinning pass, are turned by the smallest rotation taking the ring's LBS normal sum A to its final
+// normal sum B. Everywhere else A = B and the LBS normal is the answer, so nothing else is touched.
+//
+// Three passes: face normals of the triangles with a near corner, scattered into per-vertex sums in
+// ascending triangle order (the spec's order); per near vertex the rotation as the unnormalised
+// quaternion (|A||B| + A·B, A × B), eight at a time in float32 lanes; per glTF copy of a near vertex
+// the rotated, renormalised normal, eight at a time.
+#pragma once
+#include <torqueskin/model.h>
+
+#include <vector>
+
+namespace tsk {
+
+class NormalCorrection {
+ public:
+  static constexpr int kLanes = 8;
+
+  // copy_offset / copy_vertex: per welded vertex, its glTF vertices (CSR).
+  NormalCorrection(const TorqueModel& model, const std::vector<uint32_t>& copy_offset, const std::vector<uint32_t>& copy_vertex);
+
+  // The welded vertices whose LBS positions run() reads (ascending).
+  const std::vector<uint32_t>& near_vertices() const { return near_vertex_; }
+
+  // y: final welded positions; y_lbs: their LBS positions (read at near vertices only); lbs_face: the
+  // triangle kernel's LBS face normals per active triangle, or null to compute them from y_lbs;
+  // normals: 3 floats per glTF vertex, the LBS normals on entry. Allocation-free.
+  void run(const Vec3* y, const Vec3* y_lbs, const float* lbs_face, float* normals);
+
+ private:
+  const TorqueModel& model_;
+  std::vector<uint32_t> ring_triangle_;  // triangles with a near corner, ascending
+  std::vector<uint8_t> ring_near_;       // bit c: corner c is near
+  std::vector<int32_t> ring_active_;     // its index among the active triangles, or −1
+  std::vector<uint32_t> near_vertex_;    // ascending
+  std::vector<uint32_t> near_slot_;      // per welded vertex: its index in near_vertex_ (near ones)
+  std::vector<uint32_t> copy_vertex_;    // glTF copies of the near vertices, padded to whole lanes
+  std::vector<uint32_t> copy_near_;      // their near vertex index
+  size_t copies_ = 0;                    // real entries of copy_vertex_
+  // Scratch: per near vertex (padded) its sums B, A as packed rows, then its rotation.
+  std::vector<float> sums_;      // [near][8]: B x y z 0, A x y z 0
+  std::vector<float> rotation_;  // [near][8]: qx qy qz qw scale 0 0 0
+};
+
+}  // namespace tsk
