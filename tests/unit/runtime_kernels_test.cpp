@@ -5,6 +5,7 @@
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fit.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <random>
 
@@ -103,9 +104,13 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     const tsk::PredictorBasis bmax = tsk::derive_predictor_basis(m.predictor_max, na, m.feature_count());
     std::vector<tsk::Vec3> rest(m.welded_count());
     for (size_t v = 0; v < rest.size(); ++v) rest[v] = tsk::Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
-    const tsk::TriangleKernel kernel(m, bmin, bmax, rest);
-    std::vector<float> fast(12 * na), faces(3 * na);
-    tsk::Vec3 slow[3];
+    // Every corner gets a row (not only the free ones), so every share is checked.
+    std::vector<int32_t> row(m.welded_count());
+    for (size_t v = 0; v < row.size(); ++v) row[v] = static_cast<int32_t>(v);
+    const tsk::TriangleKernel kernel(m, bmin, bmax, rest, row);
+    std::vector<float> fast(4 * m.welded_count()), faces(3 * na);
+    std::vector<tsk::Vec3> slow(m.welded_count());
+    tsk::Vec3 ref[3];
     std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
     std::vector<tsk::Mat3> frames(m.frame_nodes.size(), tsk::Mat3::Identity());
     for (size_t i = 0; i < f.set.examples.size(); i += 7) {
@@ -120,21 +125,23 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
         for (int c = 0; c < m.feature_count(); ++c) zmax[r] += bmax.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
       }
       for (double fr : {0.0, 0.4, 1.0, 1.8}) {
+        std::fill(fast.begin(), fast.end(), 0.f);
+        std::fill(slow.begin(), slow.end(), tsk::Vec3::Zero());
         kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), fast.data(), faces.data());
         double worst = 0.0, size = 0.0, face_worst = 0.0;
         for (size_t k = 0; k < na; ++k) {
-          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), slow);
-          for (int c = 0; c < 3; ++c) {
-            const tsk::Vec3 got(fast[12 * k + 4 * c], fast[12 * k + 4 * c + 1], fast[12 * k + 4 * c + 2]);
-            worst = std::max(worst, (got - slow[c]).norm());
-            size = std::max(size, slow[c].norm());
-            EXPECT_EQ(fast[12 * k + 4 * c + 3], 0.f);
-          }
+          const tsk::Triangle& t = m.triangles[m.active_triangles[k]];
+          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), ref);
+          for (int c = 0; c < 3; ++c) slow[t[c]] += ref[c];
           if (formulation == tsk::Formulation::LbsRelative) {
-            const tsk::Triangle& t = m.triangles[m.active_triangles[k]];
             const tsk::Vec3 n = (e.lbs[t[1]] - e.lbs[t[0]]).cross(e.lbs[t[2]] - e.lbs[t[0]]);
             face_worst = std::max(face_worst, (tsk::Vec3(faces[3 * k], faces[3 * k + 1], faces[3 * k + 2]) - n).norm() / n.norm());
           }
+        }
+        for (size_t v = 0; v < slow.size(); ++v) {
+          worst = std::max(worst, (tsk::Vec3(fast[4 * v], fast[4 * v + 1], fast[4 * v + 2]) - slow[v]).norm());
+          size = std::max(size, slow[v].norm());
+          EXPECT_EQ(fast[4 * v + 3], 0.f);
         }
         EXPECT_LT(face_worst, 1e-5);
         EXPECT_GT(size, 0.0);

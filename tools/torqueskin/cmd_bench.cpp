@@ -17,16 +17,21 @@ namespace tsk::cli {
 
 namespace {
 
-template <typename Fn>
-double seconds_per_frame(int frames, Fn fn) {
-  // Best of 5 repetitions: the least disturbed run.
-  double best = 1e300;
-  for (int rep = 0; rep < 5; ++rep) {
+// Best per-frame time of each over `reps` alternating repetitions (torque skinning, then LBS, ...):
+// interleaving exposes both to the same load, and the best repetition is the least disturbed one.
+template <typename A, typename B>
+std::pair<double, double> seconds_per_frame(int frames, int reps, A a, B b) {
+  double best_a = 1e300, best_b = 1e300;
+  auto time = [&](auto& fn) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int f = 0; f < frames; ++f) fn(f);
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames;
+  };
+  for (int rep = 0; rep < reps; ++rep) {
+    best_a = std::min(best_a, time(a));
+    best_b = std::min(best_b, time(b));
   }
-  return best;
+  return {best_a, best_b};
 }
 
 }  // namespace
@@ -42,10 +47,11 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     // Warm up caches and branch predictors once.
     ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
-    const double t_tsk = seconds_per_frame(args.frames, [&](int f) {
-      ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data());
-    });
-    const double t_lbs = seconds_per_frame(args.frames, [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
+    const int reps = 9;
+    const auto [t_tsk, t_lbs] = seconds_per_frame(
+        args.frames, reps,
+        [&](int f) { ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data()); },
+        [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
     const double ratio = t_tsk / t_lbs;
     if (args.format == "json") {
       nlohmann::ordered_json j = {{"model", args.model},
@@ -63,7 +69,7 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
                   a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
       std::printf("torque skinning  %9.4f ms/frame\n", 1e3 * t_tsk);
       std::printf("LBS              %9.4f ms/frame\n", 1e3 * t_lbs);
-      std::printf("ratio            %9.2f (one thread, best of 5 x %d frames)\n", ratio, args.frames);
+      std::printf("ratio            %9.2f (one thread, best of %d alternating repetitions x %d frames)\n", ratio, reps, args.frames);
     }
     (void)global;
     return 0;

@@ -31,17 +31,14 @@ struct Evaluator::Impl {
   PredictorBasis basis_min, basis_max;
   std::unique_ptr<TriangleKernel> kernel;
   std::vector<Mat3> rest_world_rotation;  // paper formulation frames
-  // Right-hand side in gather form (poisson.h's b_f, regrouped): each active triangle k contributes
-  // D_k·a_k(2x̂_c − x̂_o1 − x̂_o2) (the kernel's contribution[3k + c]) to the free vertex at its corner
-  // c; the anchors next to a free vertex add Σ a_k y_o, merged per (free vertex, anchor) into
-  // anchor_weight.
-  std::vector<uint32_t> rhs_offset, rhs_slot;  // per free vertex: slots 3k + c of contribution
+  // Right-hand side (poisson.h's b_f, regrouped): each active triangle k adds D_k·a_k(2x̂_c − x̂_o1 − x̂_o2)
+  // to the row of the free vertex at its corner c (the kernel does that); the anchors next to a free
+  // vertex add Σ a_k y_o, merged per (free vertex, anchor) into anchor_weight.
   std::vector<uint32_t> anchor_offset, anchor_vertex;
   std::vector<float> anchor_weight;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
   std::vector<Vec3> y, y_lbs;
-  std::vector<float> contribution;   // the kernel's: 3 packed rows of 4 floats per active triangle
   std::vector<float> lbs_face;       // the kernel's LBS face normals, 3 floats per active triangle
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
@@ -75,7 +72,9 @@ struct Evaluator::Impl {
     const int F = m.feature_count();
     basis_min = derive_predictor_basis(m.predictor_min, na, F);
     basis_max = derive_predictor_basis(m.predictor_max, na, F);
-    kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest);
+    std::vector<int32_t> rhs_row(nw, -1);  // a free vertex's row: its position in the factor order
+    for (uint32_t i = 0; i < m.factor_n; ++i) rhs_row[m.free_vertices[m.factor_perm[i]]] = static_cast<int32_t>(i);
+    kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest, rhs_row);
     zmin.resize(basis_min.rank);
     zmax.resize(basis_max.rank);
     build_rhs_gather();
@@ -87,7 +86,6 @@ struct Evaluator::Impl {
     joint.resize(g.joints.size());
     y.resize(nw);
     y_lbs.resize(nw);
-    contribution.resize(12 * na);
     lbs_face.resize(3 * na);
     x.resize(m.feature_count());
     solver = std::make_unique<PackedSolver>(factor);
@@ -134,7 +132,6 @@ struct Evaluator::Impl {
     const TorqueModel& m = model;
     std::vector<int32_t> free_index(m.welded_count(), -1);
     for (size_t f = 0; f < m.free_vertices.size(); ++f) free_index[m.free_vertices[f]] = static_cast<int32_t>(f);
-    rhs_offset.assign(1, 0);
     anchor_offset.assign(1, 0);
     std::vector<std::pair<uint32_t, double>> anchors;
     std::vector<double> merged;  // summed in double, stored as float
@@ -142,7 +139,6 @@ struct Evaluator::Impl {
       anchors.clear();
       for (uint32_t e = m.incidence_offset[f]; e < m.incidence_offset[f + 1]; ++e) {
         const uint32_t k = m.incidence_triangle[e], c = m.incidence_corner[e];
-        rhs_slot.push_back(3 * k + c);
         const Triangle& t = m.triangles[m.active_triangles[k]];
         for (uint32_t o : {t[(c + 1) % 3], t[(c + 2) % 3]})
           if (free_index[o] < 0) anchors.emplace_back(o, m.area[k]);
@@ -156,7 +152,6 @@ struct Evaluator::Impl {
         anchor_vertex.push_back(anchors[i].first);
         merged.push_back(anchors[i].second);
       }
-      rhs_offset.push_back(static_cast<uint32_t>(rhs_slot.size()));
       anchor_offset.push_back(static_cast<uint32_t>(anchor_vertex.size()));
     }
     anchor_weight.assign(merged.begin(), merged.end());
@@ -201,22 +196,20 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     s.frame[i] = n < 0 ? Mat3::Identity() : Mat3(rotation_part(s.world[n]) * s.rest_world_rotation[n].transpose());
   }
   s.project_features();
-  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.contribution.data(), s.lbs_face.data());
   if (m.free_count()) {
-    // Right-hand side straight into factor order, then the packed float32 solve.
+    // Right-hand side in factor order: the anchors' terms here, then the kernel adds the gradients'.
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t f = s.factor.perm[i];
-      // Two partial sums (gradients, anchors): independent add chains.
-      PackedRow acc = {0.f, 0.f, 0.f, 0.f}, anchors = acc;
-      for (uint32_t e = s.rhs_offset[f]; e < s.rhs_offset[f + 1]; ++e) acc += load_row(&s.contribution[4 * static_cast<size_t>(s.rhs_slot[e])]);
+      PackedRow acc = {0.f, 0.f, 0.f, 0.f};
       for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) {
         const Vec3& a = s.y[s.anchor_vertex[e]];
-        const PackedRow ya = {static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]), 0.f};
-        anchors += s.anchor_weight[e] * ya;
+        acc += s.anchor_weight[e] * PackedRow{static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]), 0.f};
       }
-      acc += anchors;
       store_row(&s.packed[4 * i], acc);
     }
+  }
+  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.lbs_face.data());
+  if (m.free_count()) {
     s.solver->solve(s.packed.data());
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t w = m.free_vertices[s.factor.perm[i]];

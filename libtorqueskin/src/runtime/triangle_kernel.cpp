@@ -5,6 +5,7 @@
 
 #include "fit/deformation_gradient.h"
 #include "fit/polar.h"
+#include "runtime/packed_row.h"
 #include "runtime/rotation_blend.h"
 
 namespace tsk {
@@ -20,7 +21,8 @@ inline float atanc4(float r2) { return 1.f + r2 * (-1.f / 3 + r2 * (1.f / 5 + r2
 
 }  // namespace
 
-TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest)
+TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest,
+                               const std::vector<int32_t>& rhs_row)
     : model_(m),
       count_(m.active_triangles.size()),
       blocks_((count_ + L - 1) / L),
@@ -32,6 +34,7 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
   vinv_.assign(blocks_ * 9 * L, 0.f);
   edge_.assign(blocks_ * 9 * L, 0.f);
   corner_.assign(blocks_ * 3 * L, 0);
+  rhs_row_.assign(blocks_ * 3 * L, -1);
   frame_.assign(blocks_ * L, 0);
   for (size_t b = 0; b < blocks_; ++b)
     for (int l = 0; l < L; ++l) {
@@ -46,6 +49,7 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
       const Triangle& t = m.triangles[m.active_triangles[k]];
       for (int c = 0; c < 3; ++c) {
         corner_[(b * 3 + c) * L + l] = t[c];
+        if (b * L + l < count_) rhs_row_[(b * 3 + c) * L + l] = rhs_row[t[c]];
         const Vec3 e = m.area[k] * (2.0 * rest[t[c]] - rest[t[(c + 1) % 3]] - rest[t[(c + 2) % 3]]);
         for (int i = 0; i < 3; ++i) edge_[(b * 9 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
       }
@@ -95,7 +99,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
 __attribute__((target_clones("avx2", "default")))
 #endif
 void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const Vec3* y, const Mat3* frames,
-                         float* contribution, float* lbs_face_normal) const {
+                         float* rhs, float* lbs_face_normal) const {
   const int RT = rank_min_ + rank_max_;
   const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
   for (size_t b = 0; b < blocks_; ++b) {
@@ -202,19 +206,16 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       if (k >= count_) break;
       if (lbs_relative_)
         for (int i = 0; i < 3; ++i) lbs_face_normal[3 * k + i] = fn[i][l];
-      float* dst = contribution + 12 * k;
-      if (!ok[l]) {
-        Vec3 ref[3];
-        reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
-        for (int c = 0; c < 3; ++c) {
-          for (int i = 0; i < 3; ++i) dst[4 * c + i] = static_cast<float>(ref[c][i]);
-          dst[4 * c + 3] = 0.f;
-        }
-        continue;
-      }
+      // Each free corner's share goes straight into its right-hand-side row (ascending k per row).
+      Vec3 ref[3];
+      if (!ok[l]) reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
       for (int c = 0; c < 3; ++c) {
-        for (int i = 0; i < 3; ++i) dst[4 * c + i] = out[3 * c + i][l];
-        dst[4 * c + 3] = 0.f;
+        const int32_t row = rhs_row_[(b * 3 + c) * L + l];
+        if (row < 0) continue;
+        const PackedRow share = ok[l] ? PackedRow{out[3 * c][l], out[3 * c + 1][l], out[3 * c + 2][l], 0.f}
+                                      : PackedRow{static_cast<float>(ref[c][0]), static_cast<float>(ref[c][1]), static_cast<float>(ref[c][2]), 0.f};
+        float* dst = rhs + 4 * static_cast<size_t>(row);
+        store_row(dst, load_row(dst) + share);
       }
     }
   }

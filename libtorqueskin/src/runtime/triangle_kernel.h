@@ -3,7 +3,7 @@
 //   y_min, y_max = C_k z_min, C_k z_max          (predictors in their shared bases, predictor_basis.h)
 //   R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r),   S = (1 − f_s) S_min + f_s S_max
 //   D = base · R · S,   base = D_lbs (default) or the frame node's rotation (paper formulation)
-//   contribution[k][c] = D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h)
+//   b[row of corner c] += D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h)
 // exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
 // run time spends almost all of its triangles; a lane outside that range is recomputed in double
 // with the reference quat_exp / slerp_shortest. float32 is what the stored predictors and the GPU
@@ -23,16 +23,18 @@ class TriangleKernel {
   static constexpr int kLanes = 8;
 
   // rest: welded rest positions (x̂); the bases must be those of model.predictor_min / _max.
-  TriangleKernel(const TorqueModel& model, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest);
+  // rhs_row: per welded vertex, its row of the right-hand side (−1 for anchors).
+  TriangleKernel(const TorqueModel& model, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest,
+                 const std::vector<int32_t>& rhs_row);
 
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
   // welded vertices (LBS). frames: the paper formulation's per-frame-node rotations (unused by the
-  // default). contribution: 3 packed rows (x, y, z, 0) per active triangle, 12 floats, for the
-  // right-hand side. lbs_face_normal: 3 floats per active triangle, (y1 − y0) × (y2 − y0) on the LBS
-  // positions, a by-product of the default formulation's base gradient (untouched by the paper
-  // formulation). Allocation-free.
+  // default). rhs: packed rows (x, y, z, 0), one per free vertex as rhs_row numbers them; each
+  // triangle adds its free corners' shares (in ascending triangle order per row). lbs_face_normal: 3
+  // floats per active triangle, (y1 − y0) × (y2 − y0) on the LBS positions, a by-product of the
+  // default formulation's base gradient (untouched by the paper formulation). Allocation-free.
   void run(const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
-           float* contribution, float* lbs_face_normal) const;
+           float* rhs, float* lbs_face_normal) const;
 
   // The same step for triangle k in double with the reference functions (its 3 contributions): the
   // fallback, and what the tests hold run() to.
@@ -52,6 +54,7 @@ class TriangleKernel {
   std::vector<float> vinv_;   // [block][9 (column-major)][lane]
   std::vector<float> edge_;   // [block][3 corners × 3][lane]
   std::vector<uint32_t> corner_;  // [block][3][lane] welded vertex indices
+  std::vector<int32_t> rhs_row_;  // [block][3][lane] the corner's right-hand-side row, −1: anchor or padding
   std::vector<uint16_t> frame_;   // [block][lane]
 };
 
