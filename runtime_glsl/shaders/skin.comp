@@ -1,5 +1,5 @@
 #version 450
-// Pass 2 — linear blend skinning of every welded vertex (Evaluator::Impl::skin): anchors keep this
+// Pass 2 — linear blend skinning of every welded vertex (runtime/skin_stream.h): anchors keep this
 // position; the LBS-relative gradients of pass 3 are relative to it; the normals pass reads the copy.
 //
 // Bindings (set 0)                 Push constants / GL uniform block 0 (PassParams)

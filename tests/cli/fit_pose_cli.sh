@@ -61,4 +61,15 @@ PY
 cp "$m" "$work/arm/nan.json"; sed -i 's#examples/007.glb#examples/nan.glb#' "$work/arm/nan.json"
 expect_error 1 "vertex 5 is not finite" -- "$tsk" fit "$work/arm/nan.json" -o "$work/x.glb"
 [ ! -e "$work/x.glb" ] || fail "a failed fit left an output file"
+# bench: both timings, their ratio, the model's sizes (the figure is measured elsewhere, not asserted).
+"$tsk" bench "$work/a.glb" --frames 3 --format json > "$work/bench.json" || fail "bench"
+python3 - "$work/bench.json" <<'PY' || fail "bench output"
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+for k in ("tsk_ms_per_frame", "lbs_ms_per_frame", "ratio"):
+    assert math.isfinite(j[k]) and j[k] > 0, (k, j[k])
+assert abs(j["ratio"] - j["tsk_ms_per_frame"] / j["lbs_ms_per_frame"]) < 1e-9 * j["ratio"], j
+assert 0 < j["free_vertices"] < j["vertices"] and 0 < j["active_triangles"] <= j["triangles"], j
+PY
+expect_error 2 "does not exist" -- "$tsk" bench "$work/missing.glb"
 echo "fit_pose_cli: all checks passed"
