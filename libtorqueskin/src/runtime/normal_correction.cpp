@@ -21,20 +21,21 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
     active_index[m.active_triangles[k]] = static_cast<int32_t>(k);
     for (uint32_t c : m.triangles[m.active_triangles[k]]) is_near[c] = 1;
   }
-  for (uint32_t t = 0; t < m.triangles.size(); ++t) {
-    const Triangle& tri = m.triangles[t];
-    const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
-    if (!near) continue;
-    ring_triangle_.push_back(t);
-    ring_near_.push_back(near);
-    ring_active_.push_back(active_index[t]);
-  }
   near_slot_.assign(nw, 0);
   for (uint32_t w = 0; w < nw; ++w)
     if (is_near[w]) {
       near_slot_[w] = static_cast<uint32_t>(near_vertex_.size());
       near_vertex_.push_back(w);
     }
+  for (uint32_t t : m.active_triangles)
+    for (uint32_t c : m.triangles[t]) active_slot_.push_back(near_slot_[c]);
+  for (uint32_t t = 0; t < m.triangles.size(); ++t) {
+    const Triangle& tri = m.triangles[t];
+    const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
+    if (!near || active_index[t] >= 0) continue;
+    border_triangle_.push_back(t);
+    border_near_.push_back(near);
+  }
   for (size_t i = 0; i < near_vertex_.size(); ++i)
     for (uint32_t e = copy_offset[near_vertex_[i]]; e < copy_offset[near_vertex_[i] + 1]; ++e) {
       copy_vertex_.push_back(copy_vertex[e]);
@@ -52,26 +53,30 @@ void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_fa
   const size_t nn = near_vertex_.size();
   if (!nn) return;
   std::fill(sums_.begin(), sums_.end(), 0.f);
-  // 1. Face normals (y1 − y0) × (y2 − y0), differenced in double, into the near corners' sums.
-  for (size_t i = 0; i < ring_triangle_.size(); ++i) {
-    const Triangle& t = model_.triangles[ring_triangle_[i]];
-    const Vec3 ff = (y[t[1]] - y[t[0]]).cross(y[t[2]] - y[t[0]]);
-    const PackedRow rf = {static_cast<float>(ff[0]), static_cast<float>(ff[1]), static_cast<float>(ff[2]), 0.f};
-    PackedRow rl = rf;  // no free corner: the LBS and final faces coincide
-    const int32_t k = ring_active_[i];
-    if (k >= 0 && lbs_face) {
-      const float* f = lbs_face + 3 * static_cast<size_t>(k);
-      rl = PackedRow{f[0], f[1], f[2], 0.f};
-    } else if (k >= 0) {
-      const Vec3 fl = (y_lbs[t[1]] - y_lbs[t[0]]).cross(y_lbs[t[2]] - y_lbs[t[0]]);
-      rl = PackedRow{static_cast<float>(fl[0]), static_cast<float>(fl[1]), static_cast<float>(fl[2]), 0.f};
-    }
+  // 1. Face normals (y1 − y0) × (y2 − y0), differenced in double, into the near corners' sums: the
+  // active triangles (all three corners near; their LBS faces differ) in one tight loop, then the
+  // border triangles without a free corner (the same face on both sides).
+  auto face = [](const Vec3* p, const Triangle& t) {
+    const Vec3 f = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
+    return PackedRow{static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]), 0.f};
+  };
+  auto add = [&](uint32_t slot, PackedRow final_face, PackedRow lbs_face_row) {
+    float* acc = &sums_[8 * static_cast<size_t>(slot)];
+    store_row(acc, load_row(acc) + final_face);
+    store_row(acc + 4, load_row(acc + 4) + lbs_face_row);
+  };
+  const size_t na = model_.active_triangles.size();
+  for (size_t k = 0; k < na; ++k) {
+    const Triangle& t = model_.triangles[model_.active_triangles[k]];
+    const PackedRow rf = face(y, t);
+    const PackedRow rl = lbs_face ? PackedRow{lbs_face[3 * k], lbs_face[3 * k + 1], lbs_face[3 * k + 2], 0.f} : face(y_lbs, t);
+    for (int c = 0; c < 3; ++c) add(active_slot_[3 * k + c], rf, rl);
+  }
+  for (size_t i = 0; i < border_triangle_.size(); ++i) {
+    const Triangle& t = model_.triangles[border_triangle_[i]];
+    const PackedRow rf = face(y, t);
     for (int c = 0; c < 3; ++c)
-      if (ring_near_[i] >> c & 1) {
-        float* acc = &sums_[8 * static_cast<size_t>(near_slot_[t[c]])];
-        store_row(acc, load_row(acc) + rf);
-        store_row(acc + 4, load_row(acc + 4) + rl);
-      }
+      if (border_near_[i] >> c & 1) add(near_slot_[t[c]], rf, rf);
   }
   // 2. Per near vertex the rotation from A to B; where the spec keeps m_v (a zero sum, or A and B
   // opposite) the identity (0, 0, 0, 1) with scale 1, so pass 3 needs no branch.

@@ -3,8 +3,9 @@
 // skinning pass, are turned by the smallest rotation taking the ring's LBS normal sum A to its final
 // normal sum B. Everywhere else A = B and the LBS normal is the answer, so nothing else is touched.
 //
-// Three passes: face normals of the triangles with a near corner, scattered into per-vertex sums in
-// ascending triangle order (the spec's order); per near vertex the rotation as the unnormalised
+// Three passes: face normals of the triangles with a near corner, scattered into per-vertex sums
+// (active triangles first, then the border: each sum is the spec's, in another order of addition);
+// per near vertex the rotation as the unnormalised
 // quaternion (|A||B| + A·B, A × B), eight at a time in float32 lanes; per glTF copy of a near vertex
 // the rotated, renormalised normal, eight at a time.
 #pragma once
@@ -31,10 +32,10 @@ class NormalCorrection {
 
  private:
   const TorqueModel& model_;
-  std::vector<uint32_t> ring_triangle_;  // triangles with a near corner, ascending
-  std::vector<uint8_t> ring_near_;       // bit c: corner c is near
-  std::vector<int32_t> ring_active_;     // its index among the active triangles, or −1
-  std::vector<uint32_t> near_vertex_;    // ascending
+  std::vector<uint32_t> active_slot_;     // per active triangle, its corners' near indices (3 each)
+  std::vector<uint32_t> border_triangle_; // triangles with a near corner but no free one, ascending
+  std::vector<uint8_t> border_near_;      // bit c: corner c is near
+  std::vector<uint32_t> near_vertex_;     // ascending
   std::vector<uint32_t> near_slot_;      // per welded vertex: its index in near_vertex_ (near ones)
   std::vector<uint32_t> copy_vertex_;    // glTF copies of the near vertices, padded to whole lanes
   std::vector<uint32_t> copy_near_;      // their near vertex index

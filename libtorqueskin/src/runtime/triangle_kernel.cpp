@@ -192,14 +192,17 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       float sv[6];
       for (int i = 0; i < 6; ++i) sv[i] = (1.f - fs) * p[3 + i][l] + fs * p[12 + i][l];
       const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
-      float M[3][3], D[3][3];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) M[r][c] = R[r][0] * S[0][c] + R[r][1] * S[1][c] + R[r][2] * S[2][c];
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) D[r][c] = B[3 * r][l] * M[0][c] + B[3 * r + 1][l] * M[1][c] + B[3 * r + 2][l] * M[2][c];
-      for (int c = 0; c < 3; ++c)
-        for (int r = 0; r < 3; ++r)
-          out[3 * c + r][l] = D[r][0] * ed[(3 * c) * L + l] + D[r][1] * ed[(3 * c + 1) * L + l] + D[r][2] * ed[(3 * c + 2) * L + l];
+      // D·e = base·(R·(S·e)) for corners 0 and 1: three mat-vecs each instead of two 3×3 products.
+      // The corners' edges sum to zero (Σ_c 2x̂_c − x̂_o1 − x̂_o2 = 0), so corner 2's share is minus
+      // the other two.
+      for (int c = 0; c < 2; ++c) {
+        const float e0 = ed[(3 * c) * L + l], e1 = ed[(3 * c + 1) * L + l], e2 = ed[(3 * c + 2) * L + l];
+        float u[3], v[3];
+        for (int r = 0; r < 3; ++r) u[r] = S[r][0] * e0 + S[r][1] * e1 + S[r][2] * e2;
+        for (int r = 0; r < 3; ++r) v[r] = R[r][0] * u[0] + R[r][1] * u[1] + R[r][2] * u[2];
+        for (int r = 0; r < 3; ++r) out[3 * c + r][l] = B[3 * r][l] * v[0] + B[3 * r + 1][l] * v[1] + B[3 * r + 2][l] * v[2];
+      }
+      for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
     for (int l = 0; l < L; ++l) {
       const size_t k = b * L + l;
