@@ -108,7 +108,7 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     std::vector<int32_t> row(m.welded_count());
     for (size_t v = 0; v < row.size(); ++v) row[v] = static_cast<int32_t>(v);
     const tsk::TriangleKernel kernel(m, bmin, bmax, rest, row);
-    std::vector<float> fast(4 * m.welded_count()), faces(3 * na);
+    std::vector<float> fast(4 * m.welded_count()), faces(kernel.lbs_face_floats());
     std::vector<tsk::Vec3> slow(m.welded_count());
     tsk::Vec3 ref[3];
     std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
@@ -135,7 +135,8 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
           for (int c = 0; c < 3; ++c) slow[t[c]] += ref[c];
           if (formulation == tsk::Formulation::LbsRelative) {
             const tsk::Vec3 n = (e.lbs[t[1]] - e.lbs[t[0]]).cross(e.lbs[t[2]] - e.lbs[t[0]]);
-            face_worst = std::max(face_worst, (tsk::Vec3(faces[3 * k], faces[3 * k + 1], faces[3 * k + 2]) - n).norm() / n.norm());
+            const size_t L = tsk::TriangleKernel::kLanes, at = (k / L) * 3 * L + k % L;
+            face_worst = std::max(face_worst, (tsk::Vec3(faces[at], faces[at + L], faces[at + 2 * L]) - n).norm() / n.norm());
           }
         }
         for (size_t v = 0; v < slow.size(); ++v) {

@@ -39,7 +39,7 @@ struct Evaluator::Impl {
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
   std::vector<Vec3> y, y_lbs;
-  std::vector<float> lbs_face;       // the kernel's LBS face normals, 3 floats per active triangle
+  std::vector<float> lbs_face;  // the kernel's LBS face normals (its lane-major layout)
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
   std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution
@@ -75,6 +75,7 @@ struct Evaluator::Impl {
     std::vector<int32_t> rhs_row(nw, -1);  // a free vertex's row: its position in the factor order
     for (uint32_t i = 0; i < m.factor_n; ++i) rhs_row[m.free_vertices[m.factor_perm[i]]] = static_cast<int32_t>(i);
     kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest, rhs_row);
+    lbs_face.resize(kernel->lbs_face_floats());
     zmin.resize(basis_min.rank);
     zmax.resize(basis_max.rank);
     build_rhs_gather();
@@ -86,7 +87,6 @@ struct Evaluator::Impl {
     joint.resize(g.joints.size());
     y.resize(nw);
     y_lbs.resize(nw);
-    lbs_face.resize(3 * na);
     x.resize(m.feature_count());
     solver = std::make_unique<PackedSolver>(factor);
     packed.resize(4 * static_cast<size_t>(m.free_count()));

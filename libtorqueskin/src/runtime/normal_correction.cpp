@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "runtime/packed_row.h"
+#include "runtime/triangle_kernel.h"
 
 namespace tsk {
 
@@ -66,11 +67,16 @@ void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_fa
     store_row(acc + 4, load_row(acc + 4) + lbs_face_row);
   };
   const size_t na = model_.active_triangles.size();
-  for (size_t k = 0; k < na; ++k) {
-    const Triangle& t = model_.triangles[model_.active_triangles[k]];
-    const PackedRow rf = face(y, t);
-    const PackedRow rl = lbs_face ? PackedRow{lbs_face[3 * k], lbs_face[3 * k + 1], lbs_face[3 * k + 2], 0.f} : face(y_lbs, t);
-    for (int c = 0; c < 3; ++c) add(active_slot_[3 * k + c], rf, rl);
+  constexpr size_t F = TriangleKernel::kLanes;  // lbs_face is lane-major: [k / F][3][k % F]
+  for (size_t k0 = 0; k0 < na; k0 += F) {
+    const float* block = lbs_face ? lbs_face + 3 * k0 : nullptr;
+    for (size_t l = 0; l < F && k0 + l < na; ++l) {
+      const size_t k = k0 + l;
+      const Triangle& t = model_.triangles[model_.active_triangles[k]];
+      const PackedRow rf = face(y, t);
+      const PackedRow rl = block ? PackedRow{block[l], block[F + l], block[2 * F + l], 0.f} : face(y_lbs, t);
+      for (int c = 0; c < 3; ++c) add(active_slot_[3 * k + c], rf, rl);
+    }
   }
   for (size_t i = 0; i < border_triangle_.size(); ++i) {
     const Triangle& t = model_.triangles[border_triangle_[i]];

@@ -26,7 +26,7 @@ class NormalCorrection {
   const std::vector<uint32_t>& near_vertices() const { return near_vertex_; }
 
   // y: final welded positions; y_lbs: their LBS positions (read at near vertices only); lbs_face: the
-  // triangle kernel's LBS face normals per active triangle, or null to compute them from y_lbs;
+  // triangle kernel's LBS face normals (its layout, triangle_kernel.h), or null to compute them from y_lbs;
   // normals: 3 floats per glTF vertex, the LBS normals on entry. Allocation-free.
   void run(const Vec3* y, const Vec3* y_lbs, const float* lbs_face, float* normals);
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 #include "fit/deformation_gradient.h"
 #include "fit/polar.h"
@@ -204,21 +207,44 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       }
       for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
+    if (lbs_relative_)
+      for (int i = 0; i < 3; ++i)
+        for (int l = 0; l < L; ++l) lbs_face_normal[(b * 3 + i) * L + l] = fn[i][l];
+    // The shares as packed rows per lane: a 4 × 4 transpose per corner and four lanes.
+    alignas(16) float share[3][L][4];
+    for (int c = 0; c < 3; ++c)
+      for (int h = 0; h < L; h += 4) {
+#if defined(__SSE__)
+        __m128 r0 = _mm_load_ps(&out[3 * c][h]), r1 = _mm_load_ps(&out[3 * c + 1][h]), r2 = _mm_load_ps(&out[3 * c + 2][h]), r3 = _mm_setzero_ps();
+        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+        _mm_store_ps(share[c][h], r0);
+        _mm_store_ps(share[c][h + 1], r1);
+        _mm_store_ps(share[c][h + 2], r2);
+        _mm_store_ps(share[c][h + 3], r3);
+#else
+        for (int l = h; l < h + 4; ++l) {
+          for (int i = 0; i < 3; ++i) share[c][l][i] = out[3 * c + i][l];
+          share[c][l][3] = 0.f;
+        }
+#endif
+      }
+    // Each free corner's share goes straight into its right-hand-side row (ascending k per row).
     for (int l = 0; l < L; ++l) {
       const size_t k = b * L + l;
       if (k >= count_) break;
-      if (lbs_relative_)
-        for (int i = 0; i < 3; ++i) lbs_face_normal[3 * k + i] = fn[i][l];
-      // Each free corner's share goes straight into its right-hand-side row (ascending k per row).
-      Vec3 ref[3];
-      if (!ok[l]) reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
+      if (!ok[l]) {
+        Vec3 ref[3];
+        reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
+        for (int c = 0; c < 3; ++c) {
+          for (int i = 0; i < 3; ++i) share[c][l][i] = static_cast<float>(ref[c][i]);
+          share[c][l][3] = 0.f;
+        }
+      }
       for (int c = 0; c < 3; ++c) {
         const int32_t row = rhs_row_[(b * 3 + c) * L + l];
         if (row < 0) continue;
-        const PackedRow share = ok[l] ? PackedRow{out[3 * c][l], out[3 * c + 1][l], out[3 * c + 2][l], 0.f}
-                                      : PackedRow{static_cast<float>(ref[c][0]), static_cast<float>(ref[c][1]), static_cast<float>(ref[c][2]), 0.f};
         float* dst = rhs + 4 * static_cast<size_t>(row);
-        store_row(dst, load_row(dst) + share);
+        store_row(dst, load_row(dst) + load_row(share[c][l]));
       }
     }
   }

@@ -30,11 +30,14 @@ class TriangleKernel {
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
   // welded vertices (LBS). frames: the paper formulation's per-frame-node rotations (unused by the
   // default). rhs: packed rows (x, y, z, 0), one per free vertex as rhs_row numbers them; each
-  // triangle adds its free corners' shares (in ascending triangle order per row). lbs_face_normal: 3
-  // floats per active triangle, (y1 − y0) × (y2 − y0) on the LBS positions, a by-product of the
-  // default formulation's base gradient (untouched by the paper formulation). Allocation-free.
+  // triangle adds its free corners' shares (in ascending triangle order per row). lbs_face_normal:
+  // lbs_face_floats() floats, (y1 − y0) × (y2 − y0) on the LBS positions per active triangle k at
+  // [((k / kLanes)·3 + i)·kLanes + k % kLanes], a by-product of the default formulation's base
+  // gradient (untouched by the paper formulation). Allocation-free.
   void run(const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
            float* rhs, float* lbs_face_normal) const;
+
+  size_t lbs_face_floats() const { return blocks_ * 3 * kLanes; }
 
   // The same step for triangle k in double with the reference functions (its 3 contributions): the
   // fallback, and what the tests hold run() to.
