@@ -46,8 +46,7 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
   // Padding lanes repeat the first copy: computed, never written back.
   copy_vertex_.resize(whole_lanes(copies_), copies_ ? copy_vertex_[0] : 0);
   copy_near_.resize(whole_lanes(copies_), 0);
-  sums_.assign(8 * whole_lanes(near_vertex_.size()), 0.f);
-  rotation_.assign(8 * std::max<size_t>(1, near_vertex_.size()), 0.f);
+  sums_.assign(8 * near_vertex_.size(), 0.f);
 }
 
 void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_face, float* normals) {
@@ -84,40 +83,31 @@ void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_fa
     for (int c = 0; c < 3; ++c)
       if (border_near_[i] >> c & 1) add(near_slot_[t[c]], rf, rf);
   }
-  // 2. Per near vertex the rotation from A to B; where the spec keeps m_v (a zero sum, or A and B
-  // opposite) the identity (0, 0, 0, 1) with scale 1, so pass 3 needs no branch.
-  for (size_t b = 0; b < nn; b += L) {
-    alignas(32) float q[5][L];
-    const float* s = &sums_[8 * b];
-    for (int l = 0; l < L; ++l) {
-      const float* S = s + 8 * l;
-      const float bx = S[0], by = S[1], bz = S[2], ax = S[4], ay = S[5], az = S[6];
-      const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
-      const float ab = std::sqrt(a2 * b2);
-      const float qw = ab + ax * bx + ay * by + az * bz;
-      const float qx = ay * bz - az * by, qy = az * bx - ax * bz, qz = ax * by - ay * bx;
-      const float keep = static_cast<float>((a2 > 0.f) & (b2 > 0.f) & (qw > 1e-6f * ab));  // 1: rotate
-      q[0][l] = keep * qx;
-      q[1][l] = keep * qy;
-      q[2][l] = keep * qz;
-      q[3][l] = keep * qw + (1.f - keep);
-      q[4][l] = keep * (qw * qw - (qx * qx + qy * qy + qz * qz)) + (1.f - keep);
-    }
-    for (int l = 0; l < L && b + l < nn; ++l)
-      for (int c = 0; c < 5; ++c) rotation_[8 * (b + l) + c] = q[c][l];
-  }
-  // 3. Per glTF copy: n = scale·m + 2(q·m) q + 2 q_w (q × m), renormalised (the rotation by the
-  // unnormalised quaternion is scaled by its squared norm).
+  // 2. Per glTF copy of a near vertex, eight lanes at a time: the smallest rotation taking A to B as
+  // the unnormalised quaternion q = (|A||B| + A·B, A × B), and n = s·m + 2(q·m) q + 2 q_w (q × m) with
+  // s = q_w² − |q|², renormalised (rotating by an unnormalised quaternion scales by its squared
+  // norm). Where the spec keeps m_v (a zero sum, or A and B opposite) q becomes the identity, so the
+  // lane loop has no branch.
   for (size_t b = 0; b < copies_; b += L) {
-    alignas(32) float m[3][L], r[5][L], out[3][L];
+    alignas(32) float m[3][L], A[3][L], B[3][L], out[3][L];
     for (int l = 0; l < L; ++l) {
       const float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + l]);
-      const float* R = &rotation_[8 * static_cast<size_t>(copy_near_[b + l])];
-      for (int c = 0; c < 3; ++c) m[c][l] = n[c];
-      for (int c = 0; c < 5; ++c) r[c][l] = R[c];
+      const float* S = &sums_[8 * static_cast<size_t>(copy_near_[b + l])];
+      for (int c = 0; c < 3; ++c) {
+        m[c][l] = n[c];
+        B[c][l] = S[c];
+        A[c][l] = S[4 + c];
+      }
     }
     for (int l = 0; l < L; ++l) {
-      const float qx = r[0][l], qy = r[1][l], qz = r[2][l], qw = r[3][l], scale = r[4][l];
+      const float bx = B[0][l], by = B[1][l], bz = B[2][l], ax = A[0][l], ay = A[1][l], az = A[2][l];
+      const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
+      const float ab = std::sqrt(a2 * b2);
+      const float w = ab + ax * bx + ay * by + az * bz;
+      const float keep = static_cast<float>((a2 > 0.f) & (b2 > 0.f) & (w > 1e-6f * ab));  // 1: rotate
+      const float qx = keep * (ay * bz - az * by), qy = keep * (az * bx - ax * bz), qz = keep * (ax * by - ay * bx);
+      const float qw = keep * w + (1.f - keep);
+      const float scale = qw * qw - (qx * qx + qy * qy + qz * qz);
       const float mx = m[0][l], my = m[1][l], mz = m[2][l];
       const float d = 2.f * (qx * mx + qy * my + qz * mz), h = 2.f * qw;
       const float nx = scale * mx + d * qx + h * (qy * mz - qz * my);

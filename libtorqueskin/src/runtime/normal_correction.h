@@ -3,11 +3,10 @@
 // skinning pass, are turned by the smallest rotation taking the ring's LBS normal sum A to its final
 // normal sum B. Everywhere else A = B and the LBS normal is the answer, so nothing else is touched.
 //
-// Three passes: face normals of the triangles with a near corner, scattered into per-vertex sums
+// Two passes: face normals of the triangles with a near corner, scattered into per-vertex sums
 // (active triangles first, then the border: each sum is the spec's, in another order of addition);
-// per near vertex the rotation as the unnormalised
-// quaternion (|A||B| + A·B, A × B), eight at a time in float32 lanes; per glTF copy of a near vertex
-// the rotated, renormalised normal, eight at a time.
+// then per glTF copy of a near vertex, eight at a time in float32 lanes, the rotation as the
+// unnormalised quaternion (|A||B| + A·B, A × B) and the rotated, renormalised normal.
 #pragma once
 #include <torqueskin/model.h>
 
@@ -40,9 +39,8 @@ class NormalCorrection {
   std::vector<uint32_t> copy_vertex_;    // glTF copies of the near vertices, padded to whole lanes
   std::vector<uint32_t> copy_near_;      // their near vertex index
   size_t copies_ = 0;                    // real entries of copy_vertex_
-  // Scratch: per near vertex (padded) its sums B, A as packed rows, then its rotation.
-  std::vector<float> sums_;      // [near][8]: B x y z 0, A x y z 0
-  std::vector<float> rotation_;  // [near][8]: qx qy qz qw scale 0 0 0
+  // Scratch: per near vertex its sums B, A as packed rows.
+  std::vector<float> sums_;  // [near][8]: B x y z 0, A x y z 0
 };
 
 }  // namespace tsk
