@@ -1,5 +1,7 @@
 #include "runtime/packed_solve.h"
 
+#include <algorithm>
+
 #include "runtime/packed_row.h"
 
 namespace tsk {
@@ -24,35 +26,51 @@ inline PackedRow gather(const float* x, const Entry* e, const Entry* end) {
 }  // namespace
 
 PackedSolver::PackedSolver(const CholeskyFactor<float>& f) : n_(f.n) {
-  col_ptr_.assign(1, 0);
   inv_diagonal_.resize(n_);
+  std::vector<std::vector<Entry>> rows(n_), columns(n_);  // strictly-lower entries both ways
   for (uint32_t j = 0; j < n_; ++j) {
     inv_diagonal_[j] = 1.0f / f.values[f.col_ptr[j]];  // the diagonal comes first in each column
-    for (uint32_t p = f.col_ptr[j] + 1; p < f.col_ptr[j + 1]; ++p) by_column_.push_back({f.row_index[p], f.values[p]});
-    col_ptr_.push_back(static_cast<uint32_t>(by_column_.size()));
+    for (uint32_t p = f.col_ptr[j] + 1; p < f.col_ptr[j + 1]; ++p) {
+      columns[j].push_back({f.row_index[p], f.values[p]});
+      rows[f.row_index[p]].push_back({j, f.values[p]});
+    }
   }
-  // The same entries by rows (ascending columns), for the forward pass as a gather.
-  row_ptr_.assign(n_ + 1, 0);
-  for (const Entry& e : by_column_) ++row_ptr_[e.index + 1];
-  for (uint32_t i = 0; i < n_; ++i) row_ptr_[i + 1] += row_ptr_[i];
-  by_row_.resize(by_column_.size());
-  std::vector<uint32_t> fill(row_ptr_.begin(), row_ptr_.end() - 1);
-  for (uint32_t j = 0; j < n_; ++j)
-    for (uint32_t p = col_ptr_[j]; p < col_ptr_[j + 1]; ++p) by_row_[fill[by_column_[p].index]++] = {j, by_column_[p].value};
+  // Level sets: a row's level is one more than the deepest row it reads. Rows of one level do not
+  // depend on each other, so visiting them level by level lets the processor overlap consecutive
+  // rows instead of waiting on each one's result; every row still computes the same sum.
+  auto schedule = [&](const std::vector<std::vector<Entry>>& deps, bool forward, std::vector<uint32_t>& order,
+                      std::vector<uint32_t>& ptr, std::vector<Entry>& entries) {
+    std::vector<uint32_t> level(n_, 0);
+    for (uint32_t k = 0; k < n_; ++k) {
+      const uint32_t i = forward ? k : n_ - 1 - k;
+      for (const Entry& e : deps[i]) level[i] = std::max(level[i], level[e.index] + 1);
+    }
+    order.resize(n_);
+    for (uint32_t k = 0; k < n_; ++k) order[k] = forward ? k : n_ - 1 - k;
+    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return level[a] < level[b]; });
+    ptr.assign(1, 0);
+    for (uint32_t i : order) {
+      entries.insert(entries.end(), deps[i].begin(), deps[i].end());
+      ptr.push_back(static_cast<uint32_t>(entries.size()));
+    }
+  };
+  schedule(rows, true, forward_row_, forward_ptr_, forward_);
+  schedule(columns, false, backward_row_, backward_ptr_, backward_);
 }
 
 void PackedSolver::solve(float* x) const {
-  // Forward, L z = b, by rows: a gather over the solved rows to the left, accumulated in registers
-  // (a scatter by columns would make every update wait on the previous store to the same row).
-  for (uint32_t i = 0; i < n_; ++i) {
-    const PackedRow sum = gather(x, by_row_.data() + row_ptr_[i], by_row_.data() + row_ptr_[i + 1]);
-    store_row(x + 4 * static_cast<size_t>(i), (load_row(x + 4 * static_cast<size_t>(i)) - sum) * inv_diagonal_[i]);
-  }
-  // Backward, Lᵀ w = z: row j of Lᵀ is column j of L, a gather.
-  for (uint32_t j = n_; j-- > 0;) {
-    const PackedRow sum = gather(x, by_column_.data() + col_ptr_[j], by_column_.data() + col_ptr_[j + 1]);
-    store_row(x + 4 * static_cast<size_t>(j), (load_row(x + 4 * static_cast<size_t>(j)) - sum) * inv_diagonal_[j]);
-  }
+  // Forward, L z = b, by rows: a gather over solved rows, accumulated in registers (a scatter by
+  // columns would make every update wait on the previous store to the same row). Backward, Lᵀ w = z:
+  // row j of Lᵀ is column j of L, a gather too. Both in level order.
+  auto pass = [x, this](const std::vector<uint32_t>& order, const std::vector<uint32_t>& ptr, const std::vector<Entry>& entries) {
+    for (uint32_t r = 0; r < n_; ++r) {
+      const size_t i = order[r];
+      const PackedRow sum = gather(x, entries.data() + ptr[r], entries.data() + ptr[r + 1]);
+      store_row(x + 4 * i, (load_row(x + 4 * i) - sum) * inv_diagonal_[i]);
+    }
+  };
+  pass(forward_row_, forward_ptr_, forward_);
+  pass(backward_row_, backward_ptr_, backward_);
 }
 
 }  // namespace tsk

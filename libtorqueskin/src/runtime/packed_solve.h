@@ -24,10 +24,10 @@ class PackedSolver {
     uint32_t index;  // the other row / column of a strictly-lower entry
     float value;
   };
-  std::vector<uint32_t> col_ptr_;  // strictly-lower entries per column (backward pass)
-  std::vector<Entry> by_column_;
-  std::vector<uint32_t> row_ptr_;  // the same entries per row (forward pass)
-  std::vector<Entry> by_row_;
+  // Per pass, the rows in the order visited (level by level) and their entries in that order:
+  // forward the strictly-lower entries of each row of L, backward those of each column.
+  std::vector<uint32_t> forward_row_, forward_ptr_, backward_row_, backward_ptr_;
+  std::vector<Entry> forward_, backward_;
   std::vector<float> inv_diagonal_;
 };
 
