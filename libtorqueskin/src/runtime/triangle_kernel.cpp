@@ -17,10 +17,17 @@ namespace {
 
 constexpr int L = TriangleKernel::kLanes;
 
-// float32-accurate series (remainders below 2e-9) on the ranges run() accepts.
-inline float sinc4(float x2) { return 1.f + x2 * (-1.f / 6 + x2 * (1.f / 120 + x2 * (-1.f / 5040))); }    // sin(x)/x, x² <= 0.16
-inline float cos4(float x2) { return 1.f + x2 * (-0.5f + x2 * (1.f / 24 + x2 * (-1.f / 720))); }           // cos(x), x² <= 0.0625
-inline float atanc4(float r2) { return 1.f + r2 * (-1.f / 3 + r2 * (1.f / 5 + r2 * (-1.f / 7))); }        // atan(r)/r, r² <= 0.01
+// float32-accurate series (remainders below 3e-9) on the ranges run() accepts: rotation vectors up
+// to 1 rad, minimum/maximum quaternions up to 0.39 rad apart, blend weights f_r in [-1, 2].
+inline float sinc5(float x2) {  // sin(x)/x, x² <= 0.64
+  return 1.f + x2 * (-1.f / 6 + x2 * (1.f / 120 + x2 * (-1.f / 5040 + x2 * (1.f / 362880))));
+}
+inline float cos5(float x2) {  // cos(x), x² <= 0.25
+  return 1.f + x2 * (-0.5f + x2 * (1.f / 24 + x2 * (-1.f / 720 + x2 * (1.f / 40320))));
+}
+inline float atanc6(float r2) {  // atan(r)/r, r² <= 0.04
+  return 1.f + r2 * (-1.f / 3 + r2 * (1.f / 5 + r2 * (-1.f / 7 + r2 * (1.f / 9 + r2 * (-1.f / 11)))));
+}
 
 }  // namespace
 
@@ -167,9 +174,9 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     for (int l = 0; l < L; ++l) {
       const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
       const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
-      const float sa = 0.5f * sinc4(0.25f * a2), sb = 0.5f * sinc4(0.25f * b2);
-      const float qa[4] = {sa * ax, sa * ay, sa * az, cos4(0.25f * a2)};
-      float qb[4] = {sb * bx, sb * by, sb * bz, cos4(0.25f * b2)};
+      const float sa = 0.5f * sinc5(0.25f * a2), sb = 0.5f * sinc5(0.25f * b2);
+      const float qa[4] = {sa * ax, sa * ay, sa * az, cos5(0.25f * a2)};
+      float qb[4] = {sb * bx, sb * by, sb * bz, cos5(0.25f * b2)};
       const float dot = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
       const float sign = dot < 0.f ? -1.f : 1.f;  // the shorter arc
       float d2 = 0.f, s2 = 0.f;
@@ -181,17 +188,17 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       // φ = 2·atan(|qa − qb| / |qa + qb|); only φ² is needed, and sin(uφ)/sin φ ∝ u·sinc(uφ) up to
       // the common 1/sinc φ, which the normalisation below removes.
       const float r2 = d2 / s2;
-      const float at = atanc4(r2);
+      const float at = atanc6(r2);
       const float phi2 = 4.f * r2 * at * at;
       const float u = 1.f - fr;
       const float up2 = u * u * phi2, tp2 = fr * fr * phi2;
-      const float wa = u * sinc4(up2), wb = fr * sinc4(tp2);
+      const float wa = u * sinc5(up2), wb = fr * sinc5(tp2);
       const float qx = wa * qa[0] + wb * qb[0], qy = wa * qa[1] + wb * qb[1], qz = wa * qa[2] + wb * qb[2], qw = wa * qa[3] + wb * qb[3];
       const float k2 = 2.f / (qx * qx + qy * qy + qz * qz + qw * qw);
       const float R[3][3] = {{1.f - k2 * (qy * qy + qz * qz), k2 * (qx * qy - qz * qw), k2 * (qx * qz + qy * qw)},
                              {k2 * (qx * qy + qz * qw), 1.f - k2 * (qx * qx + qz * qz), k2 * (qy * qz - qx * qw)},
                              {k2 * (qx * qz - qy * qw), k2 * (qy * qz + qx * qw), 1.f - k2 * (qx * qx + qy * qy)}};
-      ok[l] = (a2 <= 0.25f) & (b2 <= 0.25f) & (r2 <= 0.01f) & (up2 <= 0.16f) & (tp2 <= 0.16f);
+      ok[l] = (a2 <= 1.f) & (b2 <= 1.f) & (r2 <= 0.04f) & (up2 <= 0.64f) & (tp2 <= 0.64f);
       float sv[6];
       for (int i = 0; i < 6; ++i) sv[i] = (1.f - fs) * p[3 + i][l] + fs * p[12 + i][l];
       const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
