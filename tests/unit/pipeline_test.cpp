@@ -59,14 +59,6 @@ std::string write_fitted(const TorqueModel& model, const std::string& rig, const
   return out;
 }
 
-double mean(const std::vector<std::vector<double>>& e) {
-  double s = 0;
-  size_t n = 0;
-  for (const auto& r : e)
-    for (double v : r) s += v, ++n;
-  return s / n;
-}
-
 }  // namespace
 
 TEST(Pipeline, SeamVerticesAreWelded) {

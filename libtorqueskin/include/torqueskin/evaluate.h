@@ -1,8 +1,11 @@
 // Evaluating a fitted model at a pose and a torque on the CPU: the reference the GLSL runtime is
 // checked against. One frame (the paper Fig. 3, ARCHITECTURE.md "Data flow of one frame"):
-// joint transforms + torque → pose features → LBS → min/max predictors → blend (slerp + linear) →
-// per-triangle gradients → right-hand side → two triangular solves → scatter to glTF vertices → normals.
-// All scratch memory is allocated by the constructor: evaluate() never allocates.
+// joint transforms + torque → pose features → LBS (positions and the authored normals) → min/max
+// predictors → blend (slerp + linear) → per-triangle gradients → right-hand side → two triangular
+// solves → scatter to glTF vertices → the LBS normals turned around the free region
+// (schemas/README.md "Evaluation"). float32 where the GPU runtime is (the per-triangle step, the solve,
+// the normals), double elsewhere. All scratch memory is allocated by the constructor: evaluate()
+// never allocates.
 #pragma once
 #include <torqueskin/model.h>
 

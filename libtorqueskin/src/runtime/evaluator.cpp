@@ -4,13 +4,10 @@
 #include <cmath>
 
 #include "fit/blend_polynomial.h"
-#include "fit/deformation_gradient.h"
 #include "fit/poisson.h"
-#include "fit/polar.h"
 #include "fit/pose_features.h"
-#include "mesh/normals.h"
-#include "runtime/packed_row.h"
 #include "runtime/normal_correction.h"
+#include "runtime/packed_row.h"
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rest_normals.h"
@@ -26,7 +23,7 @@ struct Evaluator::Impl {
   const MeshGeometry& rig;
   const Skeleton& skeleton;
   CholeskyFactor<float> factor;
-  std::vector<Vec3> rest, bind;
+  std::vector<Vec3> rest;  // x̂, welded
   // Both predictor sets in their shared low-rank bases (predictor_basis.h), and the per-triangle step.
   PredictorBasis basis_min, basis_max;
   std::unique_ptr<TriangleKernel> kernel;
@@ -58,11 +55,7 @@ struct Evaluator::Impl {
       throw Error("the model was fitted on a mesh of " + std::to_string(m.gltf_vertex_count) + " vertices, this mesh has " + std::to_string(g.vertex_count()));
     const size_t nw = m.welded_count();
     rest.resize(nw);
-    bind.resize(nw);
-    for (size_t v = 0; v < nw; ++v) {
-      rest[v] = Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
-      bind[v] = g.positions[m.representative[v]];
-    }
+    for (size_t v = 0; v < nw; ++v) rest[v] = Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
     factor.n = m.factor_n;
     factor.perm = m.factor_perm;
     factor.col_ptr = m.factor_col_ptr;
@@ -91,10 +84,11 @@ struct Evaluator::Impl {
     solver = std::make_unique<PackedSolver>(factor);
     packed.resize(4 * static_cast<size_t>(m.free_count()));
     frame.resize(m.frame_nodes.size());
-    build_normal_rings();
+    build_vertex_maps();
   }
 
-  void build_normal_rings() {
+  // The welded → glTF copies, the normals step, and the two skinning streams.
+  void build_vertex_maps() {
     const TorqueModel& m = model;
     const size_t nw = m.welded_count();
     rest_normal = rest_normals(m, rig);
@@ -207,9 +201,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
       }
       store_row(&s.packed[4 * i], acc);
     }
-  }
-  s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.lbs_face.data());
-  if (m.free_count()) {
+    s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.lbs_face.data());
     s.solver->solve(s.packed.data());
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t w = m.free_vertices[s.factor.perm[i]];
