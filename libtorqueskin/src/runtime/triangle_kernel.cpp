@@ -33,8 +33,7 @@ inline float atanc6(float r2) {  // atan(r)/r, r² <= 0.04
 
 TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, const PredictorBasis& max, const std::vector<Vec3>& rest,
                                const std::vector<int32_t>& rhs_row)
-    : model_(m),
-      count_(m.active_triangles.size()),
+    : count_(m.active_triangles.size()),
       blocks_((count_ + L - 1) / L),
       rank_min_(min.rank),
       rank_max_(max.rank),

@@ -3,7 +3,8 @@
 //   y_min, y_max = C_k z_min, C_k z_max          (predictors in their shared bases, predictor_basis.h)
 //   R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r),   S = (1 − f_s) S_min + f_s S_max
 //   D = base · R · S,   base = D_lbs (default) or the frame node's rotation (paper formulation)
-//   b[row of corner c] += D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h)
+//   b[row of corner c] += D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h;
+//                                                 corner 2's is −(corner 0's + corner 1's): Σ edges = 0)
 // exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
 // run time spends almost all of its triangles; a lane outside that range is recomputed in double
 // with the reference quat_exp / slerp_shortest. float32 is what the stored predictors and the GPU
@@ -47,7 +48,6 @@ class TriangleKernel {
  private:
   void predict(size_t k, const double* zmin, const double* zmax, double* ymin, double* ymax) const;
 
-  const TorqueModel& model_;
   size_t count_ = 0, blocks_ = 0;
   int rank_min_ = 0, rank_max_ = 0;
   bool lbs_relative_ = true;
