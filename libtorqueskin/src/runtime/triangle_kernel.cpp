@@ -41,7 +41,7 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
   const int RT = rank_min_ + rank_max_;
   coef_.assign(blocks_ * RT * 9 * L, 0.f);
   vinv_.assign(blocks_ * 9 * L, 0.f);
-  edge_.assign(blocks_ * 9 * L, 0.f);
+  edge_.assign(blocks_ * 6 * L, 0.f);
   corner_.assign(blocks_ * 3 * L, 0);
   rhs_row_.assign(blocks_ * 3 * L, -1);
   frame_.assign(blocks_ * L, 0);
@@ -60,7 +60,8 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
         corner_[(b * 3 + c) * L + l] = t[c];
         if (b * L + l < count_) rhs_row_[(b * 3 + c) * L + l] = rhs_row[t[c]];
         const Vec3 e = m.area[k] * (2.0 * rest[t[c]] - rest[t[(c + 1) % 3]] - rest[t[(c + 2) % 3]]);
-        for (int i = 0; i < 3; ++i) edge_[(b * 9 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
+        if (c < 2)  // corner 2's is minus the sum of the other two
+          for (int i = 0; i < 3; ++i) edge_[(b * 6 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
       }
       if (!lbs_relative_) frame_[b * L + l] = m.triangle_frame[k];
     }
@@ -97,7 +98,8 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
   const Mat3 D = base * R * unpack_symmetric(sv);
   for (int c = 0; c < 3; ++c) {
     Vec3 e;
-    for (int i = 0; i < 3; ++i) e[i] = edge_[(b * 9 + 3 * c + i) * L + l];
+    for (int i = 0; i < 3; ++i)
+      e[i] = c < 2 ? edge_[(b * 6 + 3 * c + i) * L + l] : -(edge_[(b * 6 + i) * L + l] + edge_[(b * 6 + 3 + i) * L + l]);
     contribution[c] = D * e;
   }
 }
@@ -169,7 +171,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     // Blend, compose, and the right-hand-side shares.
     alignas(32) float out[9][L];
     alignas(32) int ok[L];
-    const float* ed = &edge_[b * 9 * L];
+    const float* ed = &edge_[b * 6 * L];
     for (int l = 0; l < L; ++l) {
       const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
       const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;

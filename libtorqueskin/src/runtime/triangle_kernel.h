@@ -55,7 +55,7 @@ class TriangleKernel {
   // repeat its first triangle and are never written back.
   std::vector<float> coef_;   // [block][e < rank_min + rank_max][9][lane]
   std::vector<float> vinv_;   // [block][9 (column-major)][lane]
-  std::vector<float> edge_;   // [block][3 corners × 3][lane]
+  std::vector<float> edge_;   // [block][corners 0, 1 × 3][lane] (corner 2's is minus their sum)
   std::vector<uint32_t> corner_;  // [block][3][lane] welded vertex indices
   std::vector<int32_t> rhs_row_;  // [block][3][lane] the corner's right-hand-side row, −1: anchor or padding
   std::vector<uint16_t> frame_;   // [block][lane]
