@@ -13,6 +13,7 @@
 #include "fit/poisson.h"
 #include "fit/polar.h"
 #include "fit/pose_features.h"
+#include "mesh/normals.h"
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rotation_blend.h"
@@ -209,4 +210,39 @@ TEST(EvaluatorNormals, LbsNormalAwayFromTheFreeRegionTurnedNearIt) {
   EXPECT_GT(far, nv / 4);
   EXPECT_LT(far_worst, 1e-6);
   EXPECT_GT(near_largest, 1e-3);
+}
+
+// Without a NORMAL attribute the LBS normal starts from the welded bind shape's one-ring normal
+// (schemas/README.md step 9): at the rest pose the joint matrices are identities and LBS gives exactly
+// those normals; the torque model still only turns them near the free region.
+TEST(EvaluatorNormals, WithoutNormalAttributeTheBindShapeOneRingIsUsed) {
+  const Fitted& f = fitted(tsk::Formulation::LbsRelative);
+  const tsk::TorqueModel& m = f.model;
+  tsk::MeshGeometry rig = f.set.rig;
+  ASSERT_FALSE(rig.normals.empty());
+  rig.normals.clear();
+  tsk::Evaluator ev(m, rig, f.set.skeleton);
+  const size_t nv = rig.vertex_count();
+  std::vector<float> pos(3 * nv), nrm(3 * nv);
+  ev.evaluate_lbs(f.set.skeleton.rest_local.data(), pos.data(), nrm.data());
+  std::vector<tsk::Vec3> bind(m.welded_count()), ring(m.welded_count());
+  for (size_t w = 0; w < bind.size(); ++w) bind[w] = rig.positions[m.representative[w]];
+  tsk::vertex_normals(bind.data(), bind.size(), m.triangles, ring.data());
+  double worst = 0.0;
+  for (size_t v = 0; v < nv; ++v)
+    worst = std::max(worst, (tsk::Vec3(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]) - ring[m.weld_map[v]]).norm());
+  EXPECT_LT(worst, 1e-5);
+  // And the full evaluation: unit normals, LBS ones away from the free region.
+  std::vector<float> lpos(3 * nv), lnrm(3 * nv);
+  const tsk::Example& e = f.set.examples.back();
+  ev.evaluate(e.local.data(), m.torque_max, pos.data(), nrm.data());
+  ev.evaluate_lbs(e.local.data(), lpos.data(), lnrm.data());
+  std::vector<uint8_t> near(m.welded_count(), 0);
+  for (uint32_t t : m.active_triangles)
+    for (uint32_t c : m.triangles[t]) near[c] = 1;
+  for (size_t v = 0; v < nv; ++v) {
+    const tsk::Vec3 a(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]), b(lnrm[3 * v], lnrm[3 * v + 1], lnrm[3 * v + 2]);
+    EXPECT_NEAR(a.norm(), 1.0, 1e-6);
+    if (!near[m.weld_map[v]]) EXPECT_LT((a - b).norm(), 1e-6) << "vertex " << v;
+  }
 }
