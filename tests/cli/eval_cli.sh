@@ -13,7 +13,7 @@ m="$src/samples/leg/manifest.json"
 "$tsk" -q eval "$m" > "$work/eval.txt" || fail "eval text"
 grep -q "^Recommendation: --fr-degree [123] --fs-degree [123]" "$work/eval.txt" || fail "no recommendation line in the text output"
 grep -q "^LBS " "$work/eval.txt" || fail "no LBS row in the text output"
-head -1 "$work/errors.csv" | grep -qx "fr_degree,fs_degree,example,vertex,sq_error" || fail "CSV header: $(head -1 "$work/errors.csv")"
+grep -qx "fr_degree,fs_degree,example,vertex,sq_error" <<< "$(head -1 "$work/errors.csv")" || fail "CSV header: $(head -1 "$work/errors.csv")"
 rows=$(($(wc -l < "$work/errors.csv") - 1))
 [ "$rows" = $((9 * 30 * 1394)) ] || fail "CSV has $rows rows, expected 9 x 30 examples x 1394 glTF vertices"
 "$tsk" stats "$work/errors.csv" --format json > "$work/stats_ve.json" || fail "stats on the CSV"

@@ -154,15 +154,15 @@ while IFS='|' read -r name want_rc code args; do
   fi
   [ "$rc" = "$want_rc" ] || fail "$name ${args:+($args) }: exit $rc, expected $want_rc"
   if [ "${code#!}" != "$code" ]; then
-    echo "$out" | grep -q " ${code#!} " && fail "$name ${args:+($args) }: ${code#!} reported although it should not be"
+    grep -q " ${code#!} " <<< "$out" && fail "$name ${args:+($args) }: ${code#!} reported although it should not be"
   else
-    echo "$out" | grep -q " $code " || { fail "$name ${args:+($args) }: $code not reported"; echo "$out" | head -8 >&2; }
+    grep -q " $code " <<< "$out" || { fail "$name ${args:+($args) }: $code not reported"; echo "$out" | head -8 >&2; }
   fi
 done <<< "$expectations"
 
 # Every generated case has an expectation, and the corpus is big enough.
 while read -r name; do
-  echo "$expectations" | grep -q "^$name|" || fail "$name: generated but has no expectation in lint_corpus.sh"
+  grep -q "^$name|" <<< "$expectations" || fail "$name: generated but has no expectation in lint_corpus.sh"
 done < "$scratch/cases.txt"
 cases=$(wc -l < "$scratch/cases.txt")
 [ "$cases" -ge 40 ] || fail "only $cases corpus cases (at least 40 wanted)"

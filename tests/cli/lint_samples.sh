@@ -33,7 +33,7 @@ for limb in arm leg; do
     report=$("$bin" lint --fail-on warning "$out")
     rc=$?
     echo "$report" | tail -1
-    if [ "$rc" != 0 ] || ! echo "$report" | grep -q ": passed: 0 errors, 0 warnings"; then
+    if [ "$rc" != 0 ] || ! grep -q ": passed: 0 errors, 0 warnings" <<< "$report"; then
       echo "FAIL: $out does not lint clean (exit $rc):" >&2
       echo "$report" >&2
       status=1

@@ -33,5 +33,5 @@ done
 idiff "${tol[@]}" "$golden/preview_leg_torques.png" "$work/wrong_torque.png" > "$work/idiff_wrong.txt"; rc=$?
 [ "$rc" -ge 2 ] || { cat "$work/idiff_wrong.txt" >&2; fail "a sheet at the wrong torque (60 instead of 120) passed the golden comparison"; }
 # The CLI without the render library must start without OpenImageIO.
-if command -v ldd >/dev/null; then ldd "$tsk" | grep -qi openimageio && fail "the torqueskin binary links OpenImageIO"; fi
+if command -v ldd >/dev/null; then grep -qi openimageio <<< "$(ldd "$tsk")" && fail "the torqueskin binary links OpenImageIO"; fi
 echo "preview golden images OK"

@@ -14,7 +14,7 @@ PACKAGES=(
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" == *"install ok installed"* ]] || missing+=("$p")
 done
 # node/npm may come from elsewhere (e.g. a preinstalled Node): accept working commands.
 if command -v node >/dev/null && command -v npm >/dev/null; then

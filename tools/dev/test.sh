@@ -14,7 +14,4 @@ if [ ! -d build/tests/npm/node_modules/gltf-validator ]; then
   mkdir -p build/tests/npm
   npm install --prefix build/tests/npm --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10
 fi
-# A test that fails is run once more before the suite fails: cli_lint_corpus failed twice in about
-# fourteen local parallel runs (each time on the first run after a rebuild) and passed on rerun; the
-# cause is not found yet. A real failure fails both times.
-ctest --test-dir build --output-on-failure -j 2 --repeat until-pass:2
+ctest --test-dir build --output-on-failure -j 2
