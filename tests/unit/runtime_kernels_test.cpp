@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include "fit/example_set.h"
@@ -76,6 +77,16 @@ TEST(PredictorBasis, FullRankPredictorsKeepTheIdentity) {
   const tsk::PredictorBasis b = tsk::derive_predictor_basis(P, na, F);
   EXPECT_EQ(b.rank, F);
   EXPECT_EQ(b.coefficients[(3 * F + 2) * 9 + 4], P[(9 * 3 + 4) * F + 2]);
+}
+
+// Non-finite predictors (a corrupt asset that reaches the evaluator) keep the identity basis rather than
+// a basis fitted to NaNs.
+TEST(PredictorBasis, NonFinitePredictorsKeepTheIdentity) {
+  const Fitted& f = fitted(tsk::Formulation::LbsRelative);
+  std::vector<float> P = f.model.predictor_min;
+  P[P.size() / 3] = std::numeric_limits<float>::quiet_NaN();
+  const tsk::PredictorBasis b = tsk::derive_predictor_basis(P, f.model.active_triangles.size(), f.model.feature_count());
+  EXPECT_EQ(b.rank, f.model.feature_count());
 }
 
 // The series path of blend_rotation agrees with quat_exp + slerp_shortest to double precision,

@@ -31,7 +31,8 @@ PredictorBasis derive_predictor_basis(const std::vector<float>& P, size_t triang
   for (Eigen::Index i = 0; i < rows; ++i)
     for (int f = 0; f < F; ++f) A(i, f) = P[static_cast<size_t>(i) * F + f];
   const double scale = rows ? A.cwiseAbs().maxCoeff() : 0.0;
-  if (rows == 0 || scale == 0.0 || F <= 1) return identity_basis(A, triangles, F, 0.0);
+  // Nothing to gain (or nothing trustworthy: non-finite entries): the matrices as they are.
+  if (rows == 0 || !(scale > 0.0) || !std::isfinite(scale) || F <= 1) return identity_basis(A, triangles, F, 0.0);
 
   const Eigen::MatrixXd G = A.transpose() * A;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);  // ascending eigenvalues
@@ -44,7 +45,7 @@ PredictorBasis derive_predictor_basis(const std::vector<float>& P, size_t triang
     const Eigen::MatrixXd V = eig.eigenvectors().rightCols(r).rowwise().reverse();  // largest first
     const RowMat C = A * V;
     const double err = (A - C * V.transpose()).cwiseAbs().maxCoeff() / scale;
-    if (err > PredictorBasis::kTolerance) continue;
+    if (!(err <= PredictorBasis::kTolerance)) continue;  // NaN fails too
     PredictorBasis b;
     b.features = F;
     b.rank = r;
