@@ -128,14 +128,8 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     for (size_t i = 0; i < f.set.examples.size(); i += 7) {
       const tsk::Example& e = f.set.examples[i];
       tsk::pose_features(m.feature_nodes, m.feature_rest_rotation, e.local.data(), x.data());
-      for (int r = 0; r < bmin.rank; ++r) {
-        zmin[r] = 0.0;
-        for (int c = 0; c < m.feature_count(); ++c) zmin[r] += bmin.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
-      }
-      for (int r = 0; r < bmax.rank; ++r) {
-        zmax[r] = 0.0;
-        for (int c = 0; c < m.feature_count(); ++c) zmax[r] += bmax.basis[static_cast<size_t>(r) * m.feature_count() + c] * x[c];
-      }
+      bmin.project(x.data(), zmin.data());
+      bmax.project(x.data(), zmax.data());
       for (double fr : {0.0, 0.4, 1.0, 1.8}) {
         std::fill(fast.begin(), fast.end(), 0.f);
         std::fill(slow.begin(), slow.end(), tsk::Vec3::Zero());
@@ -254,6 +248,8 @@ TEST(EvaluatorNormals, WithoutNormalAttributeTheBindShapeOneRingIsUsed) {
   for (size_t v = 0; v < nv; ++v) {
     const tsk::Vec3 a(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]), b(lnrm[3 * v], lnrm[3 * v + 1], lnrm[3 * v + 2]);
     EXPECT_NEAR(a.norm(), 1.0, 1e-6);
-    if (!near[m.weld_map[v]]) EXPECT_LT((a - b).norm(), 1e-6) << "vertex " << v;
+    if (!near[m.weld_map[v]]) {
+      EXPECT_LT((a - b).norm(), 1e-6) << "vertex " << v;
+    }
   }
 }

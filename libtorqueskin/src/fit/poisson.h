@@ -65,6 +65,18 @@ void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangl
 template <typename Real>
 void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* scratch);
 
+// Level sets of the two triangular solves with a factor's structure (compressed columns, diagonal
+// first): forward, row i waits for every j with L_ij ≠ 0; backward, column j waits for every such i.
+// Rows of one level are independent of each other. ptr has levels + 1 entries; rows lists each
+// level's rows ascending. Shared by the GPU blob packer (one dispatch per wide level) and the CPU
+// solve (which visits rows level by level so independent rows overlap).
+struct SolveLevels {
+  std::vector<uint32_t> forward_ptr, forward_rows, backward_ptr, backward_rows;
+  uint32_t forward_levels() const { return forward_ptr.empty() ? 0u : static_cast<uint32_t>(forward_ptr.size() - 1); }
+  uint32_t backward_levels() const { return backward_ptr.empty() ? 0u : static_cast<uint32_t>(backward_ptr.size() - 1); }
+};
+SolveLevels solve_levels(uint32_t n, const std::vector<uint32_t>& col_ptr, const std::vector<uint32_t>& row_index);
+
 // The float32 copy of a factor (what the asset stores).
 CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor);
 

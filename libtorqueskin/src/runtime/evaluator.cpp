@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "fit/blend_polynomial.h"
 #include "fit/poisson.h"
@@ -100,19 +101,13 @@ struct Evaluator::Impl {
     for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) copy_vertex[fill[m.weld_map[v]]++] = v;
 
     normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex);
-    // The skinning streams: welded vertices with their seam copies, and plain per-glTF-vertex LBS.
-    std::vector<uint32_t> sources(nw), all(m.gltf_vertex_count);
-    std::vector<std::vector<uint32_t>> copies(nw), own(m.gltf_vertex_count);
-    for (size_t w = 0; w < nw; ++w) {
-      sources[w] = m.representative[w];
-      copies[w].assign(copy_vertex.begin() + copy_offset[w], copy_vertex.begin() + copy_offset[w + 1]);
-    }
-    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) {
-      all[v] = v;
-      own[v] = {v};
-    }
-    welded_stream = make_skin_stream(rig, sources, copies, rest_normal);
-    lbs_stream = make_skin_stream(rig, all, own, rest_normal);
+    // The skinning streams: welded vertices (their representatives' influences) with their seam
+    // copies, and plain LBS of every glTF vertex onto itself.
+    welded_stream = make_skin_stream(rig, m.representative, copy_offset, copy_vertex, rest_normal);
+    std::vector<uint32_t> identity(m.gltf_vertex_count + 1);
+    std::iota(identity.begin(), identity.end(), 0u);
+    const std::vector<uint32_t> vertices(identity.begin(), identity.end() - 1);
+    lbs_stream = make_skin_stream(rig, vertices, identity, vertices, rest_normal);
   }
 
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
@@ -155,19 +150,6 @@ struct Evaluator::Impl {
     for (int v : skeleton.order) world[v] = skeleton.parent[v] < 0 ? local[v] : Mat4(world[skeleton.parent[v]] * local[v]);
     for (size_t j = 0; j < rig.joints.size(); ++j) joint[j] = world[rig.joints[j]] * rig.inverse_bind[j];
   }
-
-  // The pose features' coordinates in each predictor set's basis.
-  void project_features() {
-    const int F = model.feature_count();
-    for (int e = 0; e < basis_min.rank; ++e) {
-      zmin[e] = 0.0;
-      for (int f = 0; f < F; ++f) zmin[e] += basis_min.basis[static_cast<size_t>(e) * F + f] * x[f];
-    }
-    for (int e = 0; e < basis_max.rank; ++e) {
-      zmax[e] = 0.0;
-      for (int f = 0; f < F; ++f) zmax[e] += basis_max.basis[static_cast<size_t>(e) * F + f] * x[f];
-    }
-  }
 };
 
 Evaluator::Evaluator(const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton)
@@ -189,7 +171,8 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     const int n = m.frame_nodes[i];
     s.frame[i] = n < 0 ? Mat3::Identity() : Mat3(rotation_part(s.world[n]) * s.rest_world_rotation[n].transpose());
   }
-  s.project_features();
+  s.basis_min.project(s.x.data(), s.zmin.data());  // the features in each predictor set's basis
+  s.basis_max.project(s.x.data(), s.zmax.data());
   if (m.free_count()) {
     // Right-hand side in factor order: the anchors' terms here, then the kernel adds the gradients'.
     for (uint32_t i = 0; i < s.factor.n; ++i) {

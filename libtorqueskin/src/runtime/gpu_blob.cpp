@@ -9,6 +9,7 @@
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
+#include "fit/poisson.h"
 #include "runtime/rest_normals.h"
 
 namespace tsk {
@@ -43,16 +44,6 @@ class Writer {
  private:
   std::vector<uint32_t>& w_;
 };
-
-// Level sets of a triangular solve: level[i] = 1 + max level of what row i waits for.
-void level_sets(const std::vector<uint32_t>& level, uint32_t levels, std::vector<uint32_t>& ptr, std::vector<uint32_t>& rows) {
-  ptr.assign(levels + 1, 0u);
-  for (uint32_t l : level) ++ptr[l + 1];
-  for (uint32_t l = 0; l < levels; ++l) ptr[l + 1] += ptr[l];
-  rows.resize(level.size());
-  std::vector<uint32_t> cursor(ptr.begin(), ptr.end() - 1);
-  for (uint32_t i = 0; i < level.size(); ++i) rows[cursor[level[i]]++] = i;
-}
 
 void quat_words(Writer& w, const Quat& q) {
   w.f(q.x());
@@ -190,19 +181,12 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
       }
   }
   // Forward levels: row i waits for every j with L_ij ≠ 0; backward: column j waits for every such i.
-  std::vector<uint32_t> flevel(nf, 0u), blevel(nf, 0u);
-  uint32_t flevels = nf ? 1u : 0u, blevels = nf ? 1u : 0u;
-  for (uint32_t j = 0; j < nf; ++j)
-    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) flevel[ri[p]] = std::max(flevel[ri[p]], flevel[j] + 1);
-  for (uint32_t j = nf; j-- > 0;)
-    for (uint32_t p = cp[j] + 1; p < cp[j + 1]; ++p) blevel[j] = std::max(blevel[j], blevel[ri[p]] + 1);
-  for (uint32_t i = 0; i < nf; ++i) {
-    flevels = std::max(flevels, flevel[i] + 1);
-    blevels = std::max(blevels, blevel[i] + 1);
-  }
-  std::vector<uint32_t> fptr, frows, bptr, brows;
-  level_sets(flevel, flevels, fptr, frows);
-  level_sets(blevel, blevels, bptr, brows);
+  const SolveLevels levels = solve_levels(nf, cp, ri);
+  const std::vector<uint32_t>& fptr = levels.forward_ptr;
+  const std::vector<uint32_t>& frows = levels.forward_rows;
+  const std::vector<uint32_t>& bptr = levels.backward_ptr;
+  const std::vector<uint32_t>& brows = levels.backward_rows;
+  const uint32_t flevels = levels.forward_levels(), blevels = levels.backward_levels();
 
   w.begin(kSecForwardPtr);
   for (uint32_t v : row_count) w.u(v);

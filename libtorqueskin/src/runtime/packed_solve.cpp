@@ -1,7 +1,5 @@
 #include "runtime/packed_solve.h"
 
-#include <algorithm>
-
 #include "runtime/packed_row.h"
 
 namespace tsk {
@@ -35,27 +33,22 @@ PackedSolver::PackedSolver(const CholeskyFactor<float>& f) : n_(f.n) {
       rows[f.row_index[p]].push_back({j, f.values[p]});
     }
   }
-  // Level sets: a row's level is one more than the deepest row it reads. Rows of one level do not
-  // depend on each other, so visiting them level by level lets the processor overlap consecutive
-  // rows instead of waiting on each one's result; every row still computes the same sum.
-  auto schedule = [&](const std::vector<std::vector<Entry>>& deps, bool forward, std::vector<uint32_t>& order,
-                      std::vector<uint32_t>& ptr, std::vector<Entry>& entries) {
-    std::vector<uint32_t> level(n_, 0);
-    for (uint32_t k = 0; k < n_; ++k) {
-      const uint32_t i = forward ? k : n_ - 1 - k;
-      for (const Entry& e : deps[i]) level[i] = std::max(level[i], level[e.index] + 1);
-    }
-    order.resize(n_);
-    for (uint32_t k = 0; k < n_; ++k) order[k] = forward ? k : n_ - 1 - k;
-    std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return level[a] < level[b]; });
+  // Rows visited level by level (fit/poisson.h solve_levels): rows of one level do not depend on
+  // each other, so the processor overlaps consecutive rows instead of waiting on each one's result;
+  // every row still computes the same sum.
+  const SolveLevels levels = solve_levels(n_, f.col_ptr, f.row_index);
+  auto schedule = [](const std::vector<std::vector<Entry>>& deps, const std::vector<uint32_t>& order, std::vector<uint32_t>& ptr,
+                     std::vector<Entry>& entries) {
     ptr.assign(1, 0);
     for (uint32_t i : order) {
       entries.insert(entries.end(), deps[i].begin(), deps[i].end());
       ptr.push_back(static_cast<uint32_t>(entries.size()));
     }
   };
-  schedule(rows, true, forward_row_, forward_ptr_, forward_);
-  schedule(columns, false, backward_row_, backward_ptr_, backward_);
+  forward_row_ = levels.forward_rows;
+  backward_row_ = levels.backward_rows;
+  schedule(rows, forward_row_, forward_ptr_, forward_);
+  schedule(columns, backward_row_, backward_ptr_, backward_);
 }
 
 void PackedSolver::solve(float* x) const {

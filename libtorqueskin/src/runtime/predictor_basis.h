@@ -30,6 +30,14 @@ struct PredictorBasis {
   // Per triangle, r × 9, column-major by basis vector: coefficient[(k·r + e)·9 + row] = (P_k V)(row, e).
   std::vector<double> coefficients;
   double max_reconstruction_error = 0.0;  // measured, relative to the largest entry
+
+  // z = Vᵀ x: the pose features x (F values) in this basis (rank values).
+  void project(const double* x, double* z) const {
+    for (int e = 0; e < rank; ++e) {
+      z[e] = 0.0;
+      for (int f = 0; f < features; ++f) z[e] += basis[static_cast<size_t>(e) * features + f] * x[f];
+    }
+  }
 };
 
 // P: #triangles × 9 × F floats, row-major per triangle ([(9k + row)·F + f], as the model stores them).

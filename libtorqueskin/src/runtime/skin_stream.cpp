@@ -4,25 +4,21 @@
 
 namespace tsk {
 
-SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources,
-                            const std::vector<std::vector<uint32_t>>& copies, const std::vector<Vec3>& normals) {
+SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources, const std::vector<uint32_t>& copy_offset,
+                            const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals) {
   SkinStream s;
   s.influence_offset.assign(1, 0);
-  s.copy_offset.assign(1, 0);
-  for (size_t i = 0; i < sources.size(); ++i) {
-    const uint32_t r = sources[i];
+  for (const uint32_t r : sources) {
     for (uint32_t k = rig.influence_offset[r]; k < rig.influence_offset[r + 1]; ++k) {
       s.influence_joint.push_back(rig.influence_joint[k]);
       s.influence_weight.push_back(rig.influence_weight[k]);
     }
     s.influence_offset.push_back(static_cast<uint32_t>(s.influence_joint.size()));
     s.bind.push_back(rig.positions[r]);
-    for (uint32_t v : copies[i]) {
-      s.copy_vertex.push_back(v);
-      s.normal.push_back(normals[v]);
-    }
-    s.copy_offset.push_back(static_cast<uint32_t>(s.copy_vertex.size()));
   }
+  s.copy_offset = copy_offset;
+  s.copy_vertex = copy_vertex;
+  for (const uint32_t v : copy_vertex) s.normal.push_back(normals[v]);
   return s;
 }
 

@@ -22,10 +22,10 @@ struct SkinStream {
   std::vector<Vec3> normal;                            // per copy: the bind-space normal N_v
 };
 
-// sources[i] is the glTF vertex whose position and influences source i uses; copies[i] its output
-// vertices. normals: per glTF vertex (N_v).
-SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources,
-                            const std::vector<std::vector<uint32_t>>& copies, const std::vector<Vec3>& normals);
+// sources[i] is the glTF vertex whose position and influences source i uses; its output vertices are
+// copy_vertex[copy_offset[i] .. copy_offset[i + 1]). normals: per glTF vertex (N_v).
+SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources, const std::vector<uint32_t>& copy_offset,
+                            const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals);
 
 // joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
 // (normals may be null). y: the source vertices' positions in double (may be null). Allocation-free.
