@@ -23,6 +23,30 @@ size_t component_size(int ct) {
   }
 }
 
+// Reads `count` elements of `nc` components from a bufferView into out (row-major).
+void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct, bool normalized,
+               size_t stride_override, const std::string& what, double* out) {
+  if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " does not exist");
+  const auto& view = model.bufferViews[view_index];
+  if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " names buffer " + std::to_string(view.buffer) + ", which does not exist");
+  const auto& buffer = model.buffers[view.buffer].data;
+  const size_t cs = component_size(ct);
+  const size_t elem = cs * nc;
+  const size_t stride = stride_override ? stride_override : (view.byteStride ? view.byteStride : elem);
+  if (count == 0) return;
+  const size_t need = byte_offset + stride * (count - 1) + elem;
+  if (need > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
+    throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (needs " + std::to_string(need) +
+                " bytes, the view has " + std::to_string(view.byteLength) + "); the file is truncated or its accessor counts are wrong");
+  const unsigned char* base = buffer.data() + view.byteOffset + byte_offset;
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * stride + c * cs, ct, normalized);
+}
+
+}  // namespace
+
 double read_component(const unsigned char* p, int ct, bool normalized) {
   switch (ct) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
@@ -64,30 +88,6 @@ double read_component(const unsigned char* p, int ct, bool normalized) {
   }
   return 0.0;
 }
-
-// Reads `count` elements of `nc` components from a bufferView into out (row-major).
-void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct, bool normalized,
-               size_t stride_override, const std::string& what, double* out) {
-  if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
-    throw Error(what + ": bufferView " + std::to_string(view_index) + " does not exist");
-  const auto& view = model.bufferViews[view_index];
-  if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
-    throw Error(what + ": bufferView " + std::to_string(view_index) + " names buffer " + std::to_string(view.buffer) + ", which does not exist");
-  const auto& buffer = model.buffers[view.buffer].data;
-  const size_t cs = component_size(ct);
-  const size_t elem = cs * nc;
-  const size_t stride = stride_override ? stride_override : (view.byteStride ? view.byteStride : elem);
-  if (count == 0) return;
-  const size_t need = byte_offset + stride * (count - 1) + elem;
-  if (need > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
-    throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (needs " + std::to_string(need) +
-                " bytes, the view has " + std::to_string(view.byteLength) + "); the file is truncated or its accessor counts are wrong");
-  const unsigned char* base = buffer.data() + view.byteOffset + byte_offset;
-  for (size_t i = 0; i < count; ++i)
-    for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * stride + c * cs, ct, normalized);
-}
-
-}  // namespace
 
 int accessor_components(const tinygltf::Model& model, int accessor) {
   const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(model.accessors.at(accessor).type));

@@ -19,6 +19,11 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
 // count × components values as unsigned integers (for indices and JOINTS_n); throws on float data.
 std::vector<uint32_t> read_accessor_as_uint(const tinygltf::Model& model, int accessor, const std::string& what);
 
+// One component at p (little-endian) of glTF component type `component_type` (5120…5126, and
+// tinygltf's INT and DOUBLE), as double; normalized integers mapped to [0, 1] / [-1, 1]. 0 for an
+// unknown type. Shared with lint, which reads accessors without tinygltf.
+double read_component(const unsigned char* p, int component_type, bool normalized);
+
 // Number of components of the accessor's type.
 int accessor_components(const tinygltf::Model& model, int accessor);
 

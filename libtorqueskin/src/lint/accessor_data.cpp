@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "io/accessor.h"
+
 namespace tsk::lint {
 
 namespace {
@@ -381,38 +383,6 @@ void GltfData::load_accessors(const json& doc) {
   }
 }
 
-double GltfData::component(const AccessorDesc& a, const unsigned char* p) const {
-  switch (a.component_type) {
-    case kByte: {
-      int8_t v;
-      std::memcpy(&v, p, 1);
-      return a.normalized ? std::max(v / 127.0, -1.0) : v;
-    }
-    case kUnsignedByte: return a.normalized ? p[0] / 255.0 : p[0];
-    case kShort: {
-      int16_t v;
-      std::memcpy(&v, p, 2);
-      return a.normalized ? std::max(v / 32767.0, -1.0) : v;
-    }
-    case kUnsignedShort: {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
-      return a.normalized ? v / 65535.0 : v;
-    }
-    case kUnsignedInt: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case kFloat: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-  }
-  return 0.0;
-}
-
 bool GltfData::read_doubles(int64_t index, std::vector<double>& out) const {
   const AccessorDesc* a = accessor(index);
   if (!a || !a->usable) return false;
@@ -423,7 +393,7 @@ bool GltfData::read_doubles(int64_t index, std::vector<double>& out) const {
   if (a->has_view) {
     const auto* base = reinterpret_cast<const unsigned char*>(a->bytes.data());
     for (size_t i = 0; i < a->count; ++i)
-      for (size_t c = 0; c < nc; ++c) out[i * nc + c] = component(*a, base + i * a->stride + at(c));
+      for (size_t c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * a->stride + at(c), a->component_type, a->normalized);
   }
   if (a->sparse) {
     const size_t isz = component_size(a->sparse_index_type);
@@ -432,7 +402,7 @@ bool GltfData::read_doubles(int64_t index, std::vector<double>& out) const {
     for (size_t k = 0; k < a->sparse_count; ++k) {
       uint32_t target = 0;
       std::memcpy(&target, a->sparse_indices.data() + k * isz, isz);
-      for (size_t c = 0; c < nc; ++c) out[target * nc + c] = component(*a, vals + k * elem + at(c));
+      for (size_t c = 0; c < nc; ++c) out[target * nc + c] = read_component(vals + k * elem + at(c), a->component_type, a->normalized);
     }
   }
   return true;

@@ -73,7 +73,6 @@ class GltfData {
   void load_views(const json& doc);
   void load_accessors(const json& doc);
   void check_floats();
-  double component(const AccessorDesc& a, const unsigned char* p) const;
 
   Collector& report_;
   Props props_;
