@@ -38,7 +38,7 @@ install(FILES ${TSK_GLSL_PASSES_SOURCES} DESTINATION ${TSK_INSTALL_SHADERDIR})
 install(FILES ${TSK_SPV_FILES} DESTINATION ${TSK_INSTALL_SHADERDIR}/spirv)
 install(FILES host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR})  # tsk_layout.h: installed with the library
 
-add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp ${TSK_EMBED})
+add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp gpu/egl_context.cpp ${TSK_EMBED})
 add_dependencies(torqueskin_gpu torqueskin_spirv)
 target_include_directories(torqueskin_gpu
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/libtorqueskin/src

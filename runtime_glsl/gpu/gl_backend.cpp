@@ -1,30 +1,20 @@
-// OpenGL 4.5 core plumbing for GpuEvaluator, headless: an EGL display on the surfaceless platform
-// (Mesa), else the device platform, a context with no surface, GL 4.3-style buffers, and the
-// dispatches of tsk_gl.h. GL entry points come from GLVND's libOpenGL.
+// OpenGL 4.5 core plumbing for GpuEvaluator, headless: a surfaceless EGL context (egl_context.h),
+// GL 4.3-style buffers, and the dispatches of tsk_gl.h. GL entry points come from GLVND's libOpenGL.
 #define GL_GLEXT_PROTOTYPES 1
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
 #include <algorithm>
 #include <cstdio>
-#include <cstring>
+#include <memory>
 
 #include "backend.h"
+#include "egl_context.h"
 #include "tsk_embedded_shaders.h"
 #include "tsk_gl.h"
 
 namespace tsk {
 
 namespace {
-
-bool has_extension(const char* list, const char* name) {
-  if (!list) return false;
-  const size_t n = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += n)
-    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
-  return false;
-}
 
 class GlBackend final : public GpuEvaluator::Backend {
  public:
@@ -39,7 +29,7 @@ class GlBackend final : public GpuEvaluator::Backend {
   ~GlBackend() override { cleanup(); }
 
   void run(const float* frame, size_t frame_bytes, float* output, size_t output_bytes) override {
-    make_current();
+    egl_->make_current();
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[1]);
     glBufferSubData(GL_SHADER_STORAGE_BUFFER, 0, static_cast<GLsizeiptr>(frame_bytes), frame);
     runtime_.dispatch(GL_BUFFER_UPDATE_BARRIER_BIT);
@@ -59,45 +49,8 @@ class GlBackend final : public GpuEvaluator::Backend {
     return s;
   }
 
-  void make_current() {
-    if (eglGetCurrentContext() != context_ && !eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
-      throw Error("EGL: eglMakeCurrent failed (error 0x" + hex(eglGetError()) + ")");
-  }
-
-  EGLDisplay open_display() {
-    auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
-    if (get_platform_display && has_extension(client, "EGL_MESA_platform_surfaceless")) {
-      EGLDisplay d = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-      if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
-    }
-    auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    if (get_platform_display && query_devices && has_extension(client, "EGL_EXT_platform_device")) {
-      EGLDeviceEXT devices[16];
-      EGLint n = 0;
-      if (query_devices(16, devices, &n))
-        for (EGLint i = 0; i < n; ++i) {
-          EGLDisplay d = get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
-          if (d != EGL_NO_DISPLAY && eglInitialize(d, nullptr, nullptr)) return d;
-        }
-    }
-    throw Error("EGL: no headless display (neither the surfaceless nor the device platform initialised); install libegl-mesa0");
-  }
-
   void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-    display_ = open_display();
-    if (!eglBindAPI(EGL_OPENGL_API)) throw Error("EGL: eglBindAPI(EGL_OPENGL_API) failed");
-    EGLConfig config = nullptr;
-    if (!has_extension(eglQueryString(display_, EGL_EXTENSIONS), "EGL_KHR_no_config_context")) {
-      const EGLint attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-      EGLint n = 0;
-      if (!eglChooseConfig(display_, attribs, &config, 1, &n) || n < 1) throw Error("EGL: no OpenGL config");
-    }
-    const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                  EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, ctx_attribs);
-    if (context_ == EGL_NO_CONTEXT) throw Error("EGL: could not create an OpenGL 4.5 core context (error 0x" + hex(eglGetError()) + ")");
-    make_current();
+    egl_ = std::make_unique<EglContext>();
     name_ = std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) + " " +
             reinterpret_cast<const char*>(glGetString(GL_RENDERER));
 
@@ -120,19 +73,15 @@ class GlBackend final : public GpuEvaluator::Backend {
   }
 
   void cleanup() {
-    if (context_ != EGL_NO_CONTEXT) {
-      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_);  // no throw: runs in the destructor
+    if (!egl_) return;
+    if (egl_->try_make_current()) {  // no throw: runs in the destructor
       runtime_.destroy();
       if (buffers_[0]) glDeleteBuffers(4, buffers_);
-      eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      eglDestroyContext(display_, context_);
-      context_ = EGL_NO_CONTEXT;
     }
-    // The display is shared per process by EGL: not terminated, so other contexts on it survive.
+    egl_.reset();
   }
 
-  EGLDisplay display_ = EGL_NO_DISPLAY;
-  EGLContext context_ = EGL_NO_CONTEXT;
+  std::unique_ptr<EglContext> egl_;
   GLuint buffers_[4] = {};
   gpu::gl::Runtime runtime_;
   std::string name_;

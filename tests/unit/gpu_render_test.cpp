@@ -16,6 +16,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <unistd.h>
@@ -25,11 +26,10 @@
 
 #ifdef TSK_HAVE_GPU
 #define GL_GLEXT_PROTOTYPES 1
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
 #include <GL/glcorearb.h>
 
 #include <torqueskin/gpu_blob.h>
+#include "egl_context.h"  // the GL backend's headless context
 #include "tsk_gl.h"
 
 // The implementation is compiled once, with tinygltf's, in libtorqueskin/src/io/tinygltf_impl.cpp.
@@ -52,53 +52,7 @@ constexpr double kMaxDifferingPixels = 2e-4;  // fraction of pixels with a chann
 constexpr double kMinTorqueMeanDifference = 0.01;
 constexpr double kMinTorqueDifferingPixels = 5e-4;
 
-// ---- EGL / GL plumbing -----------------------------------------------------------------------------
-
-bool has_extension(const char* list, const char* name) {
-  if (!list) return false;
-  const size_t n = std::strlen(name);
-  for (const char* p = list; (p = std::strstr(p, name)) != nullptr; p += n)
-    if ((p == list || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
-  return false;
-}
-
-// A GL 4.5 core context on Mesa's surfaceless platform (no window system, no surface: FBO only).
-struct GlContext {
-  EGLDisplay display = EGL_NO_DISPLAY;
-  EGLContext context = EGL_NO_CONTEXT;
-  std::string error;  // why there is no context
-
-  bool create() {
-    auto get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-    if (!get_platform_display || !has_extension(eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS), "EGL_MESA_platform_surfaceless"))
-      return fail("no EGL_MESA_platform_surfaceless");
-    display = get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (display == EGL_NO_DISPLAY || !eglInitialize(display, nullptr, nullptr)) return fail("eglInitialize failed on the surfaceless platform");
-    if (!eglBindAPI(EGL_OPENGL_API)) return fail("eglBindAPI(EGL_OPENGL_API) failed");
-    EGLConfig config = nullptr;
-    if (!has_extension(eglQueryString(display, EGL_EXTENSIONS), "EGL_KHR_no_config_context")) {
-      const EGLint attribs[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
-      EGLint n = 0;
-      if (!eglChooseConfig(display, attribs, &config, 1, &n) || n < 1) return fail("no OpenGL EGL config");
-    }
-    const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                  EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
-    context = eglCreateContext(display, config, EGL_NO_CONTEXT, ctx_attribs);
-    if (context == EGL_NO_CONTEXT) return fail("no OpenGL 4.5 core context");
-    if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) return fail("eglMakeCurrent failed");
-    return true;
-  }
-  bool fail(const std::string& why) {
-    error = why;
-    return false;
-  }
-  ~GlContext() {
-    if (context != EGL_NO_CONTEXT) {
-      eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      eglDestroyContext(display, context);
-    }
-  }
-};
+// ---- GL plumbing ---------------------------------------------------------------------------------
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path);
@@ -287,8 +241,12 @@ fs::path fitted_arm(const fs::path& scratch, const fs::path& manifest) {
 }
 
 TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
-  GlContext gl;
-  if (!gl.create()) GTEST_SKIP() << "no EGL display / GL 4.5 context: " << gl.error;
+  std::unique_ptr<EglContext> gl;
+  try {
+    gl = std::make_unique<EglContext>();
+  } catch (const Error& e) {
+    GTEST_SKIP() << "no EGL display / GL 4.5 context: " << e.what();
+  }
   std::printf("[ render   ] OpenGL %s, %s\n", reinterpret_cast<const char*>(glGetString(GL_VERSION)),
               reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
 
