@@ -179,12 +179,7 @@ TEST(Pipeline, Float32FactorMatchesDoublePrecisionSolve) {
   f64.col_ptr = report.factor64_col_ptr;
   f64.row_index = report.factor64_row_index;
   f64.values = report.factor64_values;
-  CholeskyFactor<float> f32;
-  f32.n = model.factor_n;
-  f32.perm = model.factor_perm;
-  f32.col_ptr = model.factor_col_ptr;
-  f32.row_index = model.factor_row_index;
-  f32.values = model.factor_values;
+  const CholeskyFactor<float> f32 = stored_factor(model);
   // Right-hand sides from the example shapes themselves: the solve must land on real positions.
   const size_t n = model.free_count();
   std::vector<double> b(3 * n), b32, scratch(3 * n);

@@ -161,12 +161,7 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
 // The packed float32 solve against the double-precision solve on the fitted factor.
 TEST(PackedSolver, MatchesTheDoubleSolve) {
   const tsk::TorqueModel& m = fitted(tsk::Formulation::LbsRelative).model;
-  tsk::CholeskyFactor<float> factor;
-  factor.n = m.factor_n;
-  factor.perm = m.factor_perm;
-  factor.col_ptr = m.factor_col_ptr;
-  factor.row_index = m.factor_row_index;
-  factor.values = m.factor_values;
+  const tsk::CholeskyFactor<float> factor = tsk::stored_factor(m);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<double> b(3 * factor.n), scratch(3 * factor.n);

@@ -7,6 +7,17 @@
 
 namespace tsk {
 
+namespace {
+
+// Per welded vertex, the squared distance of y from the example's shape.
+std::vector<double> squared_errors(const std::vector<Vec3>& y, const Example& e) {
+  std::vector<double> sq(y.size());
+  for (size_t v = 0; v < y.size(); ++v) sq[v] = (y[v] - e.shape[v]).squaredNorm();
+  return sq;
+}
+
+}  // namespace
+
 double MethodErrors::mean() const {
   double s = 0.0;
   size_t n = 0;
@@ -26,10 +37,7 @@ std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, 
   for (size_t i : test) {
     const Example& e = test_set.examples[i];
     ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
-    const auto& y = ev.welded_positions();
-    std::vector<double> sq(y.size());
-    for (size_t v = 0; v < y.size(); ++v) sq[v] = (y[v] - e.shape[v]).squaredNorm();
-    out.push_back(std::move(sq));
+    out.push_back(squared_errors(ev.welded_positions(), e));
   }
   return out;
 }
@@ -50,13 +58,8 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
     const Example& e = test_set.examples[i];
     const double tau_hat = (e.torque - fit_set.torque_min) / (fit_set.torque_max - fit_set.torque_min);
     evaluate_pose_space_baseline(psd, fit_set, e.local, tau_hat, y);
-    std::vector<double> a(y.size()), b(y.size());
-    for (size_t v = 0; v < y.size(); ++v) {
-      a[v] = (y[v] - e.shape[v]).squaredNorm();
-      b[v] = (e.lbs[v] - e.shape[v]).squaredNorm();
-    }
-    psd_err.squared.push_back(std::move(a));
-    lbs_err.squared.push_back(std::move(b));
+    psd_err.squared.push_back(squared_errors(y, e));
+    lbs_err.squared.push_back(squared_errors(e.lbs, e));
   }
   out.push_back(std::move(psd_err));
   out.push_back(std::move(lbs_err));

@@ -3,6 +3,8 @@
 // regression", §5). The energy, normal equations and factor layout are stated in poisson.h.
 #include "fit/poisson.h"
 
+#include <torqueskin/model.h>
+
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
@@ -344,6 +346,16 @@ SolveLevels solve_levels(uint32_t n, const std::vector<uint32_t>& cp, const std:
   group_by_level(flevel, flevels, s.forward_ptr, s.forward_rows);
   group_by_level(blevel, blevels, s.backward_ptr, s.backward_rows);
   return s;
+}
+
+CholeskyFactor<float> stored_factor(const TorqueModel& m) {
+  CholeskyFactor<float> f;
+  f.n = m.factor_n;
+  f.perm = m.factor_perm;
+  f.col_ptr = m.factor_col_ptr;
+  f.row_index = m.factor_row_index;
+  f.values = m.factor_values;
+  return f;
 }
 
 CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor) {

@@ -77,6 +77,10 @@ struct SolveLevels {
 };
 SolveLevels solve_levels(uint32_t n, const std::vector<uint32_t>& col_ptr, const std::vector<uint32_t>& row_index);
 
+struct TorqueModel;
+// The float32 factor a fitted model stores (its factor_* arrays, copied).
+CholeskyFactor<float> stored_factor(const TorqueModel& model);
+
 // The float32 copy of a factor (what the asset stores).
 CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor);
 

@@ -57,11 +57,7 @@ struct Evaluator::Impl {
     const size_t nw = m.welded_count();
     rest.resize(nw);
     for (size_t v = 0; v < nw; ++v) rest[v] = Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
-    factor.n = m.factor_n;
-    factor.perm = m.factor_perm;
-    factor.col_ptr = m.factor_col_ptr;
-    factor.row_index = m.factor_row_index;
-    factor.values = m.factor_values;
+    factor = stored_factor(m);
     const size_t na = m.active_triangles.size();
     const int F = m.feature_count();
     basis_min = derive_predictor_basis(m.predictor_min, na, F);
