@@ -17,6 +17,8 @@
 #include <string>
 #include <utility>
 
+#include "util/group_by_key.h"
+
 namespace tsk {
 namespace {
 
@@ -317,20 +319,6 @@ void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* sc
 template void solve_with_factor<float>(const CholeskyFactor<float>&, double*, double*);
 template void solve_with_factor<double>(const CholeskyFactor<double>&, double*, double*);
 
-namespace {
-
-// Rows grouped by level (a counting sort: ascending rows within each level).
-void group_by_level(const std::vector<uint32_t>& level, uint32_t levels, std::vector<uint32_t>& ptr, std::vector<uint32_t>& rows) {
-  ptr.assign(levels + 1, 0u);
-  for (uint32_t l : level) ++ptr[l + 1];
-  for (uint32_t l = 0; l < levels; ++l) ptr[l + 1] += ptr[l];
-  rows.resize(level.size());
-  std::vector<uint32_t> cursor(ptr.begin(), ptr.end() - 1);
-  for (uint32_t i = 0; i < level.size(); ++i) rows[cursor[level[i]]++] = i;
-}
-
-}  // namespace
-
 SolveLevels solve_levels(uint32_t n, const std::vector<uint32_t>& cp, const std::vector<uint32_t>& ri) {
   std::vector<uint32_t> flevel(n, 0u), blevel(n, 0u);
   uint32_t flevels = n ? 1u : 0u, blevels = n ? 1u : 0u;
@@ -343,8 +331,8 @@ SolveLevels solve_levels(uint32_t n, const std::vector<uint32_t>& cp, const std:
     blevels = std::max(blevels, blevel[i] + 1);
   }
   SolveLevels s;
-  group_by_level(flevel, flevels, s.forward_ptr, s.forward_rows);
-  group_by_level(blevel, blevels, s.backward_ptr, s.backward_rows);
+  group_by_key(flevel, flevels, s.forward_ptr, s.forward_rows);
+  group_by_key(blevel, blevels, s.backward_ptr, s.backward_rows);
   return s;
 }
 

@@ -14,6 +14,7 @@
 #include "runtime/rest_normals.h"
 #include "runtime/skin_stream.h"
 #include "runtime/triangle_kernel.h"
+#include "util/group_by_key.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
@@ -89,12 +90,7 @@ struct Evaluator::Impl {
     const TorqueModel& m = model;
     const size_t nw = m.welded_count();
     rest_normal = rest_normals(m, rig);
-    copy_offset.assign(nw + 1, 0);
-    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) ++copy_offset[m.weld_map[v] + 1];
-    for (size_t w = 0; w < nw; ++w) copy_offset[w + 1] += copy_offset[w];
-    copy_vertex.resize(m.gltf_vertex_count);
-    std::vector<uint32_t> fill(copy_offset.begin(), copy_offset.end() - 1);
-    for (uint32_t v = 0; v < m.gltf_vertex_count; ++v) copy_vertex[fill[m.weld_map[v]]++] = v;
+    group_by_key(m.weld_map, nw, copy_offset, copy_vertex);
 
     normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex);
     // The skinning streams: welded vertices (their representatives' influences) with their seam
