@@ -120,29 +120,34 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     std::vector<int32_t> row(m.welded_count());
     for (size_t v = 0; v < row.size(); ++v) row[v] = static_cast<int32_t>(v);
     const tsk::TriangleKernel kernel(m, bmin, bmax, rest, row);
-    std::vector<float> fast(4 * m.welded_count()), faces(kernel.lbs_face_floats());
+    ASSERT_EQ(kernel.rhs_rows(), m.welded_count() + 1);
+    std::vector<float> fast(4 * kernel.rhs_rows()), faces(kernel.lbs_face_floats());
     std::vector<tsk::Vec3> slow(m.welded_count());
     tsk::Vec3 ref[3];
     std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
     std::vector<tsk::Mat3> frames(m.frame_nodes.size(), tsk::Mat3::Identity());
+    std::vector<float> rows(4 * m.welded_count());  // the example's LBS positions as the kernel reads them
     for (size_t i = 0; i < f.set.examples.size(); i += 7) {
       const tsk::Example& e = f.set.examples[i];
+      for (size_t v = 0; v < m.welded_count(); ++v)
+        for (int c = 0; c < 4; ++c) rows[4 * v + c] = c < 3 ? static_cast<float>(e.lbs[v][c]) : 0.f;
       tsk::pose_features(m.feature_nodes, m.feature_rest_rotation, e.local.data(), x.data());
       bmin.project(x.data(), zmin.data());
       bmax.project(x.data(), zmax.data());
       for (double fr : {0.0, 0.4, 1.0, 1.8}) {
         std::fill(fast.begin(), fast.end(), 0.f);
         std::fill(slow.begin(), slow.end(), tsk::Vec3::Zero());
-        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), fast.data(), faces.data());
+        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, rows.data(), frames.data(), fast.data(), faces.data());
         double worst = 0.0, size = 0.0, face_worst = 0.0;
         for (size_t k = 0; k < na; ++k) {
           const tsk::Triangle& t = m.triangles[m.active_triangles[k]];
-          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, e.lbs.data(), frames.data(), ref);
+          kernel.reference(k, zmin.data(), zmax.data(), fr, 1.0 - fr, rows.data(), frames.data(), ref);
           for (int c = 0; c < 3; ++c) slow[t[c]] += ref[c];
           if (formulation == tsk::Formulation::LbsRelative) {
-            const tsk::Vec3 n = (e.lbs[t[1]] - e.lbs[t[0]]).cross(e.lbs[t[2]] - e.lbs[t[0]]);
-            const size_t L = tsk::TriangleKernel::kLanes, at = (k / L) * 3 * L + k % L;
-            face_worst = std::max(face_worst, (tsk::Vec3(faces[at], faces[at + L], faces[at + 2 * L]) - n).norm() / n.norm());
+            // The face of the rows the kernel was given (float positions), in double.
+            auto p = [&](int c) { return tsk::Vec3(rows[4 * t[c]], rows[4 * t[c] + 1], rows[4 * t[c] + 2]); };
+            const tsk::Vec3 n = (p(1) - p(0)).cross(p(2) - p(0));
+            face_worst = std::max(face_worst, (tsk::Vec3(faces[4 * k], faces[4 * k + 1], faces[4 * k + 2]) - n).norm() / n.norm());
           }
         }
         for (size_t v = 0; v < slow.size(); ++v) {

@@ -47,7 +47,7 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     // Warm up caches and branch predictors once.
     ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
-    const int reps = 9;
+    const int reps = args.repetitions;
     const auto [t_tsk, t_lbs] = seconds_per_frame(
         args.frames, reps,
         [&](int f) { ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data()); },
@@ -60,6 +60,7 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
                                   {"free_vertices", a.model.free_count()},
                                   {"active_triangles", a.model.active_triangles.size()},
                                   {"frames", args.frames},
+                                  {"repetitions", reps},
                                   {"tsk_ms_per_frame", 1e3 * t_tsk},
                                   {"lbs_ms_per_frame", 1e3 * t_lbs},
                                   {"ratio", ratio}};

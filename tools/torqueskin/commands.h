@@ -35,6 +35,7 @@ struct PoseArgs {
 struct BenchArgs {
   std::string model;
   int frames = 200;
+  int repetitions = 9;
   std::string format = "text";
 };
 

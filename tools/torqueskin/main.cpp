@@ -71,6 +71,7 @@ int main(int argc, char** argv) {
   auto* bench_cmd = app.add_subcommand("bench", "Per-frame CPU evaluation time against linear blend skinning, one thread");
   bench_cmd->add_option("model", bench.model, "Fitted asset")->required()->check(CLI::ExistingFile);
   bench_cmd->add_option("--frames", bench.frames, "Frames per measurement")->check(CLI::Range(1, 1000000));
+  bench_cmd->add_option("--repetitions", bench.repetitions, "Alternating repetitions of each; the best counts")->check(CLI::Range(1, 10000));
   bench_cmd->add_option("--format", bench.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   bench_cmd->callback([&] { rc = run_bench(global, bench); });
 

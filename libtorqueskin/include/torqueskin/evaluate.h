@@ -3,9 +3,9 @@
 // joint transforms + torque → pose features → LBS (positions and the authored normals) → min/max
 // predictors → blend (slerp + linear) → per-triangle gradients → right-hand side → two triangular
 // solves → scatter to glTF vertices → the LBS normals turned around the free region
-// (schemas/README.md "Evaluation"). float32 where the GPU runtime is (the per-triangle step, the solve,
-// the normals), double elsewhere. All scratch memory is allocated by the constructor: evaluate()
-// never allocates.
+// (schemas/README.md "Evaluation"). LBS and the pose features in double; from the skinned positions on
+// float32, as the GPU runtime (the per-triangle step, the solve, the normals). All scratch memory is
+// allocated by the constructor: evaluate() never allocates.
 #pragma once
 #include <torqueskin/model.h>
 

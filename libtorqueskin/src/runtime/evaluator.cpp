@@ -37,11 +37,15 @@ struct Evaluator::Impl {
   std::vector<float> anchor_weight;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
-  std::vector<Vec3> y, y_lbs;
-  std::vector<float> lbs_face;  // the kernel's LBS face normals (its lane-major layout)
+  // Welded positions as packed rows (x, y, z, 0), the layout every later step reads: LBS, then the
+  // solve's result at the free vertices; y_lbs keeps the LBS rows of the near vertices (normals step).
+  std::vector<float> y, y_lbs;
+  std::vector<Vec3> y_out;  // welded_positions(), converted when asked
+  bool y_out_stale = true;
+  std::vector<float> lbs_face;  // the kernel's LBS face normals (packed rows per active triangle)
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
-  std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution
+  std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution (+ scratch)
   std::vector<Mat3> frame;
   // Normals (schemas/README.md step 9): every glTF vertex gets its LBS normal m_v = M_w N_v; the
   // vertices whose one-ring holds a free vertex ("near": the corners of active triangles) then turn it
@@ -76,11 +80,11 @@ struct Evaluator::Impl {
     for (size_t n = 0; n < rest_world.size(); ++n) rest_world_rotation[n] = rotation_part(rest_world[n]);
     world.resize(s.size());
     joint.resize(g.joints.size());
-    y.resize(nw);
-    y_lbs.resize(nw);
+    y.resize(4 * nw);
+    y_lbs.resize(4 * nw);
     x.resize(m.feature_count());
     solver = std::make_unique<PackedSolver>(factor);
-    packed.resize(4 * static_cast<size_t>(m.free_count()));
+    packed.resize(4 * kernel->rhs_rows());  // the free vertices' rows and the kernel's scratch row
     frame.resize(m.frame_nodes.size());
     build_vertex_maps();
   }
@@ -106,7 +110,8 @@ struct Evaluator::Impl {
   // written to all its glTF vertices with their LBS normals.
   void skin(float* positions, float* normals) {
     skin_stream(welded_stream, joint, positions, normals, y.data());
-    for (uint32_t w : normal_correction->near_vertices()) y_lbs[w] = y[w];  // the normals step compares against these
+    if (model.formulation != Formulation::LbsRelative)  // the normals step's LBS faces (else the kernel's)
+      for (uint32_t w : normal_correction->near_vertices()) store_row(&y_lbs[4 * w], load_row(&y[4 * w]));
   }
 
   void build_rhs_gather() {
@@ -148,11 +153,20 @@ Evaluator::Evaluator(const TorqueModel& model, const MeshGeometry& rig, const Sk
     : impl_(std::make_unique<Impl>(model, rig, skeleton)) {}
 Evaluator::~Evaluator() = default;
 
-const std::vector<Vec3>& Evaluator::welded_positions() const { return impl_->y; }
+const std::vector<Vec3>& Evaluator::welded_positions() const {
+  Impl& s = *impl_;
+  if (s.y_out_stale) {
+    s.y_out.resize(s.y.size() / 4);
+    for (size_t v = 0; v < s.y_out.size(); ++v) s.y_out[v] = Vec3(s.y[4 * v], s.y[4 * v + 1], s.y[4 * v + 2]);
+    s.y_out_stale = false;
+  }
+  return s.y_out;
+}
 
 void Evaluator::evaluate(const Mat4* local, double torque, float* positions, float* normals) {
   Impl& s = *impl_;
   const TorqueModel& m = s.model;
+  s.y_out_stale = true;
   s.pose_skeleton(local);
   s.skin(positions, normals);
   pose_features(m.feature_nodes, m.feature_rest_rotation, local, s.x.data());
@@ -170,17 +184,15 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t f = s.factor.perm[i];
       PackedRow acc = {0.f, 0.f, 0.f, 0.f};
-      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e) {
-        const Vec3& a = s.y[s.anchor_vertex[e]];
-        acc += s.anchor_weight[e] * PackedRow{static_cast<float>(a[0]), static_cast<float>(a[1]), static_cast<float>(a[2]), 0.f};
-      }
+      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e)
+        acc += s.anchor_weight[e] * load_row(&s.y[4 * static_cast<size_t>(s.anchor_vertex[e])]);
       store_row(&s.packed[4 * i], acc);
     }
     s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.lbs_face.data());
     s.solver->solve(s.packed.data());
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t w = m.free_vertices[s.factor.perm[i]];
-      s.y[w] = Vec3(s.packed[4 * i], s.packed[4 * i + 1], s.packed[4 * i + 2]);
+      store_row(&s.y[4 * static_cast<size_t>(w)], load_row(&s.packed[4 * i]));
       for (uint32_t e = s.copy_offset[w]; e < s.copy_offset[w + 1]; ++e)
         for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = s.packed[4 * i + c];
     }

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "runtime/packed_row.h"
 #include "runtime/triangle_kernel.h"
+#include "util/group_by_key.h"
 
 namespace tsk {
 
@@ -28,14 +30,37 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
       near_slot_[w] = static_cast<uint32_t>(near_vertex_.size());
       near_vertex_.push_back(w);
     }
-  for (uint32_t t : m.active_triangles)
-    for (uint32_t c : m.triangles[t]) active_slot_.push_back(near_slot_[c]);
   for (uint32_t t = 0; t < m.triangles.size(); ++t) {
     const Triangle& tri = m.triangles[t];
-    const uint8_t near = static_cast<uint8_t>(is_near[tri[0]] | is_near[tri[1]] << 1 | is_near[tri[2]] << 2);
-    if (!near || active_index[t] >= 0) continue;
-    border_triangle_.push_back(t);
-    border_near_.push_back(near);
+    if ((is_near[tri[0]] | is_near[tri[1]] | is_near[tri[2]]) && active_index[t] < 0) border_triangle_.push_back(t);
+  }
+  // Faces: the active triangles, then the border ones.
+  face_count_ = m.active_triangles.size() + border_triangle_.size();
+  std::vector<uint32_t> faces(m.active_triangles.begin(), m.active_triangles.end());
+  faces.insert(faces.end(), border_triangle_.begin(), border_triangle_.end());
+  for (uint32_t t : faces)
+    for (uint32_t c : m.triangles[t]) face_corner_.push_back(c);
+  // Each near vertex's ring: the faces with it as a corner, ascending (the spec's sum, in face order).
+  std::vector<uint32_t> ring_slot, ring_face;
+  for (uint32_t f = 0; f < face_count_; ++f)
+    for (uint32_t c : m.triangles[faces[f]])
+      if (is_near[c]) {
+        ring_slot.push_back(near_slot_[c]);
+        ring_face.push_back(f);
+      }
+  std::vector<uint32_t> offset, order;
+  group_by_key(ring_slot, near_vertex_.size(), offset, order);
+  // Visited by ring size, so the inner loop's trip count changes only between groups (a changing
+  // count mispredicts the loop exit for every vertex).
+  std::vector<uint32_t> size(near_vertex_.size());
+  for (size_t i = 0; i < size.size(); ++i) size[i] = offset[i + 1] - offset[i];
+  ring_slot_.resize(size.size());
+  std::iota(ring_slot_.begin(), ring_slot_.end(), 0u);
+  std::stable_sort(ring_slot_.begin(), ring_slot_.end(), [&](uint32_t a, uint32_t b) { return size[a] < size[b]; });
+  ring_offset_.assign(1, 0);
+  for (uint32_t i : ring_slot_) {
+    for (uint32_t e = offset[i]; e < offset[i + 1]; ++e) ring_face_.push_back(ring_face[order[e]]);
+    ring_offset_.push_back(static_cast<uint32_t>(ring_face_.size()));
   }
   for (size_t i = 0; i < near_vertex_.size(); ++i)
     for (uint32_t e = copy_offset[near_vertex_[i]]; e < copy_offset[near_vertex_[i] + 1]; ++e) {
@@ -46,42 +71,44 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
   // Padding lanes repeat the first copy: computed, never written back.
   copy_vertex_.resize(whole_lanes(copies_), copies_ ? copy_vertex_[0] : 0);
   copy_near_.resize(whole_lanes(copies_), 0);
+  final_face_.assign(4 * face_count_, 0.f);
+  lbs_face_.assign(4 * face_count_, 0.f);
   sums_.assign(8 * near_vertex_.size(), 0.f);
 }
 
-void NormalCorrection::run(const Vec3* y, const Vec3* y_lbs, const float* lbs_face, float* normals) {
+// On x86-64 also compiled for AVX2 (one instruction per eight lanes), picked at load time; no FMA
+// contraction in either, so both give the same bits (as the triangle kernel).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void NormalCorrection::run(const float* y, const float* y_lbs, const float* lbs_face, float* normals) {
   const size_t nn = near_vertex_.size();
   if (!nn) return;
-  std::fill(sums_.begin(), sums_.end(), 0.f);
-  // 1. Face normals (y1 − y0) × (y2 − y0), differenced in double, into the near corners' sums: the
-  // active triangles (all three corners near; their LBS faces differ) in one tight loop, then the
-  // border triangles without a free corner (the same face on both sides).
-  auto face = [](const Vec3* p, const Triangle& t) {
-    const Vec3 f = (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]);
-    return PackedRow{static_cast<float>(f[0]), static_cast<float>(f[1]), static_cast<float>(f[2]), 0.f};
-  };
-  auto add = [&](uint32_t slot, PackedRow final_face, PackedRow lbs_face_row) {
-    float* acc = &sums_[8 * static_cast<size_t>(slot)];
-    store_row(acc, load_row(acc) + final_face);
-    store_row(acc + 4, load_row(acc + 4) + lbs_face_row);
+  // 1. Face normals (y1 − y0) × (y2 − y0), final and LBS, as packed rows: the active triangles (the
+  // kernel's LBS faces, or from y_lbs), then the border triangles without a free corner (the same
+  // face both ways).
+  auto face = [](const float* p, const uint32_t* corner) {
+    const PackedRow p0 = load_row(p + 4 * static_cast<size_t>(corner[0]));
+    return cross_rows(load_row(p + 4 * static_cast<size_t>(corner[1])) - p0, load_row(p + 4 * static_cast<size_t>(corner[2])) - p0);
   };
   const size_t na = model_.active_triangles.size();
-  constexpr size_t F = TriangleKernel::kLanes;  // lbs_face is lane-major: [k / F][3][k % F]
-  for (size_t k0 = 0; k0 < na; k0 += F) {
-    const float* block = lbs_face ? lbs_face + 3 * k0 : nullptr;
-    for (size_t l = 0; l < F && k0 + l < na; ++l) {
-      const size_t k = k0 + l;
-      const Triangle& t = model_.triangles[model_.active_triangles[k]];
-      const PackedRow rf = face(y, t);
-      const PackedRow rl = block ? PackedRow{block[l], block[F + l], block[2 * F + l], 0.f} : face(y_lbs, t);
-      for (int c = 0; c < 3; ++c) add(active_slot_[3 * k + c], rf, rl);
+  for (size_t k = 0; k < face_count_; ++k) store_row(&final_face_[4 * k], face(y, &face_corner_[3 * k]));
+  if (lbs_face)
+    std::copy(lbs_face, lbs_face + 4 * na, lbs_face_.begin());
+  else
+    for (size_t k = 0; k < na; ++k) store_row(&lbs_face_[4 * k], face(y_lbs, &face_corner_[3 * k]));
+  std::copy(final_face_.begin() + 4 * na, final_face_.end(), lbs_face_.begin() + 4 * na);
+  // Each near vertex's sums B (final) and A (LBS) over its ring, gathered in registers.
+  for (size_t i = 0; i < nn; ++i) {
+    PackedRow b = {0.f, 0.f, 0.f, 0.f}, a = b;
+    for (uint32_t e = ring_offset_[i]; e < ring_offset_[i + 1]; ++e) {
+      const size_t f = 4 * static_cast<size_t>(ring_face_[e]);
+      b += load_row(&final_face_[f]);
+      a += load_row(&lbs_face_[f]);
     }
-  }
-  for (size_t i = 0; i < border_triangle_.size(); ++i) {
-    const Triangle& t = model_.triangles[border_triangle_[i]];
-    const PackedRow rf = face(y, t);
-    for (int c = 0; c < 3; ++c)
-      if (border_near_[i] >> c & 1) add(near_slot_[t[c]], rf, rf);
+    float* sum = &sums_[8 * static_cast<size_t>(ring_slot_[i])];
+    store_row(sum, b);
+    store_row(sum + 4, a);
   }
   // 2. Per glTF copy of a near vertex, eight lanes at a time: the smallest rotation taking A to B as
   // the unnormalised quaternion q = (|A||B| + A·B, A × B), and n = s·m + 2(q·m) q + 2 q_w (q × m) with

@@ -3,6 +3,9 @@
 // The CPU runtime's right-hand side and solve work on these.
 #pragma once
 #include <cstring>
+#if defined(__SSE__)
+#include <xmmintrin.h>
+#endif
 
 namespace tsk {
 
@@ -14,5 +17,56 @@ inline PackedRow load_row(const float* p) {
   return r;
 }
 inline void store_row(float* p, PackedRow r) { std::memcpy(p, &r, sizeof r); }
+
+// Lanes to four rows: rows[4j .. 4j + 4) = (x[j], y[j], z[j], 0).
+inline void lanes_to_rows(const float* x, const float* y, const float* z, float* rows) {
+#if defined(__SSE__)
+  __m128 r0 = _mm_loadu_ps(x), r1 = _mm_loadu_ps(y), r2 = _mm_loadu_ps(z), r3 = _mm_setzero_ps();
+  _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+  _mm_storeu_ps(rows, r0);
+  _mm_storeu_ps(rows + 4, r1);
+  _mm_storeu_ps(rows + 8, r2);
+  _mm_storeu_ps(rows + 12, r3);
+#else
+  for (int j = 0; j < 4; ++j) {
+    rows[4 * j] = x[j];
+    rows[4 * j + 1] = y[j];
+    rows[4 * j + 2] = z[j];
+    rows[4 * j + 3] = 0.f;
+  }
+#endif
+}
+
+// (a × b) of two rows, with the same products and differences as the component formula; the pad
+// comes out 0 for finite pads.
+inline PackedRow cross_rows(PackedRow a, PackedRow b) {
+#if defined(__clang__)
+  const PackedRow a1 = __builtin_shufflevector(a, a, 1, 2, 0, 3), b1 = __builtin_shufflevector(b, b, 1, 2, 0, 3);
+  const PackedRow c = a * b1 - a1 * b;  // (z, x, y) of the cross product
+  return __builtin_shufflevector(c, c, 1, 2, 0, 3);
+#else
+  typedef int Mask __attribute__((vector_size(16)));
+  const Mask yzx = {1, 2, 0, 3};
+  const PackedRow c = a * __builtin_shuffle(b, yzx) - __builtin_shuffle(a, yzx) * b;  // (z, x, y) of the cross product
+  return __builtin_shuffle(c, yzx);
+#endif
+}
+
+// Four rows to lanes: x[j], y[j], z[j] = rows[j]'s components (the pads are dropped).
+inline void rows_to_lanes(const PackedRow* rows, float* x, float* y, float* z) {
+#if defined(__SSE__)
+  __m128 r0 = rows[0], r1 = rows[1], r2 = rows[2], r3 = rows[3];
+  _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
+  _mm_storeu_ps(x, r0);
+  _mm_storeu_ps(y, r1);
+  _mm_storeu_ps(z, r2);
+#else
+  for (int j = 0; j < 4; ++j) {
+    x[j] = rows[j][0];
+    y[j] = rows[j][1];
+    z[j] = rows[j][2];
+  }
+#endif
+}
 
 }  // namespace tsk

@@ -22,14 +22,15 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
   return s;
 }
 
-void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, Vec3* y) {
+void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows) {
   const size_t count = s.influence_offset.size() - 1;
   for (size_t i = 0; i < count; ++i) {
     Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
     for (uint32_t k = s.influence_offset[i]; k < s.influence_offset[i + 1]; ++k)
       M += s.influence_weight[k] * joint[s.influence_joint[k]].topRows<3>();
     const Vec3 p = M.leftCols<3>() * s.bind[i] + M.col(3);
-    if (y) y[i] = p;
+    if (rows)
+      for (int c = 0; c < 4; ++c) rows[4 * i + c] = c < 3 ? static_cast<float>(p[c]) : 0.f;
     for (uint32_t e = s.copy_offset[i]; e < s.copy_offset[i + 1]; ++e) {
       const size_t v = s.copy_vertex[e];
       for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);

@@ -28,7 +28,8 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
                             const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals);
 
 // joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
-// (normals may be null). y: the source vertices' positions in double (may be null). Allocation-free.
-void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, Vec3* y);
+// (normals may be null). rows: the source vertices' positions as packed rows (x, y, z, 0), 4 floats
+// each, the layout the evaluator's later steps read (may be null). Allocation-free.
+void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows);
 
 }  // namespace tsk

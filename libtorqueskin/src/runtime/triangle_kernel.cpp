@@ -2,9 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#if defined(__SSE__)
-#include <xmmintrin.h>
-#endif
 
 #include "fit/deformation_gradient.h"
 #include "fit/polar.h"
@@ -43,7 +40,11 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
   vinv_.assign(blocks_ * 9 * L, 0.f);
   edge_.assign(blocks_ * 6 * L, 0.f);
   corner_.assign(blocks_ * 3 * L, 0);
-  rhs_row_.assign(blocks_ * 3 * L, -1);
+  // Anchor corners and padding lanes add into one scratch row after the real ones: a branch on
+  // "is this corner free" would mispredict on every irregular border.
+  rhs_rows_ = static_cast<size_t>(*std::max_element(rhs_row.begin(), rhs_row.end()) + 1) + 1;
+  const int32_t scratch = static_cast<int32_t>(rhs_rows_ - 1);
+  rhs_row_.assign(blocks_ * 3 * L, scratch);
   frame_.assign(blocks_ * L, 0);
   for (size_t b = 0; b < blocks_; ++b)
     for (int l = 0; l < L; ++l) {
@@ -58,7 +59,7 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
       const Triangle& t = m.triangles[m.active_triangles[k]];
       for (int c = 0; c < 3; ++c) {
         corner_[(b * 3 + c) * L + l] = t[c];
-        if (b * L + l < count_) rhs_row_[(b * 3 + c) * L + l] = rhs_row[t[c]];
+        if (b * L + l < count_ && rhs_row[t[c]] >= 0) rhs_row_[(b * 3 + c) * L + l] = rhs_row[t[c]];
         const Vec3 e = m.area[k] * (2.0 * rest[t[c]] - rest[t[(c + 1) % 3]] - rest[t[(c + 2) % 3]]);
         if (c < 2)  // corner 2's is minus the sum of the other two
           for (int i = 0; i < 3; ++i) edge_[(b * 6 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
@@ -79,7 +80,7 @@ void TriangleKernel::predict(size_t k, const double* zmin, const double* zmax, d
   }
 }
 
-void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames,
                                Vec3* contribution) const {  // contribution: this triangle's 3
   const size_t b = k / L, l = k % L;
   double ymin[9], ymax[9];
@@ -91,7 +92,11 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
   if (lbs_relative_) {
     Mat3 vinv;
     for (int i = 0; i < 9; ++i) vinv(i % 3, i / 3) = vinv_[(b * 9 + i) * L + l];
-    base = deformation_gradient(vinv, y[corner_[(b * 3) * L + l]], y[corner_[(b * 3 + 1) * L + l]], y[corner_[(b * 3 + 2) * L + l]]);
+    auto at = [&](int c) {
+      const float* p = y + 4 * static_cast<size_t>(corner_[(b * 3 + c) * L + l]);
+      return Vec3(p[0], p[1], p[2]);
+    };
+    base = deformation_gradient(vinv, at(0), at(1), at(2));
   } else {
     base = frames[frame_[b * L + l]];
   }
@@ -109,7 +114,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const Vec3* y, const Mat3* frames,
+void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const float* y, const Mat3* frames,
                          float* rhs, float* lbs_face_normal) const {
   const int RT = rank_min_ + rank_max_;
   const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
@@ -137,13 +142,16 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     alignas(32) float fn[3][L];  // the LBS face normals (cross of the edges), for the normals step
     if (lbs_relative_) {
       alignas(32) float e1[3][L], e2[3][L];
-      for (int l = 0; l < L; ++l) {
-        const Vec3& y0 = y[corner_[(b * 3) * L + l]];
-        const Vec3 d1 = y[corner_[(b * 3 + 1) * L + l]] - y0, d2 = y[corner_[(b * 3 + 2) * L + l]] - y0;
-        for (int i = 0; i < 3; ++i) {
-          e1[i][l] = static_cast<float>(d1[i]);
-          e2[i][l] = static_cast<float>(d2[i]);
+      const uint32_t* corner = &corner_[b * 3 * L];
+      for (int h = 0; h < L; h += 4) {  // the corners' rows, then four lanes at a time to lanes
+        PackedRow d1[4], d2[4];
+        for (int j = 0; j < 4; ++j) {
+          const PackedRow y0 = load_row(y + 4 * static_cast<size_t>(corner[h + j]));
+          d1[j] = load_row(y + 4 * static_cast<size_t>(corner[L + h + j])) - y0;
+          d2[j] = load_row(y + 4 * static_cast<size_t>(corner[2 * L + h + j])) - y0;
         }
+        rows_to_lanes(d1, &e1[0][h], &e1[1][h], &e1[2][h]);
+        rows_to_lanes(d2, &e2[0][h], &e2[1][h], &e2[2][h]);
       }
       const float* vi = &vinv_[b * 9 * L];
       for (int l = 0; l < L; ++l) {
@@ -216,31 +224,16 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
     if (lbs_relative_)
-      for (int i = 0; i < 3; ++i)
-        for (int l = 0; l < L; ++l) lbs_face_normal[(b * 3 + i) * L + l] = fn[i][l];
-    // The shares as packed rows per lane: a 4 × 4 transpose per corner and four lanes.
+      for (int h = 0; h < L; h += 4) lanes_to_rows(&fn[0][h], &fn[1][h], &fn[2][h], lbs_face_normal + 4 * (b * L + h));
+    // The shares as packed rows per lane.
     alignas(16) float share[3][L][4];
     for (int c = 0; c < 3; ++c)
-      for (int h = 0; h < L; h += 4) {
-#if defined(__SSE__)
-        __m128 r0 = _mm_load_ps(&out[3 * c][h]), r1 = _mm_load_ps(&out[3 * c + 1][h]), r2 = _mm_load_ps(&out[3 * c + 2][h]), r3 = _mm_setzero_ps();
-        _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-        _mm_store_ps(share[c][h], r0);
-        _mm_store_ps(share[c][h + 1], r1);
-        _mm_store_ps(share[c][h + 2], r2);
-        _mm_store_ps(share[c][h + 3], r3);
-#else
-        for (int l = h; l < h + 4; ++l) {
-          for (int i = 0; i < 3; ++i) share[c][l][i] = out[3 * c + i][l];
-          share[c][l][3] = 0.f;
-        }
-#endif
-      }
-    // Each free corner's share goes straight into its right-hand-side row (ascending k per row).
+      for (int h = 0; h < L; h += 4) lanes_to_rows(&out[3 * c][h], &out[3 * c + 1][h], &out[3 * c + 2][h], share[c][h]);
+    // Each corner's share goes straight into its right-hand-side row (ascending k per row; anchors
+    // and padding into the scratch row).
     for (int l = 0; l < L; ++l) {
       const size_t k = b * L + l;
-      if (k >= count_) break;
-      if (!ok[l]) {
+      if (!ok[l] && k < count_) {
         Vec3 ref[3];
         reference(k, zmin, zmax, fr_d, fs_d, y, frames, ref);
         for (int c = 0; c < 3; ++c) {
@@ -249,9 +242,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         }
       }
       for (int c = 0; c < 3; ++c) {
-        const int32_t row = rhs_row_[(b * 3 + c) * L + l];
-        if (row < 0) continue;
-        float* dst = rhs + 4 * static_cast<size_t>(row);
+        float* dst = rhs + 4 * static_cast<size_t>(rhs_row_[(b * 3 + c) * L + l]);
         store_row(dst, load_row(dst) + load_row(share[c][l]));
       }
     }

@@ -7,9 +7,8 @@
 //                                                 corner 2's is −(corner 0's + corner 1's): Σ edges = 0)
 // exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
 // run time spends almost all of its triangles; a lane outside that range is recomputed in double
-// with the reference quat_exp / slerp_shortest. float32 is what the stored predictors and the GPU
-// runtime carry; edges are differenced in double before rounding, so no precision is lost to
-// cancellation between nearby positions.
+// with the reference quat_exp / slerp_shortest. float32 is what the stored predictors, the positions
+// and the GPU runtime carry.
 #pragma once
 #include <torqueskin/model.h>
 
@@ -29,26 +28,28 @@ class TriangleKernel {
                  const std::vector<int32_t>& rhs_row);
 
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
-  // welded vertices (LBS). frames: the paper formulation's per-frame-node rotations (unused by the
-  // default). rhs: packed rows (x, y, z, 0), one per free vertex as rhs_row numbers them; each
-  // triangle adds its free corners' shares (in ascending triangle order per row). lbs_face_normal:
-  // lbs_face_floats() floats, (y1 − y0) × (y2 − y0) on the LBS positions per active triangle k at
-  // [((k / kLanes)·3 + i)·kLanes + k % kLanes], a by-product of the default formulation's base
-  // gradient (untouched by the paper formulation). Allocation-free.
-  void run(const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+  // welded vertices (LBS) as packed rows (x, y, z, 0). frames: the paper formulation's per-frame-node rotations (unused by the
+  // default). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
+  // to which each triangle adds its free corners' shares (in ascending triangle order per row), and a
+  // last scratch row that takes the anchor corners' shares (garbage: never read it). lbs_face_normal:
+  // lbs_face_floats() floats, (y1 − y0) × (y2 − y0) on the LBS positions as a packed row per active
+  // triangle (then padding), a by-product of the default formulation's base gradient (untouched by
+  // the paper formulation). Allocation-free.
+  void run(const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames,
            float* rhs, float* lbs_face_normal) const;
 
-  size_t lbs_face_floats() const { return blocks_ * 3 * kLanes; }
+  size_t lbs_face_floats() const { return blocks_ * kLanes * 4; }
+  size_t rhs_rows() const { return rhs_rows_; }
 
   // The same step for triangle k in double with the reference functions (its 3 contributions): the
   // fallback, and what the tests hold run() to.
-  void reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const Vec3* y, const Mat3* frames,
+  void reference(size_t k, const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames,
                  Vec3* contribution) const;
 
  private:
   void predict(size_t k, const double* zmin, const double* zmax, double* ymin, double* ymax) const;
 
-  size_t count_ = 0, blocks_ = 0;
+  size_t count_ = 0, blocks_ = 0, rhs_rows_ = 0;
   int rank_min_ = 0, rank_max_ = 0;
   bool lbs_relative_ = true;
   // Per block of kLanes triangles, lane-minor: [block][...][lane]. The last block's unused lanes
@@ -57,7 +58,7 @@ class TriangleKernel {
   std::vector<float> vinv_;   // [block][9 (column-major)][lane]
   std::vector<float> edge_;   // [block][corners 0, 1 × 3][lane] (corner 2's is minus their sum)
   std::vector<uint32_t> corner_;  // [block][3][lane] welded vertex indices
-  std::vector<int32_t> rhs_row_;  // [block][3][lane] the corner's right-hand-side row, −1: anchor or padding
+  std::vector<int32_t> rhs_row_;  // [block][3][lane] the corner's right-hand-side row (the scratch row: anchor or padding)
   std::vector<uint16_t> frame_;   // [block][lane]
 };
 
