@@ -71,5 +71,15 @@ for k in ("tsk_ms_per_frame", "lbs_ms_per_frame", "ratio"):
 assert abs(j["ratio"] - j["tsk_ms_per_frame"] / j["lbs_ms_per_frame"]) < 1e-9 * j["ratio"], j
 assert 0 < j["free_vertices"] < j["vertices"] and 0 < j["active_triangles"] <= j["triangles"], j
 PY
+# --free-rings 0 (no dilation around the high-error vertices) frees fewer vertices than the default 1,
+# and --repetitions reaches the report.
+"$tsk" -q fit "$m" -o "$work/rings0.glb" --free-rings 0 || fail "fit --free-rings 0"
+"$tsk" bench "$work/rings0.glb" --frames 2 --repetitions 3 --format json > "$work/bench0.json" || fail "bench rings0"
+python3 - "$work/bench.json" "$work/bench0.json" <<'PY' || fail "--free-rings 0 should free fewer vertices"
+import json, sys
+one, zero = (json.load(open(p)) for p in sys.argv[1:])
+assert 0 < zero["free_vertices"] < one["free_vertices"], (zero["free_vertices"], one["free_vertices"])
+assert zero["repetitions"] == 3, zero
+PY
 expect_error 2 "does not exist" -- "$tsk" bench "$work/missing.glb"
 echo "fit_pose_cli: all checks passed"

@@ -65,6 +65,7 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     opt.fr_degree = args.fit.fr_degree == "auto" ? 2 : std::stoi(args.fit.fr_degree);
     opt.fs_degree = args.fit.fs_degree == "auto" ? 2 : std::stoi(args.fit.fs_degree);
     opt.anchor_threshold = args.fit.anchor_threshold;
+    opt.free_rings = args.fit.free_rings;
     opt.ridge = args.fit.ridge;
     opt.threads = args.fit.threads;
 

@@ -45,6 +45,7 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     opt.fr_degree = auto_fr ? 2 : std::stoi(args.fr_degree);
     opt.fs_degree = auto_fs ? 2 : std::stoi(args.fs_degree);
     opt.anchor_threshold = args.anchor_threshold;
+    opt.free_rings = args.free_rings;
     opt.ridge = args.ridge;
     opt.threads = args.threads;
     const bool show_progress = !global.quiet && stderr_is_terminal();

@@ -19,6 +19,7 @@ struct FitArgs {
   std::string fs_degree = "2";
   std::string formulation = "lbs-relative";  // or "paper"
   double anchor_threshold = 0.01;
+  int free_rings = 1;
   double ridge = 1e-2;
   int threads = 0;  // 0 = all cores
   bool draco = false;  // compress the skinned mesh with KHR_draco_mesh_compression (sequential, lossless)

@@ -32,6 +32,9 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--anchor-threshold", fit.anchor_threshold,
                       "Vertices whose LBS error is below this fraction of the largest are anchored to LBS")
       ->check(CLI::Range(0.0, 1.0));
+  fit_cmd->add_option("--free-rings", fit.free_rings,
+                      "Rings of neighbours freed around the high-error vertices (0 is faster per frame, 1 is more accurate)")
+      ->check(CLI::Range(0, 8));
   fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(CLI::Range(0.0, 1e3));
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
   fit_cmd->add_flag("--draco", fit.draco,
@@ -54,6 +57,7 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--formulation", eval.fit.formulation, "As for fit: lbs-relative or paper")->check(CLI::IsMember({"lbs-relative", "paper"}));
   eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(CLI::Range(0.0, 1.0));
+  eval_cmd->add_option("--free-rings", eval.fit.free_rings, "As for fit")->check(CLI::Range(0, 8));
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
   eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
   eval_cmd->callback([&] { rc = run_eval(global, eval); });

@@ -130,11 +130,16 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         for (int i = 0; i < 9 * L; ++i) out[i] = 0.f;
         continue;
       }
-      const float z0 = static_cast<float>(z[first]);
-      for (int i = 0; i < 9 * L; ++i) out[i] = C[first * 9 * L + i] * z0;  // the first term assigns
+      // The rotation rows (0-2) take z; the scale/shear rows (3-8) take z times the set's blend weight
+      // (1 - f_s or f_s), so S comes out as the sum of the two sets' rows.
+      const float w = set ? fs : 1.f - fs;
+      const float z0 = static_cast<float>(z[first]), z0w = z0 * w;
+      for (int i = 0; i < 3 * L; ++i) out[i] = C[first * 9 * L + i] * z0;  // the first term assigns
+      for (int i = 3 * L; i < 9 * L; ++i) out[i] = C[first * 9 * L + i] * z0w;
       for (int e = first + 1; e < end; ++e) {
-        const float ze = static_cast<float>(z[e]);
-        for (int i = 0; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * ze;
+        const float ze = static_cast<float>(z[e]), zew = ze * w;
+        for (int i = 0; i < 3 * L; ++i) out[i] += C[e * 9 * L + i] * ze;
+        for (int i = 3 * L; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * zew;
       }
     }
     // The base gradient, per lane.
@@ -209,7 +214,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
                              {k2 * (qx * qz - qy * qw), k2 * (qy * qz + qx * qw), 1.f - k2 * (qx * qx + qy * qy)}};
       ok[l] = (a2 <= 1.f) & (b2 <= 1.f) & (r2 <= 0.04f) & (up2 <= 0.64f) & (tp2 <= 0.64f);
       float sv[6];
-      for (int i = 0; i < 6; ++i) sv[i] = (1.f - fs) * p[3 + i][l] + fs * p[12 + i][l];
+      for (int i = 0; i < 6; ++i) sv[i] = p[3 + i][l] + p[12 + i][l];
       const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
       // D·e = base·(R·(S·e)) for corners 0 and 1: three mat-vecs each instead of two 3×3 products.
       // The corners' edges sum to zero (Σ_c 2x̂_c − x̂_o1 − x̂_o2 = 0), so corner 2's share is minus
