@@ -91,22 +91,27 @@ void NormalCorrection::run(const float* y, const float* y_lbs, const float* lbs_
     const PackedRow p0 = load_row(p + 4 * static_cast<size_t>(corner[0]));
     return cross_rows(load_row(p + 4 * static_cast<size_t>(corner[1])) - p0, load_row(p + 4 * static_cast<size_t>(corner[2])) - p0);
   };
-  const size_t na = model_.active_triangles.size();
-  for (size_t k = 0; k < face_count_; ++k) store_row(&final_face_[4 * k], face(y, &face_corner_[3 * k]));
+  const size_t na = model_.active_triangles.size(), nf = face_count_;
+  const uint32_t* corner = face_corner_.data();  // locals: the stores below could alias the members
+  float* final_face = final_face_.data();
+  for (size_t k = 0; k < nf; ++k) store_row(final_face + 4 * k, face(y, corner + 3 * k));
   if (lbs_face)
     std::copy(lbs_face, lbs_face + 4 * na, lbs_face_.begin());
   else
     for (size_t k = 0; k < na; ++k) store_row(&lbs_face_[4 * k], face(y_lbs, &face_corner_[3 * k]));
   std::copy(final_face_.begin() + 4 * na, final_face_.end(), lbs_face_.begin() + 4 * na);
   // Each near vertex's sums B (final) and A (LBS) over its ring, gathered in registers.
+  const uint32_t *ring_offset = ring_offset_.data(), *ring_face = ring_face_.data(), *ring_slot = ring_slot_.data();
+  const float* lbs = lbs_face_.data();
+  float* sums = sums_.data();
   for (size_t i = 0; i < nn; ++i) {
     PackedRow b = {0.f, 0.f, 0.f, 0.f}, a = b;
-    for (uint32_t e = ring_offset_[i]; e < ring_offset_[i + 1]; ++e) {
-      const size_t f = 4 * static_cast<size_t>(ring_face_[e]);
-      b += load_row(&final_face_[f]);
-      a += load_row(&lbs_face_[f]);
+    for (uint32_t e = ring_offset[i]; e < ring_offset[i + 1]; ++e) {
+      const size_t f = 4 * static_cast<size_t>(ring_face[e]);
+      b += load_row(final_face + f);
+      a += load_row(lbs + f);
     }
-    float* sum = &sums_[8 * static_cast<size_t>(ring_slot_[i])];
+    float* sum = sums + 8 * static_cast<size_t>(ring_slot[i]);
     store_row(sum, b);
     store_row(sum + 4, a);
   }
@@ -116,15 +121,27 @@ void NormalCorrection::run(const float* y, const float* y_lbs, const float* lbs_
   // norm). Where the spec keeps m_v (a zero sum, or A and B opposite) q becomes the identity, so the
   // lane loop has no branch.
   for (size_t b = 0; b < copies_; b += L) {
+    // Each lane's m, B and A as rows, four lanes at a time to lanes in registers, then stored whole.
     alignas(32) float m[3][L], A[3][L], B[3][L], out[3][L];
-    for (int l = 0; l < L; ++l) {
-      const float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + l]);
-      const float* S = &sums_[8 * static_cast<size_t>(copy_near_[b + l])];
-      for (int c = 0; c < 3; ++c) {
-        m[c][l] = n[c];
-        B[c][l] = S[c];
-        A[c][l] = S[4 + c];
+    static_assert(L == 8, "two rows of four lanes make one vector of L lanes");
+    PackedRow mv[3][2], av[3][2], bv[3][2];
+    for (int h = 0; h < 2; ++h) {
+      PackedRow mr[4], ar[4], br[4];
+      for (int j = 0; j < 4; ++j) {
+        const float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + 4 * h + j]);
+        const float* S = &sums_[8 * static_cast<size_t>(copy_near_[b + 4 * h + j])];
+        mr[j] = PackedRow{n[0], n[1], n[2], 0.f};
+        br[j] = load_row(S);
+        ar[j] = load_row(S + 4);
       }
+      rows_to_lanes(mr, mv[0][h], mv[1][h], mv[2][h]);
+      rows_to_lanes(br, bv[0][h], bv[1][h], bv[2][h]);
+      rows_to_lanes(ar, av[0][h], av[1][h], av[2][h]);
+    }
+    for (int c = 0; c < 3; ++c) {
+      store_eight(m[c], mv[c][0], mv[c][1]);
+      store_eight(B[c], bv[c][0], bv[c][1]);
+      store_eight(A[c], av[c][0], av[c][1]);
     }
     for (int l = 0; l < L; ++l) {
       const float bx = B[0][l], by = B[1][l], bz = B[2][l], ax = A[0][l], ay = A[1][l], az = A[2][l];

@@ -52,20 +52,34 @@ inline PackedRow cross_rows(PackedRow a, PackedRow b) {
 #endif
 }
 
-// Four rows to lanes: x[j], y[j], z[j] = rows[j]'s components (the pads are dropped).
-inline void rows_to_lanes(const PackedRow* rows, float* x, float* y, float* z) {
+// Four rows to lanes in registers: x[j], y[j], z[j] = rows[j]'s components (the pads are dropped).
+inline void rows_to_lanes(const PackedRow* rows, PackedRow& x, PackedRow& y, PackedRow& z) {
 #if defined(__SSE__)
   __m128 r0 = rows[0], r1 = rows[1], r2 = rows[2], r3 = rows[3];
   _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
-  _mm_storeu_ps(x, r0);
-  _mm_storeu_ps(y, r1);
-  _mm_storeu_ps(z, r2);
+  x = r0;
+  y = r1;
+  z = r2;
 #else
   for (int j = 0; j < 4; ++j) {
     x[j] = rows[j][0];
     y[j] = rows[j][1];
     z[j] = rows[j][2];
   }
+#endif
+}
+
+// Two rows stored as eight consecutive floats with one 8-wide store where the target has one. Lanes
+// built in registers and then read back by an 8-wide load must be written this way: a load spanning
+// two narrower stores is not forwarded from them and waits until both reach the cache.
+inline void store_eight(float* p, PackedRow lo, PackedRow hi) {
+#if defined(__clang__) || __GNUC__ >= 12
+  typedef float Eight __attribute__((vector_size(32)));
+  const Eight v = __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+  std::memcpy(p, &v, sizeof v);
+#else
+  std::memcpy(p, &lo, sizeof lo);
+  std::memcpy(p + 4, &hi, sizeof hi);
 #endif
 }
 

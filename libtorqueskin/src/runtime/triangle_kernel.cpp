@@ -148,15 +148,23 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     if (lbs_relative_) {
       alignas(32) float e1[3][L], e2[3][L];
       const uint32_t* corner = &corner_[b * 3 * L];
-      for (int h = 0; h < L; h += 4) {  // the corners' rows, then four lanes at a time to lanes
+      // The corners' rows, four lanes at a time to lanes in registers, stored as whole vectors of
+      // L lanes (the lane loop below loads them whole; see store_eight).
+      static_assert(L == 8, "two rows of four lanes make one vector of L lanes");
+      PackedRow v1[3][2], v2[3][2];
+      for (int h = 0; h < 2; ++h) {
         PackedRow d1[4], d2[4];
         for (int j = 0; j < 4; ++j) {
-          const PackedRow y0 = load_row(y + 4 * static_cast<size_t>(corner[h + j]));
-          d1[j] = load_row(y + 4 * static_cast<size_t>(corner[L + h + j])) - y0;
-          d2[j] = load_row(y + 4 * static_cast<size_t>(corner[2 * L + h + j])) - y0;
+          const PackedRow y0 = load_row(y + 4 * static_cast<size_t>(corner[4 * h + j]));
+          d1[j] = load_row(y + 4 * static_cast<size_t>(corner[L + 4 * h + j])) - y0;
+          d2[j] = load_row(y + 4 * static_cast<size_t>(corner[2 * L + 4 * h + j])) - y0;
         }
-        rows_to_lanes(d1, &e1[0][h], &e1[1][h], &e1[2][h]);
-        rows_to_lanes(d2, &e2[0][h], &e2[1][h], &e2[2][h]);
+        rows_to_lanes(d1, v1[0][h], v1[1][h], v1[2][h]);
+        rows_to_lanes(d2, v2[0][h], v2[1][h], v2[2][h]);
+      }
+      for (int i = 0; i < 3; ++i) {
+        store_eight(e1[i], v1[i][0], v1[i][1]);
+        store_eight(e2[i], v2[i][0], v2[i][1]);
       }
       const float* vi = &vinv_[b * 9 * L];
       for (int l = 0; l < L; ++l) {
