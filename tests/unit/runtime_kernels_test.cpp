@@ -121,7 +121,7 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     for (size_t v = 0; v < row.size(); ++v) row[v] = static_cast<int32_t>(v);
     const tsk::TriangleKernel kernel(m, bmin, bmax, rest, row);
     ASSERT_EQ(kernel.rhs_rows(), m.welded_count() + 1);
-    std::vector<float> fast(4 * kernel.rhs_rows()), faces(kernel.lbs_face_floats());
+    std::vector<float> fast(4 * kernel.rhs_rows()), faces(4 * kernel.lbs_face_rows());
     std::vector<tsk::Vec3> slow(m.welded_count());
     tsk::Vec3 ref[3];
     std::vector<double> x(m.feature_count()), zmin(bmin.rank), zmax(bmax.rank);
@@ -137,7 +137,7 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
       for (double fr : {0.0, 0.4, 1.0, 1.8}) {
         std::fill(fast.begin(), fast.end(), 0.f);
         std::fill(slow.begin(), slow.end(), tsk::Vec3::Zero());
-        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, rows.data(), frames.data(), fast.data(), faces.data());
+        kernel.run(zmin.data(), zmax.data(), fr, 1.0 - fr, rows.data(), frames.data(), fast.data(), faces.data(), 4);
         double worst = 0.0, size = 0.0, face_worst = 0.0;
         for (size_t k = 0; k < na; ++k) {
           const tsk::Triangle& t = m.triangles[m.active_triangles[k]];

@@ -42,7 +42,6 @@ struct Evaluator::Impl {
   std::vector<float> y, y_lbs;
   std::vector<Vec3> y_out;  // welded_positions(), converted when asked
   bool y_out_stale = true;
-  std::vector<float> lbs_face;  // the kernel's LBS face normals (packed rows per active triangle)
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
   std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution (+ scratch)
@@ -70,7 +69,6 @@ struct Evaluator::Impl {
     std::vector<int32_t> rhs_row(nw, -1);  // a free vertex's row: its position in the factor order
     for (uint32_t i = 0; i < m.factor_n; ++i) rhs_row[m.free_vertices[m.factor_perm[i]]] = static_cast<int32_t>(i);
     kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest, rhs_row);
-    lbs_face.resize(kernel->lbs_face_floats());
     zmin.resize(basis_min.rank);
     zmax.resize(basis_max.rank);
     build_rhs_gather();
@@ -96,7 +94,7 @@ struct Evaluator::Impl {
     rest_normal = rest_normals(m, rig);
     group_by_key(m.weld_map, nw, copy_offset, copy_vertex);
 
-    normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex);
+    normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex, kernel->lbs_face_rows());
     // The skinning streams: welded vertices (their representatives' influences) with their seam
     // copies, and plain LBS of every glTF vertex onto itself.
     welded_stream = make_skin_stream(rig, m.representative, copy_offset, copy_vertex, rest_normal);
@@ -188,7 +186,8 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
         acc += s.anchor_weight[e] * load_row(&s.y[4 * static_cast<size_t>(s.anchor_vertex[e])]);
       store_row(&s.packed[4 * i], acc);
     }
-    s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.lbs_face.data());
+    s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(),
+                  s.normal_correction->lbs_face_slots(), NormalCorrection::kFaceStride);
     s.solver->solve(s.packed.data());
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const uint32_t w = m.free_vertices[s.factor.perm[i]];
@@ -198,7 +197,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     }
   }
   if (normals)
-    s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative ? s.lbs_face.data() : nullptr, normals);
+    s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
 }
 
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {

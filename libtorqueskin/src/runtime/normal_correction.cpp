@@ -15,8 +15,9 @@ constexpr int L = NormalCorrection::kLanes;
 size_t whole_lanes(size_t n) { return (n + L - 1) / L * L; }
 }  // namespace
 
-NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint32_t>& copy_offset, const std::vector<uint32_t>& copy_vertex)
-    : model_(m) {
+NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint32_t>& copy_offset, const std::vector<uint32_t>& copy_vertex,
+                                   size_t active_slots)
+    : model_(m), active_slots_(std::max(active_slots, m.active_triangles.size())) {
   const size_t nw = m.welded_count();
   std::vector<uint8_t> is_near(nw, 0);
   std::vector<int32_t> active_index(m.triangles.size(), -1);
@@ -34,19 +35,19 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
     const Triangle& tri = m.triangles[t];
     if ((is_near[tri[0]] | is_near[tri[1]] | is_near[tri[2]]) && active_index[t] < 0) border_triangle_.push_back(t);
   }
-  // Faces: the active triangles, then the border ones.
-  face_count_ = m.active_triangles.size() + border_triangle_.size();
-  std::vector<uint32_t> faces(m.active_triangles.begin(), m.active_triangles.end());
-  faces.insert(faces.end(), border_triangle_.begin(), border_triangle_.end());
-  for (uint32_t t : faces)
-    for (uint32_t c : m.triangles[t]) face_corner_.push_back(c);
+  // Face slots: the active triangles at k, then the border ones after active_slots_.
+  std::vector<std::pair<uint32_t, uint32_t>> faces;  // (triangle, slot)
+  for (size_t k = 0; k < m.active_triangles.size(); ++k) faces.emplace_back(m.active_triangles[k], static_cast<uint32_t>(k));
+  for (size_t i = 0; i < border_triangle_.size(); ++i) faces.emplace_back(border_triangle_[i], static_cast<uint32_t>(active_slots_ + i));
+  for (const auto& f : faces)
+    for (uint32_t c : m.triangles[f.first]) face_corner_.push_back(c);
   // Each near vertex's ring: the faces with it as a corner, ascending (the spec's sum, in face order).
   std::vector<uint32_t> ring_slot, ring_face;
-  for (uint32_t f = 0; f < face_count_; ++f)
-    for (uint32_t c : m.triangles[faces[f]])
+  for (const auto& f : faces)
+    for (uint32_t c : m.triangles[f.first])
       if (is_near[c]) {
         ring_slot.push_back(near_slot_[c]);
-        ring_face.push_back(f);
+        ring_face.push_back(f.second);
       }
   std::vector<uint32_t> offset, order;
   group_by_key(ring_slot, near_vertex_.size(), offset, order);
@@ -71,8 +72,7 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
   // Padding lanes repeat the first copy: computed, never written back.
   copy_vertex_.resize(whole_lanes(copies_), copies_ ? copy_vertex_[0] : 0);
   copy_near_.resize(whole_lanes(copies_), 0);
-  final_face_.assign(4 * face_count_, 0.f);
-  lbs_face_.assign(4 * face_count_, 0.f);
+  faces_.assign(kFaceStride * (active_slots_ + border_triangle_.size()), 0.f);
   sums_.assign(8 * near_vertex_.size(), 0.f);
 }
 
@@ -81,35 +81,37 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void NormalCorrection::run(const float* y, const float* y_lbs, const float* lbs_face, float* normals) {
+void NormalCorrection::run(const float* y, const float* y_lbs, bool lbs_faces_given, float* normals) {
   const size_t nn = near_vertex_.size();
   if (!nn) return;
-  // 1. Face normals (y1 − y0) × (y2 − y0), final and LBS, as packed rows: the active triangles (the
-  // kernel's LBS faces, or from y_lbs), then the border triangles without a free corner (the same
-  // face both ways).
+  // 1. Face normals (y1 − y0) × (y2 − y0), final and LBS, into the face slots: the active triangles
+  // (the kernel's LBS faces, already in their slots, or from y_lbs), then the border triangles
+  // without a free corner (the same face both ways).
   auto face = [](const float* p, const uint32_t* corner) {
     const PackedRow p0 = load_row(p + 4 * static_cast<size_t>(corner[0]));
     return cross_rows(load_row(p + 4 * static_cast<size_t>(corner[1])) - p0, load_row(p + 4 * static_cast<size_t>(corner[2])) - p0);
   };
-  const size_t na = model_.active_triangles.size(), nf = face_count_;
+  const size_t na = model_.active_triangles.size(), nb = border_triangle_.size();
   const uint32_t* corner = face_corner_.data();  // locals: the stores below could alias the members
-  float* final_face = final_face_.data();
-  for (size_t k = 0; k < nf; ++k) store_row(final_face + 4 * k, face(y, corner + 3 * k));
-  if (lbs_face)
-    std::copy(lbs_face, lbs_face + 4 * na, lbs_face_.begin());
-  else
-    for (size_t k = 0; k < na; ++k) store_row(&lbs_face_[4 * k], face(y_lbs, &face_corner_[3 * k]));
-  std::copy(final_face_.begin() + 4 * na, final_face_.end(), lbs_face_.begin() + 4 * na);
+  float* faces = faces_.data();
+  for (size_t k = 0; k < na; ++k) store_row(faces + kFaceStride * k, face(y, corner + 3 * k));
+  if (!lbs_faces_given)
+    for (size_t k = 0; k < na; ++k) store_row(faces + kFaceStride * k + 4, face(y_lbs, corner + 3 * k));
+  float* border = faces + kFaceStride * active_slots_;
+  for (size_t i = 0; i < nb; ++i) {
+    const PackedRow f = face(y, corner + 3 * (na + i));
+    store_row(border + kFaceStride * i, f);
+    store_row(border + kFaceStride * i + 4, f);
+  }
   // Each near vertex's sums B (final) and A (LBS) over its ring, gathered in registers.
   const uint32_t *ring_offset = ring_offset_.data(), *ring_face = ring_face_.data(), *ring_slot = ring_slot_.data();
-  const float* lbs = lbs_face_.data();
   float* sums = sums_.data();
   for (size_t i = 0; i < nn; ++i) {
     PackedRow b = {0.f, 0.f, 0.f, 0.f}, a = b;
     for (uint32_t e = ring_offset[i]; e < ring_offset[i + 1]; ++e) {
-      const size_t f = 4 * static_cast<size_t>(ring_face[e]);
-      b += load_row(final_face + f);
-      a += load_row(lbs + f);
+      const float* f = faces + kFaceStride * static_cast<size_t>(ring_face[e]);
+      b += load_row(f);
+      a += load_row(f + 4);
     }
     float* sum = sums + 8 * static_cast<size_t>(ring_slot[i]);
     store_row(sum, b);

@@ -2,6 +2,7 @@
 // on every target (SSE on x86-64, NEON on ARM), where the compiler would not find that on its own.
 // The CPU runtime's right-hand side and solve work on these.
 #pragma once
+#include <cstddef>
 #include <cstring>
 #if defined(__SSE__)
 #include <xmmintrin.h>
@@ -18,21 +19,21 @@ inline PackedRow load_row(const float* p) {
 }
 inline void store_row(float* p, PackedRow r) { std::memcpy(p, &r, sizeof r); }
 
-// Lanes to four rows: rows[4j .. 4j + 4) = (x[j], y[j], z[j], 0).
-inline void lanes_to_rows(const float* x, const float* y, const float* z, float* rows) {
+// Lanes to four rows: rows[stride·j .. stride·j + 4) = (x[j], y[j], z[j], 0).
+inline void lanes_to_rows(const float* x, const float* y, const float* z, float* rows, size_t stride = 4) {
 #if defined(__SSE__)
   __m128 r0 = _mm_loadu_ps(x), r1 = _mm_loadu_ps(y), r2 = _mm_loadu_ps(z), r3 = _mm_setzero_ps();
   _MM_TRANSPOSE4_PS(r0, r1, r2, r3);
   _mm_storeu_ps(rows, r0);
-  _mm_storeu_ps(rows + 4, r1);
-  _mm_storeu_ps(rows + 8, r2);
-  _mm_storeu_ps(rows + 12, r3);
+  _mm_storeu_ps(rows + stride, r1);
+  _mm_storeu_ps(rows + 2 * stride, r2);
+  _mm_storeu_ps(rows + 3 * stride, r3);
 #else
   for (int j = 0; j < 4; ++j) {
-    rows[4 * j] = x[j];
-    rows[4 * j + 1] = y[j];
-    rows[4 * j + 2] = z[j];
-    rows[4 * j + 3] = 0.f;
+    rows[stride * j] = x[j];
+    rows[stride * j + 1] = y[j];
+    rows[stride * j + 2] = z[j];
+    rows[stride * j + 3] = 0.f;
   }
 #endif
 }

@@ -115,7 +115,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
 __attribute__((target_clones("avx2", "default")))
 #endif
 void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, double fs_d, const float* y, const Mat3* frames,
-                         float* rhs, float* lbs_face_normal) const {
+                         float* rhs, float* lbs_face_normal, size_t lbs_face_stride) const {
   const int RT = rank_min_ + rank_max_;
   const float fr = static_cast<float>(fr_d), fs = static_cast<float>(fs_d);
   for (size_t b = 0; b < blocks_; ++b) {
@@ -237,7 +237,8 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
     if (lbs_relative_)
-      for (int h = 0; h < L; h += 4) lanes_to_rows(&fn[0][h], &fn[1][h], &fn[2][h], lbs_face_normal + 4 * (b * L + h));
+      for (int h = 0; h < L; h += 4)
+        lanes_to_rows(&fn[0][h], &fn[1][h], &fn[2][h], lbs_face_normal + lbs_face_stride * (b * L + h), lbs_face_stride);
     // The shares as packed rows per lane.
     alignas(16) float share[3][L][4];
     for (int c = 0; c < 3; ++c)

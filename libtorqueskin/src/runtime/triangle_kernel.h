@@ -32,13 +32,14 @@ class TriangleKernel {
   // default). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
   // to which each triangle adds its free corners' shares (in ascending triangle order per row), and a
   // last scratch row that takes the anchor corners' shares (garbage: never read it). lbs_face_normal:
-  // lbs_face_floats() floats, (y1 − y0) × (y2 − y0) on the LBS positions as a packed row per active
-  // triangle (then padding), a by-product of the default formulation's base gradient (untouched by
-  // the paper formulation). Allocation-free.
+  // (y1 − y0) × (y2 − y0) on the LBS positions as a packed row per active triangle k at
+  // lbs_face_normal + lbs_face_stride · k, for k < lbs_face_rows() (the count, padded to whole
+  // blocks), a by-product of the default formulation's base gradient (untouched by the paper
+  // formulation). Allocation-free.
   void run(const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames,
-           float* rhs, float* lbs_face_normal) const;
+           float* rhs, float* lbs_face_normal, size_t lbs_face_stride) const;
 
-  size_t lbs_face_floats() const { return blocks_ * kLanes * 4; }
+  size_t lbs_face_rows() const { return blocks_ * kLanes; }
   size_t rhs_rows() const { return rhs_rows_; }
 
   // The same step for triangle k in double with the reference functions (its 3 contributions): the
