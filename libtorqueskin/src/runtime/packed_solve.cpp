@@ -33,37 +33,35 @@ PackedSolver::PackedSolver(const CholeskyFactor<float>& f) : n_(f.n) {
       rows[f.row_index[p]].push_back({j, f.values[p]});
     }
   }
-  // Rows visited level by level (fit/poisson.h solve_levels): rows of one level do not depend on
-  // each other, so the processor overlaps consecutive rows instead of waiting on each one's result;
-  // every row still computes the same sum.
-  const SolveLevels levels = solve_levels(n_, f.col_ptr, f.row_index);
-  auto schedule = [](const std::vector<std::vector<Entry>>& deps, const std::vector<uint32_t>& order, std::vector<uint32_t>& ptr,
-                     std::vector<Entry>& entries) {
-    ptr.assign(1, 0);
-    for (uint32_t i : order) {
-      entries.insert(entries.end(), deps[i].begin(), deps[i].end());
-      ptr.push_back(static_cast<uint32_t>(entries.size()));
-    }
-  };
-  forward_row_ = levels.forward_rows;
-  backward_row_ = levels.backward_rows;
-  schedule(rows, forward_row_, forward_ptr_, forward_);
-  schedule(columns, backward_row_, backward_ptr_, backward_);
+  // Entries laid out in the order the passes visit them. The natural orders (forward ascending,
+  // backward descending) measured faster here than visiting the rows level by level
+  // (fit/poisson.h solve_levels, which the GPU runtime needs for its parallel dispatches): the rows'
+  // sums already overlap in the processor, and x is then read close to where it was written.
+  forward_ptr_.assign(1, 0);
+  for (uint32_t i = 0; i < n_; ++i) {
+    forward_.insert(forward_.end(), rows[i].begin(), rows[i].end());
+    forward_ptr_.push_back(static_cast<uint32_t>(forward_.size()));
+  }
+  backward_ptr_.assign(1, 0);
+  for (uint32_t j = n_; j-- > 0;) {
+    backward_.insert(backward_.end(), columns[j].begin(), columns[j].end());
+    backward_ptr_.push_back(static_cast<uint32_t>(backward_.size()));
+  }
 }
 
 void PackedSolver::solve(float* x) const {
   // Forward, L z = b, by rows: a gather over solved rows, accumulated in registers (a scatter by
   // columns would make every update wait on the previous store to the same row). Backward, Lᵀ w = z:
-  // row j of Lᵀ is column j of L, a gather too. Both in level order.
-  auto pass = [x, this](const std::vector<uint32_t>& order, const std::vector<uint32_t>& ptr, const std::vector<Entry>& entries) {
-    for (uint32_t r = 0; r < n_; ++r) {
-      const size_t i = order[r];
-      const PackedRow sum = gather(x, entries.data() + ptr[r], entries.data() + ptr[r + 1]);
-      store_row(x + 4 * i, (load_row(x + 4 * i) - sum) * inv_diagonal_[i]);
-    }
-  };
-  pass(forward_row_, forward_ptr_, forward_);
-  pass(backward_row_, backward_ptr_, backward_);
+  // row j of Lᵀ is column j of L, a gather too.
+  for (uint32_t i = 0; i < n_; ++i) {
+    const PackedRow sum = gather(x, forward_.data() + forward_ptr_[i], forward_.data() + forward_ptr_[i + 1]);
+    store_row(x + 4 * static_cast<size_t>(i), (load_row(x + 4 * static_cast<size_t>(i)) - sum) * inv_diagonal_[i]);
+  }
+  for (uint32_t r = 0; r < n_; ++r) {
+    const uint32_t j = n_ - 1 - r;
+    const PackedRow sum = gather(x, backward_.data() + backward_ptr_[r], backward_.data() + backward_ptr_[r + 1]);
+    store_row(x + 4 * static_cast<size_t>(j), (load_row(x + 4 * static_cast<size_t>(j)) - sum) * inv_diagonal_[j]);
+  }
 }
 
 }  // namespace tsk

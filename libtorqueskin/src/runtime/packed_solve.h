@@ -24,9 +24,9 @@ class PackedSolver {
     uint32_t index;  // the other row / column of a strictly-lower entry
     float value;
   };
-  // Per pass, the rows in the order visited (level by level) and their entries in that order:
-  // forward the strictly-lower entries of each row of L, backward those of each column.
-  std::vector<uint32_t> forward_row_, forward_ptr_, backward_row_, backward_ptr_;
+  // Per pass, the entries of each row in the order visited: forward the strictly-lower entries of
+  // row i of L (rows ascending), backward those of column j (columns descending, as Lᵀ's rows).
+  std::vector<uint32_t> forward_ptr_, backward_ptr_;
   std::vector<Entry> forward_, backward_;
   std::vector<float> inv_diagonal_;
 };
