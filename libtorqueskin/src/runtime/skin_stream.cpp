@@ -29,8 +29,8 @@ void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* pos
     for (uint32_t k = s.influence_offset[i]; k < s.influence_offset[i + 1]; ++k)
       M += s.influence_weight[k] * joint[s.influence_joint[k]].topRows<3>();
     const Vec3 p = M.leftCols<3>() * s.bind[i] + M.col(3);
-    if (rows)
-      for (int c = 0; c < 4; ++c) rows[4 * i + c] = c < 3 ? static_cast<float>(p[c]) : 0.f;
+    if (rows)  // x, y, z (the pads are the caller's)
+      for (int c = 0; c < 3; ++c) rows[4 * i + c] = static_cast<float>(p[c]);
     for (uint32_t e = s.copy_offset[i]; e < s.copy_offset[i + 1]; ++e) {
       const size_t v = s.copy_vertex[e];
       for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);

@@ -28,8 +28,9 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
                             const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals);
 
 // joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
-// (normals may be null). rows: the source vertices' positions as packed rows (x, y, z, 0), 4 floats
-// each, the layout the evaluator's later steps read (may be null). Allocation-free.
+// (normals may be null). rows: the source vertices' positions as packed rows, 4 floats each, the
+// layout the evaluator's later steps read (may be null); x, y, z are written, the pads are left as
+// the caller set them (0). Allocation-free.
 void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows);
 
 }  // namespace tsk
