@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 
 #include "fit/blend_polynomial.h"
@@ -32,9 +33,11 @@ struct Evaluator::Impl {
   std::vector<Mat3> rest_world_rotation;  // paper formulation frames
   // Right-hand side (poisson.h's b_f, regrouped): each active triangle k adds D_k·a_k(2x̂_c − x̂_o1 − x̂_o2)
   // to the row of the free vertex at its corner c (the kernel does that); the anchors next to a free
-  // vertex add Σ a_k y_o, merged per (free vertex, anchor) into anchor_weight.
+  // vertex add Σ a_k y_o, merged per (free vertex, anchor) into anchor_weight. Per factor row.
   std::vector<uint32_t> anchor_offset, anchor_vertex;
   std::vector<float> anchor_weight;
+  // Per factor row: its welded vertex and that vertex's first glTF copy; the seams' other copies.
+  std::vector<uint32_t> row_vertex, row_copy, extra_copy_row, extra_copy;
   // Scratch, sized once.
   std::vector<Mat4> world, joint;
   // Welded positions as packed rows (x, y, z, 0), the layout every later step reads: LBS, then the
@@ -93,6 +96,15 @@ struct Evaluator::Impl {
     const size_t nw = m.welded_count();
     rest_normal = rest_normals(m, rig);
     group_by_key(m.weld_map, nw, copy_offset, copy_vertex);
+    for (uint32_t i = 0; i < m.factor_n; ++i) {
+      const uint32_t w = m.free_vertices[m.factor_perm[i]];
+      row_vertex.push_back(w);
+      row_copy.push_back(copy_vertex[copy_offset[w]]);
+      for (uint32_t e = copy_offset[w] + 1; e < copy_offset[w + 1]; ++e) {
+        extra_copy_row.push_back(i);
+        extra_copy.push_back(copy_vertex[e]);
+      }
+    }
 
     normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex, kernel->lbs_face_rows());
     // The skinning streams: welded vertices (their representatives' influences) with their seam
@@ -119,7 +131,8 @@ struct Evaluator::Impl {
     anchor_offset.assign(1, 0);
     std::vector<std::pair<uint32_t, double>> anchors;
     std::vector<double> merged;  // summed in double, stored as float
-    for (size_t f = 0; f < m.free_count(); ++f) {
+    for (uint32_t i = 0; i < m.factor_n; ++i) {
+      const uint32_t f = m.factor_perm[i];
       anchors.clear();
       for (uint32_t e = m.incidence_offset[f]; e < m.incidence_offset[f + 1]; ++e) {
         const uint32_t k = m.incidence_triangle[e], c = m.incidence_corner[e];
@@ -128,13 +141,13 @@ struct Evaluator::Impl {
           if (free_index[o] < 0) anchors.emplace_back(o, m.area[k]);
       }
       std::sort(anchors.begin(), anchors.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      for (size_t i = 0; i < anchors.size(); ++i) {
-        if (i && anchors[i].first == anchors[i - 1].first) {
-          merged.back() += anchors[i].second;
+      for (size_t a = 0; a < anchors.size(); ++a) {
+        if (a && anchors[a].first == anchors[a - 1].first) {
+          merged.back() += anchors[a].second;
           continue;
         }
-        anchor_vertex.push_back(anchors[i].first);
-        merged.push_back(anchors[i].second);
+        anchor_vertex.push_back(anchors[a].first);
+        merged.push_back(anchors[a].second);
       }
       anchor_offset.push_back(static_cast<uint32_t>(anchor_vertex.size()));
     }
@@ -180,21 +193,22 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   if (m.free_count()) {
     // Right-hand side in factor order: the anchors' terms here, then the kernel adds the gradients'.
     for (uint32_t i = 0; i < s.factor.n; ++i) {
-      const uint32_t f = s.factor.perm[i];
       PackedRow acc = {0.f, 0.f, 0.f, 0.f};
-      for (uint32_t e = s.anchor_offset[f]; e < s.anchor_offset[f + 1]; ++e)
+      for (uint32_t e = s.anchor_offset[i]; e < s.anchor_offset[i + 1]; ++e)
         acc += s.anchor_weight[e] * load_row(&s.y[4 * static_cast<size_t>(s.anchor_vertex[e])]);
       store_row(&s.packed[4 * i], acc);
     }
     s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(),
                   s.normal_correction->lbs_face_slots(), NormalCorrection::kFaceStride);
     s.solver->solve(s.packed.data());
+    // The solution to its welded rows and glTF copies (the first copy here, the seams' others after).
     for (uint32_t i = 0; i < s.factor.n; ++i) {
-      const uint32_t w = m.free_vertices[s.factor.perm[i]];
-      store_row(&s.y[4 * static_cast<size_t>(w)], load_row(&s.packed[4 * i]));
-      for (uint32_t e = s.copy_offset[w]; e < s.copy_offset[w + 1]; ++e)
-        for (int c = 0; c < 3; ++c) positions[3 * s.copy_vertex[e] + c] = s.packed[4 * i + c];
+      const float* r = &s.packed[4 * static_cast<size_t>(i)];
+      store_row(&s.y[4 * static_cast<size_t>(s.row_vertex[i])], load_row(r));
+      std::memcpy(positions + 3 * static_cast<size_t>(s.row_copy[i]), r, 3 * sizeof(float));
     }
+    for (size_t e = 0; e < s.extra_copy.size(); ++e)
+      std::memcpy(positions + 3 * static_cast<size_t>(s.extra_copy[e]), &s.packed[4 * static_cast<size_t>(s.extra_copy_row[e])], 3 * sizeof(float));
   }
   if (normals)
     s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
