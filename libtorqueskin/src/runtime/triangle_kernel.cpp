@@ -55,7 +55,8 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
                                          : max.coefficients[(k * rank_max_ + e - rank_min_) * 9 + r];
           coef_[((b * RT + e) * 9 + r) * L + l] = static_cast<float>(c);
         }
-      for (int i = 0; i < 9; ++i) vinv_[(b * 9 + i) * L + l] = m.rest_frame_inverse[9 * k + i];
+      for (int i = 0; i < 9; ++i)  // the paper formulation's base is the frame itself: V̂⁻¹ = I there
+        vinv_[(b * 9 + i) * L + l] = lbs_relative_ ? m.rest_frame_inverse[9 * k + i] : (i % 4 == 0 ? 1.f : 0.f);
       const Triangle& t = m.triangles[m.active_triangles[k]];
       for (int c = 0; c < 3; ++c) {
         corner_[(b * 3 + c) * L + l] = t[c];
@@ -142,8 +143,8 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         for (int i = 3 * L; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * zew;
       }
     }
-    // The base gradient, per lane.
-    alignas(32) float B[9][L];
+    // The base gradient as P · Q per lane: P = V, Q = V̂⁻¹ (default), or P = the frame, Q = I (paper).
+    alignas(32) float B[9][L];  // P, row-major
     alignas(32) float fn[3][L];  // the LBS face normals (cross of the edges), for the normals step
     if (lbs_relative_) {
       alignas(32) float e1[3][L], e2[3][L];
@@ -166,9 +167,8 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         store_eight(e1[i], v1[i][0], v1[i][1]);
         store_eight(e2[i], v2[i][0], v2[i][1]);
       }
-      const float* vi = &vinv_[b * 9 * L];
       for (int l = 0; l < L; ++l) {
-        // V = [e1, e2, n/√|n|] (deformation_gradient.h), base = V · V̂⁻¹.
+        // V = [e1, e2, n/√|n|] (deformation_gradient.h); base = V · V̂⁻¹, applied as V · (V̂⁻¹ · v).
         const float n0 = e1[1][l] * e2[2][l] - e1[2][l] * e2[1][l];
         const float n1 = e1[2][l] * e2[0][l] - e1[0][l] * e2[2][l];
         const float n2 = e1[0][l] * e2[1][l] - e1[1][l] * e2[0][l];
@@ -179,9 +179,12 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         // 1/√|n| without a branch or select (either stops the loop vectorising): a degenerate triangle
         // has n = 0 anyway, and 1e-30 is below float resolution of any real |n|².
         const float s = 1.f / std::sqrt(std::sqrt(len2 + 1e-30f));
-        const float V[3][3] = {{e1[0][l], e2[0][l], n0 * s}, {e1[1][l], e2[1][l], n1 * s}, {e1[2][l], e2[2][l], n2 * s}};
-        for (int r = 0; r < 3; ++r)
-          for (int c = 0; c < 3; ++c) B[3 * r + c][l] = V[r][0] * vi[(3 * c) * L + l] + V[r][1] * vi[(3 * c + 1) * L + l] + V[r][2] * vi[(3 * c + 2) * L + l];
+        const float n[3] = {n0 * s, n1 * s, n2 * s};
+        for (int r = 0; r < 3; ++r) {
+          B[3 * r][l] = e1[r][l];
+          B[3 * r + 1][l] = e2[r][l];
+          B[3 * r + 2][l] = n[r];
+        }
       }
     } else {
       for (int l = 0; l < L; ++l) {
@@ -193,6 +196,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     alignas(32) float out[9][L];
     alignas(32) int ok[L];
     const float* ed = &edge_[b * 6 * L];
+    const float* vi = &vinv_[b * 9 * L];
     for (int l = 0; l < L; ++l) {
       const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
       const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
@@ -224,15 +228,16 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       float sv[6];
       for (int i = 0; i < 6; ++i) sv[i] = p[3 + i][l] + p[12 + i][l];
       const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
-      // D·e = base·(R·(S·e)) for corners 0 and 1: three mat-vecs each instead of two 3×3 products.
+      // D·e = P·(Q·(R·(S·e))) for corners 0 and 1: four mat-vecs each instead of 3×3 products.
       // The corners' edges sum to zero (Σ_c 2x̂_c − x̂_o1 − x̂_o2 = 0), so corner 2's share is minus
       // the other two.
       for (int c = 0; c < 2; ++c) {
         const float e0 = ed[(3 * c) * L + l], e1 = ed[(3 * c + 1) * L + l], e2 = ed[(3 * c + 2) * L + l];
-        float u[3], v[3];
+        float u[3], v[3], w[3];
         for (int r = 0; r < 3; ++r) u[r] = S[r][0] * e0 + S[r][1] * e1 + S[r][2] * e2;
         for (int r = 0; r < 3; ++r) v[r] = R[r][0] * u[0] + R[r][1] * u[1] + R[r][2] * u[2];
-        for (int r = 0; r < 3; ++r) out[3 * c + r][l] = B[3 * r][l] * v[0] + B[3 * r + 1][l] * v[1] + B[3 * r + 2][l] * v[2];
+        for (int r = 0; r < 3; ++r) w[r] = vi[r * L + l] * v[0] + vi[(3 + r) * L + l] * v[1] + vi[(6 + r) * L + l] * v[2];  // column-major
+        for (int r = 0; r < 3; ++r) out[3 * c + r][l] = B[3 * r][l] * w[0] + B[3 * r + 1][l] * w[1] + B[3 * r + 2][l] * w[2];
       }
       for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
