@@ -15,11 +15,13 @@
 #include "fit/polar.h"
 #include "fit/pose_features.h"
 #include "mesh/normals.h"
+#include "runtime/normal_correction.h"
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rotation_blend.h"
 #include "runtime/triangle_kernel.h"
 #include "synth/limb_samples.h"
+#include "util/group_by_key.h"
 
 namespace {
 
@@ -252,4 +254,51 @@ TEST(EvaluatorNormals, WithoutNormalAttributeTheBindShapeOneRingIsUsed) {
       EXPECT_LT((a - b).norm(), 1e-6) << "vertex " << v;
     }
   }
+}
+
+// The normals step takes the near vertices' LBS normals at any length (the skinning pass leaves them
+// unnormalised): a scaled normal turns to the same unit result, a zero one gives the spec's (0, 0, 1).
+TEST(NormalCorrection, NearNormalsOfAnyLengthGiveTheSameUnitResult) {
+  const Fitted& f = fitted(tsk::Formulation::LbsRelative);
+  const tsk::TorqueModel& m = f.model;
+  std::vector<uint32_t> copy_offset, copy_vertex;
+  tsk::group_by_key(m.weld_map, m.welded_count(), copy_offset, copy_vertex);
+  tsk::NormalCorrection nc(m, copy_offset, copy_vertex, m.active_triangles.size());
+  ASSERT_FALSE(nc.near_vertices().empty());
+  // LBS rows, and final rows = the example's true shape (the free region moved).
+  const tsk::Example& e = f.set.examples.back();
+  std::vector<float> lbs(4 * m.welded_count(), 0.f), final_rows(lbs.size(), 0.f);
+  for (size_t w = 0; w < m.welded_count(); ++w)
+    for (int c = 0; c < 3; ++c) {
+      lbs[4 * w + c] = static_cast<float>(e.lbs[w][c]);
+      final_rows[4 * w + c] = static_cast<float>(e.shape[w][c]);
+    }
+  const size_t nv = m.gltf_vertex_count;
+  std::mt19937 rng(5);
+  std::normal_distribution<float> g(0.f, 1.f);
+  std::vector<float> unit(3 * nv), scaled(3 * nv);
+  for (size_t v = 0; v < nv; ++v) {
+    tsk::Vec3 n(g(rng), g(rng), g(rng));
+    n.normalize();
+    for (int c = 0; c < 3; ++c) {
+      unit[3 * v + c] = static_cast<float>(n[c]);
+      scaled[3 * v + c] = static_cast<float>(3.7 * n[c]);
+    }
+  }
+  const uint32_t zeroed = copy_vertex[copy_offset[nc.near_vertices().front()]];
+  for (int c = 0; c < 3; ++c) scaled[3 * zeroed + c] = 0.f;
+  nc.run(final_rows.data(), lbs.data(), false, unit.data());
+  nc.run(final_rows.data(), lbs.data(), false, scaled.data());
+  double worst = 0.0;
+  for (size_t v = 0; v < nv; ++v) {
+    if (v == zeroed) continue;
+    const tsk::Vec3 a(unit[3 * v], unit[3 * v + 1], unit[3 * v + 2]), b(scaled[3 * v], scaled[3 * v + 1], scaled[3 * v + 2]);
+    if (std::abs(b.norm() - 3.7) < 1e-4) continue;  // not near: left as it came
+    EXPECT_NEAR(b.norm(), 1.0, 1e-6) << "vertex " << v;
+    worst = std::max(worst, (a - b).norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_EQ(scaled[3 * zeroed], 0.f);
+  EXPECT_EQ(scaled[3 * zeroed + 1], 0.f);
+  EXPECT_EQ(scaled[3 * zeroed + 2], 1.f);
 }

@@ -159,10 +159,12 @@ void NormalCorrection::run(const float* y, const float* y_lbs, bool lbs_faces_gi
       const float nx = scale * mx + d * qx + h * (qy * mz - qz * my);
       const float ny = scale * my + d * qy + h * (qz * mx - qx * mz);
       const float nz = scale * mz + d * qz + h * (qx * my - qy * mx);
-      const float inv = 1.f / std::sqrt(nx * nx + ny * ny + nz * nz);
+      // m arrives unnormalised (skin_stream.h); a zero one gives the spec's (0, 0, 1).
+      const float len2 = nx * nx + ny * ny + nz * nz, zero = static_cast<float>(len2 <= 0.f);
+      const float inv = 1.f / std::sqrt(len2 + zero);
       out[0][l] = nx * inv;
       out[1][l] = ny * inv;
-      out[2][l] = nz * inv;
+      out[2][l] = nz * inv + zero;
     }
     for (int l = 0; l < L && b + l < copies_; ++l) {
       float* n = normals + 3 * static_cast<size_t>(copy_vertex_[b + l]);

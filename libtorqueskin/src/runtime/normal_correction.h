@@ -34,7 +34,8 @@ class NormalCorrection {
   // y: the final welded positions as packed rows (x, y, z, 0); y_lbs: their LBS positions, the same
   // way (read at near vertices, and only when !lbs_faces_given); lbs_faces_given: the kernel wrote the
   // LBS faces into lbs_face_slots(), else they come from y_lbs; normals: 3 floats per glTF vertex,
-  // the LBS normals on entry. Allocation-free.
+  // the LBS normals M_w N_v on entry (at near vertices of any length: only their direction counts).
+  // Allocation-free.
   void run(const float* y, const float* y_lbs, bool lbs_faces_given, float* normals);
 
  private:
