@@ -68,8 +68,8 @@ void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* sc
 // Level sets of the two triangular solves with a factor's structure (compressed columns, diagonal
 // first): forward, row i waits for every j with L_ij ≠ 0; backward, column j waits for every such i.
 // Rows of one level are independent of each other. ptr has levels + 1 entries; rows lists each
-// level's rows ascending. Shared by the GPU blob packer (one dispatch per wide level) and the CPU
-// solve (which visits rows level by level so independent rows overlap).
+// level's rows ascending. The GPU blob packer uses them (one dispatch per wide level); the CPU solve
+// measured faster in the plain row order.
 struct SolveLevels {
   std::vector<uint32_t> forward_ptr, forward_rows, backward_ptr, backward_rows;
   uint32_t forward_levels() const { return forward_ptr.empty() ? 0u : static_cast<uint32_t>(forward_ptr.size() - 1); }
