@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "runtime/packed_row.h"
 #include "runtime/triangle_kernel.h"
@@ -49,20 +48,8 @@ NormalCorrection::NormalCorrection(const TorqueModel& m, const std::vector<uint3
         ring_slot.push_back(near_slot_[c]);
         ring_face.push_back(f.second);
       }
-  std::vector<uint32_t> offset, order;
-  group_by_key(ring_slot, near_vertex_.size(), offset, order);
-  // Visited by ring size, so the inner loop's trip count changes only between groups (a changing
-  // count mispredicts the loop exit for every vertex).
-  std::vector<uint32_t> size(near_vertex_.size());
-  for (size_t i = 0; i < size.size(); ++i) size[i] = offset[i + 1] - offset[i];
-  ring_slot_.resize(size.size());
-  std::iota(ring_slot_.begin(), ring_slot_.end(), 0u);
-  std::stable_sort(ring_slot_.begin(), ring_slot_.end(), [&](uint32_t a, uint32_t b) { return size[a] < size[b]; });
-  ring_offset_.assign(1, 0);
-  for (uint32_t i : ring_slot_) {
-    for (uint32_t e = offset[i]; e < offset[i + 1]; ++e) ring_face_.push_back(ring_face[order[e]]);
-    ring_offset_.push_back(static_cast<uint32_t>(ring_face_.size()));
-  }
+  group_by_key(ring_slot, near_vertex_.size(), ring_offset_, ring_face_);
+  for (uint32_t& e : ring_face_) e = ring_face[e];
   for (size_t i = 0; i < near_vertex_.size(); ++i)
     for (uint32_t e = copy_offset[near_vertex_[i]]; e < copy_offset[near_vertex_[i] + 1]; ++e) {
       copy_vertex_.push_back(copy_vertex[e]);
@@ -104,7 +91,7 @@ void NormalCorrection::run(const float* y, const float* y_lbs, bool lbs_faces_gi
     store_row(border + kFaceStride * i + 4, f);
   }
   // Each near vertex's sums B (final) and A (LBS) over its ring, gathered in registers.
-  const uint32_t *ring_offset = ring_offset_.data(), *ring_face = ring_face_.data(), *ring_slot = ring_slot_.data();
+  const uint32_t *ring_offset = ring_offset_.data(), *ring_face = ring_face_.data();
   float* sums = sums_.data();
   for (size_t i = 0; i < nn; ++i) {
     PackedRow b = {0.f, 0.f, 0.f, 0.f}, a = b;
@@ -113,7 +100,7 @@ void NormalCorrection::run(const float* y, const float* y_lbs, bool lbs_faces_gi
       b += load_row(f);
       a += load_row(f + 4);
     }
-    float* sum = sums + 8 * static_cast<size_t>(ring_slot[i]);
+    float* sum = sums + 8 * i;
     store_row(sum, b);
     store_row(sum + 4, a);
   }

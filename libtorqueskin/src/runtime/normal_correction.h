@@ -45,8 +45,7 @@ class NormalCorrection {
   // in faces_: active k at k, border i at active_slots_ + i.
   size_t active_slots_ = 0;
   std::vector<uint32_t> face_corner_;
-  // Per near vertex, in the order visited (ring_slot_: by ring size), its faces, ascending (CSR).
-  std::vector<uint32_t> ring_slot_, ring_offset_, ring_face_;
+  std::vector<uint32_t> ring_offset_, ring_face_;  // per near vertex, its faces' slots, ascending (CSR)
   std::vector<uint32_t> near_vertex_;     // ascending
   std::vector<uint32_t> near_slot_;      // per welded vertex: its index in near_vertex_ (near ones)
   std::vector<uint32_t> copy_vertex_;    // glTF copies of the near vertices, padded to whole lanes
