@@ -109,20 +109,23 @@ struct Evaluator::Impl {
     normal_correction = std::make_unique<NormalCorrection>(m, copy_offset, copy_vertex, kernel->lbs_face_rows());
     // The skinning streams: welded vertices (their representatives' influences) with their seam
     // copies, and plain LBS of every glTF vertex onto itself. The welded stream skins the vertices
-    // away from the free region first (unit normals: their final ones), then the near ones, whose
-    // normals the normals step turns and renormalises (so they need no normalising here).
-    std::vector<uint8_t> near(nw, 0);
-    for (uint32_t w : normal_correction->near_vertices()) near[w] = 1;
+    // away from the free region first (unit normals: their final ones), then the near anchors and
+    // then the free vertices, whose normals the normals step turns and renormalises (so they need no
+    // normalising here); the free vertices' positions come from the solve.
+    std::vector<uint8_t> group(nw, 0);  // 0 far, 1 near anchor, 2 free
+    for (uint32_t w : normal_correction->near_vertices()) group[w] = 1;
+    for (uint32_t w : m.free_vertices) group[w] = 2;
     std::vector<uint32_t> order, sources, offset(1, 0), copies;
-    for (int pass = 0; pass < 2; ++pass)
+    for (int pass = 0; pass < 3; ++pass)
       for (uint32_t w = 0; w < nw; ++w)
-        if (near[w] == pass) order.push_back(w);
+        if (group[w] == pass) order.push_back(w);
     for (uint32_t w : order) {
       sources.push_back(m.representative[w]);
       copies.insert(copies.end(), copy_vertex.begin() + copy_offset[w], copy_vertex.begin() + copy_offset[w + 1]);
       offset.push_back(static_cast<uint32_t>(copies.size()));
     }
-    welded_stream = make_skin_stream(rig, sources, offset, copies, rest_normal, order, nw - normal_correction->near_vertices().size());
+    welded_stream = make_skin_stream(rig, sources, offset, copies, rest_normal, order, nw - normal_correction->near_vertices().size(),
+                                     nw - m.free_vertices.size());
     std::vector<uint32_t> identity(m.gltf_vertex_count + 1);
     std::iota(identity.begin(), identity.end(), 0u);
     const std::vector<uint32_t> vertices(identity.begin(), identity.end() - 1);

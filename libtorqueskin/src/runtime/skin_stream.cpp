@@ -7,10 +7,11 @@ namespace tsk {
 
 SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources, const std::vector<uint32_t>& copy_offset,
                             const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals, std::vector<uint32_t> rows,
-                            size_t unit_normals) {
+                            size_t unit_normals, size_t positions_end) {
   SkinStream s;
   s.row = std::move(rows);
   s.unit_normals = std::min(unit_normals, sources.size());
+  s.positions_end = std::max(s.unit_normals, std::min(positions_end, sources.size()));
   s.influence_offset.assign(1, 0);
   for (const uint32_t r : sources) {
     for (uint32_t k = rig.influence_offset[r]; k < rig.influence_offset[r + 1]; ++k) {
@@ -28,7 +29,7 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
 
 namespace {
 
-template <bool kUnitNormals>
+template <bool kUnitNormals, bool kPositions>
 void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows, size_t begin, size_t end) {
   for (size_t i = begin; i < end; ++i) {
     Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
@@ -39,7 +40,8 @@ void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* posi
       for (int c = 0; c < 3; ++c) rows[4 * static_cast<size_t>(s.row.empty() ? i : s.row[i]) + c] = static_cast<float>(p[c]);
     for (uint32_t e = s.copy_offset[i]; e < s.copy_offset[i + 1]; ++e) {
       const size_t v = s.copy_vertex[e];
-      for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
+      if (kPositions)
+        for (int c = 0; c < 3; ++c) positions[3 * v + c] = static_cast<float>(p[c]);
       if (!normals) continue;
       // The normal by the blended matrix, as engines skin it (not its inverse transpose).
       const Vec3 n = M.leftCols<3>() * s.normal[e];
@@ -57,8 +59,10 @@ void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* posi
 }  // namespace
 
 void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows) {
-  skin_range<true>(s, joint, positions, normals, rows, 0, s.unit_normals);
-  skin_range<false>(s, joint, positions, normals, rows, s.unit_normals, s.influence_offset.size() - 1);
+  const size_t count = s.influence_offset.size() - 1, positions_end = std::max(s.unit_normals, std::min(s.positions_end, count));
+  skin_range<true, true>(s, joint, positions, normals, rows, 0, s.unit_normals);
+  skin_range<false, true>(s, joint, positions, normals, rows, s.unit_normals, positions_end);
+  skin_range<false, false>(s, joint, positions, normals, rows, positions_end, count);
 }
 
 }  // namespace tsk
