@@ -74,12 +74,19 @@ PY
 # --free-rings 0 (no dilation around the high-error vertices) frees fewer vertices than the default 1,
 # and --repetitions reaches the report.
 "$tsk" -q fit "$m" -o "$work/rings0.glb" --free-rings 0 || fail "fit --free-rings 0"
-"$tsk" bench "$work/rings0.glb" --frames 2 --repetitions 3 --format json > "$work/bench0.json" || fail "bench rings0"
+"$tsk" bench "$work/rings0.glb" --frames 2 --repetitions 3 --stages --format json > "$work/bench0.json" || fail "bench rings0"
 python3 - "$work/bench.json" "$work/bench0.json" <<'PY' || fail "--free-rings 0 should free fewer vertices"
 import json, sys
 one, zero = (json.load(open(p)) for p in sys.argv[1:])
 assert 0 < zero["free_vertices"] < one["free_vertices"], (zero["free_vertices"], one["free_vertices"])
 assert zero["repetitions"] == 3, zero
+# --stages: every step of the evaluation, timed; the per-triangle step and the solve do run.
+names = ["skeleton", "skinning", "features", "right_hand_side", "triangles", "solve", "scatter", "normals"]
+assert list(zero["stages"]) == names, zero.get("stages")
+for k, v in zero["stages"].items():
+    assert v["ms_per_frame"] >= 0 and abs(v["lbs_frames"] - v["ms_per_frame"] / zero["lbs_ms_per_frame"]) < 1e-9 + 1e-9 * v["lbs_frames"], (k, v)
+assert zero["stages"]["triangles"]["ms_per_frame"] > 0 and zero["stages"]["solve"]["ms_per_frame"] > 0, zero["stages"]
+assert "stages" not in one, one
 PY
 expect_error 2 "does not exist" -- "$tsk" bench "$work/missing.glb"
 echo "fit_pose_cli: all checks passed"

@@ -34,6 +34,31 @@ std::pair<double, double> seconds_per_frame(int frames, int reps, A a, B b) {
   return {best_a, best_b};
 }
 
+// The evaluation's steps, as named in the report.
+const std::pair<const char*, double EvaluatorStageTimes::*> kStages[] = {
+    {"skeleton", &EvaluatorStageTimes::skeleton},   {"skinning", &EvaluatorStageTimes::skinning},
+    {"features", &EvaluatorStageTimes::features},   {"right_hand_side", &EvaluatorStageTimes::right_hand_side},
+    {"triangles", &EvaluatorStageTimes::triangles}, {"solve", &EvaluatorStageTimes::solve},
+    {"scatter", &EvaluatorStageTimes::scatter},     {"normals", &EvaluatorStageTimes::normals}};
+
+// Per step, its mean per frame in the repetition where that step was fastest.
+template <typename A>
+EvaluatorStageTimes best_stage_times(Evaluator& ev, int frames, int reps, A a) {
+  EvaluatorStageTimes best;
+  for (const auto& s : kStages) best.*s.second = 1e300;
+  ev.set_stage_timing(true);
+  for (int rep = 0; rep < reps; ++rep) {
+    EvaluatorStageTimes sum;
+    for (int f = 0; f < frames; ++f) {
+      a(f);
+      for (const auto& s : kStages) sum.*s.second += ev.stage_times().*s.second;
+    }
+    for (const auto& s : kStages) best.*s.second = std::min(best.*s.second, sum.*s.second / frames);
+  }
+  ev.set_stage_timing(false);
+  return best;
+}
+
 }  // namespace
 
 int run_bench(const GlobalArgs& global, const BenchArgs& args) {
@@ -48,11 +73,12 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
     const int reps = args.repetitions;
-    const auto [t_tsk, t_lbs] = seconds_per_frame(
-        args.frames, reps,
-        [&](int f) { ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data()); },
-        [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
+    auto tsk_frame = [&](int f) { ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data()); };
+    const auto [t_tsk, t_lbs] = seconds_per_frame(args.frames, reps, tsk_frame,
+                                                  [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
     const double ratio = t_tsk / t_lbs;
+    // Timed separately: the clock reads would otherwise be part of the figures above.
+    const EvaluatorStageTimes stages = args.stages ? best_stage_times(ev, args.frames, reps, tsk_frame) : EvaluatorStageTimes{};
     if (args.format == "json") {
       nlohmann::ordered_json j = {{"model", args.model},
                                   {"vertices", a.geometry.vertex_count()},
@@ -64,6 +90,8 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
                                   {"tsk_ms_per_frame", 1e3 * t_tsk},
                                   {"lbs_ms_per_frame", 1e3 * t_lbs},
                                   {"ratio", ratio}};
+      if (args.stages)
+        for (const auto& s : kStages) j["stages"][s.first] = {{"ms_per_frame", 1e3 * (stages.*s.second)}, {"lbs_frames", stages.*s.second / t_lbs}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
       std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", args.model.c_str(), a.geometry.vertex_count(),
@@ -71,6 +99,11 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
       std::printf("torque skinning  %9.4f ms/frame\n", 1e3 * t_tsk);
       std::printf("LBS              %9.4f ms/frame\n", 1e3 * t_lbs);
       std::printf("ratio            %9.2f (one thread, best of %d alternating repetitions x %d frames)\n", ratio, reps, args.frames);
+      if (args.stages) {
+        std::printf("steps of the torque skinning (each its best repetition; in ms and in LBS frames):\n");
+        for (const auto& s : kStages) std::printf("  %-16s %9.4f ms  %5.2f\n", s.first, 1e3 * (stages.*s.second), stages.*s.second / t_lbs);
+        std::printf("  %-16s %9.4f ms  %5.2f\n", "sum", 1e3 * stages.total(), stages.total() / t_lbs);
+      }
     }
     (void)global;
     return 0;

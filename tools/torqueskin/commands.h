@@ -37,6 +37,7 @@ struct BenchArgs {
   std::string model;
   int frames = 200;
   int repetitions = 9;
+  bool stages = false;  // also time each step of the evaluation
   std::string format = "text";
 };
 

@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("model", bench.model, "Fitted asset")->required()->check(CLI::ExistingFile);
   bench_cmd->add_option("--frames", bench.frames, "Frames per measurement")->check(CLI::Range(1, 1000000));
   bench_cmd->add_option("--repetitions", bench.repetitions, "Alternating repetitions of each; the best counts")->check(CLI::Range(1, 10000));
+  bench_cmd->add_flag("--stages", bench.stages, "Also time each step of the evaluation (best repetition per step), in ms and in LBS frames");
   bench_cmd->add_option("--format", bench.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   bench_cmd->callback([&] { rc = run_bench(global, bench); });
 

@@ -16,6 +16,19 @@ namespace tsk {
 struct MeshGeometry;
 struct Skeleton;
 
+// Wall-clock seconds of each step of the last evaluate(), for profiling (`torqueskin bench --stages`).
+struct EvaluatorStageTimes {
+  double skeleton = 0.0;         // node world matrices and skinning matrices
+  double skinning = 0.0;         // LBS of the welded vertices (positions, normals)
+  double features = 0.0;         // pose features, blend weights, frames, predictor coordinates
+  double right_hand_side = 0.0;  // the anchors' terms of the Poisson right-hand side
+  double triangles = 0.0;        // the per-triangle step: predict, blend, compose, shares
+  double solve = 0.0;            // the two triangular solves
+  double scatter = 0.0;          // the solution to its welded rows and glTF copies
+  double normals = 0.0;          // the normals step
+  double total() const { return skeleton + skinning + features + right_hand_side + triangles + solve + scatter + normals; }
+};
+
 class Evaluator {
  public:
   // `model` and `rig` (the skinned mesh's geometry) and `skeleton` (the asset's node hierarchy) must
@@ -36,6 +49,11 @@ class Evaluator {
 
   // The welded positions of the last evaluate() (for tests and accuracy measurements).
   const std::vector<Vec3>& welded_positions() const;
+
+  // Stage timing (off by default; when off it costs one predictable branch per step): each
+  // evaluate() then records its steps' wall-clock times in stage_times().
+  void set_stage_timing(bool on);
+  const EvaluatorStageTimes& stage_times() const;
 
  private:
   struct Impl;

@@ -1,6 +1,7 @@
 #include <torqueskin/evaluate.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <numeric>
@@ -45,6 +46,8 @@ struct Evaluator::Impl {
   std::vector<float> y, y_lbs;
   std::vector<Vec3> y_out;  // welded_positions(), converted when asked
   bool y_out_stale = true;
+  bool timing = false;
+  EvaluatorStageTimes times;
   std::vector<double> x, zmin, zmax;
   std::unique_ptr<PackedSolver> solver;
   std::vector<float> packed;  // 4 floats per free vertex in factor order: b, then the solution (+ scratch)
@@ -190,12 +193,28 @@ const std::vector<Vec3>& Evaluator::welded_positions() const {
   return s.y_out;
 }
 
+void Evaluator::set_stage_timing(bool on) { impl_->timing = on; }
+const EvaluatorStageTimes& Evaluator::stage_times() const { return impl_->times; }
+
 void Evaluator::evaluate(const Mat4* local, double torque, float* positions, float* normals) {
   Impl& s = *impl_;
   const TorqueModel& m = s.model;
   s.y_out_stale = true;
+  std::chrono::steady_clock::time_point t0;
+  auto stage = [&s, &t0](double& slot) {  // the time since the last mark into slot
+    if (!s.timing) return;
+    const auto t = std::chrono::steady_clock::now();
+    slot = std::chrono::duration<double>(t - t0).count();
+    t0 = t;
+  };
+  if (s.timing) {
+    s.times = EvaluatorStageTimes{};
+    t0 = std::chrono::steady_clock::now();
+  }
   s.pose_skeleton(local);
+  stage(s.times.skeleton);
   s.skin(positions, normals);
+  stage(s.times.skinning);
   pose_features(m.feature_nodes, m.feature_rest_rotation, local, s.x.data());
   const double tau_hat = (torque - m.torque_min) / (m.torque_max - m.torque_min);
   const double fr = evaluate_blend_polynomial(m.rotation_blend, tau_hat);
@@ -206,6 +225,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   }
   s.basis_min.project(s.x.data(), s.zmin.data());  // the features in each predictor set's basis
   s.basis_max.project(s.x.data(), s.zmax.data());
+  stage(s.times.features);
   if (m.free_count()) {
     // Right-hand side in factor order: the anchors' terms here, then the kernel adds the gradients'.
     for (uint32_t i = 0; i < s.factor.n; ++i) {
@@ -214,9 +234,12 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
         acc += s.anchor_weight[e] * load_row(&s.y[4 * static_cast<size_t>(s.anchor_vertex[e])]);
       store_row(&s.packed[4 * i], acc);
     }
+    stage(s.times.right_hand_side);
     s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(),
                   s.normal_correction->lbs_face_slots(), NormalCorrection::kFaceStride);
+    stage(s.times.triangles);
     s.solver->solve(s.packed.data());
+    stage(s.times.solve);
     // The solution to its welded rows and glTF copies (the first copy here, the seams' others after).
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const float* r = &s.packed[4 * static_cast<size_t>(i)];
@@ -225,9 +248,11 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     }
     for (size_t e = 0; e < s.extra_copy.size(); ++e)
       std::memcpy(positions + 3 * static_cast<size_t>(s.extra_copy[e]), &s.packed[4 * static_cast<size_t>(s.extra_copy_row[e])], 3 * sizeof(float));
+    stage(s.times.scatter);
   }
   if (normals)
     s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
+  stage(s.times.normals);
 }
 
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {
