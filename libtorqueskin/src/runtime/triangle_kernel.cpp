@@ -42,7 +42,9 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
   corner_.assign(blocks_ * 3 * L, 0);
   // Anchor corners and padding lanes add into one scratch row after the real ones: a branch on
   // "is this corner free" would mispredict on every irregular border.
-  rhs_rows_ = static_cast<size_t>(*std::max_element(rhs_row.begin(), rhs_row.end()) + 1) + 1;
+  int32_t last_row = -1;
+  for (int32_t r : rhs_row) last_row = std::max(last_row, r);
+  rhs_rows_ = static_cast<size_t>(last_row + 1) + 1;
   const int32_t scratch = static_cast<int32_t>(rhs_rows_ - 1);
   rhs_row_.assign(blocks_ * 3 * L, scratch);
   frame_.assign(blocks_ * L, 0);

@@ -28,8 +28,8 @@ class TriangleKernel {
                  const std::vector<int32_t>& rhs_row);
 
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
-  // welded vertices (LBS) as packed rows (x, y, z, 0). frames: the paper formulation's per-frame-node rotations (unused by the
-  // default). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
+  // welded vertices (LBS) as packed rows (x, y, z, 0). frames: the paper formulation's per-frame-node
+  // rotations (unused by the default). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
   // to which each triangle adds its free corners' shares (in ascending triangle order per row), and a
   // last scratch row that takes the anchor corners' shares (garbage: never read it). lbs_face_normal:
   // (y1 − y0) × (y2 − y0) on the LBS positions as a packed row per active triangle k at
