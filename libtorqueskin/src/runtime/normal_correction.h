@@ -53,7 +53,7 @@ class NormalCorrection {
   size_t copies_ = 0;                    // real entries of copy_vertex_
   // Scratch: per face slot its final and LBS normal, per near vertex its sums B, A, as packed rows.
   std::vector<float> faces_;  // [slot][kFaceStride]: final x y z 0, LBS x y z 0
-  std::vector<float> sums_;       // [near][8]: B x y z 0, A x y z 0
+  std::vector<float> sums_;   // [near][8]: B x y z 0, A x y z 0
 };
 
 }  // namespace tsk

@@ -33,10 +33,10 @@ PackedSolver::PackedSolver(const CholeskyFactor<float>& f) : n_(f.n) {
       rows[f.row_index[p]].push_back({j, f.values[p]});
     }
   }
-  // Entries laid out in the order the passes visit them. The natural orders (forward ascending,
-  // backward descending) measured faster here than visiting the rows level by level
-  // (fit/poisson.h solve_levels, which the GPU runtime needs for its parallel dispatches): the rows'
-  // sums already overlap in the processor, and x is then read close to where it was written.
+  // Entries laid out in the order the passes visit them: the natural orders (forward ascending,
+  // backward descending). Visiting the rows level by level (fit/poisson.h solve_levels, which the GPU
+  // runtime needs for its parallel dispatches) measured no faster on the arm and 5% slower on the
+  // 25.6k-triangle arm.
   forward_ptr_.assign(1, 0);
   for (uint32_t i = 0; i < n_; ++i) {
     forward_.insert(forward_.end(), rows[i].begin(), rows[i].end());
