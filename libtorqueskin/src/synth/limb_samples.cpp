@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "synth/dual_quaternion_skinning.h"
+#include "synth/rigid_transform.h"
 #include "synth/sample_files.h"
 #include "util/gltf_builder.h"
 
@@ -21,20 +22,6 @@ constexpr double kDeg = kPi / 180.0;
 constexpr int kMaxExamples = 10000;
 
 Quat axis_angle(double deg, const Vec3& axis) { return Quat(Eigen::AngleAxisd(deg * kDeg, axis)); }
-
-Mat4 trs(const Vec3& t, const Quat& q) {
-  Mat4 m = Mat4::Identity();
-  m.block<3, 3>(0, 0) = q.normalized().toRotationMatrix();
-  m.block<3, 1>(0, 3) = t;
-  return m;
-}
-
-Mat4 rigid_inverse(const Mat4& m) {
-  Mat4 r = Mat4::Identity();
-  r.block<3, 3>(0, 0) = m.block<3, 3>(0, 0).transpose();
-  r.block<3, 1>(0, 3) = -(m.block<3, 3>(0, 0).transpose() * m.block<3, 1>(0, 3));
-  return r;
-}
 
 // The limb frame is the root joint's rest frame only if the chain is straight along +Y there.
 void check_straight_chain(const LimbDef& d) {
@@ -266,9 +253,9 @@ Quat flexed_rotation(const LimbDef& def, double flexion) {
 
 std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion) {
   std::array<Mat4, 3> g;
-  g[0] = trs(def.joints[0].translation, def.joints[0].rotation);
-  g[1] = g[0] * trs(def.joints[1].translation, flexed_rotation(def, flexion));
-  g[2] = g[1] * trs(def.joints[2].translation, def.joints[2].rotation);
+  g[0] = trs(def.joints[0].translation, def.joints[0].rotation.normalized());
+  g[1] = g[0] * trs(def.joints[1].translation, flexed_rotation(def, flexion).normalized());
+  g[2] = g[1] * trs(def.joints[2].translation, def.joints[2].rotation.normalized());
   return g;
 }
 

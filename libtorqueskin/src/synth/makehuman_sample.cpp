@@ -19,6 +19,7 @@
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
+#include "synth/rigid_transform.h"
 #include "synth/sample_files.h"
 #include "util/gltf_builder.h"
 
@@ -153,20 +154,6 @@ Mat3 vec_roll_to_mat3(const Vec3& nor, double roll) {
     b(0, 0) = b(1, 1) = -1.0;
   }
   return Eigen::AngleAxisd(roll, nor).toRotationMatrix() * b;
-}
-
-Mat4 trs(const Vec3& t, const Quat& q) {
-  Mat4 m = Mat4::Identity();
-  m.block<3, 3>(0, 0) = q.toRotationMatrix();
-  m.block<3, 1>(0, 3) = t;
-  return m;
-}
-
-Mat4 rigid_inverse(const Mat4& m) {
-  Mat4 r = Mat4::Identity();
-  r.block<3, 3>(0, 0) = m.block<3, 3>(0, 0).transpose();
-  r.block<3, 1>(0, 3) = -(m.block<3, 3>(0, 0).transpose() * m.block<3, 1>(0, 3));
-  return r;
 }
 
 Quat canonical(Quat q) {
