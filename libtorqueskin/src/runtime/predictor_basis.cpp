@@ -10,18 +10,25 @@ namespace {
 
 using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-PredictorBasis identity_basis(const RowMat& A, size_t triangles, int F, double max_error) {
+// The basis V (F × r, its columns the basis vectors) and the coefficients C = A·V.
+PredictorBasis make_basis(const Eigen::MatrixXd& V, const RowMat& C, size_t triangles, double max_error) {
+  const int F = static_cast<int>(V.rows()), r = static_cast<int>(V.cols());
   PredictorBasis b;
-  b.features = b.rank = F;
-  b.basis.assign(static_cast<size_t>(F) * F, 0.0);
-  for (int f = 0; f < F; ++f) b.basis[static_cast<size_t>(f) * F + f] = 1.0;
-  b.coefficients.resize(triangles * 9 * F);
+  b.features = F;
+  b.rank = r;
+  b.basis.resize(static_cast<size_t>(F) * r);
+  for (int e = 0; e < r; ++e)
+    for (int f = 0; f < F; ++f) b.basis[static_cast<size_t>(e) * F + f] = V(f, e);
+  b.coefficients.resize(triangles * 9 * r);
   for (size_t k = 0; k < triangles; ++k)
-    for (int e = 0; e < F; ++e)
-      for (int row = 0; row < 9; ++row) b.coefficients[(k * F + e) * 9 + row] = A(9 * k + row, e);
+    for (int e = 0; e < r; ++e)
+      for (int row = 0; row < 9; ++row) b.coefficients[(k * r + e) * 9 + row] = C(9 * k + row, e);
   b.max_reconstruction_error = max_error;
   return b;
 }
+
+// The matrices as they are: V = I, C = A.
+PredictorBasis identity_basis(const RowMat& A, size_t triangles, int F) { return make_basis(Eigen::MatrixXd::Identity(F, F), A, triangles, 0.0); }
 
 }  // namespace
 
@@ -32,7 +39,7 @@ PredictorBasis derive_predictor_basis(const std::vector<float>& P, size_t triang
     for (int f = 0; f < F; ++f) A(i, f) = P[static_cast<size_t>(i) * F + f];
   const double scale = rows ? A.cwiseAbs().maxCoeff() : 0.0;
   // Nothing to gain (or nothing trustworthy: non-finite entries): the matrices as they are.
-  if (rows == 0 || !(scale > 0.0) || !std::isfinite(scale) || F <= 1) return identity_basis(A, triangles, F, 0.0);
+  if (rows == 0 || !(scale > 0.0) || !std::isfinite(scale) || F <= 1) return identity_basis(A, triangles, F);
 
   const Eigen::MatrixXd G = A.transpose() * A;
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(G);  // ascending eigenvalues
@@ -46,20 +53,9 @@ PredictorBasis derive_predictor_basis(const std::vector<float>& P, size_t triang
     const RowMat C = A * V;
     const double err = (A - C * V.transpose()).cwiseAbs().maxCoeff() / scale;
     if (!(err <= PredictorBasis::kTolerance)) continue;  // NaN fails too
-    PredictorBasis b;
-    b.features = F;
-    b.rank = r;
-    b.basis.resize(static_cast<size_t>(F) * r);
-    for (int e = 0; e < r; ++e)
-      for (int f = 0; f < F; ++f) b.basis[static_cast<size_t>(e) * F + f] = V(f, e);
-    b.coefficients.resize(triangles * 9 * r);
-    for (size_t k = 0; k < triangles; ++k)
-      for (int e = 0; e < r; ++e)
-        for (int row = 0; row < 9; ++row) b.coefficients[(k * r + e) * 9 + row] = C(9 * k + row, e);
-    b.max_reconstruction_error = err;
-    return b;
+    return make_basis(V, C, triangles, err);
   }
-  return identity_basis(A, triangles, F, 0.0);
+  return identity_basis(A, triangles, F);
 }
 
 }  // namespace tsk
