@@ -44,6 +44,14 @@ const Fitted& fitted(tsk::Formulation formulation) {
   return cache.emplace(formulation, std::move(f)).first->second;
 }
 
+// Per welded vertex, 1 where its one-ring holds a free vertex (a corner of an active triangle).
+std::vector<uint8_t> near_free_region(const tsk::TorqueModel& m) {
+  std::vector<uint8_t> near(m.welded_count(), 0);
+  for (uint32_t t : m.active_triangles)
+    for (uint32_t c : m.triangles[t]) near[c] = 1;
+  return near;
+}
+
 }  // namespace
 
 // Ridge predictors of one set share the span of its 6 training examples' features: the basis finds
@@ -199,9 +207,7 @@ TEST(EvaluatorNormals, LbsNormalAwayFromTheFreeRegionTurnedNearIt) {
   const tsk::Example& e = f.set.examples.back();
   ev.evaluate(e.local.data(), m.torque_max, pos.data(), nrm.data());
   ev.evaluate_lbs(e.local.data(), lpos.data(), lnrm.data());
-  std::vector<uint8_t> near(m.welded_count(), 0);
-  for (uint32_t t : m.active_triangles)
-    for (uint32_t c : m.triangles[t]) near[c] = 1;
+  const std::vector<uint8_t> near = near_free_region(m);
   double far_worst = 0.0, near_largest = 0.0;
   size_t far = 0;
   for (size_t v = 0; v < nv; ++v) {
@@ -244,9 +250,7 @@ TEST(EvaluatorNormals, WithoutNormalAttributeTheBindShapeOneRingIsUsed) {
   const tsk::Example& e = f.set.examples.back();
   ev.evaluate(e.local.data(), m.torque_max, pos.data(), nrm.data());
   ev.evaluate_lbs(e.local.data(), lpos.data(), lnrm.data());
-  std::vector<uint8_t> near(m.welded_count(), 0);
-  for (uint32_t t : m.active_triangles)
-    for (uint32_t c : m.triangles[t]) near[c] = 1;
+  const std::vector<uint8_t> near = near_free_region(m);
   for (size_t v = 0; v < nv; ++v) {
     const tsk::Vec3 a(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]), b(lnrm[3 * v], lnrm[3 * v + 1], lnrm[3 * v + 2]);
     EXPECT_NEAR(a.norm(), 1.0, 1e-6);
