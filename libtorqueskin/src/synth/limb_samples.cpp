@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 #include <system_error>
 
 #include "synth/dual_quaternion_skinning.h"
@@ -340,20 +339,13 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
   write_rig((root / "rig.glb").string(), rig);
-  std::set<std::string> keep_examples, keep_heldout;
-  for (const ExampleSpec& e : plan.examples) {
-    write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
-    keep_examples.insert(fs::path(e.file).filename().string());
-  }
-  for (const ExampleSpec& e : plan.heldout) {
-    write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
-    keep_heldout.insert(fs::path(e.file).filename().string());
-  }
+  for (const auto* specs : {&plan.examples, &plan.heldout})
+    for (const ExampleSpec& e : *specs) write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
   // Manifests last: a manifest on disk means every file it lists is complete.
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.examples);
   write_sample_manifest((root / "heldout.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.heldout);
-  remove_stale_examples(root / "examples", keep_examples);
-  remove_stale_examples(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", plan.examples);
+  remove_stale_examples(root / "heldout", plan.heldout);
 
   SynthResult r;
   r.dir = dir;

@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <set>
 #include <sstream>
 #include <utility>
 
@@ -499,15 +498,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"mode", 4}}})}});
     write_glb_atomic((root / e.file).string(), doc, bin);
   };
-  std::set<std::string> keep_examples, keep_heldout;
-  for (const ExampleSpec& e : plan.examples) {
-    write_example(e);
-    keep_examples.insert(fs::path(e.file).filename().string());
-  }
-  for (const ExampleSpec& e : plan.heldout) {
-    write_example(e);
-    keep_heldout.insert(fs::path(e.file).filename().string());
-  }
+  for (const auto* specs : {&plan.examples, &plan.heldout})
+    for (const ExampleSpec& e : *specs) write_example(e);
   for (const char* f : {"LICENSE.md", "NOTICE.md"}) {
     std::error_code ec;
     if (!fs::is_regular_file(data / f, ec)) continue;
@@ -517,8 +509,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   // Manifests last: a manifest on disk means its files are complete.
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.examples);
   write_sample_manifest((root / "heldout.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.heldout);
-  remove_stale_examples(root / "examples", keep_examples);
-  remove_stale_examples(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", plan.examples);
+  remove_stale_examples(root / "heldout", plan.heldout);
 
   r.vertices = int(nv);
   r.triangles = int(tris.size());

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 
 #include "io/gltf_load.h"
 #include "mesh/normals.h"
@@ -461,15 +460,8 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   };
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
-  std::set<std::string> keep_examples, keep_heldout;
-  for (const ExampleSpec& e : plan.examples) {
-    write_one(e);
-    keep_examples.insert(fs::path(e.file).filename().string());
-  }
-  for (const ExampleSpec& e : plan.heldout) {
-    write_one(e);
-    keep_heldout.insert(fs::path(e.file).filename().string());
-  }
+  for (const auto* specs : {&plan.examples, &plan.heldout})
+    for (const ExampleSpec& e : *specs) write_one(e);
 
   // The manifests name the rig where it is: relative to DIR.
   std::error_code ec;
@@ -483,8 +475,8 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   const ojson joint = sk.name[J].empty() ? ojson(J) : ojson(sk.name[J]);
   write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.examples);
   write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.heldout);
-  remove_stale_examples(root / "examples", keep_examples);
-  remove_stale_examples(root / "heldout", keep_heldout);
+  remove_stale_examples(root / "examples", plan.examples);
+  remove_stale_examples(root / "heldout", plan.heldout);
 
   r.vertices = static_cast<int>(g.vertex_count());
   r.welded = static_cast<int>(weld.size());

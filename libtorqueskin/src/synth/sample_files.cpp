@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "util/gltf_builder.h"
@@ -18,7 +19,9 @@ void make_sample_dir(const fs::path& p) {
   if (ec || !fs::is_directory(p)) throw Error(p.string() + ": cannot create the output folder (" + ec.message() + ")");
 }
 
-void remove_stale_examples(const fs::path& folder, const std::set<std::string>& keep) {
+void remove_stale_examples(const fs::path& folder, const std::vector<ExampleSpec>& kept) {
+  std::set<std::string> keep;
+  for (const ExampleSpec& e : kept) keep.insert(fs::path(e.file).filename().string());
   std::error_code ec;
   std::vector<fs::path> stale;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {

@@ -4,7 +4,6 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -15,8 +14,8 @@ namespace tsk::synth {
 // Creates `folder` and its parents; throws tsk::Error naming it when that fails.
 void make_sample_dir(const std::filesystem::path& folder);
 
-// Removes the NNN.glb files in `folder` whose names are not in `keep`.
-void remove_stale_examples(const std::filesystem::path& folder, const std::set<std::string>& keep);
+// Removes the NNN.glb files in `folder` that none of `kept` names (by file name).
+void remove_stale_examples(const std::filesystem::path& folder, const std::vector<ExampleSpec>& kept);
 
 // A JSON number that prints as an integer when the value is one (manifests read "torque": 10).
 nlohmann::ordered_json json_number(double v);
