@@ -1,20 +1,18 @@
 cmake_minimum_required(VERSION 3.25)
+# The one version number: the package config, lint's validatorVersion and the CLI's --version read it.
 project(torqueskin VERSION 0.1.0 LANGUAGES CXX)
 
-set(CMAKE_CXX_STANDARD 17)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
+# C++17 is a usage requirement of every target (target_compile_features), not a global setting, so
+# the project also builds under add_subdirectory / FetchContent in a parent with other settings.
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
-option(TSK_BUILD_TESTS "Build the test suite" ON)
-option(TSK_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(TSK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 
 include(cmake/Dependencies.cmake)
-
-add_compile_options(-Wall -Wextra)
+include(cmake/Warnings.cmake)  # tsk_target_warnings(target): per target and per compiler
 include(cmake/Fuzzing.cmake)  # TSK_BUILD_FUZZERS (OFF): before the targets, whose flags it sets
 include(GNUInstallDirs)
 # Install destinations (the package config below points at the last two).
@@ -39,10 +37,11 @@ if(TSK_BUILD_GLSL)
 endif()
 add_subdirectory(tools/torqueskin)
 
-# The CMake package (find_package(torqueskin)): torqueskin::torqueskin plus the shader directory.
+# The CMake package (find_package(torqueskin [COMPONENTS runtime fit lint tools])): the component
+# targets torqueskin::runtime, ::fit, ::lint, ::tools, the umbrella torqueskin::torqueskin, and the
+# shader directory.
 # Each target's own install rules sit next to it; this only writes the config and version files.
 include(CMakePackageConfigHelpers)
-install(EXPORT torqueskinTargets NAMESPACE torqueskin:: DESTINATION ${TSK_INSTALL_CMAKEDIR})
 configure_package_config_file(cmake/torqueskinConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/torqueskinConfig.cmake
   INSTALL_DESTINATION ${TSK_INSTALL_CMAKEDIR} PATH_VARS CMAKE_INSTALL_INCLUDEDIR TSK_INSTALL_SHADERDIR TSK_INSTALL_HOSTDIR)
 # 0.x: a minor version may break the API.

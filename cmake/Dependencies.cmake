@@ -1,4 +1,4 @@
-# Every dependency comes from Debian's packages (see README "Set-up").
+# Every dependency comes from Debian's packages (docs/building.md "Platform and packages").
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)            # also brings SuiteSparse::CHOLMOD
@@ -12,7 +12,4 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 if(TSK_BUILD_TESTS)
   find_package(GTest REQUIRED)
-endif()
-if(TSK_BUILD_BENCH)
-  find_package(benchmark REQUIRED)
 endif()

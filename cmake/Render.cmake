@@ -3,7 +3,7 @@
 find_package(embree 3 QUIET)
 find_package(OpenImageIO QUIET)
 if(embree_FOUND AND OpenImageIO_FOUND)
-  # Debian's OpenImageIO config lists /usr/include/opencv4, which is not installed (BUILDING.md).
+  # Debian's OpenImageIO config lists /usr/include/opencv4, which is not installed (docs/building.md).
   foreach(tgt OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
     if(TARGET ${tgt})
       foreach(prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)

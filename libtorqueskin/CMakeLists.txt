@@ -1,21 +1,89 @@
-# The library: one file per algorithm (see README "Code map").
-file(GLOB_RECURSE TSK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(torqueskin STATIC ${TSK_SOURCES})
+# The library, as targets an engine can take apart (docs/design.md "Library targets"):
+#   torqueskin_runtime (torqueskin::runtime)  load a fitted asset, evaluate it, pack it for the GPU:
+#                                              Eigen and the glTF reader (tinygltf + Draco decoding) only
+#   torqueskin_fit     (torqueskin::fit)      fit a model from examples: + Ceres, Draco's encoder
+#   torqueskin_lint    (torqueskin::lint)     validate any glTF that carries the extension
+#   torqueskin_tools   (torqueskin::tools)    what the CLI adds: the degree study, statistics, sample
+#                                              generators, asset inspection
+#   torqueskin         (torqueskin::torqueskin) all of them
+# Layering (checked by tests/cli/check_layering.sh): model/ stands on nothing but util/; runtime/ and
+# fit/ both stand on model/ and never include each other.
+set(TSK_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # The GPU layout header lives with the GLSL runtime (runtime_glsl/host/) and is public API here too
 # (<torqueskin/gpu_blob.h> uses it): mirror it at its installed path for the build tree.
-set(TSK_LAYOUT_HEADER ${CMAKE_SOURCE_DIR}/runtime_glsl/host/tsk_layout.h)
-configure_file(${TSK_LAYOUT_HEADER} ${CMAKE_BINARY_DIR}/generated/include/torqueskin/runtime_glsl/tsk_layout.h COPYONLY)
-target_include_directories(torqueskin
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TINYGLTF_INCLUDE_DIR})
-target_link_libraries(torqueskin
-  PUBLIC Eigen3::Eigen
-  # Header-only ones are build-only: the archive's exported link interface keeps just what links.
-  PRIVATE Ceres::ceres $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:PkgConfig::STB> draco::draco_static Threads::Threads)
+set(TSK_LAYOUT_HEADER ${PROJECT_SOURCE_DIR}/runtime_glsl/host/tsk_layout.h)
+set(TSK_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
+configure_file(${TSK_LAYOUT_HEADER} ${TSK_GENERATED_INCLUDE}/torqueskin/runtime_glsl/tsk_layout.h COPYONLY)
 
-# Installed for integrators (find_package(torqueskin), see the top-level CMakeLists.txt).
-install(TARGETS torqueskin EXPORT torqueskinTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+set(TSK_RUNTIME_SOURCES
+  model/blend_polynomial.cpp model/cholesky_factor.cpp model/model.cpp model/pose_features.cpp model/rotation.cpp
+  mesh/normals.cpp mesh/weld.cpp
+  skeleton/mesh_geometry.cpp skeleton/pose.cpp skeleton/skeleton.cpp
+  io/accessor.cpp io/asset_document.cpp io/gltf_load.cpp io/posed_mesh_writer.cpp io/tinygltf_impl.cpp
+  util/gltf_builder.cpp
+  extension/tsk_extension.cpp
+  runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
+  runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/skin_stream.cpp runtime/triangle_kernel.cpp)
+set(TSK_FIT_SOURCES
+  io/manifest.cpp io/draco_compress.cpp
+  fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
+  fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp)
+set(TSK_LINT_SOURCES
+  lint/accessor_data.cpp lint/codes.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
+  lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp)
+set(TSK_TOOLS_SOURCES
+  eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/method_comparison.cpp
+  stats/anova.cpp stats/f_distribution.cpp stats/samples_csv.cpp stats/scheffe.cpp
+  synth/dual_quaternion_skinning.cpp synth/limb_mesh.cpp synth/limb_samples.cpp synth/makehuman_sample.cpp
+  synth/muscle_model.cpp synth/rig_samples.cpp synth/sample_files.cpp
+  skeleton/asset_inspection.cpp)
+
+# One static library per part: public headers from include/, the private tree from src/, C++17 as
+# a usage requirement, warnings for this project's own code only.
+function(tsk_add_library name export_name)
+  list(TRANSFORM ARGN PREPEND ${TSK_SRC}/)
+  add_library(${name} STATIC ${ARGN})
+  add_library(torqueskin::${export_name} ALIAS ${name})
+  set_target_properties(${name} PROPERTIES EXPORT_NAME ${export_name} POSITION_INDEPENDENT_CODE ON)
+  target_compile_features(${name} PUBLIC cxx_std_17)
+  target_include_directories(${name}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${TSK_GENERATED_INCLUDE}>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${TSK_SRC} ${TINYGLTF_INCLUDE_DIR})
+  tsk_target_warnings(${name})
+endfunction()
+
+tsk_add_library(torqueskin_runtime runtime ${TSK_RUNTIME_SOURCES})
+# Header-only dependencies are build-only: the archives' exported link interfaces keep just what links.
+target_link_libraries(torqueskin_runtime
+  PUBLIC Eigen3::Eigen
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:PkgConfig::STB> draco::draco_static)
+
+tsk_add_library(torqueskin_fit fit ${TSK_FIT_SOURCES})
+target_link_libraries(torqueskin_fit PUBLIC torqueskin_runtime
+  PRIVATE Ceres::ceres $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> draco::draco_static Threads::Threads)
+
+tsk_add_library(torqueskin_lint lint ${TSK_LINT_SOURCES})
+target_link_libraries(torqueskin_lint PUBLIC torqueskin_runtime
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> draco::draco_static)
+
+tsk_add_library(torqueskin_tools tools ${TSK_TOOLS_SOURCES})
+target_link_libraries(torqueskin_tools PUBLIC torqueskin_fit torqueskin_lint
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:PkgConfig::STB> Threads::Threads)
+
+add_library(torqueskin INTERFACE)
+add_library(torqueskin::torqueskin ALIAS torqueskin)
+target_link_libraries(torqueskin INTERFACE torqueskin_runtime torqueskin_fit torqueskin_lint torqueskin_tools)
+
+# Installed for integrators (find_package(torqueskin [COMPONENTS runtime fit lint tools]), see the
+# top-level CMakeLists.txt): one export set per component, so a runtime-only consumer never needs the
+# fitting stack's packages.
+foreach(component runtime fit lint tools)
+  install(TARGETS torqueskin_${component} EXPORT torqueskin-${component} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(EXPORT torqueskin-${component} NAMESPACE torqueskin:: FILE torqueskin-${component}-targets.cmake DESTINATION ${TSK_INSTALL_CMAKEDIR})
+endforeach()
+install(TARGETS torqueskin EXPORT torqueskin-all)
+install(EXPORT torqueskin-all NAMESPACE torqueskin:: FILE torqueskin-all-targets.cmake DESTINATION ${TSK_INSTALL_CMAKEDIR})
 install(DIRECTORY include/torqueskin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${TSK_LAYOUT_HEADER} DESTINATION ${TSK_INSTALL_HOSTDIR})
 

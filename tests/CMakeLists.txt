@@ -4,10 +4,11 @@ file(GLOB TSK_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_te
 foreach(test_src ${TSK_UNIT_TESTS})
   get_filename_component(test_name ${test_src} NAME_WE)
   add_executable(${test_name} ${test_src})
-  target_include_directories(${test_name} PRIVATE ${CMAKE_SOURCE_DIR}/libtorqueskin/src ${TINYGLTF_INCLUDE_DIR})
+  target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/libtorqueskin/src ${TINYGLTF_INCLUDE_DIR})
   target_link_libraries(${test_name} PRIVATE torqueskin GTest::gtest_main nlohmann_json::nlohmann_json Ceres::ceres)
+  tsk_target_warnings(${test_name})
   target_compile_definitions(${test_name} PRIVATE
-    TSK_SOURCE_DIR="${CMAKE_SOURCE_DIR}" TSK_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    TSK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     TSK_CLI="$<TARGET_FILE:torqueskin_cli>")
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
 endforeach()
@@ -25,5 +26,5 @@ endif()
 file(GLOB TSK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
 foreach(test_sh ${TSK_CLI_TESTS})
   get_filename_component(test_name ${test_sh} NAME_WE)
-  add_test(NAME cli_${test_name} COMMAND bash ${test_sh} $<TARGET_FILE:torqueskin_cli> ${CMAKE_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
+  add_test(NAME cli_${test_name} COMMAND bash ${test_sh} $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()

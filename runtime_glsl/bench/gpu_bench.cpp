@@ -1,6 +1,6 @@
 // tsk_gpu_bench MODEL [--frames N]: per-frame time of the CPU reference, the Vulkan and the OpenGL
 // runtime on one fitted asset, in the same run, plus the Vulkan device time of each pass (timestamp
-// queries). On lavapipe/llvmpipe these are correctness references, not GPU speed (BUILDING.md).
+// queries). On lavapipe/llvmpipe these are correctness references, not GPU speed (docs/building.md).
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fitted_asset.h>
 

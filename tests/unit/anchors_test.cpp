@@ -1,4 +1,4 @@
-// Anchor selection and free-region dilation (Wang et al. 2007 §5; METHOD.md §8 change 1), on small
+// Anchor selection and free-region dilation (Wang et al. 2007 §5; docs/method.md §8 change 1), on small
 // hand-made meshes whose expected anchor sets are worked out by hand.
 #include "fit/anchors.h"
 

@@ -1,6 +1,6 @@
-// Per-example blend weights (the paper §III; objectives from METHOD.md §4).
+// Per-example blend weights (the paper §III; objectives from docs/method.md §4).
 #include "fit/blend_weights.h"
-#include "fit/polar.h"
+#include "model/rotation.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Deformation gradients (Sumner & Popović 2004 §3): D maps rest edges to deformed edges, a rigid
 // motion gives its rotation, and the scaled normal column makes uniform scale c give c·I.
-#include "fit/deformation_gradient.h"
-#include "fit/polar.h"
+#include "model/deformation_gradient.h"
+#include "model/rotation.h"
 
 #include <gtest/gtest.h>
 

@@ -17,8 +17,8 @@
 #include <unistd.h>
 
 #include "fit/example_set.h"
-#include "fit/polar.h"
-#include "fit/pose_features.h"
+#include "model/rotation.h"
+#include "model/pose_features.h"
 #include <torqueskin/fitted_asset.h>
 
 #ifdef TSK_HAVE_GPU

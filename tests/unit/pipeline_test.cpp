@@ -11,7 +11,7 @@
 #include "eval/method_comparison.h"
 #include "extension/tsk_extension.h"
 #include "fit/example_set.h"
-#include "fit/poisson.h"
+#include "model/cholesky_factor.h"
 #include "io/asset_document.h"
 #include <torqueskin/fitted_asset.h>
 #include "synth/limb_samples.h"

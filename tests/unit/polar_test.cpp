@@ -1,4 +1,4 @@
-// Polar decomposition and rotation parameterisations (METHOD.md §2).
+// Polar decomposition and rotation parameterisations (docs/method.md §2).
 #include "fit/polar.h"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Ridge-regularised linear predictors (Wang et al. 2007 §4.2; METHOD.md §8).
+// Ridge-regularised linear predictors (Wang et al. 2007 §4.2; docs/method.md §8).
 #include "fit/ridge_regression.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,6 @@
-// Rotational regression ρ = u·W·θ (Wang et al. 2007 §4.1), closed form of METHOD.md §8.
+// Rotational regression ρ = u·W·θ (Wang et al. 2007 §4.1), closed form of docs/method.md §8.
 #include "fit/rotational_regression.h"
-#include "fit/polar.h"
+#include "model/rotation.h"
 
 #include <gtest/gtest.h>
 

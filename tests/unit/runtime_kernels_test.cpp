@@ -11,9 +11,9 @@
 #include <random>
 
 #include "fit/example_set.h"
-#include "fit/poisson.h"
-#include "fit/polar.h"
-#include "fit/pose_features.h"
+#include "model/cholesky_factor.h"
+#include "model/rotation.h"
+#include "model/pose_features.h"
 #include "mesh/normals.h"
 #include "runtime/normal_correction.h"
 #include "runtime/packed_solve.h"

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "fit/example_set.h"
+#include "skeleton/pose.h"
 #include "io/gltf_load.h"
 #include "render/colormap.h"
 #include "render/image.h"

@@ -1,5 +1,5 @@
 // `torqueskin preview`: exec torqueskin-preview, so only that process pays for loading OpenImageIO's
-// ~260 shared libraries (BUILDING.md).
+// ~260 shared libraries (docs/building.md).
 #include "preview_launcher.h"
 
 #include <spawn.h>

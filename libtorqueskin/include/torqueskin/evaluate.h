@@ -1,5 +1,5 @@
 // Evaluating a fitted model at a pose and a torque on the CPU: the reference the GLSL runtime is
-// checked against. One frame (the paper Fig. 3, ARCHITECTURE.md "Data flow of one frame"):
+// checked against. One frame (the paper Fig. 3, docs/design.md "Data flow of one frame"):
 // joint transforms + torque → pose features → LBS (positions and the authored normals) → min/max
 // predictors → blend (slerp + linear) → per-triangle gradients → right-hand side → two triangular
 // solves → scatter to glTF vertices → the LBS normals turned around the free region

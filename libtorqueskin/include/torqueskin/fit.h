@@ -1,4 +1,4 @@
-// Fitting a torque-skinning model from examples (the paper §III; METHOD.md §§2–5, 8).
+// Fitting a torque-skinning model from examples (the paper §III; docs/method.md §§2–5, 8).
 #pragma once
 #include <torqueskin/model.h>
 
@@ -14,7 +14,7 @@ struct ExampleSet;
 struct FitOptions {
   Formulation formulation = Formulation::LbsRelative;
   int fr_degree = 2, fs_degree = 2;  // blend polynomial degrees, 1..3
-  double anchor_threshold = 0.01;    // anchors: LBS error ≤ this × the largest (METHOD.md §8)
+  double anchor_threshold = 0.01;    // anchors: LBS error ≤ this × the largest (docs/method.md §8)
   int free_rings = 1;                // rings of neighbours added around the free region
   double ridge = 1e-2;               // relative ridge of the predictors
   int threads = 0;                   // 0 = all cores

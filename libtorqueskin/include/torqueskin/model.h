@@ -14,7 +14,7 @@ namespace tsk {
 using Triangle = std::array<uint32_t, 3>;
 
 enum class Formulation {
-  // Default (METHOD.md §8): each triangle's gradient is regressed relative to its linear-blend-skinning
+  // Default (docs/method.md §8): each triangle's gradient is regressed relative to its linear-blend-skinning
   // gradient, D = D_lbs(q) · R_E · S_E, on the angles of every joint that moves in the examples.
   LbsRelative,
   // The paper as written: absolute gradients D = Q_parent(b)(q) · exp(ρ̃) · S, rotational regression

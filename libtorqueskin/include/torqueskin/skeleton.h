@@ -32,7 +32,9 @@ Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file);
 // Local transform of a glTF node (matrix, or T·R·S).
 Mat4 node_local_matrix(const tinygltf::Model& model, int node);
 
-// world[i] = world[parent] · local[i] for every node.
+// world[i] = world[parent] · local[i] for every node: the one place the hierarchy is walked.
+// The pointer form writes skeleton.size() matrices and never allocates (per-frame code uses it).
+void compute_world(const Skeleton& skeleton, const Mat4* local, Mat4* world);
 void compute_world(const Skeleton& skeleton, const std::vector<Mat4>& local, std::vector<Mat4>& world);
 
 // Rotation part of an affine 4×4 (the polar rotation of its 3×3, so scale is removed).

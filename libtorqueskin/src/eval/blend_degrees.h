@@ -1,5 +1,5 @@
 // Changing a fitted model's blend-polynomial degrees without refitting its predictors: everything a
-// fit computes except f_r and f_s is independent of the degrees (METHOD.md §4), and the per-example
+// fit computes except f_r and f_s is independent of the degrees (docs/method.md §4), and the per-example
 // weights the polynomials are fitted to are in the FitReport. `eval` uses this to study the nine
 // (deg f_r, deg f_s) cells from one fit per fold; `fit --fr-degree auto` to apply its choice.
 #pragma once

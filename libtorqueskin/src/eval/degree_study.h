@@ -1,4 +1,4 @@
-// The paper's experiment (§IV; METHOD.md §6): the nine combinations deg f_r × deg f_s ∈ {1,2,3}²,
+// The paper's experiment (§IV; docs/method.md §6): the nine combinations deg f_r × deg f_s ∈ {1,2,3}²,
 // each measured as the per-vertex squared distance between y(q_i, τ_i) and y_i, beside the
 // baselines a user would otherwise run (LBS, torque-blind, pose-space correctives) on the same
 // examples. One fit_model per fold provides predictors and per-example weights; only the blend

@@ -1,4 +1,4 @@
-// Anchor selection for the Poisson reconstruction (Wang, Pulli & Popović 2007 §5; METHOD.md §5 and
+// Anchor selection for the Poisson reconstruction (Wang, Pulli & Popović 2007 §5; docs/method.md §5 and
 // §8 change 1): low-LBS-error vertices are fixed, and every connected component keeps some anchors
 // so the reduced system stays SPD.
 #include "fit/anchors.h"

@@ -1,4 +1,4 @@
-// Anchor selection for the Poisson reconstruction (Wang 2007 §5; METHOD.md §8 change 1): vertices
+// Anchor selection for the Poisson reconstruction (Wang 2007 §5; docs/method.md §8 change 1): vertices
 // whose linear-blend-skinning error over the training examples is small are fixed to their LBS
 // positions and eliminated from the solve. A threshold relative to the largest error works; a
 // fixed share of the vertices does not.

@@ -1,5 +1,6 @@
 // Blend polynomials f_r(τ̂), f_s(τ̂) (Kim, Park & Jung, "Statistical Analysis of Parameters for
-// Torque-Integrated Skinning", §III–IV; METHOD.md §4): least-squares fit, clamped evaluation.
+// Torque-Integrated Skinning", §III–IV; docs/method.md §4): their least-squares fit (the
+// evaluation the runtime shares is model/blend_polynomial.h).
 #include "fit/blend_polynomial.h"
 
 #include <Eigen/QR>
@@ -46,12 +47,6 @@ std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std
   }
   const VecX c = A.colPivHouseholderQr().solve(b);
   return std::vector<double>(c.data(), c.data() + c.size());
-}
-
-double evaluate_blend_polynomial(const std::vector<double>& coefficients, double t) {
-  double value = 0.0;
-  for (auto it = coefficients.rbegin(); it != coefficients.rend(); ++it) value = value * t + *it;  // Horner
-  return std::clamp(value, 0.0, 1.0);
 }
 
 }  // namespace tsk

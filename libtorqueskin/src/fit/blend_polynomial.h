@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "model/blend_polynomial.h"
+
 namespace tsk {
 
 // Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i).
@@ -13,8 +15,5 @@ namespace tsk {
 // the message says how many distinct torques are needed. Also throws for degree < 0, different
 // lengths, or non-finite values.
 std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
-
-// f(t) clamped to [0, 1].
-double evaluate_blend_polynomial(const std::vector<double>& coefficients, double t);
 
 }  // namespace tsk

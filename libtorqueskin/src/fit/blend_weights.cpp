@@ -1,8 +1,8 @@
 // Per-example blend weights (Kim, Park & Jung, "Statistical Analysis of Parameters for
-// Torque-Integrated Skinning", §III; objectives from METHOD.md §4), solved with Ceres.
+// Torque-Integrated Skinning", §III; objectives from docs/method.md §4), solved with Ceres.
 #include "fit/blend_weights.h"
 
-#include "fit/polar.h"
+#include "model/rotation.h"
 
 #include <ceres/ceres.h>
 

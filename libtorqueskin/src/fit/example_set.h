@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/manifest.h"
+#include "model/blend_polynomial.h"
 #include "mesh/weld.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
@@ -40,7 +41,7 @@ struct ExampleSet {
   std::vector<std::string> warnings;
 
   // Normalised torque τ̂ of example i.
-  double tau_hat(size_t i) const { return (examples[i].torque - torque_min) / (torque_max - torque_min); }
+  double tau_hat(size_t i) const { return normalized_torque(examples[i].torque, torque_min, torque_max); }
   double limb_length() const;  // rest bounding-box diagonal, the length scale for reported errors
 };
 
@@ -51,11 +52,5 @@ ExampleSet load_example_set(const std::string& manifest_path, bool require_extre
 
 // LBS of the welded vertices at the given local transforms (per rig node). Allocation happens in `out`.
 void skin_welded(const ExampleSet& set, const std::vector<Mat4>& local, std::vector<Vec3>& out);
-
-// The examples of a pose file (or any glTF) as local transforms of the rig's nodes, matched by name
-// (unnamed nodes by index when the node counts agree). Names the file lacks keep their rest
-// transform; names it has that the rig lacks are reported in `warnings`.
-std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string& file, const Skeleton& rig_skeleton,
-                                  std::vector<std::string>* warnings);
 
 }  // namespace tsk

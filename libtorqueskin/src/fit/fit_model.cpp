@@ -1,4 +1,4 @@
-// The fit, step by step (ARCHITECTURE.md "Data flow of fit"): anchors from the LBS error → Poisson
+// The fit, step by step (docs/design.md "Data flow of fit"): anchors from the LBS error → Poisson
 // system and factor → per-triangle gradient samples → min/max predictors → per-example blend weights
 // → blend polynomials → the model. Each step is one function of fit/; this file only sequences them.
 #include <torqueskin/fit.h>
@@ -10,19 +10,19 @@
 #include "fit/anchors.h"
 #include "fit/blend_polynomial.h"
 #include "fit/blend_weights.h"
-#include "fit/deformation_gradient.h"
+#include "model/deformation_gradient.h"
 #include "fit/example_set.h"
 #include "fit/poisson.h"
 #include "fit/polar.h"
-#include "fit/pose_features.h"
+#include "fit/moving_joints.h"
+#include "model/pose_features.h"
 #include "fit/ridge_regression.h"
 #include "fit/rotational_regression.h"
-#include "runtime/predictor.h"
+#include "model/predictor.h"
 #include "util/parallel.h"
 
 namespace tsk {
 
-const char* formulation_name(Formulation f) { return f == Formulation::Paper ? "paper" : "lbs-relative"; }
 
 namespace {
 
@@ -89,7 +89,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
   for (size_t v = 0; v < rest.size(); ++v)
     rest[v] = Vec3(model.rest_positions[3 * v], model.rest_positions[3 * v + 1], model.rest_positions[3 * v + 2]);
 
-  // 1. Anchors: vertices that LBS already gets right (METHOD.md §8, change 1).
+  // 1. Anchors: vertices that LBS already gets right (docs/method.md §8, change 1).
   const size_t nv = set.weld.size();
   std::vector<double> lbs_error(nv, 0.0);
   for (size_t t : train)

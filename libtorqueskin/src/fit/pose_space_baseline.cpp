@@ -3,7 +3,8 @@
 #include <torqueskin/model.h>
 
 #include "fit/example_set.h"
-#include "fit/pose_features.h"
+#include "fit/moving_joints.h"
+#include "model/pose_features.h"
 #include "fit/ridge_regression.h"
 #include "util/parallel.h"
 

@@ -1,4 +1,4 @@
-// The baseline users would otherwise pick (METHOD.md §8 last point): SMPL-style pose-space correctives
+// The baseline users would otherwise pick (docs/method.md §8 last point): SMPL-style pose-space correctives
 // with torque added. Each welded vertex gets a rest-space offset linear in the pose features and the
 // normalised torque, δ_v(q, τ) = C_v [θ̃…; τ̂; 1], applied before skinning: y_v = LBS_v(x_v + δ_v).
 // Fitted by ridge least squares on the same examples as the torque model.

@@ -1,5 +1,5 @@
 // Ridge-regularised linear predictors (Wang, Pulli & Popović 2007 §4.2 fit scale/shear linearly in
-// the pose; METHOD.md §8: with ~6 examples per torque against 7–10 features the ridge is essential).
+// the pose; docs/method.md §8: with ~6 examples per torque against 7–10 features the ridge is essential).
 #include "fit/ridge_regression.h"
 
 #include <Eigen/QR>

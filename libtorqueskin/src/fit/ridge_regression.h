@@ -1,6 +1,6 @@
 // Linear predictors on pose features, fitted by ridge-regularised least squares. Used for the
 // scale/shear predictors s_k(q) = H_k x(q) (Wang 2007 §4.2) and, in the LBS-relative formulation,
-// for the residual rotations. METHOD.md §8: each of D_min and D_max sees few examples against 7–10
+// for the residual rotations. docs/method.md §8: each of D_min and D_max sees few examples against 7–10
 // features, so the ridge term is essential (about 1e-2 relative was best).
 #pragma once
 #include <torqueskin/types.h>

@@ -1,4 +1,4 @@
-// Rotational regression (Wang, Pulli & Popović 2007, §4.1), solved in closed form (METHOD.md §8).
+// Rotational regression (Wang, Pulli & Popović 2007, §4.1), solved in closed form (docs/method.md §8).
 //
 // With M = Σ ρ_i θ_iᵀ and T = Σ‖θ_i‖², the objective is u²T − 2u·tr(WᵀM) + Σ‖ρ_i‖². For fixed W the
 // best u is tr(WᵀM)/T, leaving −tr(WᵀM)²/T: maximise |tr(WᵀM)| over W ∈ SO(3). The maximum of

@@ -15,7 +15,7 @@ struct RotationalRegression {
   double residual = 0.0;  // Σ_i ‖u W θ̃_i − ρ̃_i‖² at the solution
 };
 
-// argmin over (W, u) of Σ_i ‖u W θ_i − ρ_i‖². Closed form (METHOD.md §8): with M = Σ ρ_i θ_iᵀ,
+// argmin over (W, u) of Σ_i ‖u W θ_i − ρ_i‖². Closed form (docs/method.md §8): with M = Σ ρ_i θ_iᵀ,
 // W = Procrustes(sign(det M) · M) (the nearest rotation), u = tr(WᵀM) / Σ‖θ_i‖² (its sign follows
 // det M). When σ3(M) <= 1e-12·σ1(M) (θ in a plane or on one axis, e.g. a hinge) both signs fit
 // equally well and u >= 0 is chosen, so rounding in det M cannot flip it. When Σ‖θ_i‖² == 0 the

@@ -1,6 +1,6 @@
 // The one translation unit that compiles tinygltf's implementation. Debian's libtinygltf.so is built
 // without Draco, so we build it here with KHR_draco_mesh_compression decoding enabled, against the
-// static Draco library (libdraco.so carries its own old tinygltf/stb copies; see BUILDING.md).
+// static Draco library (libdraco.so carries its own old tinygltf/stb copies; see docs/building.md).
 #define TINYGLTF_IMPLEMENTATION
 #define TINYGLTF_ENABLE_DRACO
 #define STB_IMAGE_IMPLEMENTATION

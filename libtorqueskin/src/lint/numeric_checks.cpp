@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fit/deformation_gradient.h"
+#include "model/deformation_gradient.h"
 
 namespace tsk::lint {
 

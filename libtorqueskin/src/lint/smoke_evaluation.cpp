@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "extension/tsk_extension.h"
-#include "fit/polar.h"
+#include "model/rotation.h"
 #include "io/gltf_load.h"
 
 namespace tsk::lint {

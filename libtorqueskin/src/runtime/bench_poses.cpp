@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "fit/polar.h"
+#include "model/rotation.h"
 
 namespace tsk {
 

@@ -6,9 +6,9 @@
 #include <cstring>
 #include <numeric>
 
-#include "fit/blend_polynomial.h"
-#include "fit/poisson.h"
-#include "fit/pose_features.h"
+#include "model/blend_polynomial.h"
+#include "model/cholesky_factor.h"
+#include "model/pose_features.h"
 #include "runtime/normal_correction.h"
 #include "runtime/packed_row.h"
 #include "runtime/packed_solve.h"
@@ -174,7 +174,7 @@ struct Evaluator::Impl {
   }
 
   void pose_skeleton(const Mat4* local) {
-    for (int v : skeleton.order) world[v] = skeleton.parent[v] < 0 ? local[v] : Mat4(world[skeleton.parent[v]] * local[v]);
+    compute_world(skeleton, local, world.data());
     for (size_t j = 0; j < rig.joints.size(); ++j) joint[j] = world[rig.joints[j]] * rig.inverse_bind[j];
   }
 };
@@ -216,7 +216,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   s.skin(positions, normals);
   stage(s.times.skinning);
   pose_features(m.feature_nodes, m.feature_rest_rotation, local, s.x.data());
-  const double tau_hat = (torque - m.torque_min) / (m.torque_max - m.torque_min);
+  const double tau_hat = normalized_torque(torque, m.torque_min, m.torque_max);
   const double fr = evaluate_blend_polynomial(m.rotation_blend, tau_hat);
   const double fs = evaluate_blend_polynomial(m.scale_blend, tau_hat);
   for (size_t i = 0; i < m.frame_nodes.size(); ++i) {

@@ -3,8 +3,8 @@
 #include <tiny_gltf.h>
 
 #include "extension/tsk_extension.h"
-#include "fit/example_set.h"
 #include "io/gltf_load.h"
+#include "skeleton/pose.h"
 
 namespace tsk {
 

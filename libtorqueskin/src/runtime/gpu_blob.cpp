@@ -9,7 +9,7 @@
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
-#include "fit/poisson.h"
+#include "model/cholesky_factor.h"
 #include "runtime/rest_normals.h"
 
 namespace tsk {
@@ -291,7 +291,7 @@ void gpu_frame_input(const GpuBlob& blob, const TorqueModel& m, const MeshGeomet
                      GpuFrameScratch& scratch, float* frame) {
   std::vector<Mat4>& world = scratch.world;
   world.resize(s.size());
-  for (int v : s.order) world[v] = s.parent[v] < 0 ? local[v] : Mat4(world[s.parent[v]] * local[v]);
+  compute_world(s, local, world.data());
   std::fill(frame, frame + 4 * blob.header(gpu::kHdrInVec4s), 0.0f);
   frame[4 * blob.header(gpu::kHdrInTorque)] = static_cast<float>(torque);
   float* jm = frame + 4 * blob.header(gpu::kHdrInJoints);

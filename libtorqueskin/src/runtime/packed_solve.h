@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "fit/poisson.h"
+#include "model/cholesky_factor.h"
 
 namespace tsk {
 

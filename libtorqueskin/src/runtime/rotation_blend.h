@@ -7,7 +7,7 @@
 #pragma once
 #include <torqueskin/types.h>
 
-#include "fit/polar.h"
+#include "model/rotation.h"
 
 namespace tsk {
 

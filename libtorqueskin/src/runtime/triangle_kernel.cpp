@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fit/deformation_gradient.h"
-#include "fit/polar.h"
+#include "model/deformation_gradient.h"
+#include "model/rotation.h"
 #include "runtime/packed_row.h"
 #include "runtime/rotation_blend.h"
 

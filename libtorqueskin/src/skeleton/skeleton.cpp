@@ -74,9 +74,13 @@ Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file) {
   return sk;
 }
 
+void compute_world(const Skeleton& skeleton, const Mat4* local, Mat4* world) {
+  for (int v : skeleton.order) world[v] = skeleton.parent[v] < 0 ? local[v] : Mat4(world[skeleton.parent[v]] * local[v]);
+}
+
 void compute_world(const Skeleton& skeleton, const std::vector<Mat4>& local, std::vector<Mat4>& world) {
   world.resize(local.size());
-  for (int v : skeleton.order) world[v] = skeleton.parent[v] < 0 ? local[v] : Mat4(world[skeleton.parent[v]] * local[v]);
+  compute_world(skeleton, local.data(), world.data());
 }
 
 Mat3 rotation_part(const Mat4& m) {

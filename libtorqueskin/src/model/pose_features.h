@@ -1,4 +1,4 @@
-// Pose features x(q) (METHOD.md §8 "Frames" and "One joint per triangle"): for every joint j that moves
+// Pose features x(q) (docs/method.md §8 "Frames" and "One joint per triangle"): for every joint j that moves
 // in the examples, θ̃_j = log(R_local,j(q) · R_rest,jᵀ) — its rotation relative to rest, in its parent's
 // frame — and its quadratic terms, [θx, θy, θz, θx², θy², θz², θxθy, θxθz, θyθz]; then a bias 1 (at
 // maximum torque the muscle already bulges at the rest angle). Why quadratic: over a 120° flexion the
@@ -11,12 +11,6 @@
 #include <vector>
 
 namespace tsk {
-
-struct ExampleSet;
-
-// The skin joints (node indices, ascending) whose local rotation differs from rest by more than
-// `min_angle` radians in at least one example.
-std::vector<int> moving_joints(const ExampleSet& set, double min_angle = 1e-4);
 
 // x (9·#nodes + 1 entries) from per-node local transforms. Allocation-free.
 void pose_features(const std::vector<int>& nodes, const std::vector<Quat>& rest_rotation, const Mat4* local, double* x);

@@ -1,5 +1,5 @@
 // Per-triangle deformation gradients (Sumner & Popović 2004, "Deformation transfer for triangle
-// meshes", §3; METHOD.md §2). The frame of a triangle (v0, v1, v2) is V = [v1−v0, v2−v0, n/√|n|] with
+// meshes", §3; docs/method.md §2). The frame of a triangle (v0, v1, v2) is V = [v1−v0, v2−v0, n/√|n|] with
 // n = (v1−v0)×(v2−v0): the scaled fourth vertex makes D = Ṽ V⁻¹ scale the normal direction by the
 // square root of the area change. The same frame is used at fit time and at run time.
 #pragma once
