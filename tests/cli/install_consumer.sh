@@ -16,7 +16,9 @@ expected=(bin/torqueskin include/torqueskin/model.h include/torqueskin/types.h)
 for f in "${expected[@]}"; do
   [[ -f "$prefix/$f" ]] || { echo "not installed: $f"; exit 1; }
 done
-ls "$prefix"/lib*/libtorqueskin.a >/dev/null || { echo "not installed: libtorqueskin.a"; exit 1; }
+for c in runtime fit lint tools; do
+  ls "$prefix"/lib*/libtorqueskin_$c.a >/dev/null || { echo "not installed: libtorqueskin_$c.a"; exit 1; }
+done
 ls "$prefix"/lib*/cmake/torqueskin/torqueskinConfig.cmake "$prefix"/lib*/cmake/torqueskin/torqueskinConfigVersion.cmake >/dev/null
 "$prefix/bin/torqueskin" --help >/dev/null
 
@@ -33,4 +35,32 @@ grep -qx "torqueskin_DIR:PATH=$prefix/lib[^/]*/cmake/torqueskin" "$scratch/consu
   || { echo "the consumer did not find the package in $prefix"; exit 1; }
 cmake --build "$scratch/consumer" -j1 >"$scratch/build.log" || { cat "$scratch/build.log"; exit 1; }
 "$scratch/consumer/consumer"
+
+# The runtime alone, where Ceres cannot be found: one frame of a real fitted asset, which must match
+# `torqueskin pose` (the same CPU evaluator) to float32 rounding.
+"$cli" -q fit "$src/samples/arm/manifest.json" -o "$scratch/arm.glb"
+pose="$src/samples/arm/heldout/000.glb"
+"$cli" -q pose "$scratch/arm.glb" --pose "$pose" --torque 25 -o "$scratch/posed.glb"
+cmake -S "$src/tests/consumer_runtime" -B "$scratch/runtime_consumer" "${generator[@]}" -DCMAKE_PREFIX_PATH="$prefix" \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_FIND_PACKAGE_Ceres=ON >"$scratch/runtime_configure.log" 2>&1 \
+  || { cat "$scratch/runtime_configure.log"; echo "find_package(torqueskin COMPONENTS runtime) needs Ceres"; exit 1; }
+cmake --build "$scratch/runtime_consumer" -j1 >"$scratch/runtime_build.log" || { cat "$scratch/runtime_build.log"; exit 1; }
+"$scratch/runtime_consumer/runtime_consumer" "$scratch/arm.glb" "$pose" 25 "$scratch/frame.f32"
+python3 - "$scratch/posed.glb" "$scratch/frame.f32" "$src/tests/cli" <<'PY'
+import struct, sys
+sys.path.insert(0, sys.argv[3])
+import tsk_gltf
+posed = tsk_gltf.Asset(sys.argv[1])
+expected = []
+for prim in posed.json["meshes"][0]["primitives"]:
+    expected += posed.read(prim["attributes"]["POSITION"])
+data = open(sys.argv[2], "rb").read()
+got = struct.unpack(f"<{len(data) // 4}f", data)
+if len(got) != len(expected):
+    sys.exit(f"runtime consumer wrote {len(got) // 3} vertices, torqueskin pose {len(expected) // 3}")
+worst = max(abs(a - b) for a, b in zip(got, expected))
+if worst > 1e-6:
+    sys.exit(f"runtime consumer differs from torqueskin pose by {worst}")
+print(f"runtime consumer: {len(got) // 3} vertices, max |difference| to torqueskin pose {worst:.1e}")
+PY
 echo ok
