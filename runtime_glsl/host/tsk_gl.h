@@ -2,7 +2,9 @@
 //
 // Include your GL 4.3 function declarations first (glad, GLEW, or <GL/glcorearb.h> with
 // GL_GLEXT_PROTOTYPES). Takes engine-owned buffer objects (blob, frame, work, output) and the GLSL
-// source of the 7 passes (runtime_glsl/shaders/*.comp, compiled here without VULKAN defined).
+// source of the 7 passes, compiled here without VULKAN defined: the self-contained texts with the
+// prelude spliced in (installed as share/torqueskin/shaders/<pass>.comp; in a build tree
+// runtime_glsl/glsl/<pass>.comp), not runtime_glsl/shaders/*.comp, whose #include GL does not resolve.
 // create() compiles the programs and writes every dispatch's parameters into one small uniform buffer
 // (the only GL object the helper owns); dispatch() then issues the frame's dispatches with
 // glMemoryBarrier between them. Nothing is allocated after create(). Per frame the engine updates

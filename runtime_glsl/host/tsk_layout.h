@@ -16,6 +16,7 @@
 // (runtime_glsl/host/ and its installed name <torqueskin/runtime_glsl/tsk_layout.h>).
 #ifndef TSK_RUNTIME_GLSL_TSK_LAYOUT_H
 #define TSK_RUNTIME_GLSL_TSK_LAYOUT_H
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -127,9 +128,92 @@ struct PassParams {
   uint32_t pos_offset, nrm_offset, stride;  // normals pass: output floats at offset + stride · vertex
   uint32_t work_features, work_frames, work_positions, work_gradients, work_solve;
   uint32_t frame_torque, frame_joints, frame_features, frame_nodes;
-  uint32_t sec[16];  // the pass's blob sections, in the order its shader lists them
+  uint32_t sec[16];  // the pass's own parameters, named by its list below (slot i = the i-th name)
 };
 static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes");
+
+// The names of the parameters, the one source of truth for host and shaders. X(name, GLSL type), in
+// PassParams order: TSK_PARAMS_COMMON the fields before sec[], then per pass the names of its sec[]
+// slots. pass_params() fills the slots by name (slot::<pass>::<name>), and the build generates the
+// shaders' parameter block from the same lists (runtime_glsl/gen/glsl_prelude.cpp writes
+// tsk_prelude.glsl; each shader includes it after `#define TSK_PASS_<PASS>`), so a shader reads a
+// slot by the name the host wrote it under. The build also fails when a shader reads a name its pass
+// does not have, or leaves one of its pass's slots unread. "float": the slot holds float bits.
+#define TSK_PARAMS_COMMON(X)                                                                        \
+  X(count, uint) X(level, uint) X(pos_offset, uint) X(nrm_offset, uint) X(stride, uint)             \
+  X(work_features, uint) X(work_frames, uint) X(work_positions, uint) X(work_gradients, uint)       \
+  X(work_solve, uint) X(frame_torque, uint) X(frame_joints, uint) X(frame_features, uint)           \
+  X(frame_nodes, uint)
+#define TSK_PARAMS_FEATURES(X)                                                                      \
+  X(sec_feature_rest, uint) X(feature_nodes, uint) X(frame_node_count, uint) X(feature_count, uint) \
+  X(torque_min, float) X(torque_max, float) X(rb0, float) X(rb1, float) X(rb2, float) X(rb3, float) \
+  X(sb0, float) X(sb1, float) X(sb2, float) X(sb3, float) X(feature_stride, uint)
+#define TSK_PARAMS_SKIN(X) X(sec_bind, uint) X(sec_influence_offset, uint) X(sec_influence, uint) X(work_lbs, uint)
+#define TSK_PARAMS_GRADIENT(X)                                                                      \
+  X(sec_active, uint) X(sec_triangle, uint) X(sec_rest_frame_inverse, uint) X(sec_predictor_min, uint) \
+  X(sec_predictor_max, uint) X(sec_triangle_frame, uint) X(feature_count, uint) X(formulation, uint)
+#define TSK_PARAMS_RHS(X)                                                                           \
+  X(sec_solve_free, uint) X(sec_incidence_offset, uint) X(sec_incidence, uint) X(sec_active, uint)  \
+  X(sec_triangle, uint) X(sec_area, uint) X(sec_rest, uint)
+// Both solves: the factor's rows (forward) or columns (backward) as (index, value) pairs.
+#define TSK_PARAMS_SOLVE(X)                                                                         \
+  X(sec_level_ptr, uint) X(sec_level_rows, uint) X(sec_factor_ptr, uint) X(sec_factor, uint)        \
+  X(sec_diagonal, uint) X(sec_solve_vertex, uint) X(level_count, uint)
+#define TSK_PARAMS_NORMALS(X)                                                                       \
+  X(sec_weld_map, uint) X(sec_ring_offset, uint) X(sec_ring, uint) X(sec_triangle, uint)            \
+  X(sec_rest_normal, uint) X(sec_influence_offset, uint) X(sec_influence, uint) X(work_lbs, uint)
+// Every pass in Pass order: P(its kPassNames name, its slot namespace, its list).
+#define TSK_PASS_PARAMS(P)                                                                          \
+  P(features, features, TSK_PARAMS_FEATURES) P(skin, skin, TSK_PARAMS_SKIN)                         \
+  P(gradient, gradient, TSK_PARAMS_GRADIENT) P(rhs, rhs, TSK_PARAMS_RHS)                            \
+  P(solve_forward, solve, TSK_PARAMS_SOLVE) P(solve_backward, solve, TSK_PARAMS_SOLVE)              \
+  P(normals, normals, TSK_PARAMS_NORMALS)
+
+// slot::<pass>::<name>: the index into PassParams::sec of a pass's parameter; kCount: how many.
+namespace slot {
+#define TSK_SLOT_INDEX(name, type) name,
+namespace common { enum : uint32_t { TSK_PARAMS_COMMON(TSK_SLOT_INDEX) kCount }; }
+namespace features { enum : uint32_t { TSK_PARAMS_FEATURES(TSK_SLOT_INDEX) kCount }; }
+namespace skin { enum : uint32_t { TSK_PARAMS_SKIN(TSK_SLOT_INDEX) kCount }; }
+namespace gradient { enum : uint32_t { TSK_PARAMS_GRADIENT(TSK_SLOT_INDEX) kCount }; }
+namespace rhs { enum : uint32_t { TSK_PARAMS_RHS(TSK_SLOT_INDEX) kCount }; }
+namespace solve { enum : uint32_t { TSK_PARAMS_SOLVE(TSK_SLOT_INDEX) kCount }; }
+namespace normals { enum : uint32_t { TSK_PARAMS_NORMALS(TSK_SLOT_INDEX) kCount }; }
+#undef TSK_SLOT_INDEX
+}  // namespace slot
+
+// The common names are PassParams' fields, at their places; every pass's list fits in sec[].
+#define TSK_CHECK_COMMON_FIELD(name, type) \
+  static_assert(offsetof(PassParams, name) == 4 * slot::common::name, "TSK_PARAMS_COMMON: " #name " is not at its PassParams place");
+TSK_PARAMS_COMMON(TSK_CHECK_COMMON_FIELD)
+#undef TSK_CHECK_COMMON_FIELD
+static_assert(offsetof(PassParams, sec) == 4 * slot::common::kCount, "TSK_PARAMS_COMMON must name every field before sec[]");
+#define TSK_CHECK_PASS_SLOTS(pass, ns, list) \
+  static_assert(slot::ns::kCount <= sizeof(PassParams::sec) / sizeof(uint32_t), "too many parameters for PassParams::sec: " #pass);
+TSK_PASS_PARAMS(TSK_CHECK_PASS_SLOTS)
+#undef TSK_CHECK_PASS_SLOTS
+static_assert(slot::features::rb3 == slot::features::rb0 + 3 && slot::features::sb3 == slot::features::sb0 + 3,
+              "pass_params writes the blend coefficients as runs");
+
+// The lists as data (the prelude generator and tests read them): name and GLSL type per slot.
+struct ParamName {
+  const char* name;
+  const char* glsl_type;
+};
+struct PassParamNames {
+  const char* pass;         // kPassNames[p]
+  const ParamName* names;   // slot i of PassParams::sec
+  uint32_t count;
+};
+#define TSK_PARAM_NAME(name, type) ParamName{#name, #type},
+inline constexpr ParamName kCommonParamNames[] = {TSK_PARAMS_COMMON(TSK_PARAM_NAME)};
+#define TSK_PASS_NAME_ARRAY(pass, ns, list) inline constexpr ParamName k_##pass##_param_names[] = {list(TSK_PARAM_NAME)};
+TSK_PASS_PARAMS(TSK_PASS_NAME_ARRAY)
+#undef TSK_PASS_NAME_ARRAY
+#undef TSK_PARAM_NAME
+#define TSK_PASS_NAMES_ENTRY(pass, ns, list) PassParamNames{#pass, k_##pass##_param_names, slot::ns::kCount},
+inline constexpr PassParamNames kPassParamNames[kPassCount] = {TSK_PASS_PARAMS(TSK_PASS_NAMES_ENTRY)};
+#undef TSK_PASS_NAMES_ENTRY
 
 // Output placement of positions and normals (floats). Tight arrays by default.
 struct OutputLayout {
@@ -160,75 +244,86 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
   p.stride = out.stride;
   p.nrm_offset = out.nrm_offset ? out.nrm_offset : out.pos_offset + 3 * nv;
   switch (pass) {
-    case kPassFeatures:
+    case kPassFeatures: {
+      namespace n = slot::features;
       p.count = header[kHdrFeatureNodes] + header[kHdrFrameNodes] + 1;  // +1: bias and blend weights
-      p.sec[0] = s[kSecFeatureRest];
-      p.sec[1] = header[kHdrFeatureNodes];
-      p.sec[2] = header[kHdrFrameNodes];
-      p.sec[3] = header[kHdrFeatureCount];
-      p.sec[4] = header[kHdrTorqueMin];
-      p.sec[5] = header[kHdrTorqueMax];
+      p.sec[n::sec_feature_rest] = s[kSecFeatureRest];
+      p.sec[n::feature_nodes] = header[kHdrFeatureNodes];
+      p.sec[n::frame_node_count] = header[kHdrFrameNodes];
+      p.sec[n::feature_count] = header[kHdrFeatureCount];
+      p.sec[n::torque_min] = header[kHdrTorqueMin];
+      p.sec[n::torque_max] = header[kHdrTorqueMax];
       for (uint32_t c = 0; c < kMaxBlendCoefficients; ++c) {
-        p.sec[6 + c] = header[kHdrRotationBlend + c];
-        p.sec[10 + c] = header[kHdrScaleBlend + c];
+        p.sec[n::rb0 + c] = header[kHdrRotationBlend + c];
+        p.sec[n::sb0 + c] = header[kHdrScaleBlend + c];
       }
       // Features per node: 3 (θ̃) or 9 (θ̃ and its 6 quadratic products, when the fit uses them).
-      p.sec[14] = header[kHdrFeatureNodes] ? (header[kHdrFeatureCount] - 1) / header[kHdrFeatureNodes] : 3;
+      p.sec[n::feature_stride] = header[kHdrFeatureNodes] ? (header[kHdrFeatureCount] - 1) / header[kHdrFeatureNodes] : 3;
       break;
-    case kPassSkin:
+    }
+    case kPassSkin: {
+      namespace n = slot::skin;
       p.count = header[kHdrWelded];
-      p.sec[0] = s[kSecBind];
-      p.sec[1] = s[kSecInfluenceOffset];
-      p.sec[2] = s[kSecInfluence];
-      p.sec[3] = header[kHdrWorkLbs];
+      p.sec[n::sec_bind] = s[kSecBind];
+      p.sec[n::sec_influence_offset] = s[kSecInfluenceOffset];
+      p.sec[n::sec_influence] = s[kSecInfluence];
+      p.sec[n::work_lbs] = header[kHdrWorkLbs];
       break;
-    case kPassGradient:
+    }
+    case kPassGradient: {
+      namespace n = slot::gradient;
       p.count = header[kHdrFree] ? header[kHdrActive] : 0;
-      p.sec[0] = s[kSecActive];
-      p.sec[1] = s[kSecTriangle];
-      p.sec[2] = s[kSecRestFrameInverse];
-      p.sec[3] = s[kSecPredictorMin];
-      p.sec[4] = s[kSecPredictorMax];
-      p.sec[5] = s[kSecTriangleFrame];
-      p.sec[6] = header[kHdrFeatureCount];
-      p.sec[7] = header[kHdrFormulation];
+      p.sec[n::sec_active] = s[kSecActive];
+      p.sec[n::sec_triangle] = s[kSecTriangle];
+      p.sec[n::sec_rest_frame_inverse] = s[kSecRestFrameInverse];
+      p.sec[n::sec_predictor_min] = s[kSecPredictorMin];
+      p.sec[n::sec_predictor_max] = s[kSecPredictorMax];
+      p.sec[n::sec_triangle_frame] = s[kSecTriangleFrame];
+      p.sec[n::feature_count] = header[kHdrFeatureCount];
+      p.sec[n::formulation] = header[kHdrFormulation];
       break;
-    case kPassRhs:
+    }
+    case kPassRhs: {
+      namespace n = slot::rhs;
       p.count = header[kHdrFree];
-      p.sec[0] = s[kSecSolveFree];
-      p.sec[1] = s[kSecIncidenceOffset];
-      p.sec[2] = s[kSecIncidence];
-      p.sec[3] = s[kSecActive];
-      p.sec[4] = s[kSecTriangle];
-      p.sec[5] = s[kSecArea];
-      p.sec[6] = s[kSecRest];
+      p.sec[n::sec_solve_free] = s[kSecSolveFree];
+      p.sec[n::sec_incidence_offset] = s[kSecIncidenceOffset];
+      p.sec[n::sec_incidence] = s[kSecIncidence];
+      p.sec[n::sec_active] = s[kSecActive];
+      p.sec[n::sec_triangle] = s[kSecTriangle];
+      p.sec[n::sec_area] = s[kSecArea];
+      p.sec[n::sec_rest] = s[kSecRest];
       break;
+    }
     case kPassForward:
     case kPassBackward: {
+      namespace n = slot::solve;
       const bool fwd = pass == kPassForward;
       const uint32_t lp = s[fwd ? kSecForwardLevelPtr : kSecBackwardLevelPtr];
       p.count = level < header[fwd ? kHdrForwardLevels : kHdrBackwardLevels] ? header[lp + level + 1] - header[lp + level] : 0;
-      p.sec[0] = lp;
-      p.sec[1] = s[fwd ? kSecForwardLevelRows : kSecBackwardLevelRows];
-      p.sec[2] = s[fwd ? kSecForwardPtr : kSecBackwardPtr];
-      p.sec[3] = s[fwd ? kSecForward : kSecBackward];
-      p.sec[4] = s[kSecDiagonal];
-      p.sec[5] = s[kSecSolveVertex];
-      p.sec[6] = level_count;
+      p.sec[n::sec_level_ptr] = lp;
+      p.sec[n::sec_level_rows] = s[fwd ? kSecForwardLevelRows : kSecBackwardLevelRows];
+      p.sec[n::sec_factor_ptr] = s[fwd ? kSecForwardPtr : kSecBackwardPtr];
+      p.sec[n::sec_factor] = s[fwd ? kSecForward : kSecBackward];
+      p.sec[n::sec_diagonal] = s[kSecDiagonal];
+      p.sec[n::sec_solve_vertex] = s[kSecSolveVertex];
+      p.sec[n::level_count] = level_count;
       if (level_count > 1) p.count = 1;
       break;
     }
-    case kPassNormals:
+    case kPassNormals: {
+      namespace n = slot::normals;
       p.count = nv;
-      p.sec[0] = s[kSecWeldMap];
-      p.sec[1] = s[kSecRingOffset];
-      p.sec[2] = s[kSecRing];
-      p.sec[3] = s[kSecTriangle];
-      p.sec[4] = s[kSecRestNormal];
-      p.sec[5] = s[kSecInfluenceOffset];
-      p.sec[6] = s[kSecInfluence];
-      p.sec[7] = header[kHdrWorkLbs];
+      p.sec[n::sec_weld_map] = s[kSecWeldMap];
+      p.sec[n::sec_ring_offset] = s[kSecRingOffset];
+      p.sec[n::sec_ring] = s[kSecRing];
+      p.sec[n::sec_triangle] = s[kSecTriangle];
+      p.sec[n::sec_rest_normal] = s[kSecRestNormal];
+      p.sec[n::sec_influence_offset] = s[kSecInfluenceOffset];
+      p.sec[n::sec_influence] = s[kSecInfluence];
+      p.sec[n::work_lbs] = header[kHdrWorkLbs];
       break;
+    }
     default:
       p.count = 0;
   }

@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 1 — pose features, blend weights and (paper formulation) frame rotations.
 // CPU reference: pose_features() (fit/pose_features.cpp), evaluate_blend_polynomial(), the frame loop
 // of Evaluator::evaluate(). x_j = log(q_local,j · q_rest,jᵀ), bias x_{F−1} = 1, f_r/f_s = clamp(poly(τ̂)).
@@ -13,30 +14,11 @@
 //                                    torque_min, torque_max, rotation_blend c0..c3, scale_blend c0..c3,
 //                                    feature_stride  3 (θ̃) or 9 (θ̃, then xx yy zz xy xz yz)
 // Dispatch: ceil(count / 64) groups (one group in practice).
-layout(local_size_x = 64) in;
-
-#ifdef VULKAN
-#define BINDING(b) layout(std430, set = 0, binding = b)
-#else
-#define BINDING(b) layout(std430, binding = b)
-#endif
+#define TSK_PASS_FEATURES
+#include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
 BINDING(0) readonly buffer Blob { uint blob[]; };
 BINDING(1) readonly buffer Frame { vec4 frame[]; };
 BINDING(2) buffer Work { vec4 work[]; };
-
-// Only 32-bit scalars: std140 (GL) and push-constant std430 (Vulkan) place them identically.
-#define TSK_PARAMS \
-  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
-  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
-  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_feature_rest; uint feature_nodes; uint frame_node_count; uint feature_count; \
-  float torque_min; float torque_max; float rb0; float rb1; float rb2; float rb3; \
-  float sb0; float sb1; float sb2; float sb3; uint feature_stride;
-#ifdef VULKAN
-layout(push_constant) uniform Params { TSK_PARAMS } pc;
-#else
-layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
-#endif
 
 vec4 blob_vec4(uint w) {
   return vec4(uintBitsToFloat(blob[w]), uintBitsToFloat(blob[w + 1u]), uintBitsToFloat(blob[w + 2u]), uintBitsToFloat(blob[w + 3u]));

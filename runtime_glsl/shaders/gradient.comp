@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 3 — per active triangle: min/max predictors, torque blend, deformation gradient.
 // CPU reference: the triangle loop of Evaluator::evaluate() (apply_predictor, quat_exp,
 // slerp_shortest, unpack_symmetric, deformation_gradient). Fused in one pass: each stage is
@@ -14,27 +15,10 @@
 //                                    sec_predictor_min, sec_predictor_max, sec_triangle_frame,
 //                                    feature_count (F), formulation (0 LBS-relative, 1 paper)
 // Dispatch: ceil(active / 64) groups.
-layout(local_size_x = 64) in;
-
-#ifdef VULKAN
-#define BINDING(b) layout(std430, set = 0, binding = b)
-#else
-#define BINDING(b) layout(std430, binding = b)
-#endif
+#define TSK_PASS_GRADIENT
+#include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
 BINDING(0) readonly buffer Blob { uint blob[]; };
 BINDING(2) buffer Work { vec4 work[]; };
-
-#define TSK_PARAMS \
-  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
-  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
-  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_active; uint sec_triangle; uint sec_rest_frame_inverse; uint sec_predictor_min; \
-  uint sec_predictor_max; uint sec_triangle_frame; uint feature_count; uint formulation;
-#ifdef VULKAN
-layout(push_constant) uniform Params { TSK_PARAMS } pc;
-#else
-layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
-#endif
 
 float blob_float(uint w) { return uintBitsToFloat(blob[w]); }
 

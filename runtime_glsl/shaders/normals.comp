@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 7 — per glTF vertex v (welded vertex w), schemas/README.md Evaluation step 9, as
 // runtime/skin_stream.h + normal_correction.h: the LBS normal m = normalize(M_w · N_v) (the authored normal
 // skinned like the position), turned by the smallest rotation taking the one-ring normal of the LBS
@@ -15,29 +16,12 @@
 //                                    sec_weld_map, sec_ring_offset, sec_ring, sec_triangle,
 //                                    sec_rest_normal, sec_influence_offset, sec_influence
 // Dispatch: ceil(glTF vertices / 64) groups. Then a barrier for the engine's vertex input.
-layout(local_size_x = 64) in;
-
-#ifdef VULKAN
-#define BINDING(b) layout(std430, set = 0, binding = b)
-#else
-#define BINDING(b) layout(std430, binding = b)
-#endif
+#define TSK_PASS_NORMALS
+#include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
 BINDING(0) readonly buffer Blob { uint blob[]; };
 BINDING(1) readonly buffer Frame { vec4 frame[]; };
 BINDING(2) readonly buffer Work { vec4 work[]; };
 BINDING(3) writeonly buffer Output { float vertex_out[]; };
-
-#define TSK_PARAMS \
-  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
-  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
-  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_weld_map; uint sec_ring_offset; uint sec_ring; uint sec_triangle; \
-  uint sec_rest_normal; uint sec_influence_offset; uint sec_influence; uint work_lbs;
-#ifdef VULKAN
-layout(push_constant) uniform Params { TSK_PARAMS } pc;
-#else
-layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
-#endif
 
 vec3 position(uint w) { return work[pc.work_positions + w].xyz; }
 vec3 lbs_position(uint w) { return work[pc.work_lbs + w].xyz; }

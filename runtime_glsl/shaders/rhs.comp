@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 4 — right-hand side of the Poisson system in gather form (fit/poisson.cpp
 // assemble_poisson_rhs), written already permuted for the factor: z_i = b_{perm[i]}.
 //   b_f = Σ_{k ∋ f} a_k ( D_k (2 x̂_f − x̂_o1 − x̂_o2) + [o1 anchor] y_o1 + [o2 anchor] y_o2 )
@@ -10,27 +11,10 @@
 //                                    sec_solve_free, sec_incidence_offset, sec_incidence,
 //                                    sec_active, sec_triangle, sec_area, sec_rest
 // Dispatch: ceil(free / 64) groups.
-layout(local_size_x = 64) in;
-
-#ifdef VULKAN
-#define BINDING(b) layout(std430, set = 0, binding = b)
-#else
-#define BINDING(b) layout(std430, binding = b)
-#endif
+#define TSK_PASS_RHS
+#include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
 BINDING(0) readonly buffer Blob { uint blob[]; };
 BINDING(2) buffer Work { vec4 work[]; };
-
-#define TSK_PARAMS \
-  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
-  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
-  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_solve_free; uint sec_incidence_offset; uint sec_incidence; uint sec_active; \
-  uint sec_triangle; uint sec_area; uint sec_rest;
-#ifdef VULKAN
-layout(push_constant) uniform Params { TSK_PARAMS } pc;
-#else
-layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
-#endif
 
 vec3 rest(uint v) {
   uint w = pc.sec_rest + 4u * v;

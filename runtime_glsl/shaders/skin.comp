@@ -1,4 +1,5 @@
 #version 450
+#extension GL_GOOGLE_include_directive : require
 // Pass 2 — linear blend skinning of every welded vertex (runtime/skin_stream.h): anchors keep this
 // position; the LBS-relative gradients of pass 3 are relative to it; the normals pass reads the copy.
 //
@@ -9,27 +10,11 @@
 //                                    sec_bind, sec_influence_offset, sec_influence  (blob words)
 //                                    work_lbs        the same positions, kept for the normals pass
 // Dispatch: ceil(welded / 64) groups.
-layout(local_size_x = 64) in;
-
-#ifdef VULKAN
-#define BINDING(b) layout(std430, set = 0, binding = b)
-#else
-#define BINDING(b) layout(std430, binding = b)
-#endif
+#define TSK_PASS_SKIN
+#include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
 BINDING(0) readonly buffer Blob { uint blob[]; };
 BINDING(1) readonly buffer Frame { vec4 frame[]; };
 BINDING(2) buffer Work { vec4 work[]; };
-
-#define TSK_PARAMS \
-  uint count; uint level; uint pos_offset; uint nrm_offset; uint stride; \
-  uint work_features; uint work_frames; uint work_positions; uint work_gradients; uint work_solve; \
-  uint frame_torque; uint frame_joints; uint frame_features; uint frame_nodes; \
-  uint sec_bind; uint sec_influence_offset; uint sec_influence; uint work_lbs;
-#ifdef VULKAN
-layout(push_constant) uniform Params { TSK_PARAMS } pc;
-#else
-layout(std140, binding = 0) uniform Params { TSK_PARAMS } pc;
-#endif
 
 vec4 blob_vec4(uint w) {
   return vec4(uintBitsToFloat(blob[w]), uintBitsToFloat(blob[w + 1u]), uintBitsToFloat(blob[w + 2u]), uintBitsToFloat(blob[w + 3u]));
