@@ -3,7 +3,7 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 
-#include <algorithm>
+#include <array>
 #include <cstdio>
 #include <memory>
 
@@ -12,21 +12,37 @@
 #include "tsk_embedded_shaders.h"
 #include "tsk_gl.h"
 
+static_assert(std::size(tsk::gpu::embedded::spirv) == tsk::gpu::kPassCount && std::size(tsk::gpu::embedded::glsl) == tsk::gpu::kPassCount,
+              "the embedded shaders are the passes, in Pass order");
+
 namespace tsk {
 
 namespace {
 
 class GlBackend final : public GpuEvaluator::Backend {
  public:
-  GlBackend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-    try {
-      init(blob, output_bytes, narrow_level);
-    } catch (...) {
-      cleanup();
-      throw;
-    }
-  }
   ~GlBackend() override { cleanup(); }
+
+  void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
+    egl_ = std::make_unique<EglContext>();
+    name_ = std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) + " " +
+            reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+
+    const std::array<size_t, 4> sizes = buffer_bytes(blob, output_bytes);
+    glGenBuffers(4, buffers_);
+    gpu::gl::BufferRange ranges[4];
+    for (int b = 0; b < 4; ++b) {
+      glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[b]);
+      glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(sizes[b]), b == 0 ? blob.words.data() : nullptr,
+                   b == 0 ? GL_STATIC_DRAW : b == 1 ? GL_DYNAMIC_DRAW : b == 3 ? GL_DYNAMIC_READ : GL_DYNAMIC_COPY);
+      ranges[b] = {buffers_[b], 0, static_cast<GLsizeiptr>(sizes[b])};
+    }
+    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
+    std::string log;
+    if (!runtime_.create(gpu::embedded::glsl, blob.words.data(), ranges[0], ranges[1], ranges[2], ranges[3], {}, &log, narrow_level))
+      throw Error("OpenGL: a torqueskin shader did not compile: " + log);
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw Error("OpenGL: error 0x" + hex(e) + " while setting up the torqueskin passes");
+  }
 
   void run(const float* frame, size_t frame_bytes, float* output, size_t output_bytes) override {
     egl_->make_current();
@@ -49,29 +65,6 @@ class GlBackend final : public GpuEvaluator::Backend {
     return s;
   }
 
-  void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-    egl_ = std::make_unique<EglContext>();
-    name_ = std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) + " " +
-            reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-
-    const size_t sizes[4] = {blob.bytes(), blob.frame_bytes(), blob.work_bytes(), output_bytes};
-    glGenBuffers(4, buffers_);
-    for (int b = 0; b < 4; ++b) {
-      glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[b]);
-      glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(std::max<size_t>(16, sizes[b])), b == 0 ? blob.words.data() : nullptr,
-                   b == 0 ? GL_STATIC_DRAW : b == 1 ? GL_DYNAMIC_DRAW : b == 3 ? GL_DYNAMIC_READ : GL_DYNAMIC_COPY);
-    }
-    glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
-    using namespace gpu::embedded;
-    const char* sources[gpu::kPassCount] = {glsl_features, glsl_skin, glsl_gradient, glsl_rhs, glsl_solve_forward, glsl_solve_backward, glsl_normals};
-    gpu::gl::BufferRange ranges[4];
-    for (int b = 0; b < 4; ++b) ranges[b] = {buffers_[b], 0, static_cast<GLsizeiptr>(std::max<size_t>(16, sizes[b]))};
-    std::string log;
-    if (!runtime_.create(sources, blob.words.data(), ranges[0], ranges[1], ranges[2], ranges[3], {}, &log, narrow_level))
-      throw Error("OpenGL: a torqueskin shader did not compile: " + log);
-    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw Error("OpenGL: error 0x" + hex(e) + " while setting up the torqueskin passes");
-  }
-
   void cleanup() {
     if (!egl_) return;
     if (egl_->try_make_current()) {  // no throw: runs in the destructor
@@ -90,7 +83,7 @@ class GlBackend final : public GpuEvaluator::Backend {
 }  // namespace
 
 std::unique_ptr<GpuEvaluator::Backend> make_gl_backend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-  return std::make_unique<GlBackend>(blob, output_bytes, narrow_level);
+  return make_backend<GlBackend>(blob, output_bytes, narrow_level);
 }
 
 }  // namespace tsk

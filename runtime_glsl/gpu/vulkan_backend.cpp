@@ -1,12 +1,16 @@
 // Vulkan device plumbing for GpuEvaluator: instance, the CPU device (Mesa lavapipe) when there is one
 // (else the first device), host-visible buffers, one command buffer recorded once by tsk_vulkan.h and
 // resubmitted every frame, timestamps per pass.
+#include <array>
 #include <cstdlib>
 #include <cstring>
 
 #include "backend.h"
 #include "tsk_embedded_shaders.h"
 #include "tsk_vulkan.h"
+
+static_assert(std::size(tsk::gpu::embedded::spirv) == tsk::gpu::kPassCount && std::size(tsk::gpu::embedded::glsl) == tsk::gpu::kPassCount,
+              "the embedded shaders are the passes, in Pass order");
 
 namespace tsk {
 
@@ -25,14 +29,6 @@ struct Buffer {
 
 class VulkanBackend final : public GpuEvaluator::Backend {
  public:
-  VulkanBackend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-    try {
-      init(blob, output_bytes, narrow_level);
-    } catch (...) {
-      cleanup();
-      throw;
-    }
-  }
   ~VulkanBackend() override { cleanup(); }
 
   void init(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
@@ -93,21 +89,17 @@ class VulkanBackend final : public GpuEvaluator::Backend {
     check(vkCreateDevice(physical_, &dci, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, family_, 0, &queue_);
 
-    blob_ = make_buffer(blob.bytes());
+    const std::array<size_t, 4> sizes = buffer_bytes(blob, output_bytes);
+    blob_ = make_buffer(sizes[0]);
     std::memcpy(blob_.mapped, blob.words.data(), blob.bytes());
-    frame_ = make_buffer(blob.frame_bytes());
-    work_ = make_buffer(blob.work_bytes());
-    output_ = make_buffer(output_bytes);
+    frame_ = make_buffer(sizes[1]);
+    work_ = make_buffer(sizes[2]);
+    output_ = make_buffer(sizes[3]);
 
     gpu::vk::Shaders shaders;
-    using namespace gpu::embedded;
-    const uint32_t* code[gpu::kPassCount] = {spirv_features, spirv_skin, spirv_gradient, spirv_rhs, spirv_solve_forward, spirv_solve_backward,
-                                             spirv_normals};
-    const size_t bytes[gpu::kPassCount] = {sizeof spirv_features, sizeof spirv_skin, sizeof spirv_gradient, sizeof spirv_rhs,
-                                           sizeof spirv_solve_forward, sizeof spirv_solve_backward, sizeof spirv_normals};
     for (uint32_t p = 0; p < gpu::kPassCount; ++p) {
-      shaders.code[p] = code[p];
-      shaders.bytes[p] = bytes[p];
+      shaders.code[p] = gpu::embedded::spirv[p];
+      shaders.bytes[p] = gpu::embedded::spirv_bytes[p];
     }
     check(runtime_.create(device_, shaders, blob.words.data(), {blob_.buffer, 0, blob_.size}, {frame_.buffer, 0, frame_.size},
                           {work_.buffer, 0, work_.size}, {output_.buffer, 0, output_.size}, {}, VK_NULL_HANDLE, narrow_level),
@@ -189,7 +181,7 @@ class VulkanBackend final : public GpuEvaluator::Backend {
  private:
   Buffer make_buffer(size_t bytes) {
     Buffer b;
-    b.size = std::max<VkDeviceSize>(16, bytes);
+    b.size = bytes;
     VkBufferCreateInfo bci{};
     bci.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
     bci.size = b.size;
@@ -235,7 +227,7 @@ class VulkanBackend final : public GpuEvaluator::Backend {
 }  // namespace
 
 std::unique_ptr<GpuEvaluator::Backend> make_vulkan_backend(const GpuBlob& blob, size_t output_bytes, uint32_t narrow_level) {
-  return std::make_unique<VulkanBackend>(blob, output_bytes, narrow_level);
+  return make_backend<VulkanBackend>(blob, output_bytes, narrow_level);
 }
 
 }  // namespace tsk
