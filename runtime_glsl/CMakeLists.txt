@@ -68,7 +68,8 @@ target_include_directories(torqueskin_gpu
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/libtorqueskin/src
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(torqueskin_gpu PUBLIC torqueskin PRIVATE Vulkan::Vulkan OpenGL::OpenGL OpenGL::EGL)
-target_compile_definitions(torqueskin_gpu PUBLIC TSK_HAVE_GPU=1)
+# TSK_GLSL_SPLICED_DIR: the self-contained shader texts (what is installed), for tests that load them as an engine would.
+target_compile_definitions(torqueskin_gpu PUBLIC TSK_HAVE_GPU=1 TSK_GLSL_SPLICED_DIR="${TSK_GLSL_DIR}")
 
 # Benchmark (not a test): per-frame time of each backend next to the CPU reference.
 add_executable(tsk_gpu_bench bench/gpu_bench.cpp)

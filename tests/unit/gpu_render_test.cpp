@@ -278,7 +278,8 @@ TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
   const Vec3 l = Vec3(0.3, 0.8, 0.6).normalized();
   const std::array<float, 3> light = {float(l.x()), float(l.y()), float(l.z())};
 
-  // The runtime, engine-style: our buffers, tsk_gl.h, the shipped GLSL sources.
+  // The runtime, engine-style: our buffers, tsk_gl.h, the shipped GLSL sources (the self-contained
+  // texts the install ships, prelude spliced in: GL does not resolve the repository sources' #include).
   const GpuBlob blob = pack_gpu_blob(m, a.geometry);
   const size_t out_bytes = 4 * 6 * n;
   GLuint buf[5];  // blob, frame, work, output (= the GPU image's vertex buffer), CPU vertex buffer
@@ -292,7 +293,7 @@ TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
   std::vector<std::string> texts;
   const char* sources[gpu::kPassCount];
   for (uint32_t p = 0; p < gpu::kPassCount; ++p)
-    texts.push_back(read_text(fs::path(TSK_SOURCE_DIR) / "runtime_glsl" / "shaders" / (std::string(gpu::kPassNames[p]) + ".comp")));
+    texts.push_back(read_text(fs::path(TSK_GLSL_SPLICED_DIR) / (std::string(gpu::kPassNames[p]) + ".comp")));
   for (uint32_t p = 0; p < gpu::kPassCount; ++p) sources[p] = texts[p].c_str();
   gpu::gl::Runtime runtime;
   std::string log;
