@@ -42,7 +42,7 @@ bool numbers_array(const Props& props, const json& node, const std::string& ptr,
 }
 
 void check_nodes(const json& doc, const Props& props, CoreFacts& f, size_t mesh_count, size_t skin_count) {
-  Collector& report = props.report();
+  IssueSink& report = props.report();
   const json* nodes = props.array(doc, "", "nodes", false);
   if (!nodes) return;
   const size_t n = nodes->size();
@@ -126,7 +126,7 @@ bool position_format_ok(const AccessorDesc& a, bool quantized) {
 }
 
 void check_meshes(const json& doc, const GltfData& data, const Props& props, CoreFacts& f, bool quantized) {
-  Collector& report = props.report();
+  IssueSink& report = props.report();
   const json* meshes = props.array(doc, "", "meshes", false);
   if (!meshes) return;
   f.meshes.resize(meshes->size());
@@ -298,7 +298,7 @@ bool invertible(const double* m) {
 }
 
 void check_skins(const json& doc, const GltfData& data, const Props& props, CoreFacts& f) {
-  Collector& report = props.report();
+  IssueSink& report = props.report();
   const json* skins = props.array(doc, "", "skins", false);
   if (!skins) return;
   f.skin_joints.resize(skins->size());
@@ -378,7 +378,7 @@ void check_skins(const json& doc, const GltfData& data, const Props& props, Core
 
 // The validator's influence checks, vertex by vertex over all JOINTS_n/WEIGHTS_n sets.
 void check_influences(const json& doc, const GltfData& data, const Props& props, const CoreFacts& f) {
-  Collector& report = props.report();
+  IssueSink& report = props.report();
   const json& meshes = doc["meshes"];
   for (size_t mi = 0; mi < f.meshes.size(); ++mi) {
     const MeshFacts& mf = f.meshes[mi];

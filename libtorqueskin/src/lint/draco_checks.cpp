@@ -6,7 +6,7 @@
 namespace tsk::lint {
 
 DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, const std::map<std::string, int64_t>& attributes, const GltfData& data,
-                                 Collector& report) {
+                                 IssueSink& report) {
   DracoFacts out;
   Props props(report);
   const std::string ptr = pointer_join(pointer_join(pointer, "extensions"), "KHR_draco_mesh_compression");

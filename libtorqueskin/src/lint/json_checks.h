@@ -29,7 +29,7 @@ void check_float32_numbers(const json& doc, Collector& report);
 // wrong) unless the value is present and valid; an absent optional property is not reported.
 class Props {
  public:
-  explicit Props(Collector& report) : report_(report) {}
+  explicit Props(IssueSink& report) : report_(report) {}
 
   // The member, or nullptr (UNDEFINED_PROPERTY when required). `obj` must be an object.
   const json* get(const json& obj, const std::string& ptr, const char* key, bool required) const;
@@ -49,10 +49,10 @@ class Props {
   // `what` names the expected type in TYPE_MISMATCH ("object", "array", ...).
   void mismatch(const json& v, const std::string& ptr, const char* what) const;
 
-  Collector& report() const { return report_; }
+  IssueSink& report() const { return report_; }
 
  private:
-  Collector& report_;
+  IssueSink& report_;
 };
 
 // A short rendering of a value for messages (strings quoted, long values cut).

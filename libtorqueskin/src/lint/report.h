@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "extension/issue_sink.h"
 #include "lint/codes.h"
 
 namespace tsk::lint {
@@ -26,10 +27,11 @@ struct Message {
 
 // Collects the checks' findings with each code's default severity. Bounded: past kMaxPerCode
 // messages of one code the rest are only counted, so a file with a million bad weights stays cheap.
-class Collector {
+// It is the extension reader's collecting sink (extension/issue_sink.h).
+class Collector : public IssueSink {
  public:
   static constexpr size_t kMaxPerCode = 100;
-  void add(const std::string& code, const std::string& pointer, const std::string& message);
+  void add(const std::string& code, const std::string& pointer, const std::string& message) override;
   void add_at_offset(const std::string& code, int64_t offset, const std::string& message);
   const std::vector<Message>& messages() const { return messages_; }
   size_t dropped() const { return dropped_; }
