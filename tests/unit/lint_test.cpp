@@ -14,6 +14,10 @@
 #include <sstream>
 #include <unistd.h>
 
+#include <tiny_gltf.h>
+
+#include "extension/tsk_extension.h"
+#include "io/gltf_load.h"
 #include "lint/codes.h"
 #include "lint/lint.h"
 #include "lint/numeric_checks.h"
@@ -295,6 +299,7 @@ TEST(LintNumeric, FactorTestOnAHandMadeSystem) {
   f.model.area[1] = 0.6f;  // the stored area no longer matches the rest triangle (nor the factor)
   Collector area;
   check_model_numbers(f, area);
+  tsk::check_areas_against_rest(f.model, f.pointer, area);  // the reader's rule, extension/extension_reader.h
   EXPECT_TRUE(area.has("TSK_AREA_MISMATCH"));
   EXPECT_TRUE(area.has("TSK_FACTOR_MISMATCH"));
 }
@@ -340,6 +345,39 @@ TEST(LintPipeline, PerturbedFactorValueIsCaught) {
   const LintOutcome o = lint_bytes(arm, "arm.glb", "", LintOptions{false});
   EXPECT_TRUE(has(o, "TSK_FACTOR_MISMATCH")) << codes(o);
   EXPECT_EQ(o.messages.errors(), 1u) << codes(o);
+}
+
+// Lint and the loader share the extension reader: the loader throws the first error lint reports, with
+// lint's pointer, message and code.
+TEST(LintPipeline, LoaderThrowsWhatLintReports) {
+  const std::string& arm = fitted_arm();
+  ASSERT_FALSE(arm.empty());
+  uint32_t jlen;
+  std::memcpy(&jlen, arm.data() + 12, 4);
+  nlohmann::json doc = nlohmann::json::parse(arm.substr(20, jlen));
+  nlohmann::json& torque = doc["nodes"][0]["extensions"]["TSK_torque_skinning"]["torque"];
+  torque["min"] = torque["max"];
+  const std::string damaged = glb(doc.dump(), arm.substr(20 + jlen + 8));
+  const LintOutcome o = lint_bytes(damaged, "arm.glb", "", LintOptions{false});
+  ASSERT_TRUE(has(o, "TSK_TORQUE_RANGE_EMPTY")) << codes(o);
+  const Message* range = nullptr;
+  for (const Message& m : o.messages.messages())
+    if (m.code == "TSK_TORQUE_RANGE_EMPTY") range = &m;
+  EXPECT_EQ(range->pointer, "/nodes/0/extensions/TSK_torque_skinning/torque");
+
+  const fs::path file = fs::temp_directory_path() / ("tsk_lint_loader_" + std::to_string(::getpid()) + ".glb");
+  std::ofstream(file, std::ios::binary) << damaged;
+  tinygltf::Model model;
+  tsk::load_gltf(file.string(), model);
+  try {
+    tsk::read_tsk_extension(model, file.string());
+    ADD_FAILURE() << "the loader accepted an empty torque range";
+  } catch (const tsk::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file.string() + ": " + range->pointer + ": " + range->message), std::string::npos) << what;
+    EXPECT_NE(what.find("TSK_TORQUE_RANGE_EMPTY"), std::string::npos) << what;
+  }
+  fs::remove(file);
 }
 
 // No input crashes it: every truncation and a few hundred deterministic byte flips of a valid asset.

@@ -1,5 +1,6 @@
-// The TSK_torque_skinning extension (schemas/README.md): the one reader and the one writer of its
-// JSON and accessors. Nothing else in torqueskin touches the extension's JSON.
+// The TSK_torque_skinning extension (schemas/README.md): the one writer of its JSON and accessors, and
+// load's entry to the one reader of its rules (extension/extension_reader.h, which lint shares).
+// Nothing else in torqueskin touches the extension's JSON.
 #pragma once
 #include <torqueskin/model.h>
 
@@ -21,7 +22,8 @@ inline constexpr const char* kExtensionName = "TSK_torque_skinning";
 void write_tsk_extension(ojson& doc, GltfBuilder& builder, const TorqueModel& model);
 
 // Reads the model of the node carrying the extension (the only one, or `node` when ≥ 0). Throws
-// tsk::Error naming the file and the JSON pointer of a missing or inconsistent field.
+// tsk::Error on the first rule broken, naming the file, the JSON pointer, what is wrong (the message
+// `torqueskin lint` shows), its lint code and what to do.
 TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& file, int node = -1);
 
 // Nodes that carry the extension.

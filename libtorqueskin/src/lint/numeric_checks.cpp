@@ -3,54 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fit/deformation_gradient.h"
-
 namespace tsk::lint {
 
 namespace {
-
-Vec3 rest_vertex(const TorqueModel& m, uint32_t v) { return Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]); }
-
-void check_areas(const TorqueModel& m, const std::string& pp, Collector& report) {
-  size_t bad = 0, first = 0;
-  double first_stored = 0, first_rest = 0;
-  for (size_t k = 0; k < m.active_triangles.size(); ++k) {
-    const Triangle& t = m.triangles[m.active_triangles[k]];
-    const double a = 0.5 * (rest_vertex(m, t[1]) - rest_vertex(m, t[0])).cross(rest_vertex(m, t[2]) - rest_vertex(m, t[0])).norm();
-    if (std::abs(m.area[k] - a) > kAreaTolerance * a && bad++ == 0) {
-      first = k;
-      first_stored = m.area[k];
-      first_rest = a;
-    }
-  }
-  if (bad)
-    report.add("TSK_AREA_MISMATCH", pointer_join(pp, "areas"),
-               "Element " + std::to_string(first) + " is " + std::to_string(first_stored) + " but the rest triangle's area is " + std::to_string(first_rest) + " (" +
-                   std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " differ by more than 1e-5 relative).");
-}
-
-void check_frames(const TorqueModel& m, const std::string& pp, Collector& report) {
-  size_t bad = 0, first = 0;
-  double first_ratio = 0;
-  for (size_t k = 0; k < m.active_triangles.size(); ++k) {
-    const Triangle& t = m.triangles[m.active_triangles[k]];
-    const Mat3 V = triangle_frame(rest_vertex(m, t[0]), rest_vertex(m, t[1]), rest_vertex(m, t[2]));
-    Mat3 S;
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) S(r, c) = m.rest_frame_inverse[9 * k + 3 * c + r];
-    const double residual = (V * S - Mat3::Identity()).cwiseAbs().maxCoeff();
-    const double scale = (V.cwiseAbs() * S.cwiseAbs()).maxCoeff();
-    const double ratio = residual / std::max(scale, 1e-300);
-    if (!(ratio <= kFrameTolerance) && bad++ == 0) {
-      first = k;
-      first_ratio = ratio;
-    }
-  }
-  if (bad)
-    report.add("TSK_REST_FRAME_MISMATCH", pointer_join(pp, "restFrameInverses"),
-               "Matrix " + std::to_string(first) + " is not the inverse of its rest triangle's frame (|V*Vinv - I| is " + std::to_string(first_ratio) + " of |V|*|Vinv|; tolerance 1e-5); " +
-                   std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " matrices differ.");
-}
 
 // The factor test of numeric_checks.h for one probe vector z (in the permuted order).
 double factor_residual(const TorqueModel& m, const std::vector<int32_t>& free_index, const std::vector<double>& z, size_t& worst_row) {
@@ -108,8 +63,6 @@ NumericFindings check_model_numbers(const ExtensionFinding& f, Collector& report
   const TorqueModel& m = f.model;
   if (!f.surface_ok || !f.poisson_ok) return out;
   const std::string pp = pointer_join(f.pointer, "poisson");
-  check_areas(m, pp, report);
-  if (f.predictors_ok) check_frames(m, pointer_join(f.pointer, "predictors"), report);
   if (!f.factor_ok || m.factor_n != m.free_vertices.size()) return out;
   std::vector<int32_t> free_index(m.welded_count(), -1);
   for (size_t i = 0; i < m.free_vertices.size(); ++i) free_index[m.free_vertices[i]] = static_cast<int32_t>(i);
