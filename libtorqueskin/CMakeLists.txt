@@ -21,7 +21,8 @@ set(TSK_RUNTIME_SOURCES
   skeleton/mesh_geometry.cpp skeleton/pose.cpp skeleton/skeleton.cpp
   io/accessor.cpp io/asset_document.cpp io/gltf_load.cpp io/posed_mesh_writer.cpp io/tinygltf_impl.cpp
   util/gltf_builder.cpp
-  extension/tsk_extension.cpp
+  issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp
+  extension/extension_reader.cpp extension/tsk_extension.cpp
   runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
   runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/skin_stream.cpp runtime/triangle_kernel.cpp)
 set(TSK_FIT_SOURCES
@@ -29,7 +30,7 @@ set(TSK_FIT_SOURCES
   fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
   fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp)
 set(TSK_LINT_SOURCES
-  lint/accessor_data.cpp lint/codes.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
+  lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp)
 set(TSK_TOOLS_SOURCES
   eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/method_comparison.cpp

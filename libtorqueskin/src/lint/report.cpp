@@ -93,16 +93,5 @@ std::string to_text_lines(const FileReport& r) {
   return out;
 }
 
-std::string pointer_join(const std::string& base, const std::string& token) {
-  std::string out = base + "/";
-  for (char c : token) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
-  }
-  return out;
-}
-
-std::string pointer_join(const std::string& base, size_t index) { return base + "/" + std::to_string(index); }
 
 }  // namespace tsk::lint

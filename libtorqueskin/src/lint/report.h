@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "lint/codes.h"
+#include "issues/codes.h"
+#include "issues/issue_sink.h"
+#include "issues/json_props.h"
 
 namespace tsk::lint {
 
@@ -26,10 +28,11 @@ struct Message {
 
 // Collects the checks' findings with each code's default severity. Bounded: past kMaxPerCode
 // messages of one code the rest are only counted, so a file with a million bad weights stays cheap.
-class Collector {
+// It is the extension reader's collecting sink (extension/issue_sink.h).
+class Collector : public IssueSink {
  public:
   static constexpr size_t kMaxPerCode = 100;
-  void add(const std::string& code, const std::string& pointer, const std::string& message);
+  void add(const std::string& code, const std::string& pointer, const std::string& message) override;
   void add_at_offset(const std::string& code, int64_t offset, const std::string& message);
   const std::vector<Message>& messages() const { return messages_; }
   size_t dropped() const { return dropped_; }
@@ -71,9 +74,5 @@ ojson to_khronos_json(const FileReport& report, const std::string& validator_ver
 
 // "FILE: error CODE /pointer: message" per message (byte offsets as "@123").
 std::string to_text_lines(const FileReport& report);
-
-// RFC 6901 pointers: `base` + "/" + the escaped token.
-std::string pointer_join(const std::string& base, const std::string& token);
-std::string pointer_join(const std::string& base, size_t index);
 
 }  // namespace tsk::lint

@@ -1,4 +1,4 @@
-#include "lint/codes.h"
+#include "issues/codes.h"
 
 #include <cctype>
 
