@@ -41,8 +41,8 @@ install(FILES host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR}
 add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp gpu/egl_context.cpp ${TSK_EMBED})
 add_dependencies(torqueskin_gpu torqueskin_spirv)
 target_include_directories(torqueskin_gpu
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/libtorqueskin/src
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host
+  PRIVATE ${CMAKE_SOURCE_DIR}/libtorqueskin/src ${CMAKE_CURRENT_BINARY_DIR}/include)
 target_link_libraries(torqueskin_gpu PUBLIC torqueskin PRIVATE Vulkan::Vulkan OpenGL::OpenGL OpenGL::EGL)
 target_compile_definitions(torqueskin_gpu PUBLIC TSK_HAVE_GPU=1)
 

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "gpu_evaluator.h"
-#include "runtime/bench_poses.h"
+#include <torqueskin/bench.h>
 
 namespace {
 

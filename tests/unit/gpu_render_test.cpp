@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <torqueskin/fitted_asset.h>
+#include <torqueskin/pose.h>
 
 #ifdef TSK_HAVE_GPU
 #define GL_GLEXT_PROTOTYPES 1

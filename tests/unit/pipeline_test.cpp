@@ -11,6 +11,7 @@
 #include "eval/method_comparison.h"
 #include "extension/tsk_extension.h"
 #include "fit/example_set.h"
+#include "fit/fit_internal.h"
 #include "fit/poisson.h"
 #include "io/asset_document.h"
 #include <torqueskin/fitted_asset.h>
@@ -172,13 +173,14 @@ TEST(Pipeline, FitIsDeterministicAndKeepsTheRig) {
 TEST(Pipeline, Float32FactorMatchesDoublePrecisionSolve) {
   const ExampleSet& set = arm_set();
   FitReport report;
-  const TorqueModel model = fit_model(set, FitOptions{}, &report);
+  FitDiagnostics diagnostics;
+  const TorqueModel model = fit_model(set, FitOptions{}, FitVariant{}, &report, &diagnostics);
   CholeskyFactor<double> f64;
   f64.n = model.factor_n;
   f64.perm = model.factor_perm;
-  f64.col_ptr = report.factor64_col_ptr;
-  f64.row_index = report.factor64_row_index;
-  f64.values = report.factor64_values;
+  f64.col_ptr = diagnostics.factor64_col_ptr;
+  f64.row_index = diagnostics.factor64_row_index;
+  f64.values = diagnostics.factor64_values;
   const CholeskyFactor<float> f32 = stored_factor(model);
   // Right-hand sides from the example shapes themselves: the solve must land on real positions.
   const size_t n = model.free_count();

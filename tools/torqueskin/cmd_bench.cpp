@@ -1,6 +1,7 @@
 // `torqueskin bench MODEL`: per-frame CPU time of the torque-skinning evaluation against plain linear
 // blend skinning of the same mesh, one thread, measured in the same run (machines here are noisy:
 // the ratio is the figure that means something).
+#include <torqueskin/bench.h>
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fitted_asset.h>
 
@@ -11,7 +12,6 @@
 
 #include "commands.h"
 #include "log.h"
-#include "runtime/bench_poses.h"
 
 namespace tsk::cli {
 

@@ -1,6 +1,8 @@
 // `torqueskin eval MANIFEST [--protocol in-sample|loo|kfold=K] [--heldout H] [--unit ...] [--csv F]
 // [--format text|json] [--report DIR]`: the paper's experiment — nine (deg f_r, deg f_s) cells, two-way
 // ANOVA with Scheffé tests — beside the baselines on the same examples, and a choice of degrees.
+#include <torqueskin/eval.h>
+#include <torqueskin/examples.h>
 #include <torqueskin/fit.h>
 
 #include <cmath>
@@ -8,9 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
-#include "eval/degree_csv.h"
 #include "eval_summary.h"
-#include "fit/example_set.h"
 #include "log.h"
 
 namespace tsk::cli {

@@ -1,17 +1,13 @@
 // `torqueskin fit MANIFEST -o OUT`: examples → TSK_torque_skinning asset (the rig, kept as it was, plus
 // the extension).
+#include <torqueskin/eval.h>
+#include <torqueskin/examples.h>
 #include <torqueskin/fit.h>
 
 #include <chrono>
 #include <filesystem>
 
 #include "commands.h"
-#include "eval/blend_degrees.h"
-#include "eval/degree_choice.h"
-#include "extension/tsk_extension.h"
-#include "fit/example_set.h"
-#include "io/asset_document.h"
-#include "io/draco_compress.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -65,18 +61,12 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     }
 
     const auto tw = std::chrono::steady_clock::now();
-    AssetDocument doc = load_asset_document(set.manifest.rig);
-    GltfBuilder builder(doc.json, doc.bin, 0);
-    write_tsk_extension(doc.json, builder, model);
-    builder.finish();
-    if (args.draco) {
-      // After the extension is written: its per-vertex data is keyed to the order Draco must keep.
-      const ojson& node = doc.json["nodes"][model.mesh_node];
-      const DracoSummary d = draco_compress_mesh(doc, node.value("mesh", -1), set.manifest.rig);
-      log_line(global, "draco: " + std::to_string(d.primitives) + " primitive(s) compressed, binary " + std::to_string(d.bin_bytes_before) + " -> " +
+    FittedAssetWriteOptions write_options;
+    write_options.draco = args.draco;
+    const FittedAssetWriteSummary d = write_fitted_asset(set.manifest.rig, model, args.output, write_options);
+    if (args.draco)
+      log_line(global, "draco: " + std::to_string(d.draco_primitives) + " primitive(s) compressed, binary " + std::to_string(d.bin_bytes_before) + " -> " +
                            std::to_string(d.bin_bytes_after) + " bytes");
-    }
-    save_asset_document(std::move(doc), args.output);
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
 
     if (global.verbose) {

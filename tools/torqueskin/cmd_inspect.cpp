@@ -1,5 +1,6 @@
 // `torqueskin inspect FILE [--format text|json] [--mesh NAME]`: what the loader sees in an asset, so
-// users can pick --mesh / --joint and see which quirks of their file were handled (skeleton/asset_inspection.h).
+// users can pick --mesh / --joint and see which quirks of their file were handled (<torqueskin/inspect.h>).
+#include <torqueskin/inspect.h>
 #include <torqueskin/types.h>
 
 #include <cstdio>
@@ -7,7 +8,6 @@
 
 #include "commands.h"
 #include "log.h"
-#include "skeleton/asset_inspection.h"
 
 namespace tsk::cli {
 
@@ -64,7 +64,7 @@ int run_inspect(const GlobalArgs& global, const InspectArgs& args) {
   (void)global;
   try {
     const AssetInspection a = inspect_asset(args.file, args.mesh);
-    if (args.format == "json") std::printf("%s\n", inspection_json(a).dump(2).c_str());
+    if (args.format == "json") std::printf("%s\n", inspection_to_json(a).c_str());
     else print_text(a);
     for (const auto& m : a.meshes)
       if (!m.error.empty()) return 1;

@@ -3,14 +3,14 @@
 // GPU) or headless OpenGL 4.5 (EGL; llvmpipe when there is no GPU).
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fitted_asset.h>
+#include <torqueskin/pose.h>
 
 #include <cmath>
 
 #include "commands.h"
-#include "io/posed_mesh_writer.h"
 #include "log.h"
 #ifdef TSK_HAVE_GPU
-#include "gpu_evaluator.h"
+#include <gpu_evaluator.h>  // torqueskin_gpu's public header
 #endif
 
 namespace tsk::cli {
@@ -40,7 +40,7 @@ int run_pose(const GlobalArgs& global, const PoseArgs& args) {
       return report_error("this torqueskin was built without the GLSL runtime (TSK_BUILD_GLSL=OFF or glslc missing); use --backend cpu", 2);
 #endif
     }
-    write_posed_mesh(args.output, asset, positions, normals);
+    write_posed_mesh(args.output, asset.geometry, asset.skeleton.name[asset.model.mesh_node], positions, normals);
     log_line(global, "wrote " + args.output);
     return 0;
   } catch (const Error& e) {

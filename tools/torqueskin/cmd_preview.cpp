@@ -4,25 +4,23 @@
 // example as a heat map with a colour bar. `--job FILE` draws the images of `eval --report`.
 // A separate executable: it links Embree and OpenImageIO, which the other commands must not load.
 #include <CLI/CLI.hpp>
+#include <render/colormap.h>  // torqueskin_render's public headers
+#include <render/image.h>
+#include <render/plot.h>
+#include <render/raycast.h>
+#include <render/text.h>
 #include <torqueskin/evaluate.h>
-
-#include <tiny_gltf.h>
+#include <torqueskin/examples.h>
+#include <torqueskin/fitted_asset.h>
+#include <torqueskin/pose.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <limits>
 #include <sstream>
-
-#include "fit/example_set.h"
-#include "io/gltf_load.h"
-#include "render/colormap.h"
-#include "render/image.h"
-#include "render/plot.h"
-#include "render/raycast.h"
-#include "render/text.h"
-#include <torqueskin/fitted_asset.h>
 
 namespace {
 
@@ -65,25 +63,13 @@ std::vector<double> parse_torques(const std::string& list) {
   return out;
 }
 
-// The example's shape per glTF vertex (world space), and its torque from asset.extras when present.
-std::vector<float> example_positions(const std::string& path, const FittedAsset& asset, tinygltf::Model& ex, double* torque) {
-  load_gltf(path, ex, nullptr);
-  const std::string name = asset.skeleton.name[asset.model.mesh_node];
-  int node = -1;
-  for (size_t n = 0; n < ex.nodes.size(); ++n)
-    if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == name) node = static_cast<int>(n);
-  if (node < 0) throw Error(path + ": has no mesh node named '" + name + "' (the example must hold the rig's mesh node with its shape)");
-  const MeshGeometry g = read_mesh_geometry(ex, node, path);
-  if (g.vertex_count() != asset.geometry.vertex_count())
-    throw Error(path + ": its mesh has " + std::to_string(g.vertex_count()) + " vertices, the model's " + std::to_string(asset.geometry.vertex_count()));
-  const Skeleton sk = read_skeleton(ex, path);
-  std::vector<Mat4> world;
-  compute_world(sk, sk.rest_local, world);
-  std::vector<float> out;
-  for (const Vec3& p : world_positions(g, sk, world))
-    for (int c = 0; c < 3; ++c) out.push_back(static_cast<float>(p[c]));
-  if (ex.asset.extras.Has("torque") && ex.asset.extras.Get("torque").IsNumber()) *torque = ex.asset.extras.Get("torque").GetNumberAsDouble();
-  return out;
+// The example's shape per glTF vertex (world space), its pose, and its torque from asset.extras when present.
+ExampleShape example_shape(const std::string& path, const FittedAsset& asset, std::vector<float>& positions, double* torque) {
+  ExampleShape ex = load_example_shape(path, asset.skeleton, asset.skeleton.name[asset.model.mesh_node], asset.geometry.vertex_count());
+  for (const Vec3& p : ex.positions)
+    for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p[c]));
+  if (ex.torque) *torque = *ex.torque;
+  return ex;
 }
 
 std::string torque_label(double t, const std::string& unit) {
@@ -102,12 +88,15 @@ int preview(const Options& o) {
   if (!o.pose.empty()) local = load_pose(o.pose, asset.skeleton, &warnings);
 
   if (!o.error_against.empty()) {
-    tinygltf::Model ex;
     double torque = std::numeric_limits<double>::quiet_NaN();
-    const std::vector<float> target = example_positions(o.error_against, asset, ex, &torque);
+    std::vector<float> target;
+    const ExampleShape ex = example_shape(o.error_against, asset, target, &torque);
     if (!o.torques.empty()) torque = parse_torques(o.torques).front();
     if (std::isnan(torque)) throw Error(o.error_against + ": has no asset.extras.torque; give the example's torque with --torques T");
-    if (o.pose.empty()) local = pose_from_asset(ex, o.error_against, asset.skeleton, &warnings);
+    if (o.pose.empty()) {
+      local = ex.local;
+      warnings.insert(warnings.end(), ex.pose_warnings.begin(), ex.pose_warnings.end());
+    }
     ev.evaluate(local.data(), torque, pos.data(), nullptr);
     RenderMesh m = mesh_of(pos, asset.geometry);
     std::vector<double> err(asset.geometry.vertex_count());

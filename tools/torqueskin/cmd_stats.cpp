@@ -1,5 +1,6 @@
 // `torqueskin stats`: two-way ANOVA with interaction (Type III SS) and Scheffé post hoc tests on a CSV
 // of samples, reported as the paper's tables (text) or as JSON with full-precision numbers.
+#include <torqueskin/stats.h>
 #include <torqueskin/types.h>
 
 #include <algorithm>
@@ -11,9 +12,6 @@
 
 #include "commands.h"
 #include "log.h"
-#include "stats/anova.h"
-#include "stats/samples_csv.h"
-#include "stats/scheffe.h"
 #include "stats_report.h"
 
 namespace tsk::cli {

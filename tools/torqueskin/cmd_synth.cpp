@@ -2,6 +2,7 @@
 // manifests); the generator and the file contract are in libtorqueskin/src/synth and samples/README.md.
 // `torqueskin synth --from RIG [--joint J] [--mesh M] -o DIR`: the same muscle model on a joint of any
 // skinned glTF (synth/rig_samples.h); the manifests reference RIG itself.
+#include <torqueskin/synth.h>
 #include <torqueskin/types.h>
 
 #include <chrono>
@@ -11,9 +12,6 @@
 
 #include "commands.h"
 #include "log.h"
-#include "synth/limb_samples.h"
-#include "synth/makehuman_sample.h"
-#include "synth/rig_samples.h"
 
 namespace tsk::cli {
 

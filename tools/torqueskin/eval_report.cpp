@@ -1,6 +1,8 @@
 // `eval --report DIR`: a self-contained Markdown report (tables, heat maps of the best and worst
 // cells, the fitted f_r and f_s against the per-example weights). The images are drawn by
 // torqueskin-preview from a job file, so this executable never loads OpenImageIO.
+#include <torqueskin/eval.h>
+#include <torqueskin/examples.h>
 #include <torqueskin/types.h>
 
 #include <algorithm>
@@ -9,8 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include "eval_summary.h"
-#include "fit/blend_polynomial.h"
-#include "fit/example_set.h"
 #include "preview_launcher.h"
 
 namespace tsk::cli {

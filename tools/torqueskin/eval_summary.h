@@ -3,13 +3,10 @@
 #include <string>
 #include <vector>
 
-#include "eval/degree_choice.h"
-#include "eval/degree_study.h"
-#include "stats_report.h"
+#include <torqueskin/eval.h>
+#include <torqueskin/examples.h>
 
-namespace tsk {
-struct ExampleSet;
-}
+#include "stats_report.h"
 
 namespace tsk::cli {
 

@@ -4,8 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "stats/anova.h"
-#include "stats/scheffe.h"
+#include <torqueskin/stats.h>
 
 namespace tsk::cli {
 

@@ -1,15 +1,22 @@
-// Fitting a torque-skinning model from examples (the paper §III; METHOD.md §§2–5, 8).
+// Fitting a torque-skinning model from examples (the paper §III; METHOD.md §§2–5, 8), and writing
+// the fitted asset.
+//
+// Inputs: an ExampleSet (examples.h: the rig and the example poses/shapes), FitOptions.
+// Outputs: a TorqueModel (model.h: every array as the TSK_torque_skinning extension stores it) and,
+// optionally, a FitReport; write_fitted_asset writes the rig with the model as a .glb/.gltf.
+//
+// Shapes: FitReport's tau_hat, w_r, w_s have one entry per training example (manifest order).
 #pragma once
+#include <torqueskin/examples.h>
 #include <torqueskin/model.h>
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace tsk {
-
-struct ExampleSet;
 
 struct FitOptions {
   Formulation formulation = Formulation::LbsRelative;
@@ -18,8 +25,6 @@ struct FitOptions {
   int free_rings = 1;                // rings of neighbours added around the free region
   double ridge = 1e-2;               // relative ridge of the predictors
   int threads = 0;                   // 0 = all cores
-  bool torque_blind = false;         // baseline: one predictor set on all examples, no blend
-  std::vector<size_t> training;      // example indices to fit on; empty = all
   // Called with a stage name and its completed fraction (0..1); may be empty.
   std::function<void(const char* stage, double fraction)> progress;
 };
@@ -28,13 +33,30 @@ struct FitReport {
   std::vector<std::pair<std::string, double>> stage_seconds;
   size_t anchors = 0, free = 0, active_triangles = 0;
   std::vector<double> tau_hat, w_r, w_s;  // per training example
-  // The double-precision factor (the asset stores float32), for measuring the float32 accuracy.
-  std::vector<uint32_t> factor64_col_ptr, factor64_row_index;
-  std::vector<double> factor64_values;
 };
 
-// Fits the model. Throws tsk::Error (naming the manifest) when the examples cannot support the
-// requested degrees or the torque range.
+// Fits the model on every example of `set`. Throws tsk::Error (naming the manifest) when the
+// examples cannot support the requested degrees or the torque range.
 TorqueModel fit_model(const ExampleSet& set, const FitOptions& options, FitReport* report = nullptr);
+
+struct FittedAssetWriteOptions {
+  // Compress the skinned mesh with KHR_draco_mesh_compression (sequential encoder, lossless: the
+  // glTF vertex order the extension is keyed to is kept). Throws tsk::Error when a primitive
+  // cannot be compressed faithfully (morph targets, shared accessors, ...).
+  bool draco = false;
+};
+
+struct FittedAssetWriteSummary {
+  int draco_primitives = 0;     // primitives compressed (with draco)
+  size_t bin_bytes_before = 0;  // the binary buffer before and after compression (with draco)
+  size_t bin_bytes_after = 0;
+};
+
+// Writes the fitted asset: the rig file `rig_path` kept as it is (every buffer merged into one,
+// image URIs rebased) plus the TSK_torque_skinning extension on model.mesh_node; .glb or .gltf
+// (+ "<stem>.bin") by the extension of `output`, written atomically. The bytes depend only on the
+// inputs. Throws tsk::Error naming the file.
+FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const TorqueModel& model, const std::string& output,
+                                           const FittedAssetWriteOptions& options = {});
 
 }  // namespace tsk

@@ -1,16 +1,17 @@
 // The geometry of one mesh node, flattened over its primitives in order (the "glTF vertex" order
 // every per-vertex array of this project uses): positions with the default morph weights applied
-// (glTF: morph first, then skin), skin influences, inverse bind matrices, triangles.
+// (glTF: morph first, then skin), skin influences, inverse bind matrices, triangles; and the welded
+// surface the deformation model lives on.
+//
+// Shapes: "glTF vertex" arrays have vertex_count() entries (primitives in order); `world` arrays have
+// one Mat4 per node of the asset's Skeleton; joint matrices one per skin joint (`joints.size()`).
+// A MeshGeometry comes from load_fitted_asset (fitted_asset.h) or an ExampleSet (examples.h).
 #pragma once
 #include <torqueskin/types.h>
 
 #include <array>
 #include <string>
 #include <vector>
-
-namespace tinygltf {
-class Model;
-}
 
 namespace tsk {
 
@@ -35,12 +36,16 @@ struct MeshGeometry {
   size_t vertex_count() const { return positions.size(); }
 };
 
-// Reads the mesh of `node`. `file` is used in messages. Throws tsk::Error with the JSON pointer of
-// what is wrong (missing POSITION, index out of range, a skinned vertex with no weight, ...).
-MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const std::string& file);
-
-// The mesh nodes of an asset that have a skin (node indices, ascending).
-std::vector<int> skinned_mesh_nodes(const tinygltf::Model& model);
+// Welded glTF vertices: glTF primitives split a vertex wherever UVs or normals are discontinuous;
+// those copies share a position and move as one (mesh/weld.cpp welds them).
+struct WeldedMesh {
+  std::vector<uint32_t> weld_map;        // per glTF vertex: its welded vertex
+  std::vector<uint32_t> representative;  // per welded vertex: its first glTF vertex
+  std::vector<Triangle> triangles;       // welded triangles (collapsed ones dropped)
+  std::vector<uint32_t> source_triangle; // per welded triangle: index of the glTF triangle it came from
+  size_t collapsed_triangles = 0;        // glTF triangles with two corners welded together
+  size_t size() const { return representative.size(); }
+};
 
 // Skinning matrices: world(joint j) · inverse_bind[j].
 void joint_matrices(const MeshGeometry& geometry, const std::vector<Mat4>& world, std::vector<Mat4>& out);

@@ -1,15 +1,15 @@
 // The node hierarchy of a glTF asset: parents, names, stored (rest) local transforms, and world
 // transforms for any set of local transforms. glTF's rules: world = world(parent) · local, local from
 // `matrix` or from T·R·S.
+//
+// Shapes: every per-node array has Skeleton::size() entries, indexed by glTF node index. Mat4 is a
+// column-major affine 4×4 (Eigen). A Skeleton comes from load_fitted_asset (fitted_asset.h) or an
+// ExampleSet (examples.h); poses for it from load_pose (pose.h).
 #pragma once
 #include <torqueskin/types.h>
 
 #include <string>
 #include <vector>
-
-namespace tinygltf {
-class Model;
-}
 
 namespace tsk {
 
@@ -25,12 +25,6 @@ struct Skeleton {
   // Human-readable label for messages: the name, or "#<index>" when unnamed.
   std::string label(int node) const;
 };
-
-// Builds the hierarchy; throws tsk::Error (naming `file`) on cycles or a node with two parents.
-Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file);
-
-// Local transform of a glTF node (matrix, or T·R·S).
-Mat4 node_local_matrix(const tinygltf::Model& model, int node);
 
 // world[i] = world[parent] · local[i] for every node.
 void compute_world(const Skeleton& skeleton, const std::vector<Mat4>& local, std::vector<Mat4>& world);

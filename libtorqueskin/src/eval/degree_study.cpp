@@ -5,6 +5,7 @@
 
 #include "eval/blend_degrees.h"
 #include "fit/example_set.h"
+#include "fit/fit_internal.h"
 #include "util/parallel.h"
 
 namespace tsk {
@@ -63,11 +64,11 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
       continue;
     }
     FitOptions opt = options;
-    opt.training = train;
     opt.progress = nullptr;
-    opt.torque_blind = false;
+    FitVariant variant;
+    variant.training = train;
     FitReport report;
-    const TorqueModel fitted = fit_model(set, opt, &report);
+    const TorqueModel fitted = fit_model(set, opt, variant, &report);
     std::vector<DegreeCell> cells = measure_degree_cells(fitted, report, set, test_set, test, options.threads);
     for (size_t c = 0; c < 9; ++c) append(study.cells[c].squared, std::move(cells[c].squared));
     if (with_baselines) {

@@ -3,6 +3,7 @@
 #include <torqueskin/evaluate.h>
 
 #include "fit/example_set.h"
+#include "fit/fit_internal.h"
 #include "fit/pose_space_baseline.h"
 
 namespace tsk {
@@ -46,10 +47,11 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
                                           const std::vector<size_t>& test, const FitOptions& options) {
   std::vector<MethodErrors> out;
   FitOptions blind = options;
-  blind.training = training;
   blind.progress = nullptr;
-  blind.torque_blind = true;
-  out.push_back({"torque-blind", model_squared_errors(fit_model(fit_set, blind), fit_set, test_set, test)});
+  FitVariant blind_variant;
+  blind_variant.training = training;
+  blind_variant.torque_blind = true;
+  out.push_back({"torque-blind", model_squared_errors(fit_model(fit_set, blind, blind_variant, nullptr), fit_set, test_set, test)});
   const PoseSpaceBaseline psd = fit_pose_space_baseline(fit_set, training, options.ridge, options.threads);
   MethodErrors psd_err{"pose-space corrective", {}};
   MethodErrors lbs_err{"LBS", {}};
@@ -70,12 +72,13 @@ std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::
                                           const std::vector<size_t>& test, const FitOptions& options) {
   std::vector<MethodErrors> out;
   FitOptions opt = options;
-  opt.training = training;
   opt.progress = nullptr;
-  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt), fit_set, test_set, test)});
+  FitVariant variant;
+  variant.training = training;
+  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt, variant, nullptr), fit_set, test_set, test)});
   FitOptions paper = opt;
   paper.formulation = Formulation::Paper;
-  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper), fit_set, test_set, test)});
+  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper, variant, nullptr), fit_set, test_set, test)});
   for (auto& m : baseline_errors(fit_set, training, test_set, test, options)) out.push_back(std::move(m));
   return out;
 }

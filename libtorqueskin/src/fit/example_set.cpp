@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 
 #include "io/gltf_load.h"
 
@@ -73,14 +75,16 @@ int find_mesh_node(const tinygltf::Model& model, const std::string& file, const 
   return skinned[0];
 }
 
-}  // namespace
 
-ExampleSet load_example_set(const std::string& manifest_path, bool require_extremes) {
+// Loads a glTF the manifest refers to (by its resolved path) into `model`.
+using GltfLoader = std::function<void(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings)>;
+
+ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool require_extremes) {
   ExampleSet set;
-  set.manifest = read_manifest(manifest_path);
+  set.manifest = std::move(manifest);
   const Manifest& m = set.manifest;
   tinygltf::Model rig;
-  load_gltf(m.rig, rig, &set.warnings);
+  load(m.rig, rig, &set.warnings);
   set.skeleton = read_skeleton(rig, m.rig);
   const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
   set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
@@ -133,7 +137,7 @@ ExampleSet load_example_set(const std::string& manifest_path, bool require_extre
   for (size_t i = 0; i < m.examples.size(); ++i) {
     const auto& me = m.examples[i];
     tinygltf::Model ex;
-    load_gltf(me.file, ex, &set.warnings);
+    load(me.file, ex, &set.warnings);
     Example e;
     e.file = me.file;
     e.torque = me.torque;
@@ -168,6 +172,42 @@ ExampleSet load_example_set(const std::string& manifest_path, bool require_extre
   if (!has_min) throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
   if (!has_max) throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
   return set;
+}
+
+}  // namespace
+
+ExampleSet load_example_set(const std::string& manifest_path, bool require_extremes) {
+  return build_example_set(read_manifest(manifest_path), load_gltf, require_extremes);
+}
+
+ExampleSet load_example_set_from_memory(const std::string& manifest_text, const std::string& manifest_name, const FileReader& read_file,
+                                        bool require_extremes) {
+  const GltfLoader load = [&](const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
+    const std::string bytes = read_file(path);
+    const std::function<std::string(const std::string&)> reader = read_file;
+    load_gltf_from_memory(bytes, path, std::filesystem::path(path).parent_path().generic_string(), model, warnings, &reader);
+  };
+  return build_example_set(parse_manifest(manifest_text, manifest_name), load, require_extremes);
+}
+
+ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& name, size_t vertex_count) {
+  tinygltf::Model ex;
+  load_gltf(path, ex, nullptr);
+  int node = -1;
+  for (size_t n = 0; n < ex.nodes.size(); ++n)
+    if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == name) node = static_cast<int>(n);
+  if (node < 0) throw Error(path + ": has no mesh node named '" + name + "' (the example must hold the rig's mesh node with its shape)");
+  const MeshGeometry g = read_mesh_geometry(ex, node, path);
+  if (g.vertex_count() != vertex_count)
+    throw Error(path + ": its mesh has " + std::to_string(g.vertex_count()) + " vertices, the model's " + std::to_string(vertex_count));
+  const Skeleton sk = read_skeleton(ex, path);
+  std::vector<Mat4> world;
+  compute_world(sk, sk.rest_local, world);
+  ExampleShape out;
+  out.positions = world_positions(g, sk, world);
+  if (ex.asset.extras.Has("torque") && ex.asset.extras.Get("torque").IsNumber()) out.torque = ex.asset.extras.Get("torque").GetNumberAsDouble();
+  out.local = pose_from_asset(ex, path, rig_skeleton, &out.pose_warnings);
+  return out;
 }
 
 }  // namespace tsk

@@ -12,6 +12,7 @@
 #include "fit/blend_weights.h"
 #include "fit/deformation_gradient.h"
 #include "fit/example_set.h"
+#include "fit/fit_internal.h"
 #include "fit/poisson.h"
 #include "fit/polar.h"
 #include "fit/pose_features.h"
@@ -52,10 +53,12 @@ struct GradientSample {
 
 }  // namespace
 
-TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* report) {
+TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* report) { return fit_model(set, opt, FitVariant{}, report); }
+
+TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVariant& variant, FitReport* report, FitDiagnostics* diagnostics) {
   const int threads = resolve_threads(opt.threads);
   StageTimer timer{report, opt};
-  std::vector<size_t> train = opt.training;
+  std::vector<size_t> train = variant.training;
   if (train.empty())
     for (size_t i = 0; i < set.examples.size(); ++i) train.push_back(i);
   const size_t nt = train.size();
@@ -63,8 +66,8 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
   std::vector<size_t> at_min, at_max;  // positions in `train`
   for (size_t t = 0; t < nt; ++t) {
     const double tau = set.examples[train[t]].torque;
-    if (opt.torque_blind || std::abs(tau - set.torque_min) <= eps) at_min.push_back(t);
-    if (opt.torque_blind || std::abs(tau - set.torque_max) <= eps) at_max.push_back(t);
+    if (variant.torque_blind || std::abs(tau - set.torque_min) <= eps) at_min.push_back(t);
+    if (variant.torque_blind || std::abs(tau - set.torque_max) <= eps) at_max.push_back(t);
   }
   if (at_min.empty() || at_max.empty())
     throw Error(set.manifest.path + ": the training examples need at least one example at the minimum and one at the maximum torque");
@@ -120,9 +123,11 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
     report->anchors = nv - sys.free_vertices.size();
     report->free = sys.free_vertices.size();
     report->active_triangles = sys.active_triangles.size();
-    report->factor64_col_ptr = sys.factor.col_ptr;
-    report->factor64_row_index = sys.factor.row_index;
-    report->factor64_values = sys.factor.values;
+  }
+  if (diagnostics) {
+    diagnostics->factor64_col_ptr = sys.factor.col_ptr;
+    diagnostics->factor64_row_index = sys.factor.row_index;
+    diagnostics->factor64_values = sys.factor.values;
   }
   timer.done("factorization");
 
@@ -274,7 +279,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
   // 5. Per-example blend weights w_r, w_s (the paper Fig. 2), then the blend polynomials.
   std::vector<double> tau_hat(nt), w_r(nt, 0.0), w_s(nt, 0.0);
   for (size_t t = 0; t < nt; ++t) tau_hat[t] = set.tau_hat(train[t]);
-  if (!opt.torque_blind) {
+  if (!variant.torque_blind) {
     std::vector<double> area(na);
     for (size_t k = 0; k < na; ++k) area[k] = model.area[k];
     parallel_for(nt, threads, [&](size_t t) {

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 
 namespace tsk {
 
@@ -114,6 +115,66 @@ void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std:
     throw Error(path + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
   }
   repair_draco_decoding(model, path);
+}
+
+namespace {
+
+// tinygltf's file access routed to a caller's reader (load_gltf_from_memory).
+struct ReaderFs {
+  const std::function<std::string(const std::string&)>* read;
+  std::map<std::string, std::optional<std::string>> cache;  // normalised path -> bytes (nullopt: missing)
+  const std::optional<std::string>& get(const std::string& path) {
+    const std::string key = std::filesystem::path(path).lexically_normal().generic_string();
+    auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+    std::optional<std::string> bytes;
+    try {
+      bytes = (*read)(key);
+    } catch (const std::exception&) {
+      bytes.reset();
+    }
+    return cache.emplace(key, std::move(bytes)).first->second;
+  }
+};
+bool reader_exists(const std::string& path, void* user) { return static_cast<ReaderFs*>(user)->get(path).has_value(); }
+std::string reader_expand(const std::string& path, void*) { return path; }
+bool reader_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  const auto& bytes = static_cast<ReaderFs*>(user)->get(path);
+  if (!bytes) {
+    if (err) *err += "external file " + path + " cannot be read\n";
+    return false;
+  }
+  out->assign(bytes->begin(), bytes->end());
+  return true;
+}
+bool reader_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+}  // namespace
+
+void load_gltf_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir, tinygltf::Model& model,
+                           std::vector<std::string>* warnings, const std::function<std::string(const std::string&)>* read_file) {
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(keep_image_undecoded, nullptr);
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
+  ReaderFs fs{read_file, {}};
+  if (read_file) loader.SetFsCallbacks(tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
+  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  std::string dir = base_dir;
+  if (!read_file) {
+    std::error_code ec;
+    const std::string abs_dir = std::filesystem::absolute(dir.empty() ? std::string(".") : dir, ec).string();
+    if (!ec) dir = abs_dir;
+  }
+  std::string err, warn;
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                       static_cast<unsigned int>(bytes.size()), dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), dir);
+  if (!warn.empty() && warnings) warnings->push_back(name + ": " + warn);
+  if (!ok) {
+    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
+  }
+  repair_draco_decoding(model, name);
 }
 
 }  // namespace tsk

@@ -17,9 +17,13 @@ Manifest read_manifest(const std::string& path) {
   if (!in) throw Error(path + ": cannot open the manifest");
   std::stringstream ss;
   ss << in.rdbuf();
+  return parse_manifest(ss.str(), path);
+}
+
+Manifest parse_manifest(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(ss.str());
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(path + ": not valid JSON: " + e.what());
   }

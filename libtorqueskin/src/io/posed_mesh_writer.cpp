@@ -1,17 +1,14 @@
 #include "io/posed_mesh_writer.h"
 
 #include <torqueskin/types.h>
-#include <tiny_gltf.h>
-
 
 #include "io/asset_document.h"
-#include <torqueskin/fitted_asset.h>
 #include "util/gltf_builder.h"
 
 namespace tsk {
 
-void write_posed_mesh(const std::string& path, const FittedAsset& asset, const std::vector<float>& positions, const std::vector<float>& normals) {
-  const MeshGeometry& g = asset.geometry;
+void write_posed_mesh(const std::string& path, const MeshGeometry& g, const std::string& node_name, const std::vector<float>& positions,
+                      const std::vector<float>& normals) {
   ojson doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "torqueskin pose"}};
   doc["scene"] = 0;
@@ -38,7 +35,7 @@ void write_posed_mesh(const std::string& path, const FittedAsset& asset, const s
   }
   b.finish();
   doc["meshes"] = ojson::array({ojson{{"primitives", prims}}});
-  doc["nodes"] = ojson::array({ojson{{"name", asset.gltf->nodes[asset.model.mesh_node].name}, {"mesh", 0}}});
+  doc["nodes"] = ojson::array({ojson{{"name", node_name}, {"mesh", 0}}});
   AssetDocument out;
   out.json = std::move(doc);
   out.bin = std::move(bin);

@@ -3,29 +3,65 @@
 #include <tiny_gltf.h>
 
 #include "extension/tsk_extension.h"
-#include "fit/example_set.h"
+#include "io/gltf_document.h"
 #include "io/gltf_load.h"
 
 namespace tsk {
 
-FittedAsset load_fitted_asset(const std::string& path) {
-  FittedAsset a;
-  a.file = path;
-  a.gltf = std::make_shared<tinygltf::Model>();
-  load_gltf(path, *a.gltf, &a.warnings);
-  a.skeleton = read_skeleton(*a.gltf, path);
-  a.model = read_tsk_extension(*a.gltf, path);
-  a.geometry = read_mesh_geometry(*a.gltf, a.model.mesh_node, path);
+namespace {
+
+// The node the caller asked for, or the only one carrying the extension (-1: let the reader say
+// that none does).
+int choose_node(const tinygltf::Model& gltf, const Skeleton& skeleton, const std::string& file, const std::string& wanted) {
+  const std::vector<int> nodes = nodes_with_tsk_extension(gltf);
+  auto list = [&] {
+    std::string s;
+    for (int n : nodes) s += (s.empty() ? "" : ", ") + (skeleton.name[n].empty() ? "#" + std::to_string(n) : "'" + skeleton.name[n] + "'");
+    return s;
+  };
+  if (wanted.empty()) {
+    if (nodes.size() > 1)
+      throw Error(file + ": several nodes carry TSK_torque_skinning (" + list() + "); pass the name or index of the node to load");
+    return -1;
+  }
+  const int node = skeleton.find(wanted, true);
+  if (node < 0) throw Error(file + ": no node is named '" + wanted + "' (nodes carrying TSK_torque_skinning: " + (nodes.empty() ? "none" : list()) + ")");
+  for (int n : nodes)
+    if (n == node) return node;
+  throw Error(file + ": node " + skeleton.label(node) + " does not carry TSK_torque_skinning (nodes carrying it: " + (nodes.empty() ? "none" : list()) + ")");
+}
+
+void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAssetOptions& options) {
+  const tinygltf::Model& gltf = a.document->model;
+  a.skeleton = read_skeleton(gltf, path);
+  a.model = read_tsk_extension(gltf, path, choose_node(gltf, a.skeleton, path, options.node));
+  a.geometry = read_mesh_geometry(gltf, a.model.mesh_node, path);
   if (a.geometry.vertex_count() != a.model.gltf_vertex_count)
     throw Error(path + ": TSK_torque_skinning describes " + std::to_string(a.model.gltf_vertex_count) + " vertices but mesh node " +
                 std::to_string(a.model.mesh_node) + " has " + std::to_string(a.geometry.vertex_count()) + "; was the mesh edited after fitting? Fit again");
+}
+
+}  // namespace
+
+FittedAsset load_fitted_asset(const std::string& path, const FittedAssetOptions& options) {
+  FittedAsset a;
+  a.file = path;
+  auto doc = std::make_shared<GltfDocument>();
+  load_gltf(path, doc->model, &a.warnings);
+  a.document = doc;
+  read_fitted_asset(a, path, options);
   return a;
 }
 
-std::vector<Mat4> load_pose(const std::string& path, const Skeleton& skeleton, std::vector<std::string>* warnings) {
-  tinygltf::Model pose;
-  load_gltf(path, pose, warnings);
-  return pose_from_asset(pose, path, skeleton, warnings);
+FittedAsset load_fitted_asset_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir,
+                                          const FittedAssetOptions& options) {
+  FittedAsset a;
+  a.file = name;
+  auto doc = std::make_shared<GltfDocument>();
+  load_gltf_from_memory(bytes, name, base_dir, doc->model, &a.warnings);
+  a.document = doc;
+  read_fitted_asset(a, name, options);
+  return a;
 }
 
 }  // namespace tsk

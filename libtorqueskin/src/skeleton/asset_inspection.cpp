@@ -213,4 +213,6 @@ nlohmann::ordered_json inspection_json(const AssetInspection& a) {
   return j;
 }
 
+std::string inspection_to_json(const AssetInspection& a) { return inspection_json(a).dump(2); }
+
 }  // namespace tsk

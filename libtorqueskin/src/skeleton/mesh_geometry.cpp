@@ -1,5 +1,7 @@
 #include <torqueskin/mesh_geometry.h>
 
+#include "skeleton/gltf_read.h"
+
 #include <tiny_gltf.h>
 
 #include <cmath>

@@ -1,5 +1,7 @@
 #include <torqueskin/skeleton.h>
 
+#include "skeleton/gltf_read.h"
+
 #include <tiny_gltf.h>
 
 #include <Eigen/SVD>

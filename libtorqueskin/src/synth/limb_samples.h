@@ -8,7 +8,9 @@
 // use rest-relative rotations); the root joint's rest rotation orients the whole limb in the world.
 // Flexion φ of the torque joint: local rotation = rest rotation · Rx(φ), which folds the child bone
 // towards the torque joint's local +Z, the side the flexor muscle lies on.
+// (Limb, SynthOptions, SynthResult and write_limb_samples are public: <torqueskin/synth.h>.)
 #pragma once
+#include <torqueskin/synth.h>
 #include <torqueskin/types.h>
 
 #include <array>
@@ -20,10 +22,6 @@
 
 namespace tsk::synth {
 
-enum class Limb { Arm, Leg };
-
-// "arm" or "leg"; throws tsk::Error otherwise.
-Limb parse_limb(const std::string& name);
 
 struct JointDef {
   std::string name;
@@ -78,19 +76,5 @@ struct SamplePlan {
 // Throws tsk::Error unless angles ≥ 2, torques ≥ 2 and angles × torques ≤ 10000.
 SamplePlan plan_samples(const LimbDef& def, int angles, int torques);
 
-struct SynthOptions {
-  int rings = 0, segments = 0, angles = 0, torques = 0;  // 0 = the limb's default
-};
-
-struct SynthResult {
-  std::string dir;
-  int vertices = 0, triangles = 0;
-  int examples = 0, heldout = 0;
-};
-
-// Writes dir/rig.glb, dir/examples/NNN.glb, dir/manifest.json, dir/heldout/NNN.glb, dir/heldout.json
-// (creating the folders). Stale NNN.glb files in examples/ and heldout/ from an earlier, larger run are
-// removed. The bytes depend only on the arguments. Throws tsk::Error naming the path on I/O failure.
-SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& options);
 
 }  // namespace tsk::synth

@@ -1,0 +1,167 @@
+// The evaluation of torque-skinning fits: the paper's experiment (§IV; METHOD.md §6) — the nine
+// combinations deg f_r × deg f_s ∈ {1,2,3}², each measured as the per-vertex squared distance
+// between y(q_i, τ_i) and y_i — beside the baselines a user would otherwise run (plain LBS, the
+// torque-blind predictor, pose-space correctives, the paper's formulation) on the same examples;
+// the two-way ANOVA of the cells (stats.h) and the rule that recommends degrees; the raw errors as CSV.
+//
+// Inputs: ExampleSets (examples.h) to fit on and to measure on, FitOptions (fit.h).
+// Outputs: DegreeStudy / MethodErrors. Shapes: `squared` tables are [row][welded vertex] (a row per
+// measured example); gltf_vertex_errors expands them to glTF vertices through the weld map
+// (ExampleSet::weld.weld_map); DegreeStudy::cells has 9 entries, f_r-major.
+#pragma once
+#include <torqueskin/examples.h>
+#include <torqueskin/fit.h>
+#include <torqueskin/stats.h>
+
+#include <string>
+#include <vector>
+
+namespace tsk {
+
+// ---- Accuracy of each method (eval/method_comparison.cpp)
+
+
+
+struct MethodErrors {
+  std::string method;
+  std::vector<std::vector<double>> squared;  // [test example][welded vertex]
+  double mean() const;                       // mean over examples and vertices
+};
+
+// Squared errors of a fitted model on examples `test` of `test_set` (same rig as the fit).
+std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, const ExampleSet& fit_set, const ExampleSet& test_set,
+                                                      const std::vector<size_t>& test);
+
+// The baselines alone, fitted on `training` and measured on `test`: torque-blind, pose-space
+// corrective, LBS (in that order). `options` are the torque model's (ridge, threads, anchors).
+std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                          const std::vector<size_t>& test, const FitOptions& options);
+
+// Fits every method on `training` of `fit_set` and measures it on `test` of `test_set`. `options`
+// are the torque model's; the variants change only what makes them variants.
+std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                          const std::vector<size_t>& test, const FitOptions& options);
+
+
+// ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
+
+
+
+enum class StudyProtocol {
+  InSample,  // fit on every example, measure on every example (the paper's protocol)
+  Folds,     // fold f holds out the examples i with i % K == f; K = #examples is leave-one-out
+  HeldOut,   // fit on every example, measure on a second manifest's examples
+};
+
+struct DegreeCell {
+  int fr = 1, fs = 1;
+  std::vector<std::vector<double>> squared;  // [row][welded vertex]
+  double mean() const;
+};
+
+struct SkippedFold {
+  size_t fold = 0;
+  std::string reason;
+};
+
+struct DegreeStudy {
+  // Per row of every error table: the index of the measured example in its manifest (the training
+  // manifest, or the held-out one), and the fold it was measured in.
+  std::vector<size_t> example, fold;
+  std::vector<DegreeCell> cells;        // 9, f_r-major: cells[3 * (fr - 1) + (fs - 1)]
+  std::vector<MethodErrors> baselines;  // torque-blind, pose-space corrective, LBS (same rows)
+  size_t folds = 1;
+  std::vector<SkippedFold> skipped;
+  // The first fitted fold's report and model (at FitOptions' degrees): the per-example weights the
+  // polynomials are fitted to, for plots.
+  FitReport first_report;
+  TorqueModel first_model;
+
+  const DegreeCell& cell(int fr, int fs) const { return cells[3 * (fr - 1) + (fs - 1)]; }
+};
+
+// `heldout` is used (and must be non-null) only with StudyProtocol::HeldOut; `folds` only with
+// Folds (2 ≤ K ≤ #examples). Folds that would leave no training example at the minimum or maximum
+// torque, or fewer than four distinct torques (a cubic needs four), are skipped and listed.
+// Throws tsk::Error when no fold can be fitted.
+DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, StudyProtocol protocol, size_t folds,
+                             const FitOptions& options, bool with_baselines = true);
+
+// The nine cells of one fit (f_r-major), measured on `test` of `test_set` (rows in `test` order).
+std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const FitReport& report, const ExampleSet& fit_set,
+                                             const ExampleSet& test_set, const std::vector<size_t>& test, int threads);
+
+// The rows of one method (a cell or a baseline) expanded to glTF vertices through the weld map, in
+// the order the CSV lists them: row-major (row, glTF vertex). `per_vertex` averages each glTF
+// vertex over the rows instead (the paper's n per cell = the vertex count).
+std::vector<double> gltf_vertex_errors(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map,
+                                       bool per_vertex);
+
+
+// ---- Changing the blend degrees without refitting (eval/blend_degrees.cpp)
+//
+// Everything a fit computes except f_r and f_s is independent of the degrees (METHOD.md §4), and the
+// per-example weights the polynomials are fitted to are in the FitReport. `eval` uses this to study
+// the nine cells from one fit per fold; `fit --fr-degree auto` to apply its choice.
+
+
+// `fitted` with f_r, f_s refitted at the given degrees to report.tau_hat / w_r / w_s, rounded to
+// float32 as fit_model stores them, so the result equals fit_model(..., degrees) bit for bit.
+// Throws tsk::Error when the weights cannot support a degree (too few distinct torques), or when
+// the report holds no weights (a torque-blind fit).
+TorqueModel with_blend_degrees(const TorqueModel& fitted, const FitReport& report, int fr_degree, int fs_degree);
+
+
+// Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i) (the blend
+// polynomials' fit, fit/blend_polynomial.cpp). Throws tsk::Error when there are fewer distinct t_i
+// than degree + 1; also for degree < 0, different lengths, or non-finite values.
+std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
+
+// ---- The degree choice (eval/degree_choice.cpp): the two-way ANOVA (factors fr_degree, fs_degree)
+// and the recommendation rule shared by `eval` and `fit --fr-degree auto --fs-degree auto`.
+
+
+// The 3×3 grid of cell statistics (A = fr_degree, B = fs_degree, levels "1".."3") over glTF
+// vertices: one value per (row, glTF vertex), or with per_vertex one per glTF vertex averaged over
+// the rows. Values enter in the CSV's order, so `torqueskin stats` on the CSV sees the same sums.
+stats::CellGrid degree_grid(const DegreeStudy& study, const std::vector<uint32_t>& weld_map, bool per_vertex);
+
+// The rule (docs/eval.md "Recommendation"): among the candidate cells (all nine, or the row/column
+// of a fixed degree), b is the cell with the lowest mean. Cell c is "not significantly worse" than b
+// when the Scheffé test of m_c − m_b over the family of the k candidate cells,
+//   F = (m_c − m_b)² / ((k − 1) · MS_res · (1/n_c + 1/n_b)),  p = P(F(k − 1, df_res) > F),
+// with MS_res and df_res of the two-way ANOVA, gives p ≥ alpha. The recommendation is the
+// acceptable cell of lowest deg f_r + deg f_s; ties go to the lower f_s, then the lower f_r.
+struct DegreeRecommendation {
+  int fr = 0, fs = 0;            // recommended
+  int best_fr = 0, best_fs = 0;  // lowest mean
+  double alpha = 0.05;
+  std::vector<int> candidate;    // cell indices (f_r-major) considered
+  std::vector<double> p_vs_best; // per cell (9): Scheffé p of the difference to the best; NaN if not a candidate
+};
+
+// fixed_fr / fixed_fs: 0 = free, 1..3 = that degree is given. Throws tsk::Error when the ANOVA's
+// residual is degenerate.
+DegreeRecommendation recommend_degrees(const stats::CellGrid& grid, const stats::AnovaTable& anova, double alpha, int fixed_fr = 0,
+                                       int fixed_fs = 0);
+
+// `fit --fr-degree auto`: the rule (unit vertex) on the in-sample errors of a fit on every example
+// of `set`, reusing its predictors, exactly as `eval --protocol in-sample` decides.
+DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted, const FitReport& report, double alpha,
+                                              int fixed_fr, int fixed_fs, int threads);
+
+// One sentence stating the rule with its alpha, for reports.
+std::string recommendation_rule(double alpha);
+
+
+// ---- The raw errors of the nine cells as CSV (`eval --csv`): fr_degree,fs_degree,example,vertex,sq_error,
+// one row per (cell, measured example, glTF vertex), values with 17 significant digits (exact
+// round trip). `torqueskin stats` reads it as is (factors: the first two columns; value: the last).
+
+
+// `example` is the 0-based index in the measured manifest; `vertex` the 0-based glTF vertex index
+// over the rig mesh's primitives in order (each gets its welded vertex's error). Throws tsk::Error
+// naming the file when it cannot be written.
+void write_degree_csv(const std::string& path, const DegreeStudy& study, const std::vector<uint32_t>& weld_map);
+
+}  // namespace tsk

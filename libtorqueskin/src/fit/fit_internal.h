@@ -1,0 +1,26 @@
+// The fit's variants and diagnostics for the evaluation (eval/) and the tests: not part of the
+// public FitOptions / FitReport.
+#pragma once
+#include <torqueskin/fit.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace tsk {
+
+struct FitVariant {
+  bool torque_blind = false;     // baseline: one predictor set on all examples, no blend
+  std::vector<size_t> training;  // example indices to fit on; empty = all
+};
+
+struct FitDiagnostics {
+  // The double-precision factor (the asset stores float32), for measuring the float32 accuracy.
+  std::vector<uint32_t> factor64_col_ptr, factor64_row_index;
+  std::vector<double> factor64_values;
+};
+
+// fit_model with a variant; `diagnostics` (may be null) receives what only tests measure.
+TorqueModel fit_model(const ExampleSet& set, const FitOptions& options, const FitVariant& variant, FitReport* report,
+                      FitDiagnostics* diagnostics = nullptr);
+
+}  // namespace tsk

@@ -1,0 +1,29 @@
+// write_fitted_asset: the rig's document plus the TSK_torque_skinning extension (and Draco, when asked).
+#include <torqueskin/fit.h>
+
+#include "extension/tsk_extension.h"
+#include "io/asset_document.h"
+#include "io/draco_compress.h"
+
+namespace tsk {
+
+FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const TorqueModel& model, const std::string& output,
+                                           const FittedAssetWriteOptions& options) {
+  FittedAssetWriteSummary summary;
+  AssetDocument doc = load_asset_document(rig_path);
+  GltfBuilder builder(doc.json, doc.bin, 0);
+  write_tsk_extension(doc.json, builder, model);
+  builder.finish();
+  if (options.draco) {
+    // After the extension is written: its per-vertex data is keyed to the order Draco must keep.
+    const ojson& node = doc.json["nodes"][model.mesh_node];
+    const DracoSummary d = draco_compress_mesh(doc, node.value("mesh", -1), rig_path);
+    summary.draco_primitives = d.primitives;
+    summary.bin_bytes_before = d.bin_bytes_before;
+    summary.bin_bytes_after = d.bin_bytes_after;
+  }
+  save_asset_document(std::move(doc), output);
+  return summary;
+}
+
+}  // namespace tsk
