@@ -88,7 +88,7 @@ TEST(PublicApi, FittedAssetByPathAndFromMemory) {
   FittedAssetOptions by_index;
   by_index.node = std::to_string(a.model.mesh_node);
   EXPECT_EQ(load_fitted_asset_from_memory(read_bytes(out), "fitted.glb", "", by_index).model.mesh_node, a.model.mesh_node);
-  for (const std::string wrong : {"no such node", std::to_string(a.model.torque_node)}) {
+  for (const std::string& wrong : std::vector<std::string>{"no such node", std::to_string(a.model.torque_node)}) {
     FittedAssetOptions o;
     o.node = wrong;
     try {
