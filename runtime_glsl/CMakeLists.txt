@@ -27,6 +27,8 @@ endforeach()
 # time and what is installed). Fails the build when a shader's pc.<name>s and the host's slots disagree
 # (ctest gpu_glsl_params runs the same check).
 add_executable(tsk_glsl_prelude gen/glsl_prelude.cpp)
+target_compile_features(tsk_glsl_prelude PRIVATE cxx_std_17)
+tsk_target_warnings(tsk_glsl_prelude)
 target_include_directories(tsk_glsl_prelude PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/host)
 set(TSK_GLSL_PRELUDE ${TSK_GLSL_DIR}/tsk_prelude.glsl)
 add_custom_command(OUTPUT ${TSK_GLSL_DIR}/prelude.stamp
@@ -63,17 +65,19 @@ install(FILES ${TSK_SPV_FILES} DESTINATION ${TSK_INSTALL_SHADERDIR}/spirv)
 install(FILES host/tsk_vulkan.h host/tsk_gl.h DESTINATION ${TSK_INSTALL_HOSTDIR})  # tsk_layout.h: installed with the library
 
 add_library(torqueskin_gpu STATIC gpu/gpu_evaluator.cpp gpu/vulkan_backend.cpp gpu/gl_backend.cpp gpu/egl_context.cpp ${TSK_EMBED})
+tsk_target_warnings(torqueskin_gpu)
 add_dependencies(torqueskin_gpu torqueskin_spirv)
 target_include_directories(torqueskin_gpu
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host ${CMAKE_SOURCE_DIR}/libtorqueskin/src
-  PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/include)
-target_link_libraries(torqueskin_gpu PUBLIC torqueskin PRIVATE Vulkan::Vulkan OpenGL::OpenGL OpenGL::EGL)
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gpu ${CMAKE_CURRENT_SOURCE_DIR}/host
+  PRIVATE ${PROJECT_SOURCE_DIR}/libtorqueskin/src ${CMAKE_CURRENT_BINARY_DIR}/include)
+target_link_libraries(torqueskin_gpu PUBLIC torqueskin_runtime PRIVATE Vulkan::Vulkan OpenGL::OpenGL OpenGL::EGL)
 # TSK_GLSL_SPLICED_DIR: the self-contained shader texts (what is installed), for tests that load them as an engine would.
 target_compile_definitions(torqueskin_gpu PUBLIC TSK_HAVE_GPU=1 TSK_GLSL_SPLICED_DIR="${TSK_GLSL_DIR}")
 
 # Benchmark (not a test): per-frame time of each backend next to the CPU reference.
 add_executable(tsk_gpu_bench bench/gpu_bench.cpp)
-set_target_properties(tsk_gpu_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+tsk_target_warnings(tsk_gpu_bench)
+set_target_properties(tsk_gpu_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(tsk_gpu_bench PRIVATE torqueskin_gpu)
 
 if(TSK_BUILD_TESTS AND TSK_SPIRV_VAL)

@@ -4,6 +4,7 @@
 // little-endian float32 (3 per glTF vertex). install_consumer.sh compares them with `torqueskin pose`.
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fitted_asset.h>
+#include <torqueskin/pose.h>
 
 #include <cmath>
 #include <cstdio>

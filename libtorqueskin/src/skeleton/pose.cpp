@@ -2,6 +2,8 @@
 
 #include <tiny_gltf.h>
 
+#include "skeleton/gltf_read.h"
+
 namespace tsk {
 
 std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string& file, const Skeleton& rig, std::vector<std::string>* warnings) {
