@@ -53,6 +53,8 @@ function(tsk_add_library name export_name)
     PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<BUILD_INTERFACE:${TSK_GENERATED_INCLUDE}>
            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${TSK_SRC} ${TINYGLTF_INCLUDE_DIR})
+  # tinygltf is compiled into the runtime archive under a namespace of ours (io/tinygltf_impl.cpp).
+  target_compile_definitions(${name} PRIVATE ${TSK_TINYGLTF_DEFINITIONS})
   tsk_target_warnings(${name})
 endfunction()
 
@@ -60,7 +62,7 @@ tsk_add_library(torqueskin_runtime runtime ${TSK_RUNTIME_SOURCES})
 # Header-only dependencies are build-only: the archives' exported link interfaces keep just what links.
 target_link_libraries(torqueskin_runtime
   PUBLIC Eigen3::Eigen
-  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> $<BUILD_INTERFACE:PkgConfig::STB> draco::draco_static)
+  PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> draco::draco_static)
 
 tsk_add_library(torqueskin_fit fit ${TSK_FIT_SOURCES})
 target_link_libraries(torqueskin_fit PUBLIC torqueskin_runtime

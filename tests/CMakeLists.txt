@@ -6,6 +6,7 @@ foreach(test_src ${TSK_UNIT_TESTS})
   add_executable(${test_name} ${test_src})
   target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/libtorqueskin/src ${TINYGLTF_INCLUDE_DIR})
   target_link_libraries(${test_name} PRIVATE torqueskin GTest::gtest_main nlohmann_json::nlohmann_json Ceres::ceres)
+  target_compile_definitions(${test_name} PRIVATE ${TSK_TINYGLTF_DEFINITIONS})
   tsk_target_warnings(${test_name})
   target_compile_definitions(${test_name} PRIVATE
     TSK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"

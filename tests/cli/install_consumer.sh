@@ -21,6 +21,11 @@ for c in runtime fit lint tools; do
 done
 ls "$prefix"/lib*/cmake/torqueskin/torqueskinConfig.cmake "$prefix"/lib*/cmake/torqueskin/torqueskinConfigVersion.cmake >/dev/null
 "$prefix/bin/torqueskin" --help >/dev/null
+# The archives define nothing under tinygltf's or stb's own names (an engine may link its own copies).
+if command -v nm >/dev/null; then
+  clashes=$(nm -C "$prefix"/lib*/libtorqueskin_*.a 2>/dev/null | grep -E ' [TWBDR] ' | grep -E ' (tinygltf::|stbi_|stbiw_|stb_)' || true)
+  [[ -z "$clashes" ]] || { echo "the archives export symbols that clash with an engine's own tinygltf/stb:"; head -5 <<<"$clashes"; exit 1; }
+fi
 
 # Nothing from the build or source tree may leak into the package (paths must be relocatable).
 if grep -rl -e "$build" -e "$src/libtorqueskin" "$prefix"/lib*/cmake/torqueskin; then

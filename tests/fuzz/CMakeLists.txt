@@ -4,6 +4,7 @@ add_executable(lint_fuzzer lint_fuzzer.cpp)
 set_target_properties(lint_fuzzer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_include_directories(lint_fuzzer PRIVATE ${PROJECT_SOURCE_DIR}/libtorqueskin/src)
 target_link_libraries(lint_fuzzer PRIVATE torqueskin nlohmann_json::nlohmann_json)
+target_compile_definitions(lint_fuzzer PRIVATE ${TSK_TINYGLTF_DEFINITIONS})
 target_link_options(lint_fuzzer PRIVATE -fsanitize=fuzzer)
 
 # A bounded run over seeds made from a small fitted arm and its broken variants:

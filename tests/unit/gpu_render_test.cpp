@@ -33,8 +33,14 @@
 #include "egl_context.h"  // the GL backend's headless context
 #include "tsk_gl.h"
 
-// The implementation is compiled once, with tinygltf's, in libtorqueskin/src/io/tinygltf_impl.cpp.
+// The PNG writer, compiled here with internal linkage (the library exports nothing of stb).
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
 #include <stb_image_write.h>
+#pragma GCC diagnostic pop
 
 namespace tsk {
 namespace {

@@ -1,7 +1,18 @@
 #include "synth/makehuman_sample.h"
 
-#include <stb_image.h>
 #include <torqueskin/types.h>
+
+// stb_image's zlib decoder, compiled here with internal linkage (nothing of stb is exported by the
+// library; see io/tinygltf_impl.cpp).
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#define STBI_NO_STDIO
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#include <stb_image.h>
+#pragma GCC diagnostic pop
 
 #include <algorithm>
 #include <cmath>
