@@ -11,6 +11,7 @@ endif()
 
 option(TSK_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for clang-tidy (tools/dev/lint.sh)
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)  # tsk_target_warnings(target): per target and per compiler
 include(cmake/Fuzzing.cmake)  # TSK_BUILD_FUZZERS (OFF): before the targets, whose flags it sets

@@ -24,7 +24,8 @@ set(TSK_RUNTIME_SOURCES
   issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp
   extension/extension_reader.cpp extension/tsk_extension.cpp
   runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
-  runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/skin_stream.cpp runtime/triangle_kernel.cpp)
+  runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/runtime_noexcept.cpp runtime/skin_stream.cpp
+  runtime/triangle_kernel.cpp)
 set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
   fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp

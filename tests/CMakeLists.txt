@@ -11,7 +11,11 @@ foreach(test_src ${TSK_UNIT_TESTS})
   target_compile_definitions(${test_name} PRIVATE
     TSK_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TSK_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     TSK_CLI="$<TARGET_FILE:torqueskin_cli>")
-  gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  if(test_name STREQUAL "real_assets_test")
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS shared-data)
+  else()
+    gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
+  endif()
 endforeach()
 # The GPU parity test needs the GLSL runtime's library; without it, it builds as a skip.
 if(TARGET gpu_parity_test AND TARGET torqueskin_gpu)
@@ -29,3 +33,7 @@ foreach(test_sh ${TSK_CLI_TESTS})
   get_filename_component(test_name ${test_sh} NAME_WE)
   add_test(NAME cli_${test_name} COMMAND bash ${test_sh} $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()
+# The tests that read ../shared/data (the real third-party assets and the MakeHuman body): label
+# shared-data; each says it skipped when the folder is missing (exit 77), and fails instead when
+# TSK_REQUIRE_SHARED_DATA=1 (.ci/run sets it).
+set_tests_properties(cli_real_assets cli_makehuman_sample cli_fit_draco PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)

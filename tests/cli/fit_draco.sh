@@ -174,6 +174,7 @@ if [ -f "$cesium" ]; then
   done
   compare "$work/cesium_posed_plain.glb" "$work/cesium_posed_draco.glb" || fail "--draco changes the posed CesiumMan"
 else
+  [ "${TSK_REQUIRE_SHARED_DATA:-0}" = 1 ] && fail "$cesium not found, and TSK_REQUIRE_SHARED_DATA=1 requires it"
   echo "skip CesiumMan: $cesium is not there"
 fi
 echo "fit_draco: all checks passed"

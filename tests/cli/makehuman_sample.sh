@@ -30,6 +30,7 @@ if [ -d "$data" ]; then
   fi
   sample="$work/a"
 else
+  [ "${TSK_REQUIRE_SHARED_DATA:-0}" = 1 ] && fail "$data not found, and TSK_REQUIRE_SHARED_DATA=1 requires it"
   echo "NOTE: $data not found: checking the shipped copy only"
 fi
 [ -f "$sample/manifest.json" ] || fail "no sample at $sample"

@@ -2,13 +2,17 @@
 # Real third-party skinned assets (../shared/data, see its README) through the whole pipeline:
 # inspect, synth --from (muscle-model examples on one joint), fit, pose, eval --heldout, lint.
 # The torque model must beat LBS on held-out examples by 20x (MSE ratio <= 0.05); the measured
-# ratios are printed. Skipped (exit 0 with a note) when the shared data folder is absent.
+# ratios are printed. ctest label shared-data: skipped (exit 77, ctest's SKIP_RETURN_CODE) when the
+# shared data folder is absent, and a failure then when TSK_REQUIRE_SHARED_DATA=1 (as CI sets it).
 set -uo pipefail
 tsk="$1"; src="$2"; work="$3"
 data="$src/../shared/data"
 rm -rf "$work"; mkdir -p "$work"
 fail() { echo "FAIL: $*" >&2; exit 1; }
-if [ ! -d "$data" ]; then echo "SKIP: $data not found"; exit 0; fi
+if [ ! -d "$data" ]; then
+  [ "${TSK_REQUIRE_SHARED_DATA:-0}" = 1 ] && fail "$data not found, and TSK_REQUIRE_SHARED_DATA=1 requires it"
+  echo "SKIP: $data not found"; exit 77
+fi
 
 # Every asset file loads, and inspect reports it (text and JSON).
 while IFS= read -r f; do

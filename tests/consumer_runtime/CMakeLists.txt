@@ -11,4 +11,5 @@ endif()
 
 add_executable(runtime_consumer main.cpp)
 target_link_libraries(runtime_consumer PRIVATE torqueskin::runtime)
-target_compile_options(runtime_consumer PRIVATE -Wall -Wextra -Werror)
+# Built as an engine without exceptions: only <torqueskin/runtime_noexcept.h> reports errors.
+target_compile_options(runtime_consumer PRIVATE -Wall -Wextra -Werror -fno-exceptions)

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,6 +25,20 @@ using namespace tsk;
 namespace {
 
 const std::string kData = std::string(TSK_SHARED_DIR) + "/data";
+
+// ctest label shared-data: these tests skip when the shared data folder is absent, and fail then
+// when TSK_REQUIRE_SHARED_DATA=1 (CI sets it, so a CI run can never pass by skipping them).
+bool shared_data_required() {
+  const char* v = std::getenv("TSK_REQUIRE_SHARED_DATA");
+  return v && std::string(v) == "1";
+}
+#define SKIP_WITHOUT_SHARED_DATA()                                                                   \
+  do {                                                                                               \
+    if (!fs::is_directory(kData)) {                                                                  \
+      if (shared_data_required()) FAIL() << kData << " not found, and TSK_REQUIRE_SHARED_DATA=1"; \
+      GTEST_SKIP() << kData << " not found";                                                         \
+    }                                                                                                \
+  } while (0)
 
 struct Loaded {
   tinygltf::Model model;
@@ -60,7 +75,7 @@ void bbox(const std::vector<Vec3>& p, Vec3& lo, Vec3& hi) {
 // Every variant of an asset gives the same welded surface: same welded vertex count, same rest bounding
 // box (Draco quantizes positions: within 1e-3 of the diagonal), weights summing to 1.
 void expect_same_surface(const std::vector<std::string>& variants, size_t welded, size_t renormalized) {
-  if (!fs::is_directory(kData)) GTEST_SKIP() << kData << " not found";
+  SKIP_WITHOUT_SHARED_DATA();
   Vec3 lo0 = Vec3::Zero(), hi0 = Vec3::Zero();
   for (size_t i = 0; i < variants.size(); ++i) {
     SCOPED_TRACE(variants[i]);
@@ -107,7 +122,7 @@ TEST(RealAssets, CesiumManVariantsAgree) {
 
 TEST(RealAssets, FoxNonIndexedWeldsLikeTheDracoCopy) {
   expect_same_surface({"Fox/glTF-Binary/Fox.glb", "Fox/glTF-Draco-regenerated/Fox.draco.glb"}, 290, 0);
-  if (!fs::is_directory(kData)) return;
+  SKIP_WITHOUT_SHARED_DATA();
   const Loaded l = load("Fox/glTF-Binary/Fox.glb");
   EXPECT_EQ(l.geometry.vertex_count(), 1728u);
   EXPECT_EQ(l.geometry.triangles.size(), 576u);
@@ -115,14 +130,14 @@ TEST(RealAssets, FoxNonIndexedWeldsLikeTheDracoCopy) {
 }
 
 TEST(RealAssets, LegacyDracoUsesDecodedCounts) {
-  if (!fs::is_directory(kData)) GTEST_SKIP();
+  SKIP_WITHOUT_SHARED_DATA();
   // The JSON says 370 / 3,273; Draco decodes 367 / 3,572 points.
   EXPECT_EQ(load("RiggedFigure/glTF-Draco-legacy2017/RiggedFigure.gltf").geometry.vertex_count(), 367u);
   EXPECT_EQ(load("CesiumMan/glTF-Draco-legacy2017/CesiumMan.gltf").geometry.vertex_count(), 3572u);
 }
 
 TEST(RealAssets, RobotExpressiveHasFourSkinsOnNonRootNodes) {
-  if (!fs::is_directory(kData)) GTEST_SKIP();
+  SKIP_WITHOUT_SHARED_DATA();
   const AssetInspection a = inspect_asset(kData + "/RobotExpressive/RobotExpressive.glb");
   ASSERT_EQ(a.meshes.size(), 4u);
   for (const auto& m : a.meshes) {
@@ -140,7 +155,7 @@ TEST(RealAssets, RobotExpressiveHasFourSkinsOnNonRootNodes) {
 }
 
 TEST(RealAssets, EveryAssetInspects) {
-  if (!fs::is_directory(kData)) GTEST_SKIP();
+  SKIP_WITHOUT_SHARED_DATA();
   size_t files = 0;
   for (const auto& entry : fs::recursive_directory_iterator(kData)) {
     const std::string ext = entry.path().extension().string();

@@ -18,4 +18,9 @@ void pose_features(const std::vector<int>& nodes, const std::vector<Quat>& rest_
 // θ̃ of one joint.
 Vec3 relative_rotation(const Mat4& local, const Quat& rest_rotation);
 
+// The paper formulation's frame of a triangle whose joint is node n: its world rotation relative to
+// its rest world rotation, R_world(n) · R_rest_world(n)ᵀ (the fit, the CPU evaluator and the GPU frame
+// input all form it here).
+Mat3 frame_rotation(const Mat4& world, const Mat3& rest_world_rotation);
+
 }  // namespace tsk

@@ -221,7 +221,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   const double fs = evaluate_blend_polynomial(m.scale_blend, tau_hat);
   for (size_t i = 0; i < m.frame_nodes.size(); ++i) {
     const int n = m.frame_nodes[i];
-    s.frame[i] = n < 0 ? Mat3::Identity() : Mat3(rotation_part(s.world[n]) * s.rest_world_rotation[n].transpose());
+    s.frame[i] = n < 0 ? Mat3::Identity() : frame_rotation(s.world[n], s.rest_world_rotation[n]);
   }
   s.basis_min.project(s.x.data(), s.zmin.data());  // the features in each predictor set's basis
   s.basis_max.project(s.x.data(), s.zmax.data());

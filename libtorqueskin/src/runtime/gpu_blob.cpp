@@ -10,6 +10,7 @@
 #include <torqueskin/skeleton.h>
 
 #include "model/cholesky_factor.h"
+#include "model/pose_features.h"
 #include "runtime/rest_normals.h"
 
 namespace tsk {
@@ -314,7 +315,7 @@ void gpu_frame_input(const GpuBlob& blob, const TorqueModel& m, const MeshGeomet
     float* nq = frame + 4 * blob.header(gpu::kHdrInNodes);
     for (size_t i = 0; i < m.frame_nodes.size(); ++i) {
       const int n = m.frame_nodes[i];
-      const Quat q = n < 0 ? Quat::Identity() : Quat(Mat3(rotation_part(world[n]) * rotation_part(scratch.rest_world[n]).transpose()));
+      const Quat q = n < 0 ? Quat::Identity() : Quat(frame_rotation(world[n], rotation_part(scratch.rest_world[n])));
       put_quat(nq + 4 * i, q);
     }
   }
