@@ -14,6 +14,8 @@ set(TSK_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 set(TSK_LAYOUT_HEADER ${PROJECT_SOURCE_DIR}/runtime_glsl/host/tsk_layout.h)
 set(TSK_GENERATED_INCLUDE ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
 configure_file(${TSK_LAYOUT_HEADER} ${TSK_GENERATED_INCLUDE}/torqueskin/runtime_glsl/tsk_layout.h COPYONLY)
+# <torqueskin/version.h>: the project's one version number.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${TSK_GENERATED_INCLUDE}/torqueskin/version.h @ONLY)
 
 set(TSK_RUNTIME_SOURCES
   model/blend_polynomial.cpp model/cholesky_factor.cpp model/model.cpp model/pose_features.cpp model/rotation.cpp
@@ -91,6 +93,7 @@ endforeach()
 install(TARGETS torqueskin EXPORT torqueskin-all)
 install(EXPORT torqueskin-all NAMESPACE torqueskin:: FILE torqueskin-all-targets.cmake DESTINATION ${TSK_INSTALL_CMAKEDIR})
 install(DIRECTORY include/torqueskin DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${TSK_GENERATED_INCLUDE}/torqueskin/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/torqueskin)
 install(FILES ${TSK_LAYOUT_HEADER} DESTINATION ${TSK_INSTALL_HOSTDIR})
 
 # The CPU runtime's lane loops (triangle kernel, normals) vectorise only when sqrt need not set errno

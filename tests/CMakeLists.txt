@@ -1,9 +1,12 @@
 # One executable per unit-test file, so each module's tests build and fail on their own.
 include(GoogleTest)
-file(GLOB TSK_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
-foreach(test_src ${TSK_UNIT_TESTS})
-  get_filename_component(test_name ${test_src} NAME_WE)
-  add_executable(${test_name} ${test_src})
+set(TSK_UNIT_TESTS
+  anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
+  evaluator_alloc_test gpu_parity_test gpu_render_test lint_test manifest_errors_test pipeline_test
+  poisson_test polar_test public_api_test real_assets_test ridge_regression_test rotational_regression_test
+  runtime_kernels_test stats_test synth_test)
+foreach(test_name ${TSK_UNIT_TESTS})
+  add_executable(${test_name} unit/${test_name}.cpp)
   target_include_directories(${test_name} PRIVATE ${PROJECT_SOURCE_DIR}/libtorqueskin/src ${TINYGLTF_INCLUDE_DIR})
   target_link_libraries(${test_name} PRIVATE torqueskin GTest::gtest_main nlohmann_json::nlohmann_json Ceres::ceres)
   target_compile_definitions(${test_name} PRIVATE ${TSK_TINYGLTF_DEFINITIONS})
@@ -23,15 +26,18 @@ if(TARGET gpu_parity_test AND TARGET torqueskin_gpu)
   target_compile_definitions(gpu_parity_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
 endif()
 # The render test draws the runtime's output buffer with GL 4.5 itself (EGL, libOpenGL by name: the
-# OpenGL:: targets live in runtime_glsl's scope) and writes PNGs with stb (implemented in libtorqueskin).
+# OpenGL:: targets live in runtime_glsl's scope) and writes PNGs with stb (compiled into the test itself).
 if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
   target_link_libraries(gpu_render_test PRIVATE torqueskin_gpu OpenGL EGL PkgConfig::STB)
   target_compile_definitions(gpu_render_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_render")
 endif()
-file(GLOB TSK_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.sh)
-foreach(test_sh ${TSK_CLI_TESTS})
-  get_filename_component(test_name ${test_sh} NAME_WE)
-  add_test(NAME cli_${test_name} COMMAND bash ${test_sh} $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
+# CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
+set(TSK_CLI_TESTS
+  check_layering check_public_includes eval_cli fit_draco fit_pose_cli gpu_pose install_consumer lint_corpus
+  lint_samples makehuman_sample preview_golden real_assets schema_and_validator stats_vs_statsmodels
+  synth_reproducible)
+foreach(test_name ${TSK_CLI_TESTS})
+  add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()
 # The tests that read ../shared/data (the real third-party assets and the MakeHuman body): label
 # shared-data; each says it skipped when the folder is missing (exit 77), and fails instead when

@@ -22,7 +22,8 @@ while IFS= read -r -d '' f; do
       else bad="not a header of tools/ or a public torqueskin/ header"; fi
     else
       if [[ $name == torqueskin/* ]]; then
-        [[ -f "$pub/$name" || $name == torqueskin/runtime_glsl/* ]] || bad="no such public header"
+        # torqueskin/version.h is generated (cmake/version.h.in); runtime_glsl/ holds the GPU layout header.
+        [[ -f "$pub/$name" || $name == torqueskin/runtime_glsl/* || $name == torqueskin/version.h ]] || bad="no such public header"
       elif [[ -f "$priv/$name" || $name == src/* ]]; then bad="a private libtorqueskin/src header"
       elif [[ $name == tiny_gltf.h || $name == stb_*.h ]]; then bad="third-party code compiled into libtorqueskin"
       fi

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <exception>
 
+#include <torqueskin/version.h>
+
 #include "commands.h"
 
 using namespace tsk::cli;
@@ -13,7 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"torqueskin: fit, evaluate and validate torque-integrated skinning (TSK_torque_skinning) in glTF"};
   app.require_subcommand(1);
   app.fallthrough();  // -q / -v are accepted after the subcommand too
-  app.set_version_flag("--version", "torqueskin 0.1.0");
+  app.set_version_flag("--version", std::string("torqueskin ") + tsk::kVersion);
   GlobalArgs global;
   app.add_flag("-q,--quiet", global.quiet, "No progress output on stderr");
   app.add_flag("-v,--verbose", global.verbose, "Print each stage's time on stderr");

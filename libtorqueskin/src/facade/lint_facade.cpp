@@ -68,7 +68,7 @@ const std::vector<LintCode>& lint_codes() {
 
 bool is_lint_code(const std::string& code) { return lint::find_code(code) != nullptr; }
 
-const char* lint_version() { return lint::kLintVersion; }
+const char* lint_version() { return lint::kLintVersion.c_str(); }
 
 LintResult lint_file(const std::string& path, const LintReportOptions& options) {
   return to_result(path, lint::lint_file(path, lint::LintOptions{}), options);

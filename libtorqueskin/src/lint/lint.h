@@ -7,11 +7,13 @@
 #pragma once
 #include <string>
 
+#include <torqueskin/version.h>
+
 #include "lint/report.h"
 
 namespace tsk::lint {
 
-inline constexpr const char* kLintVersion = "torqueskin-lint 0.1.0";
+inline const std::string kLintVersion = std::string("torqueskin-lint ") + kVersion;
 
 struct LintOptions {
   bool allow_external = true;  // read .bin files beside a .gltf (off for the fuzzer)
