@@ -19,7 +19,6 @@ std::string format(const char* fmt, double x) {
 
 namespace {
 
-using stats::AnovaTable;
 using stats::CellGrid;
 using stats::Effect;
 using stats::PairwiseComparison;

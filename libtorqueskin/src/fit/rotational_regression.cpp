@@ -38,7 +38,7 @@ RotationalRegression fit_rotational_regression(const std::vector<Vec3>& theta, c
   }
   if (theta_sq > 0.0) {
     const Eigen::JacobiSVD<Mat3> svd(M);
-    const Vec3 sigma = svd.singularValues();
+    const Vec3& sigma = svd.singularValues();
     // When σ3 is negligible (θ in a plane or along one axis, e.g. a hinge) both signs fit equally
     // well; prefer u >= 0 there so that noise in det M does not flip the solution.
     const bool negative = M.determinant() < 0.0 && sigma(2) > 1e-12 * sigma(0);

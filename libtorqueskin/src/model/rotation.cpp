@@ -65,7 +65,7 @@ Quat quat_exp(const Vec3& r) {
 Mat3 rotation_exp(const Vec3& r) { return quat_exp(r).toRotationMatrix(); }
 
 Quat slerp_shortest(const Quat& a, const Quat& b_in, double t) {
-  Vec4 qa = a.coeffs();
+  const Vec4& qa = a.coeffs();
   Vec4 qb = b_in.coeffs();
   if (qa.dot(qb) < 0.0) qb = -qb;  // q and −q are the same rotation: take the shorter arc
   // Angle between the two 4-vectors, accurate for tiny angles (unlike acos of the dot product).
