@@ -105,7 +105,7 @@ void render_mesh(const RenderMesh& mesh, const Camera& cam, Image& img, int x0, 
       double acc[3] = {0, 0, 0};
       int hits = 0;
       for (int s = 0; s < 4; ++s) {
-        const double sx = (px + 0.25 + 0.5 * (s % 2) - 0.5 * w) * scale, sy = (0.5 * h - (py + 0.25 + 0.5 * static_cast<double>(s / 2))) * scale;
+        const double sx = (px + 0.25 + 0.5 * (s % 2) - 0.5 * w) * scale, sy = (0.5 * h - (py + 0.25 + 0.5 * (s >= 2 ? 1.0 : 0.0))) * scale;
         const V3 o = c + right * sx + up * sy - f * (2.0 * radius + 1.0);
         RTCRayHit rh{};
         rh.ray.org_x = static_cast<float>(o.x()), rh.ray.org_y = static_cast<float>(o.y()), rh.ray.org_z = static_cast<float>(o.z());

@@ -89,7 +89,7 @@ Mat3 rotation_part(const Mat4& m) {
   const Mat3 a = m.block<3, 3>(0, 0);
   Eigen::JacobiSVD<Mat3> svd(a, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 u = svd.matrixU();
-  const Mat3 v = svd.matrixV();
+  const Mat3& v = svd.matrixV();
   if ((u * v.transpose()).determinant() < 0) u.col(2) *= -1.0;
   return u * v.transpose();
 }

@@ -25,10 +25,12 @@ double beta_continued_fraction(double a, double b, double x) {
   for (int j = 1; j <= kMaxTerms; ++j) {
     double dj;
     if (j % 2 == 1) {
-      const double m = static_cast<double>((j - 1) / 2);  // j odd: exact
+      const int half = (j - 1) / 2;  // j odd: exact
+      const double m = half;
       dj = -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1));
     } else {
-      const double m = static_cast<double>(j / 2);  // j even: exact
+      const int half = j / 2;  // j even: exact
+      const double m = half;
       dj = m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m));
     }
     d = 1.0 + dj * d;
