@@ -85,11 +85,9 @@ void check_every_component_is_anchored(const std::vector<Triangle>& triangles, c
   }
 }
 
-}  // namespace
-
-PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest,
-                                   const std::vector<uint8_t>& anchor) {
-  const size_t vertex_count = rest.size();
+// The inputs the system can be built from: one anchor flag per vertex, indices the factor can address,
+// triangles within the mesh.
+void check_poisson_inputs(const std::vector<Triangle>& triangles, size_t vertex_count, const std::vector<uint8_t>& anchor) {
   if (anchor.size() != vertex_count) {
     throw Error("Poisson system: the anchor mask has " + std::to_string(anchor.size()) + " entries but the mesh has " +
                 std::to_string(vertex_count) + " welded vertices; pass one flag per welded vertex.");
@@ -106,8 +104,11 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
       }
     }
   }
+}
 
-  PoissonSystem s;
+// The free vertices in ascending order and each vertex's index among them (-1 for anchors).
+void number_free_vertices(const std::vector<uint8_t>& anchor, PoissonSystem& s) {
+  const size_t vertex_count = anchor.size();
   s.vertex_count = static_cast<uint32_t>(vertex_count);
   s.free_index.assign(vertex_count, -1);
   for (size_t v = 0; v < vertex_count; ++v) {
@@ -116,9 +117,11 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
       s.free_vertices.push_back(static_cast<uint32_t>(v));
     }
   }
-  const size_t free_count = s.free_vertices.size();
+}
 
-  // Triangles whose three corners are anchors only add a constant to the energy.
+// Triangles whose three corners are anchors only add a constant to the energy: the others are active,
+// with their rest area, which must be positive.
+void collect_active_triangles(const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest, PoissonSystem& s) {
   for (size_t k = 0; k < triangles.size(); ++k) {
     const Triangle& t = triangles[k];
     if (s.free_index[t[0]] < 0 && s.free_index[t[1]] < 0 && s.free_index[t[2]] < 0) continue;
@@ -132,10 +135,11 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
     s.active_triangles.push_back(static_cast<uint32_t>(k));
     s.area.push_back(area);
   }
+}
 
-  check_every_component_is_anchored(triangles, anchor, s.free_vertices);
-
-  // Incidence CSR by counting sort; filling in active-triangle order keeps each list ascending.
+// Incidence CSR by counting sort; filling in active-triangle order keeps each list ascending.
+void build_incidence(const std::vector<Triangle>& triangles, PoissonSystem& s) {
+  const size_t free_count = s.free_vertices.size();
   s.incidence_offset.assign(free_count + 1, 0);
   for (uint32_t k : s.active_triangles) {
     for (uint32_t v : triangles[k]) {
@@ -145,26 +149,22 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
   for (size_t f = 0; f < free_count; ++f) s.incidence_offset[f + 1] += s.incidence_offset[f];
   s.incidence_triangle.resize(s.incidence_offset[free_count]);
   s.incidence_corner.resize(s.incidence_offset[free_count]);
-  {
-    std::vector<uint32_t> cursor(s.incidence_offset.begin(), s.incidence_offset.end() - 1);
-    for (size_t t = 0; t < s.active_triangles.size(); ++t) {
-      const Triangle& tri = triangles[s.active_triangles[t]];
-      for (uint8_t c = 0; c < 3; ++c) {
-        const int32_t f = s.free_index[tri[c]];
-        if (f < 0) continue;
-        s.incidence_triangle[cursor[f]] = static_cast<uint32_t>(t);
-        s.incidence_corner[cursor[f]] = c;
-        ++cursor[f];
-      }
+  std::vector<uint32_t> cursor(s.incidence_offset.begin(), s.incidence_offset.end() - 1);
+  for (size_t t = 0; t < s.active_triangles.size(); ++t) {
+    const Triangle& tri = triangles[s.active_triangles[t]];
+    for (uint8_t c = 0; c < 3; ++c) {
+      const int32_t f = s.free_index[tri[c]];
+      if (f < 0) continue;
+      s.incidence_triangle[cursor[f]] = static_cast<uint32_t>(t);
+      s.incidence_corner[cursor[f]] = c;
+      ++cursor[f];
     }
   }
+}
 
-  CholeskyFactor<double>& factor = s.factor;
-  factor.n = static_cast<uint32_t>(free_count);
-  factor.col_ptr.assign(1, 0);
-  if (free_count == 0) return s;
-
-  // L_ff (both triangles stored; the factorisation reads the lower one).
+// L_ff (both triangles stored; the factorisation reads the lower one).
+SparseMatrix free_laplacian(const std::vector<Triangle>& triangles, const PoissonSystem& s) {
+  const size_t free_count = s.free_vertices.size();
   std::vector<Eigen::Triplet<double, int>> entries;
   entries.reserve(s.active_triangles.size() * 9);
   for (size_t t = 0; t < s.active_triangles.size(); ++t) {
@@ -182,21 +182,28 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
   }
   SparseMatrix lff(static_cast<int>(free_count), static_cast<int>(free_count));
   lff.setFromTriplets(entries.begin(), entries.end());
+  return lff;
+}
 
-  Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>> llt(lff);
-  if (llt.info() != Eigen::Success) {
-    // Every component is anchored, so this is round-off: areas spanning too many orders of magnitude.
-    // Name the free vertex with the least incident area as the likeliest culprit.
-    size_t weakest = 0;
-    for (size_t f = 1; f < free_count; ++f) {
-      if (lff.coeff(static_cast<int>(f), static_cast<int>(f)) < lff.coeff(static_cast<int>(weakest), static_cast<int>(weakest)))
-        weakest = f;
-    }
-    throw Error("Poisson system: the sparse Cholesky factorisation failed (the reduced matrix is numerically not "
-                "positive definite), near vertex " + std::to_string(s.free_vertices[weakest]) +
-                "; remove slivers and near-zero-area triangles from the rest mesh or add anchors near that vertex.");
+// Every component is anchored, so a failed factorisation is round-off: areas spanning too many orders of
+// magnitude. Names the free vertex with the least incident area as the likeliest culprit.
+[[noreturn]] void throw_factorisation_failed(const SparseMatrix& lff, const PoissonSystem& s) {
+  const size_t free_count = s.free_vertices.size();
+  size_t weakest = 0;
+  for (size_t f = 1; f < free_count; ++f) {
+    if (lff.coeff(static_cast<int>(f), static_cast<int>(f)) < lff.coeff(static_cast<int>(weakest), static_cast<int>(weakest)))
+      weakest = f;
   }
+  throw Error("Poisson system: the sparse Cholesky factorisation failed (the reduced matrix is numerically not "
+              "positive definite), near vertex " + std::to_string(s.free_vertices[weakest]) +
+              "; remove slivers and near-zero-area triangles from the rest mesh or add anchors near that vertex.");
+}
 
+using FreeLaplacianLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
+
+// Eigen's factor in the contract's layout (poisson.h): our permutation convention, CSC columns with
+// rows ascending and a positive diagonal first.
+void store_factor(const FreeLaplacianLLT& llt, size_t free_count, CholeskyFactor<double>& factor) {
   // Eigen factors P_e · L_ff · P_eᵀ with (P_e v)[indices[i]] = v[i]; our convention (P v)[i] = v[perm[i]]
   // is the same matrix with perm = the indices of P_e⁻¹.
   const auto& pinv = llt.permutationPinv().indices();
@@ -227,6 +234,29 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
     }
     factor.col_ptr[static_cast<size_t>(j) + 1] = static_cast<uint32_t>(factor.row_index.size());
   }
+}
+
+}  // namespace
+
+PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest,
+                                   const std::vector<uint8_t>& anchor) {
+  check_poisson_inputs(triangles, rest.size(), anchor);
+  PoissonSystem s;
+  number_free_vertices(anchor, s);
+  const size_t free_count = s.free_vertices.size();
+  collect_active_triangles(triangles, rest, s);
+  check_every_component_is_anchored(triangles, anchor, s.free_vertices);
+  build_incidence(triangles, s);
+
+  CholeskyFactor<double>& factor = s.factor;
+  factor.n = static_cast<uint32_t>(free_count);
+  factor.col_ptr.assign(1, 0);
+  if (free_count == 0) return s;
+
+  const SparseMatrix lff = free_laplacian(triangles, s);
+  FreeLaplacianLLT llt(lff);
+  if (llt.info() != Eigen::Success) throw_factorisation_failed(lff, s);
+  store_factor(llt, free_count, factor);
   return s;
 }
 

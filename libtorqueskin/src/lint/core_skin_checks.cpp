@@ -125,6 +125,174 @@ bool position_format_ok(const AccessorDesc& a, bool quantized) {
   return quantized && a.component_type != kUnsignedInt && a.component_type != kFloat;
 }
 
+// A primitive's attribute accessors that resolve, by semantic.
+std::map<std::string, int64_t> resolved_attributes(const json& attrs, const std::string& aptr, const GltfData& data, const Props& props) {
+  IssueSink& report = props.report();
+  std::map<std::string, int64_t> acc;
+  for (auto it = attrs.begin(); it != attrs.end(); ++it) {
+    int64_t a;
+    const std::string p = pointer_join(aptr, it.key());
+    if (!props.as_integer(it.value(), p, a)) continue;
+    if (!data.accessor(a)) {
+      report.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(a) + " (there are " + std::to_string(data.accessor_count()) + " accessors).");
+      continue;
+    }
+    acc[it.key()] = a;
+  }
+  return acc;
+}
+
+// Formats and counts of the attribute accessors; returns their common count (-1 when none is readable).
+int64_t check_attribute_formats(const std::map<std::string, int64_t>& acc, const std::string& aptr, const GltfData& data, IssueSink& report,
+                                bool quantized) {
+  int64_t count = -1;
+  bool counts_equal = true;
+  for (const auto& [name, a] : acc) {
+    const AccessorDesc& d = *data.accessor(a);
+    if (!d.components) {  // its own problems are reported on it; its use here is wrong as well
+      if (name == "POSITION" || name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0)
+        report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name), "Accessor " + std::to_string(a) + " is invalid (see /accessors/" + std::to_string(a) + ").");
+      continue;
+    }
+    if (count < 0) count = static_cast<int64_t>(d.count);
+    else if (count != static_cast<int64_t>(d.count)) counts_equal = false;
+    bool ok = true;
+    const char* want = nullptr;
+    if (name == "POSITION") {
+      ok = position_format_ok(d, quantized);
+      want = "{FLOAT, VEC3}";
+    } else if (name.rfind("JOINTS_", 0) == 0) {
+      ok = d.type == "VEC4" && !d.normalized && (d.component_type == kUnsignedByte || d.component_type == kUnsignedShort);
+      want = "{UNSIGNED_BYTE, VEC4}, {UNSIGNED_SHORT, VEC4}";
+    } else if (name.rfind("WEIGHTS_", 0) == 0) {
+      ok = d.type == "VEC4" && ((d.component_type == kFloat && !d.normalized) ||
+                                (d.normalized && (d.component_type == kUnsignedByte || d.component_type == kUnsignedShort)));
+      want = "{FLOAT, VEC4}, {normalized UNSIGNED_BYTE, VEC4}, {normalized UNSIGNED_SHORT, VEC4}";
+    }
+    if (!ok)
+      report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name),
+                 "Invalid accessor format '" + format_name(d) + "' for this attribute semantic. Must be one of (" + want + ").");
+  }
+  if (!counts_equal) report.add("MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", aptr, "All accessors of the same primitive must have the same count.");
+  return count;
+}
+
+// JOINTS_n and WEIGHTS_n pairs; the mesh is skinned only where every primitive has set 0.
+void check_joint_weight_sets(const std::map<std::string, int64_t>& acc, const std::string& aptr, IssueSink& report, MeshFacts& mf) {
+  std::set<std::string> sets;
+  for (const auto& [name, a] : acc) {
+    (void)a;
+    if (name.rfind("JOINTS_", 0) == 0) sets.insert(name.substr(7)), mf.any_joints = true;
+    if (name.rfind("WEIGHTS_", 0) == 0) sets.insert(name.substr(8));
+  }
+  for (const std::string& s : sets)
+    if (!acc.count("JOINTS_" + s) || !acc.count("WEIGHTS_" + s))
+      report.add("MESH_PRIMITIVE_JOINTS_WEIGHTS_MISMATCH", aptr, "Number of JOINTS attribute semantics must match number of WEIGHTS (set " + s + " is not a pair).");
+  if (!acc.count("JOINTS_0") || !acc.count("WEIGHTS_0")) mf.skinned = false;
+}
+
+// Indices: their format and range, and the primitive's triangles (of the index count, else the vertex count).
+void check_primitive_indices(const json& prim, const std::string& pptr, int64_t mode, int64_t count, bool draco, const GltfData& data,
+                             const Props& props, MeshFacts& mf) {
+  IssueSink& report = props.report();
+  int64_t ind = -1;
+  if (props.index(prim, pptr, "indices", false, data.accessor_count(), ind)) {
+    const AccessorDesc& d = *data.accessor(ind);
+    const std::string ip = pointer_join(pptr, "indices");
+    if (!d.components || d.type != "SCALAR" || d.normalized || (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt)) {
+      report.add("MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", ip, "Invalid indices accessor format '" + format_name(d) + "'. Must be one of ('{UNSIGNED_BYTE, SCALAR}', '{UNSIGNED_SHORT, SCALAR}', '{UNSIGNED_INT, SCALAR}').");
+    } else if (d.components) {
+      const int64_t n = static_cast<int64_t>(d.count);
+      mf.triangle_count += mode == 4 ? n / 3 : (mode == 5 || mode == 6) ? std::max<int64_t>(0, n - 2) : 0;
+      std::vector<uint32_t> idx;
+      if (!draco && count >= 0 && data.read_uints(ind, idx)) {
+        for (size_t k = 0; k < idx.size(); ++k)
+          if (static_cast<int64_t>(idx[k]) >= count) {
+            report.add("ACCESSOR_INDEX_OOB", ip, "Indices accessor element at index " + std::to_string(k) + " has vertex index " + std::to_string(idx[k]) + " that exceeds number of available vertices " + std::to_string(count) + ".");
+          }
+      }
+    }
+  } else if (!prim.contains("indices") && count >= 0) {
+    mf.triangle_count += mode == 4 ? count / 3 : (mode == 5 || mode == 6) ? std::max<int64_t>(0, count - 2) : 0;
+  } else if (prim.contains("indices")) {
+    mf.ok = false;
+  }
+}
+
+// Morph targets: objects whose POSITION resolves and has the base POSITION's count (`position`, -1 when none).
+void check_morph_targets(const json& prim, const std::string& pptr, int64_t position, const GltfData& data, const Props& props, MeshFacts& mf) {
+  IssueSink& report = props.report();
+  if (const json* targets = props.array(prim, pptr, "targets", false)) {
+    for (size_t t = 0; t < targets->size(); ++t) {
+      const json& target = (*targets)[t];
+      const std::string tp = pointer_join(pointer_join(pptr, "targets"), t);
+      if (!target.is_object()) {
+        props.mismatch(target, tp, "object");
+        mf.ok = false;
+        continue;
+      }
+      int64_t a;
+      if (target.contains("POSITION")) {
+        if (!props.index(target, tp, "POSITION", false, data.accessor_count(), a)) {
+          mf.ok = false;
+        } else if (position >= 0 && data.accessor(a)->components && data.accessor(a)->count != data.accessor(position)->count) {
+          report.add("MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT", pointer_join(tp, "POSITION"), "Base accessor has different count.");
+          mf.ok = false;
+        }
+      }
+    }
+  }
+}
+
+// One primitive of a mesh: its mode, Draco, attributes, joint/weight sets, indices and morph targets;
+// `vertices` (the mesh's running POSITION count) becomes -1 when unknown.
+void check_primitive(const json& prim, const std::string& pptr, const GltfData& data, const Props& props, bool quantized, MeshFacts& mf,
+                     int64_t& vertices) {
+  IssueSink& report = props.report();
+  if (!prim.is_object()) {
+    props.mismatch(prim, pptr, "object");
+    mf.ok = false;
+    mf.positions.push_back(-1);
+    return;
+  }
+  int64_t mode = 4;
+  if (prim.contains("mode") && !props.integer(prim, pptr, "mode", false, mode, 0, 6)) mf.ok = false;
+  if (mode < 4) mf.triangles_only = false;
+  const bool draco = prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression");
+  if (draco) {
+    mf.draco = true;
+    report.add("TSK_DRACO_NOT_CHECKED", pptr, "The primitive is Draco-compressed: its vertex data is checked by the loader only.");
+  }
+  const json* attrs = props.object(prim, pptr, "attributes", true);
+  if (!attrs) {
+    mf.ok = false;
+    mf.positions.push_back(-1);
+    return;
+  }
+  const std::string aptr = pointer_join(pptr, "attributes");
+  const std::map<std::string, int64_t> acc = resolved_attributes(*attrs, aptr, data, props);
+  const int64_t count = check_attribute_formats(acc, aptr, data, report, quantized);
+  uint64_t draco_points = 0;
+  if (draco) {
+    const DracoFacts df = check_draco_primitive(prim, pptr, acc, data, report);
+    mf.ok = mf.ok && df.ok;
+    draco_points = df.points;  // what the loader makes the accessors' counts
+    if (!df.ok) vertices = -1;
+  }
+  auto pos = acc.find("POSITION");
+  mf.positions.push_back(pos == acc.end() ? -1 : pos->second);
+  if (pos == acc.end()) {
+    if (!attrs->contains("POSITION")) report.add("MESH_PRIMITIVE_NO_POSITION", aptr, "No POSITION attribute found.");
+    vertices = -1;
+    mf.ok = false;
+  } else if (vertices >= 0) {
+    vertices += static_cast<int64_t>(draco ? draco_points : data.accessor(pos->second)->count);
+  }
+  check_joint_weight_sets(acc, aptr, report, mf);
+  check_primitive_indices(prim, pptr, mode, count, draco, data, props, mf);
+  check_morph_targets(prim, pptr, pos == acc.end() ? -1 : pos->second, data, props, mf);
+}
+
 void check_meshes(const json& doc, const GltfData& data, const Props& props, CoreFacts& f, bool quantized) {
   IssueSink& report = props.report();
   const json* meshes = props.array(doc, "", "meshes", false);
@@ -147,143 +315,8 @@ void check_meshes(const json& doc, const GltfData& data, const Props& props, Cor
     mf.ok = true;
     mf.skinned = true;
     int64_t vertices = 0;
-    for (size_t pi = 0; pi < prims->size(); ++pi) {
-      const std::string pptr = pointer_join(pointer_join(mptr, "primitives"), pi);
-      const json& prim = (*prims)[pi];
-      if (!prim.is_object()) {
-        props.mismatch(prim, pptr, "object");
-        mf.ok = false;
-        mf.positions.push_back(-1);
-        continue;
-      }
-      int64_t mode = 4;
-      if (prim.contains("mode") && !props.integer(prim, pptr, "mode", false, mode, 0, 6)) mf.ok = false;
-      if (mode < 4) mf.triangles_only = false;
-      const bool draco = prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression");
-      if (draco) {
-        mf.draco = true;
-        report.add("TSK_DRACO_NOT_CHECKED", pptr, "The primitive is Draco-compressed: its vertex data is checked by the loader only.");
-      }
-      const json* attrs = props.object(prim, pptr, "attributes", true);
-      if (!attrs) {
-        mf.ok = false;
-        mf.positions.push_back(-1);
-        continue;
-      }
-      const std::string aptr = pointer_join(pptr, "attributes");
-      std::map<std::string, int64_t> acc;
-      for (auto it = attrs->begin(); it != attrs->end(); ++it) {
-        int64_t a;
-        const std::string p = pointer_join(aptr, it.key());
-        if (!props.as_integer(it.value(), p, a)) continue;
-        if (!data.accessor(a)) {
-          report.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(a) + " (there are " + std::to_string(data.accessor_count()) + " accessors).");
-          continue;
-        }
-        acc[it.key()] = a;
-      }
-      // Formats and counts.
-      int64_t count = -1;
-      bool counts_equal = true;
-      for (const auto& [name, a] : acc) {
-        const AccessorDesc& d = *data.accessor(a);
-        if (!d.components) {  // its own problems are reported on it; its use here is wrong as well
-          if (name == "POSITION" || name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0)
-            report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name), "Accessor " + std::to_string(a) + " is invalid (see /accessors/" + std::to_string(a) + ").");
-          continue;
-        }
-        if (count < 0) count = static_cast<int64_t>(d.count);
-        else if (count != static_cast<int64_t>(d.count)) counts_equal = false;
-        bool ok = true;
-        const char* want = nullptr;
-        if (name == "POSITION") {
-          ok = position_format_ok(d, quantized);
-          want = "{FLOAT, VEC3}";
-        } else if (name.rfind("JOINTS_", 0) == 0) {
-          ok = d.type == "VEC4" && !d.normalized && (d.component_type == kUnsignedByte || d.component_type == kUnsignedShort);
-          want = "{UNSIGNED_BYTE, VEC4}, {UNSIGNED_SHORT, VEC4}";
-        } else if (name.rfind("WEIGHTS_", 0) == 0) {
-          ok = d.type == "VEC4" && ((d.component_type == kFloat && !d.normalized) ||
-                                    (d.normalized && (d.component_type == kUnsignedByte || d.component_type == kUnsignedShort)));
-          want = "{FLOAT, VEC4}, {normalized UNSIGNED_BYTE, VEC4}, {normalized UNSIGNED_SHORT, VEC4}";
-        }
-        if (!ok)
-          report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name),
-                     "Invalid accessor format '" + format_name(d) + "' for this attribute semantic. Must be one of (" + want + ").");
-      }
-      if (!counts_equal) report.add("MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", aptr, "All accessors of the same primitive must have the same count.");
-      uint64_t draco_points = 0;
-      if (draco) {
-        const DracoFacts df = check_draco_primitive(prim, pptr, acc, data, report);
-        mf.ok = mf.ok && df.ok;
-        draco_points = df.points;  // what the loader makes the accessors' counts
-        if (!df.ok) vertices = -1;
-      }
-      auto pos = acc.find("POSITION");
-      mf.positions.push_back(pos == acc.end() ? -1 : pos->second);
-      if (pos == acc.end()) {
-        if (!attrs->contains("POSITION")) report.add("MESH_PRIMITIVE_NO_POSITION", aptr, "No POSITION attribute found.");
-        vertices = -1;
-        mf.ok = false;
-      } else if (vertices >= 0) {
-        vertices += static_cast<int64_t>(draco ? draco_points : data.accessor(pos->second)->count);
-      }
-      // JOINTS_n and WEIGHTS_n pairs.
-      std::set<std::string> sets;
-      for (const auto& [name, a] : acc) {
-        (void)a;
-        if (name.rfind("JOINTS_", 0) == 0) sets.insert(name.substr(7)), mf.any_joints = true;
-        if (name.rfind("WEIGHTS_", 0) == 0) sets.insert(name.substr(8));
-      }
-      for (const std::string& s : sets)
-        if (!acc.count("JOINTS_" + s) || !acc.count("WEIGHTS_" + s))
-          report.add("MESH_PRIMITIVE_JOINTS_WEIGHTS_MISMATCH", aptr, "Number of JOINTS attribute semantics must match number of WEIGHTS (set " + s + " is not a pair).");
-      if (!acc.count("JOINTS_0") || !acc.count("WEIGHTS_0")) mf.skinned = false;
-      // Indices.
-      int64_t ind = -1;
-      if (props.index(prim, pptr, "indices", false, data.accessor_count(), ind)) {
-        const AccessorDesc& d = *data.accessor(ind);
-        const std::string ip = pointer_join(pptr, "indices");
-        if (!d.components || d.type != "SCALAR" || d.normalized || (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt)) {
-          report.add("MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", ip, "Invalid indices accessor format '" + format_name(d) + "'. Must be one of ('{UNSIGNED_BYTE, SCALAR}', '{UNSIGNED_SHORT, SCALAR}', '{UNSIGNED_INT, SCALAR}').");
-        } else if (d.components) {
-          const int64_t n = static_cast<int64_t>(d.count);
-          mf.triangle_count += mode == 4 ? n / 3 : (mode == 5 || mode == 6) ? std::max<int64_t>(0, n - 2) : 0;
-          std::vector<uint32_t> idx;
-          if (!draco && count >= 0 && data.read_uints(ind, idx)) {
-            for (size_t k = 0; k < idx.size(); ++k)
-              if (static_cast<int64_t>(idx[k]) >= count) {
-                report.add("ACCESSOR_INDEX_OOB", ip, "Indices accessor element at index " + std::to_string(k) + " has vertex index " + std::to_string(idx[k]) + " that exceeds number of available vertices " + std::to_string(count) + ".");
-              }
-          }
-        }
-      } else if (!prim.contains("indices") && count >= 0) {
-        mf.triangle_count += mode == 4 ? count / 3 : (mode == 5 || mode == 6) ? std::max<int64_t>(0, count - 2) : 0;
-      } else if (prim.contains("indices")) {
-        mf.ok = false;
-      }
-      // Morph targets.
-      if (const json* targets = props.array(prim, pptr, "targets", false)) {
-        for (size_t t = 0; t < targets->size(); ++t) {
-          const json& target = (*targets)[t];
-          const std::string tp = pointer_join(pointer_join(pptr, "targets"), t);
-          if (!target.is_object()) {
-            props.mismatch(target, tp, "object");
-            mf.ok = false;
-            continue;
-          }
-          int64_t a;
-          if (target.contains("POSITION")) {
-            if (!props.index(target, tp, "POSITION", false, data.accessor_count(), a)) {
-              mf.ok = false;
-            } else if (pos != acc.end() && data.accessor(a)->components && data.accessor(a)->count != data.accessor(pos->second)->count) {
-              report.add("MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT", pointer_join(tp, "POSITION"), "Base accessor has different count.");
-              mf.ok = false;
-            }
-          }
-        }
-      }
-    }
+    for (size_t pi = 0; pi < prims->size(); ++pi)
+      check_primitive((*prims)[pi], pointer_join(pointer_join(mptr, "primitives"), pi), data, props, quantized, mf, vertices);
     mf.vertex_count = vertices;
   }
 }
