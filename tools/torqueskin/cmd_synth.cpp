@@ -23,6 +23,12 @@ std::string fmt_vec(const Vec3& v) {
   return buf;
 }
 
+// The closing lines of every synth source: the two manifests and the examples beside them.
+void log_manifests(const GlobalArgs& global, const std::string& d, const std::string& manifest_note, int examples, int heldout) {
+  log_line(global, "wrote " + d + "/manifest.json" + manifest_note + " and " + std::to_string(examples) + " examples in " + d + "/examples/");
+  log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(heldout) + " held-out examples in " + d + "/heldout/");
+}
+
 int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
   if (args.rings || args.segments) return report_error("synth --from: --rings and --segments apply only to the sample limbs", 2);
   synth::RigSynthOptions o;
@@ -50,8 +56,7 @@ int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
     log_line(global, "the mesh has too few vertices over the belly, so its skin footprint spans the bone from a quarter of its length to past the joint");
   std::snprintf(line, sizeof line, "largest muscle offset %.4g (%.2f%% of the bone)", r.max_offset, 100.0 * r.max_offset / r.bone_length);
   log_line(global, line);
-  log_line(global, "wrote " + d + "/manifest.json (rig \"" + r.rig_reference + "\") and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
-  log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+  log_manifests(global, d, " (rig \"" + r.rig_reference + "\")", r.examples, r.heldout);
   return 0;
 }
 
@@ -73,9 +78,22 @@ int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
   std::snprintf(line, sizeof line, "muscle target: %d body vertices, up to %.1f mm; rest elbow flexion %.1f deg; largest skin change %.1f mm", r.target_vertices,
                 1e3 * r.target_max_offset, r.rest_flexion_deg, 1e3 * r.max_skin_change);
   log_line(global, line);
-  log_line(global, "wrote " + d + "/manifest.json and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
-  log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+  log_manifests(global, d, "", r.examples, r.heldout);
   return 0;
+}
+
+// `synth arm|leg`: the sample limb's rig and examples (the options are checked by run_synth).
+void run_limb(const GlobalArgs& global, const SynthArgs& args) {
+  const synth::Limb limb = synth::parse_limb(args.what);
+  synth::SynthOptions options;
+  options.rings = args.rings;
+  options.segments = args.segments;
+  options.angles = args.angles;
+  options.torques = args.torques;
+  const synth::SynthResult r = synth::write_limb_samples(limb, args.output_dir, options);
+  const std::string& d = r.dir;
+  log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) + " triangles)");
+  log_manifests(global, d, "", r.examples, r.heldout);
 }
 
 }  // namespace
@@ -95,17 +113,7 @@ int run_synth(const GlobalArgs& global, const SynthArgs& args) {
       if (!args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
         return report_error("synth: --joint, --mesh and --max-angle need --from RIG", 2);
       if (!args.data.empty()) return report_error("synth: --data applies only to makehuman", 2);
-      const synth::Limb limb = synth::parse_limb(args.what);
-      synth::SynthOptions options;
-      options.rings = args.rings;
-      options.segments = args.segments;
-      options.angles = args.angles;
-      options.torques = args.torques;
-      const synth::SynthResult r = synth::write_limb_samples(limb, args.output_dir, options);
-      const std::string& d = r.dir;
-      log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) + " triangles)");
-      log_line(global, "wrote " + d + "/manifest.json and " + std::to_string(r.examples) + " examples in " + d + "/examples/");
-      log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(r.heldout) + " held-out examples in " + d + "/heldout/");
+      run_limb(global, args);
     }
     if (global.verbose) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

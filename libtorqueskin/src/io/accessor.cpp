@@ -9,18 +9,11 @@ namespace tsk {
 
 namespace {
 
+// The reader also takes tinygltf's INT and DOUBLE, which glTF itself lacks.
 size_t component_size(int ct) {
-  switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-    default: return 0;
-  }
+  if (ct == TINYGLTF_COMPONENT_TYPE_INT) return 4;
+  if (ct == TINYGLTF_COMPONENT_TYPE_DOUBLE) return 8;
+  return gltf_component_size(ct);
 }
 
 // Reads `count` elements of `nc` components from a bufferView into out (row-major).
@@ -46,6 +39,30 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
 }
 
 }  // namespace
+
+size_t gltf_component_size(int ct) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+  }
+}
+
+const char* gltf_component_name(int ct) {
+  switch (ct) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
+    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
+    default: return nullptr;
+  }
+}
 
 double read_component(const unsigned char* p, int ct, bool normalized) {
   switch (ct) {

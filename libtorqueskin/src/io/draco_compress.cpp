@@ -14,6 +14,8 @@
 #include <memory>
 #include <set>
 
+#include "io/accessor.h"
+
 namespace tsk {
 
 namespace {
@@ -39,15 +41,6 @@ struct Pending {
   draco::EncoderBuffer encoded;
   std::vector<double> pos_min, pos_max;  // decoded bounds, when POSITION is quantized
 };
-
-size_t component_size(int ct) {
-  switch (ct) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
-    default: return 0;
-  }
-}
 
 draco::DataType draco_type(int ct) {
   switch (ct) {
@@ -120,9 +113,9 @@ class Context {
     const std::string type = acc.value("type", std::string());
     a.components = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" ? 4 : 0;
     if (a.components == 0) fail(pointer, "accessor " + std::to_string(index) + " has type \"" + type + "\"; Draco attributes must be SCALAR or VEC2..VEC4 (fit without --draco)");
-    if (component_size(a.component_type) == 0) fail(pointer, "accessor " + std::to_string(index) + " has an unknown componentType");
+    if (gltf_component_size(a.component_type) == 0) fail(pointer, "accessor " + std::to_string(index) + " has an unknown componentType");
     a.normalized = acc.value("normalized", false);
-    a.element = component_size(a.component_type) * a.components;
+    a.element = gltf_component_size(a.component_type) * a.components;
     const std::string where = "/accessors/" + std::to_string(index);
     const size_t count = size(acc, "count", 0, where);
     a.bytes.assign(count * a.element, 0);  // no bufferView: zeros, as glTF defines
@@ -134,7 +127,7 @@ class Context {
       const ojson& si = s.value("indices", ojson::object());
       const ojson& sv = s.value("values", ojson::object());
       const int ict = si.value("componentType", 0);
-      const size_t isz = component_size(ict);
+      const size_t isz = gltf_component_size(ict);
       if (isz == 0 || ict == 5126 || !si.contains("bufferView") || !sv.contains("bufferView")) fail(where + "/sparse", "is malformed");
       std::vector<uint8_t> idx(n * isz), val(n * a.element);
       copy_view(size(si, "bufferView", 0, where + "/sparse/indices"), size(si, "byteOffset", 0, where + "/sparse/indices"), isz, n, isz, idx.data(),

@@ -75,18 +75,6 @@ bool has_scheme(const std::string& uri) {
 
 }  // namespace
 
-size_t component_size(int ct) {
-  switch (ct) {
-    case kByte:
-    case kUnsignedByte: return 1;
-    case kShort:
-    case kUnsignedShort: return 2;
-    case kUnsignedInt:
-    case kFloat: return 4;
-    default: return 0;
-  }
-}
-
 int type_components(const std::string& t) {
   if (t == "SCALAR") return 1;
   if (t == "VEC2") return 2;
@@ -264,7 +252,7 @@ void GltfData::load_accessors(const json& doc) {
     const bool ok_view = !j.contains("bufferView") || props_.index(j, ptr, "bufferView", false, views_.size(), view);
     const bool ok_offset = !j.contains("byteOffset") || props_.integer(j, ptr, "byteOffset", false, offset, 0);
     bool ok_ct = props_.integer(j, ptr, "componentType", true, ct, std::numeric_limits<int64_t>::min());
-    if (ok_ct && component_size(static_cast<int>(ct)) == 0) {
+    if (ok_ct && gltf_component_size(static_cast<int>(ct)) == 0) {
       report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "componentType"), "Invalid value '" + std::to_string(ct) + "'. Valid values are (5120, 5121, 5122, 5123, 5125, 5126).");
       ok_ct = false;
     }
@@ -283,7 +271,7 @@ void GltfData::load_accessors(const json& doc) {
     a.type = type;
     a.count = static_cast<uint64_t>(count);
     a.normalized = normalized;
-    a.component_size = component_size(a.component_type);
+    a.component_size = gltf_component_size(a.component_type);
     if (normalized && (ct == kFloat || ct == kUnsignedInt)) {
       report_.add("ACCESSOR_NORMALIZED_INVALID", pointer_join(ptr, "normalized"), "Only (u)byte and (u)short accessors can be normalized.");
       continue;
@@ -350,7 +338,7 @@ void GltfData::load_accessors(const json& doc) {
       }
       const View& iv = views_[static_cast<size_t>(iview)];
       const View& vv = views_[static_cast<size_t>(vview)];
-      const uint64_t isz = component_size(static_cast<int>(ict));
+      const uint64_t isz = gltf_component_size(static_cast<int>(ict));
       const uint64_t n = static_cast<uint64_t>(sc);
       if (static_cast<uint64_t>(ioff) > iv.length || n > (iv.length - ioff) / isz) {
         report_.add("ACCESSOR_TOO_LONG", ip, "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) + ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
@@ -396,7 +384,7 @@ bool GltfData::read_doubles(int64_t index, std::vector<double>& out) const {
       for (size_t c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * a->stride + at(c), a->component_type, a->normalized);
   }
   if (a->sparse) {
-    const size_t isz = component_size(a->sparse_index_type);
+    const size_t isz = gltf_component_size(a->sparse_index_type);
     const size_t elem = (nc / a->rows) * a->column_stride;
     const auto* vals = reinterpret_cast<const unsigned char*>(a->sparse_values.data());
     for (size_t k = 0; k < a->sparse_count; ++k) {

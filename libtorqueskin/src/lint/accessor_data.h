@@ -83,8 +83,6 @@ class GltfData {
   uint64_t buffer_bytes_ = 0;
 };
 
-// Size in bytes of one component; 0 for an invalid componentType.
-size_t component_size(int component_type);
 // Components of an accessor type name; 0 when invalid.
 int type_components(const std::string& type);
 

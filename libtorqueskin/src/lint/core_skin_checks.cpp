@@ -1,5 +1,6 @@
 #include "lint/core_skin_checks.h"
 
+#include "io/accessor.h"
 #include "lint/draco_checks.h"
 
 #include <Eigen/Core>
@@ -21,9 +22,9 @@ constexpr double kUnitSumThresholdPerWeight = 2e-7;
 constexpr double kUnitQuaternionTolerance = 1e-5;
 
 std::string format_name(const AccessorDesc& a) {
-  static const char* names[] = {"BYTE", "UNSIGNED_BYTE", "SHORT", "UNSIGNED_SHORT", "", "UNSIGNED_INT", "FLOAT"};
-  const int k = a.component_type - kByte;
-  std::string ct = k >= 0 && k <= 6 ? names[k] : std::to_string(a.component_type);
+  const char* name = gltf_component_name(a.component_type);
+  // 5124 (tinygltf's INT, not glTF's) has always printed as an empty name.
+  std::string ct = name ? name : a.component_type == 5124 ? "" : std::to_string(a.component_type);
   return "{" + std::string(a.normalized ? "normalized " : "") + ct + ", " + a.type + "}";
 }
 

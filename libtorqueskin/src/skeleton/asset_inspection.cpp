@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "io/accessor.h"
 #include "io/gltf_load.h"
 #include "mesh/weld.h"
 #include <torqueskin/mesh_geometry.h>
@@ -14,15 +15,8 @@ namespace tsk {
 namespace {
 
 const char* component_name(int ct) {
-  switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-    default: return "?";
-  }
+  const char* name = gltf_component_name(ct);
+  return name ? name : "?";
 }
 
 void inspect_mesh(const tinygltf::Model& model, const Skeleton& sk, int node, const std::string& file, InspectedMesh& m,

@@ -4,10 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "synth/angles.h"
+
 namespace tsk::synth {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 constexpr int64_t kMaxVertices = 8'000'000;  // the examples are written per file; keep them loadable
 
 // Monotone cubic (Fritsch–Carlson) through the radius knots: smooth, and never overshoots a knot,

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "synth/angles.h"
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/rigid_transform.h"
 #include "synth/sample_files.h"
@@ -16,8 +17,6 @@ namespace tsk::synth {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr int kMaxExamples = 10000;
 
 Quat axis_angle(double deg, const Vec3& axis) { return Quat(Eigen::AngleAxisd(deg * kDeg, axis)); }
@@ -164,78 +163,68 @@ Limb parse_limb(const std::string& name) {
   throw Error("synth: unknown limb '" + name + "' (use arm or leg)");
 }
 
+namespace {
+
+// What tells the arm and the leg apart; limb_def builds either from one of these.
+struct LimbNumbers {
+  const char* limb;
+  const char* mesh_name;
+  std::array<const char*, 3> joint_names;  // root, torque joint, end
+  Vec3 root_translation;
+  double root_turn_deg;                    // the root's rest rotation is Rz(root_turn) · Ry(twist[0])
+  std::array<double, 3> twist_deg;         // rest twist of each joint about its bone (+Y)
+  std::array<double, 2> bone_length;       // the torque and end joints sit at (0, ℓ, 0) in their parent
+  TubeSpec tube;
+  std::array<double, 2> blend_half_width;
+  MuscleParams muscle;                     // side_angle follows from the rig (limb_def)
+  double torque_max;
+  int rings, segments;
+};
+
+// A-pose: the arm points out along +X and 35° down, twisted 40° about itself; elbow and wrist twist too.
+const LimbNumbers kArm{
+    "arm", "arm_mesh", {"shoulder", "elbow", "wrist"}, Vec3(0.18, 1.40, 0.0), -125.0, {40.0, 25.0, -30.0}, {0.33, 0.27},
+    TubeSpec{0.794,
+             {{0.0, 0.052}, {0.08, 0.050}, {0.18, 0.046}, {0.30, 0.040}, {0.33, 0.039},
+              {0.40, 0.042}, {0.50, 0.035}, {0.60, 0.028}, {0.68, 0.032}, {0.794, 0.026}},
+             0.05, 0.025, 0.06, 0.025},
+    {0.09, 0.04},
+    // Elbow flexor moment arm: ~2 cm extended, ~4.5 cm at 90°.
+    MuscleParams{"biceps brachii", 0.020, 0.025, 90.0 * kDeg, 2100.0, 0.30, 0.5, 0.7, 0.22, 0.024, 0.18, 0.0, 65.0 * kDeg},
+    40.0, 40, 24};
+
+// Hanging down (−Y) with 4° of abduction, twisted −15° about itself; knee and ankle twist too.
+const LimbNumbers kLeg{
+    "leg", "leg_mesh", {"hip", "knee", "ankle"}, Vec3(0.09, 1.05, 0.0), 176.0, {-15.0, -20.0, 12.0}, {0.46, 0.45},
+    TubeSpec{1.015,
+             {{0.0, 0.080}, {0.12, 0.076}, {0.26, 0.066}, {0.40, 0.054}, {0.46, 0.050}, {0.54, 0.052},
+              {0.62, 0.051}, {0.78, 0.038}, {0.91, 0.030}, {0.96, 0.036}, {1.015, 0.034}},
+             0.07, 0.03, 0.07, 0.02},
+    {0.10, 0.05},
+    // Knee flexor moment arm: ~3 cm extended, ~5 cm near 65°.
+    MuscleParams{"hamstrings", 0.028, 0.022, 65.0 * kDeg, 4500.0, 0.25, 0.5, 0.6, 0.30, 0.032, 0.25, 0.0, 60.0 * kDeg},
+    120.0, 48, 28};
+
+}  // namespace
+
 LimbDef limb_def(Limb which) {
   LimbDef d;
   const Vec3 Y = Vec3::UnitY(), Z = Vec3::UnitZ();
-  if (which == Limb::Arm) {
-    d.limb = "arm";
-    d.mesh_name = "arm_mesh";
-    // A-pose: the arm points out along +X and 35° down, twisted 40° about itself; elbow and wrist twist too.
-    d.joints = {JointDef{"shoulder", Vec3(0.18, 1.40, 0.0), axis_angle(-125.0, Z) * axis_angle(40.0, Y)},
-                JointDef{"elbow", Vec3(0.0, 0.33, 0.0), axis_angle(25.0, Y)},
-                JointDef{"wrist", Vec3(0.0, 0.27, 0.0), axis_angle(-30.0, Y)}};
-    d.tube.length = 0.794;
-    d.tube.radius_knots = {{0.0, 0.052},  {0.08, 0.050}, {0.18, 0.046}, {0.30, 0.040}, {0.33, 0.039},
-                           {0.40, 0.042}, {0.50, 0.035}, {0.60, 0.028}, {0.68, 0.032}, {0.794, 0.026}};
-    d.tube.root_cap = 0.05;
-    d.tube.tip_cap = 0.025;
-    d.tube.oval = 0.06;
-    d.tube.lobe = 0.025;
-    d.blend_half_width = {0.09, 0.04};
-    MuscleParams& m = d.muscle;
-    m.name = "biceps brachii";
-    m.r0 = 0.020;  // elbow flexor moment arm: ~2 cm extended, ~4.5 cm at 90°
-    m.r1 = 0.025;
-    m.phi_peak = 90.0 * kDeg;
-    m.max_force = 2100.0;
-    m.max_strain = 0.30;
-    m.toe = 0.5;
-    m.excursion_share = 0.7;
-    m.belly_length = 0.22;
-    m.belly_radius = 0.024;
-    m.belly_center = 0.18;
-    m.half_width = 65.0 * kDeg;
-    d.flex_min_deg = 0.0;
-    d.flex_max_deg = 120.0;
-    d.torque_min = 0.0;
-    d.torque_max = 40.0;
-    d.rings = 40;
-    d.segments = 24;
-  } else {
-    d.limb = "leg";
-    d.mesh_name = "leg_mesh";
-    // Hanging down (−Y) with 4° of abduction, twisted −15° about itself; knee and ankle twist too.
-    d.joints = {JointDef{"hip", Vec3(0.09, 1.05, 0.0), axis_angle(176.0, Z) * axis_angle(-15.0, Y)},
-                JointDef{"knee", Vec3(0.0, 0.46, 0.0), axis_angle(-20.0, Y)},
-                JointDef{"ankle", Vec3(0.0, 0.45, 0.0), axis_angle(12.0, Y)}};
-    d.tube.length = 1.015;
-    d.tube.radius_knots = {{0.0, 0.080},  {0.12, 0.076}, {0.26, 0.066}, {0.40, 0.054}, {0.46, 0.050}, {0.54, 0.052},
-                           {0.62, 0.051}, {0.78, 0.038}, {0.91, 0.030}, {0.96, 0.036}, {1.015, 0.034}};
-    d.tube.root_cap = 0.07;
-    d.tube.tip_cap = 0.03;
-    d.tube.oval = 0.07;
-    d.tube.lobe = 0.02;
-    d.blend_half_width = {0.10, 0.05};
-    MuscleParams& m = d.muscle;
-    m.name = "hamstrings";
-    m.r0 = 0.028;  // knee flexor moment arm: ~3 cm extended, ~5 cm near 65°
-    m.r1 = 0.022;
-    m.phi_peak = 65.0 * kDeg;
-    m.max_force = 4500.0;
-    m.max_strain = 0.25;
-    m.toe = 0.5;
-    m.excursion_share = 0.6;
-    m.belly_length = 0.30;
-    m.belly_radius = 0.032;
-    m.belly_center = 0.25;
-    m.half_width = 60.0 * kDeg;
-    d.flex_min_deg = 0.0;
-    d.flex_max_deg = 120.0;
-    d.torque_min = 0.0;
-    d.torque_max = 120.0;
-    d.rings = 48;
-    d.segments = 28;
-  }
+  const LimbNumbers& n = which == Limb::Arm ? kArm : kLeg;
+  d.limb = n.limb;
+  d.mesh_name = n.mesh_name;
+  d.joints = {JointDef{n.joint_names[0], n.root_translation, axis_angle(n.root_turn_deg, Z) * axis_angle(n.twist_deg[0], Y)},
+              JointDef{n.joint_names[1], Vec3(0.0, n.bone_length[0], 0.0), axis_angle(n.twist_deg[1], Y)},
+              JointDef{n.joint_names[2], Vec3(0.0, n.bone_length[1], 0.0), axis_angle(n.twist_deg[2], Y)}};
+  d.tube = n.tube;
+  d.blend_half_width = n.blend_half_width;
+  d.muscle = n.muscle;
+  d.flex_min_deg = 0.0;
+  d.flex_max_deg = 120.0;
+  d.torque_min = 0.0;
+  d.torque_max = n.torque_max;
+  d.rings = n.rings;
+  d.segments = n.segments;
   d.angles = 6;
   d.torques = 5;
   // The flexor lies on the side the child bone folds towards: the torque joint's local +Z, seen from

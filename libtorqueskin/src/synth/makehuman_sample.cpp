@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "mesh/normals.h"
+#include "synth/angles.h"
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
@@ -38,8 +39,6 @@ namespace tsk::synth {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 constexpr double kUnit = 0.1;        // MakeHuman's decimetres → metres
 constexpr int kMaxInfluences = 8;    // JOINTS_0 + JOINTS_1; the game-engine weights have at most 7
 constexpr const char* kMeshName = "body";

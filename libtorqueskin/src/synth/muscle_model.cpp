@@ -5,10 +5,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "synth/angles.h"
+
 namespace tsk::synth {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 void check_angle(const MuscleParams& m, double phi) {
   // The sine moment-arm curve turns negative past 2 φp; a muscle's moment arm never does.

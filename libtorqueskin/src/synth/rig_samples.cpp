@@ -12,6 +12,7 @@
 #include "io/gltf_load.h"
 #include "mesh/normals.h"
 #include "mesh/weld.h"
+#include "synth/angles.h"
 #include "synth/dual_quaternion_skinning.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
@@ -23,8 +24,6 @@ namespace tsk::synth {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
 // The arm sample's upper arm: the muscle model's parameters are in metres for this bone length, so
 // they are used in a frame scaled by bone_length / kArmBone.
 constexpr double kArmBone = 0.33;
@@ -179,38 +178,51 @@ ojson example_document(const tinygltf::Model& rig, const Skeleton& sk, int mesh_
   return doc;
 }
 
-}  // namespace
-
-RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& o) {
-  if (dir.empty()) throw Error("synth: no output folder given");
-  if (o.angles < 0 || o.torques < 0 || o.max_angle_deg < 0) throw Error("synth: sizes must not be negative");
-  RigSynthResult r;
-  r.dir = dir;
-  const std::string& file = o.rig;
+// The rig as synth reads it: its document, skeleton, mesh and welded rest shape in world space.
+struct RigScene {
   tinygltf::Model rig;
+  Skeleton sk;
+  MeshGeometry g;
+  WeldedMesh weld;
+  std::vector<Mat4> rest_world;
+  std::vector<Vec3> rest;         // per glTF vertex, skinned at rest
+  std::vector<Vec3> rest_welded;  // per welded vertex
+  double diag = 0;                // the rest shape's bounding-box diagonal
+};
+
+// Loads the rig and poses its mesh at rest: the skinned rest shape, welded, and its size.
+RigScene load_rig_scene(const std::string& file, const RigSynthOptions& o, RigSynthResult& r) {
+  RigScene scene;
+  tinygltf::Model& rig = scene.rig;
   load_gltf(file, rig, &r.warnings);
-  const Skeleton sk = read_skeleton(rig, file);
+  scene.sk = read_skeleton(rig, file);
+  const Skeleton& sk = scene.sk;
   r.mesh_node = choose_mesh_node(rig, file, o.mesh);
   r.mesh_label = sk.label(r.mesh_node);
-  const MeshGeometry g = read_mesh_geometry(rig, r.mesh_node, file);
+  scene.g = read_mesh_geometry(rig, r.mesh_node, file);
+  const MeshGeometry& g = scene.g;
   if (g.renormalized_vertices)
     r.warnings.push_back(file + ": " + std::to_string(g.renormalized_vertices) + " vertices had skin weights not summing to 1; renormalized");
-  const WeldedMesh weld = weld_vertices(g.positions, g.triangles);
-  std::vector<Mat4> rest_world, jm;
-  compute_world(sk, sk.rest_local, rest_world);
-  joint_matrices(g, rest_world, jm);
-  std::vector<Vec3> rest(g.vertex_count());
-  linear_blend_skin(g, jm.data(), g.positions.data(), nullptr, g.vertex_count(), rest.data());
-  std::vector<Vec3> rest_welded(weld.size());
-  for (size_t v = 0; v < weld.size(); ++v) rest_welded[v] = rest[weld.representative[v]];
+  scene.weld = weld_vertices(g.positions, g.triangles);
+  const WeldedMesh& weld = scene.weld;
+  std::vector<Mat4> jm;
+  compute_world(sk, sk.rest_local, scene.rest_world);
+  joint_matrices(g, scene.rest_world, jm);
+  scene.rest.resize(g.vertex_count());
+  linear_blend_skin(g, jm.data(), g.positions.data(), nullptr, g.vertex_count(), scene.rest.data());
+  scene.rest_welded.resize(weld.size());
+  for (size_t v = 0; v < weld.size(); ++v) scene.rest_welded[v] = scene.rest[weld.representative[v]];
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (const Vec3& p : rest_welded) {
+  for (const Vec3& p : scene.rest_welded) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  const double diag = (hi - lo).norm();
+  scene.diag = (hi - lo).norm();
+  return scene;
+}
 
-  // Per skin joint: the welded vertices whose largest weight is on it.
+// Per skin joint: the welded vertices whose largest weight is on it.
+std::vector<size_t> dominant_vertex_counts(const MeshGeometry& g, const WeldedMesh& weld) {
   std::vector<size_t> dominant(g.joints.size(), 0);
   for (size_t v = 0; v < weld.size(); ++v) {
     const uint32_t i = weld.representative[v];
@@ -219,10 +231,18 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
       if (g.influence_weight[k] > g.influence_weight[best]) best = k;
     ++dominant[g.influence_joint[best]];
   }
+  return dominant;
+}
 
+// The torque joint J and its parent P: chosen, or --joint checked (a skin joint with a parent); J's name
+// must match it alone in the examples.
+JointChoice resolve_joint(const RigScene& scene, const std::vector<size_t>& dominant, const std::string& file, const RigSynthOptions& o,
+                          RigSynthResult& r) {
+  const Skeleton& sk = scene.sk;
+  const MeshGeometry& g = scene.g;
   JointChoice choice;
   if (o.joint.empty()) {
-    choice = choose_joint(sk, g, dominant, rest_world, diag, file);
+    choice = choose_joint(sk, g, dominant, scene.rest_world, scene.diag, file);
     r.joint_chosen = true;
     r.choice_reason = choice.reason;
   } else {
@@ -244,10 +264,17 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
     throw Error(file + ": joint " + sk.label(J) + " has no name but other nodes do, so its pose could not be matched in the examples; name it");
   if (any_named && sk.find(sk.name[J], false) != J)
     throw Error(file + ": joint name '" + sk.name[J] + "' is used by several nodes; example poses are matched by name, so make it unique");
+  return choice;
+}
 
-  Vec3 cP = origin(rest_world[P]);
-  const Vec3 cJ = origin(rest_world[J]);
-  if ((cJ - cP).norm() <= 1e-6 * diag) {
+// Where the parent's bone starts: P's origin, or for a joint placed on its parent (SimpleSkin) the
+// middle of the skin P carries most.
+Vec3 parent_bone_start(const RigScene& scene, int J, int P) {
+  const MeshGeometry& g = scene.g;
+  const WeldedMesh& weld = scene.weld;
+  Vec3 cP = origin(scene.rest_world[P]);
+  const Vec3 cJ = origin(scene.rest_world[J]);
+  if ((cJ - cP).norm() <= 1e-6 * scene.diag) {
     // A joint placed on its parent (SimpleSkin): the parent's bone runs from the middle of the skin it
     // carries most to the joint.
     Vec3 sum = Vec3::Zero();
@@ -262,29 +289,59 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
           best_j = g.joints[g.influence_joint[k]];
         }
       if (best_j == P) {
-        sum += rest_welded[v];
+        sum += scene.rest_welded[v];
         ++n;
       }
     }
     if (n) cP = sum / static_cast<double>(n);
   }
+  return cP;
+}
+
+// The muscle on the chosen bone: the arm's biceps in a frame where this bone is the arm's upper arm, and
+// per welded vertex where it sits (axial u, direction ψ, the share of it on P and J).
+struct MuscleLayout {
+  MuscleParams muscle;
+  Vec3 cP, bone;
+  double scale = 1;
+  std::vector<Vec3> normal;
+  std::vector<double> u, psi, share;
+  BellyState belly_rest;
+  double foot_center = 0, foot_length = 1;
+  // The footprint's axial coordinate mapped to the biceps' own.
+  double model_u(double uu) const { return muscle.belly_center + (uu - foot_center) * (muscle.belly_length / foot_length); }
+};
+
+// The bone's direction, the muscle side and the flexion axis (into `r`); the bone from cP to J.
+Vec3 bone_and_side(const RigScene& scene, const std::vector<size_t>& dominant, int J, const Vec3& cP, const std::string& file,
+                   const RigSynthOptions& o, RigSynthResult& r) {
+  const Vec3 cJ = origin(scene.rest_world[J]);
   r.bone_length = (cJ - cP).norm();
-  if (!(r.bone_length > 1e-6 * diag)) throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label + " (no bone to lie on); choose another --joint");
+  if (!(r.bone_length > 1e-6 * scene.diag)) throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label + " (no bone to lie on); choose another --joint");
   const Vec3 bone = (cJ - cP) / r.bone_length;
-  const SideChoice side = choose_side(sk, g, dominant, rest_world, J, bone);
+  const SideChoice side = choose_side(scene.sk, scene.g, dominant, scene.rest_world, J, bone);
   r.side = side.side;
   r.side_reason = side.reason;
   r.axis = bone.cross(side.side).normalized();  // R(axis, +φ) turns the bone direction towards `side`
   r.flex_max_deg = o.max_angle_deg > 0 ? o.max_angle_deg : 90.0;
+  return bone;
+}
 
-  // The muscle: the arm's biceps, in a frame where this bone is the arm's upper arm; ψ = 0 on `side`.
-  MuscleParams muscle = limb_def(Limb::Arm).muscle;
+// The muscle: the arm's biceps, in a frame where this bone is the arm's upper arm; ψ = 0 on `side`.
+MuscleLayout lay_out_muscle(const RigScene& scene, int J, int P, const Vec3& cP, const Vec3& bone, const RigSynthResult& r) {
+  const MeshGeometry& g = scene.g;
+  const WeldedMesh& weld = scene.weld;
+  MuscleLayout m;
+  m.cP = cP;
+  m.bone = bone;
+  MuscleParams& muscle = m.muscle;
+  muscle = limb_def(Limb::Arm).muscle;
   muscle.side_angle = 0.0;
   if (r.flex_max_deg * kDeg > 2.0 * muscle.phi_peak) throw Error("synth: --max-angle must be at most " + std::to_string(2.0 * muscle.phi_peak / kDeg) + " degrees");
-  const double scale = r.bone_length / kArmBone;
-  const Vec3 e2 = bone.cross(side.side);
-  std::vector<Vec3> normal(weld.size());
-  vertex_normals(rest_welded.data(), weld.size(), weld.triangles, normal.data());
+  m.scale = r.bone_length / kArmBone;
+  const Vec3 e2 = bone.cross(r.side);
+  m.normal.resize(weld.size());
+  vertex_normals(scene.rest_welded.data(), weld.size(), weld.triangles, m.normal.data());
   // Where the muscle sits on each welded vertex: axial u and direction ψ in the scaled frame, and how
   // much of the vertex belongs to the bones it spans (weights on P and J), so nearby body parts on
   // other bones stay put.
@@ -293,58 +350,77 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
     if (g.joints[k] == P) p_index = static_cast<int>(k);
     if (g.joints[k] == J) j_index = static_cast<int>(k);
   }
-  std::vector<double> u(weld.size()), psi(weld.size()), share(weld.size(), 0.0);
+  m.u.resize(weld.size());
+  m.psi.resize(weld.size());
+  m.share.assign(weld.size(), 0.0);
   for (size_t v = 0; v < weld.size(); ++v) {
-    const Vec3 d = rest_welded[v] - cP;
-    u[v] = d.dot(bone) / scale;
+    const Vec3 d = scene.rest_welded[v] - cP;
+    m.u[v] = d.dot(bone) / m.scale;
     const Vec3 radial = d - d.dot(bone) * bone;
-    psi[v] = std::atan2(radial.dot(e2), radial.dot(side.side));
+    m.psi[v] = std::atan2(radial.dot(e2), radial.dot(r.side));
     const uint32_t i = weld.representative[v];
     for (uint32_t k = g.influence_offset[i]; k < g.influence_offset[i + 1]; ++k)
-      if (static_cast<int>(g.influence_joint[k]) == p_index || static_cast<int>(g.influence_joint[k]) == j_index) share[v] += g.influence_weight[k];
+      if (static_cast<int>(g.influence_joint[k]) == p_index || static_cast<int>(g.influence_joint[k]) == j_index) m.share[v] += g.influence_weight[k];
   }
-  const BellyState belly_rest = belly_state(muscle, 0.0, 0.0);
-  // The belly's footprint on the skin (axial centre and length in the scaled frame). Coarse meshes
-  // (RiggedSimple has rings only at the joints) may have no vertex over the biceps' footprint; then
-  // the footprint is stretched from a quarter of the bone to past the joint, the belly itself unchanged.
-  double foot_center = muscle.belly_center, foot_length = muscle.belly_length;
-  auto model_u = [&](double uu) { return muscle.belly_center + (uu - foot_center) * (muscle.belly_length / foot_length); };
+  m.belly_rest = belly_state(muscle, 0.0, 0.0);
+  m.foot_center = muscle.belly_center;
+  m.foot_length = muscle.belly_length;
+  return m;
+}
+
+// The belly's footprint on the skin (axial centre and length in the scaled frame). Coarse meshes
+// (RiggedSimple has rings only at the joints) may have no vertex over the biceps' footprint; then
+// the footprint is stretched from a quarter of the bone to past the joint, the belly itself unchanged.
+void fit_footprint(const RigScene& scene, MuscleLayout& m, const std::string& file, RigSynthResult& r) {
+  const WeldedMesh& weld = scene.weld;
   auto count_covered = [&] {
-    const BellyState full = belly_state(muscle, r.flex_max_deg * kDeg, 1e9);
+    const BellyState full = belly_state(m.muscle, r.flex_max_deg * kDeg, 1e9);
     size_t n = 0;
     for (size_t v = 0; v < weld.size(); ++v)
-      if (share[v] > 0 && skin_offset(muscle, full, belly_rest, model_u(u[v]), psi[v]) > 0) ++n;
+      if (m.share[v] > 0 && skin_offset(m.muscle, full, m.belly_rest, m.model_u(m.u[v]), m.psi[v]) > 0) ++n;
     return n;
   };
   size_t on_bones = 0;
-  for (size_t v = 0; v < weld.size(); ++v) on_bones += share[v] >= 0.5;
+  for (size_t v = 0; v < weld.size(); ++v) on_bones += m.share[v] >= 0.5;
   r.muscle_vertices = count_covered();
   if (r.muscle_vertices < std::max<size_t>(8, on_bones / 20)) {
-    foot_center = 0.75 * kArmBone;
-    foot_length = 1.0 * kArmBone;
+    m.foot_center = 0.75 * kArmBone;
+    m.foot_length = 1.0 * kArmBone;
     r.footprint_stretched = true;
     r.muscle_vertices = count_covered();
   }
   if (r.muscle_vertices == 0)
     r.warnings.push_back(file + ": no vertex lies over the muscle on bone " + r.parent_label + " -> " + r.joint_label +
                          "; the examples differ from the rig only by dual-quaternion skinning");
+}
 
-  // J's local transform at flexion φ: the world rotation about J's origin, expressed in P's frame.
-  const Mat3 RP = rotation_part(rest_world[P]);
-  const Vec3 axis_local = (RP.transpose() * r.axis).normalized();
-  const auto& jn = rig.nodes[J];
-  const Quat q_rest = jn.rotation.size() == 4 ? Quat(jn.rotation[3], jn.rotation[0], jn.rotation[1], jn.rotation[2]).normalized() : Quat::Identity();
-
-  std::vector<Triangle> tris = g.triangles;
-  std::vector<uint32_t> indices;
-  indices.reserve(tris.size() * 3);
-  for (const Triangle& t : tris) indices.insert(indices.end(), t.begin(), t.end());
-
-  std::vector<DualQuat> dq(g.joints.size());
+// Ground truth at (φ, τ): J turned about its origin, the muscle's skin offset along the rest normals,
+// dual-quaternion skinned; world space per glTF vertex.
+struct GroundTruth {
+  const RigScene& scene;
+  const MuscleLayout& m;
+  int J;
+  Vec3 axis_local;  // the flexion axis in P's frame
+  Quat q_rest;      // J's rest rotation
+  RigSynthResult& r;
+  std::vector<DualQuat> dq;
   std::vector<DualQuat> q;
   std::vector<double> w;
-  // Ground truth at (φ, τ), world space per glTF vertex; `jl` / `q_new` receive J's local transform.
-  auto ground_truth = [&](double phi, double torque, Mat4& jl, Quat& q_new, std::vector<Mat4>& world) {
+
+  GroundTruth(const RigScene& scene_, const MuscleLayout& m_, int J_, int P, RigSynthResult& r_) : scene(scene_), m(m_), J(J_), r(r_), dq(scene_.g.joints.size()) {
+    // J's local transform at flexion φ: the world rotation about J's origin, expressed in P's frame.
+    const Mat3 RP = rotation_part(scene.rest_world[P]);
+    axis_local = (RP.transpose() * r.axis).normalized();
+    const auto& jn = scene.rig.nodes[J];
+    q_rest = jn.rotation.size() == 4 ? Quat(jn.rotation[3], jn.rotation[0], jn.rotation[1], jn.rotation[2]).normalized() : Quat::Identity();
+  }
+
+  // `jl` / `q_new` receive J's local transform, `world` the posed nodes' world transforms.
+  std::vector<Vec3> operator()(double phi, double torque, Mat4& jl, Quat& q_new, std::vector<Mat4>& world) {
+    const Skeleton& sk = scene.sk;
+    const MeshGeometry& g = scene.g;
+    const WeldedMesh& weld = scene.weld;
+    const std::vector<Mat4>& rest_world = scene.rest_world;
     const Quat turn(Eigen::AngleAxisd(phi, axis_local));
     std::vector<Mat4> local = sk.rest_local;
     jl = local[J];
@@ -359,21 +435,21 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
         continue;
       }
       // Rigid rest → pose motion of the joint (rotation parts, so any scale in the rig drops out).
-      Mat4 m = Mat4::Identity();
+      Mat4 mm = Mat4::Identity();
       const Mat3 rr = rotation_part(world[n]) * rotation_part(rest_world[n]).transpose();
-      m.block<3, 3>(0, 0) = rr;
-      m.block<3, 1>(0, 3) = origin(world[n]) - rr * origin(rest_world[n]);
-      dq[k] = dual_quat_from_rigid(m);
+      mm.block<3, 3>(0, 0) = rr;
+      mm.block<3, 1>(0, 3) = origin(world[n]) - rr * origin(rest_world[n]);
+      dq[k] = dual_quat_from_rigid(mm);
     }
-    const BellyState now = belly_state(muscle, phi, torque);
+    const BellyState now = belly_state(m.muscle, phi, torque);
     std::vector<double> offset(weld.size(), 0.0);
     for (size_t v = 0; v < weld.size(); ++v)
-      if (share[v] > 0) offset[v] = share[v] * scale * skin_offset(muscle, now, belly_rest, model_u(u[v]), psi[v]);
+      if (m.share[v] > 0) offset[v] = m.share[v] * m.scale * skin_offset(m.muscle, now, m.belly_rest, m.model_u(m.u[v]), m.psi[v]);
     std::vector<Vec3> y(g.vertex_count());
     for (size_t i = 0; i < g.vertex_count(); ++i) {
       const uint32_t v = weld.weld_map[i];
       r.max_offset = std::max(r.max_offset, offset[v]);
-      const Vec3 x = rest[i] + offset[v] * normal[v];
+      const Vec3 x = scene.rest[i] + offset[v] * m.normal[v];
       q.clear();
       w.clear();
       for (uint32_t k = g.influence_offset[i]; k < g.influence_offset[i + 1]; ++k) {
@@ -383,40 +459,49 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
       y[i] = dual_quat_blend_apply(q.data(), w.data(), static_cast<int>(q.size()), x);
     }
     return y;
-  };
-  // Welded triangles that fold over at flexion φ (full torque): their normal points away from both the
-  // parent's (unmoved) and the child's (turned) rest normal, or they collapse — the skin has passed
-  // through itself. Returns their count; `fraction` their share of the rest area over P and J.
-  auto folded_triangles = [&](double phi, double& fraction) {
-    Mat4 jl;
-    Quat qn;
-    std::vector<Mat4> world;
-    const std::vector<Vec3> y = ground_truth(phi, 40.0, jl, qn, world);
-    const Mat3 turn = Eigen::AngleAxisd(phi, r.axis).toRotationMatrix();
-    size_t n = 0;
-    double folded_area = 0, region_area = 0;
-    for (const Triangle& t : weld.triangles) {
-      const Vec3 n0 = (rest_welded[t[1]] - rest_welded[t[0]]).cross(rest_welded[t[2]] - rest_welded[t[0]]);
-      if (!(n0.norm() > 0)) continue;
-      if (share[t[0]] > 0 || share[t[1]] > 0 || share[t[2]] > 0) region_area += n0.norm();
-      const Vec3 a = y[weld.representative[t[0]]], b = y[weld.representative[t[1]]], c = y[weld.representative[t[2]]];
-      const Vec3 n1 = (b - a).cross(c - a);
-      if ((n1.dot(n0) < 0 && n1.dot(turn * n0) < 0) || n1.norm() < 1e-3 * n0.norm()) {
-        ++n;
-        folded_area += n0.norm();
-      }
+  }
+};
+
+// Welded triangles that fold over at flexion φ (full torque): their normal points away from both the
+// parent's (unmoved) and the child's (turned) rest normal, or they collapse — the skin has passed
+// through itself. Returns their count; `fraction` their share of the rest area over P and J.
+size_t folded_triangles(const RigScene& scene, const MuscleLayout& m, GroundTruth& ground_truth, const Vec3& axis, double phi, double& fraction) {
+  const WeldedMesh& weld = scene.weld;
+  const std::vector<Vec3>& rest_welded = scene.rest_welded;
+  Mat4 jl;
+  Quat qn;
+  std::vector<Mat4> world;
+  const std::vector<Vec3> y = ground_truth(phi, 40.0, jl, qn, world);
+  const Mat3 turn = Eigen::AngleAxisd(phi, axis).toRotationMatrix();
+  size_t n = 0;
+  double folded_area = 0, region_area = 0;
+  for (const Triangle& t : weld.triangles) {
+    const Vec3 n0 = (rest_welded[t[1]] - rest_welded[t[0]]).cross(rest_welded[t[2]] - rest_welded[t[0]]);
+    if (!(n0.norm() > 0)) continue;
+    if (m.share[t[0]] > 0 || m.share[t[1]] > 0 || m.share[t[2]] > 0) region_area += n0.norm();
+    const Vec3 a = y[weld.representative[t[0]]], b = y[weld.representative[t[1]]], c = y[weld.representative[t[2]]];
+    const Vec3 n1 = (b - a).cross(c - a);
+    if ((n1.dot(n0) < 0 && n1.dot(turn * n0) < 0) || n1.norm() < 1e-3 * n0.norm()) {
+      ++n;
+      folded_area += n0.norm();
     }
-    fraction = region_area > 0 ? folded_area / region_area : 0.0;
-    return n;
-  };
+  }
+  fraction = region_area > 0 ? folded_area / region_area : 0.0;
+  return n;
+}
+
+// The flexion range: --max-angle as given, else shrunk in 15° steps (to 30° at least) while more than
+// 1% of the skin over the two bones folds over; warns where the final range still folds.
+void choose_flexion_range(const RigScene& scene, const MuscleLayout& m, GroundTruth& ground_truth, const std::string& file,
+                          const RigSynthOptions& o, RigSynthResult& r) {
   double fraction = 0;
   if (o.max_angle_deg > 0) {
-    r.folded_triangles = folded_triangles(r.flex_max_deg * kDeg, fraction);
+    r.folded_triangles = folded_triangles(scene, m, ground_truth, r.axis, r.flex_max_deg * kDeg, fraction);
   } else {
     // The default range shrinks in 15° steps (to 30° at least) while more than 1% of the skin over the
     // two bones folds over.
     for (;;) {
-      r.folded_triangles = folded_triangles(r.flex_max_deg * kDeg, fraction);
+      r.folded_triangles = folded_triangles(scene, m, ground_truth, r.axis, r.flex_max_deg * kDeg, fraction);
       if (fraction <= 0.01 || r.flex_max_deg <= 30.0) break;
       r.flex_max_deg -= 15.0;
       r.range_reduced = true;
@@ -425,6 +510,76 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   if (fraction > 0.01)
     r.warnings.push_back(file + ": at " + std::to_string(int(std::lround(r.flex_max_deg))) + " degrees of flexion " + std::to_string(r.folded_triangles) +
                          " triangles fold over (self-intersection); the examples may be hard to fit: try a smaller --max-angle or another --joint");
+}
+
+// One example file: the ground truth at its (φ, τ) in the mesh node's frame, on the rig's hierarchy.
+void write_example(const fs::path& root, const ExampleSpec& e, const RigScene& scene, GroundTruth& ground_truth, const std::vector<uint32_t>& indices,
+                   int J, const RigSynthResult& r) {
+  const MeshGeometry& g = scene.g;
+  Mat4 jl;
+  Quat q_new;
+  std::vector<Mat4> world;
+  const std::vector<Vec3> y = ground_truth(e.flexion_deg * kDeg, e.torque, jl, q_new, world);
+  const Mat4 mesh_world_inv = world[r.mesh_node].inverse();
+  std::vector<float> pos;
+  pos.reserve(3 * g.vertex_count());
+  for (const Vec3& p : y) {
+    const Vec3 s = mesh_world_inv.block<3, 3>(0, 0) * p + mesh_world_inv.block<3, 1>(0, 3);
+    pos.insert(pos.end(), {float(s.x()), float(s.y()), float(s.z())});
+  }
+  const ojson extras = {{"torque_joint", J}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
+  ojson doc = example_document(scene.rig, scene.sk, r.mesh_node, J, jl, q_new, extras);
+  std::vector<uint8_t> bin;
+  GltfBuilder b(doc, bin);
+  const int pa = b.add_floats(pos, "VEC3", 34962, true);
+  int ia;
+  if (g.vertex_count() < 65536) ia = b.add_uint16(std::vector<uint16_t>(indices.begin(), indices.end()), "SCALAR", 34963);
+  else ia = b.add_uint32(indices, "SCALAR", 34963);
+  b.finish();
+  doc["meshes"].push_back({{"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pa}}}, {"indices", ia}, {"mode", 4}}})}});
+  write_glb_atomic((root / e.file).string(), doc, bin);
+}
+
+// The manifests name the rig where it is: relative to DIR; examples of an earlier plan are removed.
+void write_manifests(const fs::path& root, const RigScene& scene, const std::string& file, int J, const LimbDef& plan_def, const SamplePlan& plan,
+                     RigSynthResult& r) {
+  std::error_code ec;
+  const fs::path rig_abs = fs::absolute(file, ec).lexically_normal();
+  const fs::path dir_abs = fs::absolute(root, ec).lexically_normal();
+  r.rig_reference = rig_abs.lexically_relative(dir_abs).generic_string();
+  if (r.rig_reference.empty()) r.rig_reference = rig_abs.generic_string();
+  const std::string mesh_name = scene.rig.nodes[r.mesh_node].name;
+  if (mesh_name.empty() && skinned_mesh_nodes(scene.rig).size() > 1)
+    throw Error(file + ": mesh node " + r.mesh_label + " has no name, and a manifest can select one of several skinned meshes only by name; name it");
+  const ojson joint = scene.sk.name[J].empty() ? ojson(J) : ojson(scene.sk.name[J]);
+  write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.heldout);
+  remove_stale_examples(root / "examples", plan.examples);
+  remove_stale_examples(root / "heldout", plan.heldout);
+}
+
+}  // namespace
+
+RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& o) {
+  if (dir.empty()) throw Error("synth: no output folder given");
+  if (o.angles < 0 || o.torques < 0 || o.max_angle_deg < 0) throw Error("synth: sizes must not be negative");
+  RigSynthResult r;
+  r.dir = dir;
+  const std::string& file = o.rig;
+  const RigScene scene = load_rig_scene(file, o, r);
+  const std::vector<size_t> dominant = dominant_vertex_counts(scene.g, scene.weld);
+  const JointChoice choice = resolve_joint(scene, dominant, file, o, r);
+  const int J = choice.joint, P = choice.parent;
+  const Vec3 cP = parent_bone_start(scene, J, P);
+  const Vec3 bone = bone_and_side(scene, dominant, J, cP, file, o, r);
+  MuscleLayout muscle = lay_out_muscle(scene, J, P, cP, bone, r);
+  fit_footprint(scene, muscle, file, r);
+
+  std::vector<uint32_t> indices;
+  indices.reserve(scene.g.triangles.size() * 3);
+  for (const Triangle& t : scene.g.triangles) indices.insert(indices.end(), t.begin(), t.end());
+  GroundTruth ground_truth(scene, muscle, J, P, r);
+  choose_flexion_range(scene, muscle, ground_truth, file, o, r);
   r.max_offset = 0;
   LimbDef plan_def;
   plan_def.flex_min_deg = 0.0;
@@ -434,53 +589,15 @@ RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& 
   const SamplePlan plan = plan_samples(plan_def, o.angles ? o.angles : 6, o.torques ? o.torques : 5);
 
   const fs::path root(dir);
-  auto write_one = [&](const ExampleSpec& e) {
-    Mat4 jl;
-    Quat q_new;
-    std::vector<Mat4> world;
-    const std::vector<Vec3> y = ground_truth(e.flexion_deg * kDeg, e.torque, jl, q_new, world);
-    const Mat4 mesh_world_inv = world[r.mesh_node].inverse();
-    std::vector<float> pos;
-    pos.reserve(3 * g.vertex_count());
-    for (const Vec3& p : y) {
-      const Vec3 s = mesh_world_inv.block<3, 3>(0, 0) * p + mesh_world_inv.block<3, 1>(0, 3);
-      pos.insert(pos.end(), {float(s.x()), float(s.y()), float(s.z())});
-    }
-    const ojson extras = {{"torque_joint", J}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
-    ojson doc = example_document(rig, sk, r.mesh_node, J, jl, q_new, extras);
-    std::vector<uint8_t> bin;
-    GltfBuilder b(doc, bin);
-    const int pa = b.add_floats(pos, "VEC3", 34962, true);
-    int ia;
-    if (g.vertex_count() < 65536) ia = b.add_uint16(std::vector<uint16_t>(indices.begin(), indices.end()), "SCALAR", 34963);
-    else ia = b.add_uint32(indices, "SCALAR", 34963);
-    b.finish();
-    doc["meshes"].push_back({{"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pa}}}, {"indices", ia}, {"mode", 4}}})}});
-    write_glb_atomic((root / e.file).string(), doc, bin);
-  };
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
   for (const auto* specs : {&plan.examples, &plan.heldout})
-    for (const ExampleSpec& e : *specs) write_one(e);
+    for (const ExampleSpec& e : *specs) write_example(root, e, scene, ground_truth, indices, J, r);
+  write_manifests(root, scene, file, J, plan_def, plan, r);
 
-  // The manifests name the rig where it is: relative to DIR.
-  std::error_code ec;
-  const fs::path rig_abs = fs::absolute(file, ec).lexically_normal();
-  const fs::path dir_abs = fs::absolute(root, ec).lexically_normal();
-  r.rig_reference = rig_abs.lexically_relative(dir_abs).generic_string();
-  if (r.rig_reference.empty()) r.rig_reference = rig_abs.generic_string();
-  const std::string mesh_name = rig.nodes[r.mesh_node].name;
-  if (mesh_name.empty() && skinned_mesh_nodes(rig).size() > 1)
-    throw Error(file + ": mesh node " + r.mesh_label + " has no name, and a manifest can select one of several skinned meshes only by name; name it");
-  const ojson joint = sk.name[J].empty() ? ojson(J) : ojson(sk.name[J]);
-  write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.examples);
-  write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.heldout);
-  remove_stale_examples(root / "examples", plan.examples);
-  remove_stale_examples(root / "heldout", plan.heldout);
-
-  r.vertices = static_cast<int>(g.vertex_count());
-  r.welded = static_cast<int>(weld.size());
-  r.triangles = static_cast<int>(weld.triangles.size());
+  r.vertices = static_cast<int>(scene.g.vertex_count());
+  r.welded = static_cast<int>(scene.weld.size());
+  r.triangles = static_cast<int>(scene.weld.triangles.size());
   r.examples = static_cast<int>(plan.examples.size());
   r.heldout = static_cast<int>(plan.heldout.size());
   return r;
