@@ -44,15 +44,24 @@ std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, 
   return out;
 }
 
+namespace {
+
+// The errors on `test` of a model fitted (without progress reports) on `training`.
+std::vector<std::vector<double>> fitted_model_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
+                                                     const std::vector<size_t>& test, FitOptions options, bool torque_blind) {
+  options.progress = nullptr;
+  FitVariant variant;
+  variant.training = training;
+  variant.torque_blind = torque_blind;
+  return model_squared_errors(fit_model(fit_set, options, variant, nullptr), fit_set, test_set, test);
+}
+
+}  // namespace
+
 std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
                                           const std::vector<size_t>& test, const FitOptions& options) {
   std::vector<MethodErrors> out;
-  FitOptions blind = options;
-  blind.progress = nullptr;
-  FitVariant blind_variant;
-  blind_variant.training = training;
-  blind_variant.torque_blind = true;
-  out.push_back({"torque-blind", model_squared_errors(fit_model(fit_set, blind, blind_variant, nullptr), fit_set, test_set, test)});
+  out.push_back({"torque-blind", fitted_model_errors(fit_set, training, test_set, test, options, true)});
   const PoseSpaceBaseline psd = fit_pose_space_baseline(fit_set, training, options.ridge, options.threads);
   MethodErrors psd_err{"pose-space corrective", {}};
   MethodErrors lbs_err{"LBS", {}};
@@ -72,14 +81,10 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
 std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
                                           const std::vector<size_t>& test, const FitOptions& options) {
   std::vector<MethodErrors> out;
-  FitOptions opt = options;
-  opt.progress = nullptr;
-  FitVariant variant;
-  variant.training = training;
-  out.push_back({"torque model", model_squared_errors(fit_model(fit_set, opt, variant, nullptr), fit_set, test_set, test)});
-  FitOptions paper = opt;
+  out.push_back({"torque model", fitted_model_errors(fit_set, training, test_set, test, options, false)});
+  FitOptions paper = options;
   paper.formulation = Formulation::Paper;
-  out.push_back({"paper formulation", model_squared_errors(fit_model(fit_set, paper, variant, nullptr), fit_set, test_set, test)});
+  out.push_back({"paper formulation", fitted_model_errors(fit_set, training, test_set, test, paper, false)});
   for (auto& m : baseline_errors(fit_set, training, test_set, test, options)) out.push_back(std::move(m));
   return out;
 }

@@ -50,6 +50,16 @@ ceres::Solver::Options solver_options() {
   return options;
 }
 
+// Solves for the one weight w; `fn` and `what` (the inputs that may hold NaN) name a failure.
+double solve_weight(ceres::Problem& problem, double& w, const char* fn, const char* what) {
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver_options(), &problem, &summary);
+  if (!summary.IsSolutionUsable() || !std::isfinite(w)) {
+    throw Error(std::string(fn) + ": the solver failed (" + summary.message + "); check the example's " + what + " for NaN values.");
+  }
+  return w;
+}
+
 // Residual √a · log(conj(ρ_i) ⊗ slerp(ρ_min, ρ_max, w)): a 3-vector whose norm is √a times the angle
 // between the slerped rotation and the example's, so its square is the per-triangle objective term.
 // The log (not the angle itself) keeps the residual differentiable where the angle is 0.
@@ -165,13 +175,7 @@ double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::ve
     functor->weight = area[k];
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RotationResidual, 3, 1>(functor), nullptr, &w);
   }
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(), &problem, &summary);
-  if (!summary.IsSolutionUsable() || !std::isfinite(w)) {
-    throw Error("fit_rotation_blend_weight: the solver failed (" + summary.message +
-                "); check the example's rotations for NaN values.");
-  }
-  return w;
+  return solve_weight(problem, w, "fit_rotation_blend_weight", "rotations");
 }
 
 double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
@@ -194,13 +198,7 @@ double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<
     functor->weight = area[k];
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ScaleResidual, 6, 1>(functor), nullptr, &w);
   }
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver_options(), &problem, &summary);
-  if (!summary.IsSolutionUsable() || !std::isfinite(w)) {
-    throw Error("fit_scale_blend_weight: the solver failed (" + summary.message +
-                "); check the example's scale/shear values for NaN values.");
-  }
-  return w;
+  return solve_weight(problem, w, "fit_scale_blend_weight", "scale/shear values");
 }
 
 double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,

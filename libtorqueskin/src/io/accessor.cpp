@@ -9,6 +9,14 @@ namespace tsk {
 
 namespace {
 
+// The value of type T stored at p (glTF is little-endian, as is every host this builds for).
+template <typename T>
+T load(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
 // The reader also takes tinygltf's INT and DOUBLE, which glTF itself lacks.
 size_t component_size(int ct) {
   if (ct == TINYGLTF_COMPONENT_TYPE_INT) return 4;
@@ -67,41 +75,22 @@ const char* gltf_component_name(int ct) {
 double read_component(const unsigned char* p, int ct, bool normalized) {
   switch (ct) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
-      int8_t v;
-      std::memcpy(&v, p, 1);
+      const int8_t v = load<int8_t>(p);
       return normalized ? std::max(v / 127.0, -1.0) : v;
     }
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
     case TINYGLTF_COMPONENT_TYPE_SHORT: {
-      int16_t v;
-      std::memcpy(&v, p, 2);
+      const int16_t v = load<int16_t>(p);
       return normalized ? std::max(v / 32767.0, -1.0) : v;
     }
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
+      const uint16_t v = load<uint16_t>(p);
       return normalized ? v / 65535.0 : v;
     }
-    case TINYGLTF_COMPONENT_TYPE_INT: {
-      int32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: {
-      double v;
-      std::memcpy(&v, p, 8);
-      return v;
-    }
+    case TINYGLTF_COMPONENT_TYPE_INT: return load<int32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return load<uint32_t>(p);
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return load<float>(p);
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return load<double>(p);
   }
   return 0.0;
 }

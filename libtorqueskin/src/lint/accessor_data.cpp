@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "io/accessor.h"
+#include "util/gltf_builder.h"
 
 namespace tsk::lint {
 
@@ -74,17 +75,6 @@ bool has_scheme(const std::string& uri) {
 }
 
 }  // namespace
-
-int type_components(const std::string& t) {
-  if (t == "SCALAR") return 1;
-  if (t == "VEC2") return 2;
-  if (t == "VEC3") return 3;
-  if (t == "VEC4") return 4;
-  if (t == "MAT2") return 4;
-  if (t == "MAT3") return 9;
-  if (t == "MAT4") return 16;
-  return 0;
-}
 
 GltfData::GltfData(const json& doc, const Container& c, const std::string& base_dir, bool allow_external, Collector& report)
     : report_(report), props_(report) {
@@ -259,7 +249,7 @@ void GltfData::load_accessors(const json& doc) {
     const bool ok_count = props_.integer(j, ptr, "count", true, count, 1);
     std::string type;
     bool ok_type = props_.string(j, ptr, "type", true, type);
-    if (ok_type && type_components(type) == 0) {
+    if (ok_type && gltf_type_components(type) == 0) {
       report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "type"), "Invalid value '" + type + "'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').");
       ok_type = false;
     }
@@ -267,7 +257,7 @@ void GltfData::load_accessors(const json& doc) {
     if (j.contains("normalized") && !props_.boolean(j, ptr, "normalized", false, normalized)) continue;
     if (!ok_view || !ok_offset || !ok_ct || !ok_count || !ok_type) continue;
     a.component_type = static_cast<int>(ct);
-    a.components = type_components(type);
+    a.components = gltf_type_components(type);
     a.type = type;
     a.count = static_cast<uint64_t>(count);
     a.normalized = normalized;

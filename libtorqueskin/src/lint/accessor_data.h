@@ -83,7 +83,4 @@ class GltfData {
   uint64_t buffer_bytes_ = 0;
 };
 
-// Components of an accessor type name; 0 when invalid.
-int type_components(const std::string& type);
-
 }  // namespace tsk::lint

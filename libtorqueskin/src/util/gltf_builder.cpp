@@ -11,7 +11,7 @@
 
 namespace tsk {
 
-int accessor_type_components(const std::string& type) {
+int gltf_type_components(const std::string& type) {
   if (type == "SCALAR") return 1;
   if (type == "VEC2") return 2;
   if (type == "VEC3") return 3;
@@ -19,7 +19,13 @@ int accessor_type_components(const std::string& type) {
   if (type == "MAT2") return 4;
   if (type == "MAT3") return 9;
   if (type == "MAT4") return 16;
-  throw Error("internal: unknown accessor type '" + type + "'");
+  return 0;
+}
+
+int accessor_type_components(const std::string& type) {
+  const int components = gltf_type_components(type);
+  if (components == 0) throw Error("internal: unknown accessor type '" + type + "'");
+  return components;
 }
 
 GltfBuilder::GltfBuilder(ojson& doc, std::vector<uint8_t>& bin, int buffer_index)

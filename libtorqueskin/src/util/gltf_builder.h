@@ -41,7 +41,9 @@ class GltfBuilder {
   int buffer_index_;
 };
 
-// Number of components of an accessor type ("VEC3" -> 3, "MAT4" -> 16).
+// Number of components of an accessor type ("VEC3" -> 3, "MAT4" -> 16); 0 for an unknown type (lint).
+int gltf_type_components(const std::string& type);
+// The same, throwing on an unknown type (the writer's own types are always known).
 int accessor_type_components(const std::string& type);
 
 // Writes a GLB container (JSON chunk padded with spaces, BIN chunk padded with zeros) atomically:
