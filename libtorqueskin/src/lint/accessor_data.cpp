@@ -233,132 +233,157 @@ void GltfData::load_accessors(const json& doc) {
   for (size_t i = 0; i < accessors->size(); ++i) {
     const std::string ptr = pointer_join("/accessors", i);
     const json& j = (*accessors)[i];
-    AccessorDesc& a = accessors_[i];
     if (!j.is_object()) {
       props_.mismatch(j, ptr, "object");
       continue;
     }
-    int64_t view = -1, offset = 0, ct = 0, count = 0;
-    const bool ok_view = !j.contains("bufferView") || props_.index(j, ptr, "bufferView", false, views_.size(), view);
-    const bool ok_offset = !j.contains("byteOffset") || props_.integer(j, ptr, "byteOffset", false, offset, 0);
-    bool ok_ct = props_.integer(j, ptr, "componentType", true, ct, std::numeric_limits<int64_t>::min());
-    if (ok_ct && gltf_component_size(static_cast<int>(ct)) == 0) {
-      report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "componentType"), "Invalid value '" + std::to_string(ct) + "'. Valid values are (5120, 5121, 5122, 5123, 5125, 5126).");
-      ok_ct = false;
-    }
-    const bool ok_count = props_.integer(j, ptr, "count", true, count, 1);
-    std::string type;
-    bool ok_type = props_.string(j, ptr, "type", true, type);
-    if (ok_type && gltf_type_components(type) == 0) {
-      report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "type"), "Invalid value '" + type + "'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').");
-      ok_type = false;
-    }
-    bool normalized = false;
-    if (j.contains("normalized") && !props_.boolean(j, ptr, "normalized", false, normalized)) continue;
-    if (!ok_view || !ok_offset || !ok_ct || !ok_count || !ok_type) continue;
-    a.component_type = static_cast<int>(ct);
-    a.components = gltf_type_components(type);
-    a.type = type;
-    a.count = static_cast<uint64_t>(count);
-    a.normalized = normalized;
-    a.component_size = gltf_component_size(a.component_type);
-    if (normalized && (ct == kFloat || ct == kUnsignedInt)) {
-      report_.add("ACCESSOR_NORMALIZED_INVALID", pointer_join(ptr, "normalized"), "Only (u)byte and (u)short accessors can be normalized.");
-      continue;
-    }
-    // Matrix columns start on 4-byte boundaries (MAT2/MAT3 of bytes, MAT3 of shorts are padded).
-    a.rows = type == "MAT2" ? 2 : type == "MAT3" ? 3 : type == "MAT4" ? 4 : a.components;
-    const int columns = a.components / a.rows;
-    a.column_stride = (a.rows * a.component_size + 3) / 4 * 4;
-    if (columns == 1) a.column_stride = a.rows * a.component_size;
-    const size_t elem = a.column_stride * static_cast<size_t>(columns);
-    if (view >= 0) {
-      a.has_view = true;
-      const View& v = views_[static_cast<size_t>(view)];
-      a.view_has_stride = v.has_stride;
-      a.view_has_target = v.has_target;
-      if (static_cast<uint64_t>(offset) % a.component_size != 0)
-        report_.add("ACCESSOR_OFFSET_ALIGNMENT", pointer_join(ptr, "byteOffset"), "Offset " + std::to_string(offset) + " is not a multiple of componentType length " + std::to_string(a.component_size) + ".");
-      else if ((v.offset + static_cast<uint64_t>(offset)) % a.component_size != 0)
-        report_.add("ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ptr, "Accessor's total byteOffset " + std::to_string(v.offset + offset) + " isn't a multiple of componentType length " + std::to_string(a.component_size) + ".");
-      a.stride = v.stride ? v.stride : elem;
-      if (v.stride && v.stride < elem) {
-        report_.add("ACCESSOR_SMALL_BYTESTRIDE", ptr, "Referenced bufferView's byteStride value " + std::to_string(v.stride) + " is less than accessor element's length " + std::to_string(elem) + ".");
-        continue;
-      }
-      // offset + stride·(count − 1) + elem ≤ length, in a form that cannot overflow.
-      const uint64_t off = static_cast<uint64_t>(offset);
-      const bool fits = off <= v.length && elem <= v.length - off && a.count - 1 <= (v.length - off - elem) / a.stride;
-      if (!fits) {
-        const long double need = static_cast<long double>(a.stride) * static_cast<long double>(a.count - 1) + static_cast<long double>(elem);
-        char length[32];
-        std::snprintf(length, sizeof length, "%.0Lf", need);
-        report_.add("ACCESSOR_TOO_LONG", ptr, "Accessor (offset: " + std::to_string(offset) + ", length: " + length + ") does not fit referenced bufferView [" +
-                                                   std::to_string(view) + "] length " + std::to_string(v.length) + ".");
-        continue;
-      }
-      if (!v.ok) continue;  // its buffer is missing or short: reported there
-      a.bytes = v.data.substr(static_cast<size_t>(offset));
-    } else if (a.count > kMaxViewlessValues || a.count * static_cast<uint64_t>(a.components) > kMaxViewlessValues) {
-      report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "count"), "Value " + std::to_string(a.count) + " is out of range for an accessor without bufferView (at most " + std::to_string(kMaxViewlessValues) + " values are read).");
-      continue;
-    }
-    if (const json* sparse = props_.object(j, ptr, "sparse", false)) {
-      const std::string sp = pointer_join(ptr, "sparse");
-      int64_t sc = 0;
-      if (!props_.integer(*sparse, sp, "count", true, sc, 1)) continue;
-      if (static_cast<uint64_t>(sc) > a.count) {
-        report_.add("ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", pointer_join(sp, "count"), "Sparse accessor overrides more elements (" + std::to_string(sc) + ") than the base accessor contains (" + std::to_string(a.count) + ").");
-        continue;
-      }
-      const json* idx = props_.object(*sparse, sp, "indices", true);
-      const json* val = props_.object(*sparse, sp, "values", true);
-      if (!idx || !val) continue;
-      const std::string ip = pointer_join(sp, "indices"), vp = pointer_join(sp, "values");
-      int64_t iview = -1, ioff = 0, ict = 0, vview = -1, voff = 0;
-      const bool ok = props_.index(*idx, ip, "bufferView", true, views_.size(), iview) &&
-                      (!idx->contains("byteOffset") || props_.integer(*idx, ip, "byteOffset", false, ioff, 0)) &&
-                      props_.integer(*idx, ip, "componentType", true, ict, std::numeric_limits<int64_t>::min());
-      const bool okv = props_.index(*val, vp, "bufferView", true, views_.size(), vview) &&
-                       (!val->contains("byteOffset") || props_.integer(*val, vp, "byteOffset", false, voff, 0));
-      if (!ok || !okv) continue;
-      if (ict != kUnsignedByte && ict != kUnsignedShort && ict != kUnsignedInt) {
-        report_.add("VALUE_NOT_IN_LIST", pointer_join(ip, "componentType"), "Invalid value '" + std::to_string(ict) + "'. Valid values are (5121, 5123, 5125).");
-        continue;
-      }
-      const View& iv = views_[static_cast<size_t>(iview)];
-      const View& vv = views_[static_cast<size_t>(vview)];
-      const uint64_t isz = gltf_component_size(static_cast<int>(ict));
-      const uint64_t n = static_cast<uint64_t>(sc);
-      if (static_cast<uint64_t>(ioff) > iv.length || n > (iv.length - ioff) / isz) {
-        report_.add("ACCESSOR_TOO_LONG", ip, "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) + ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
-        continue;
-      }
-      if (static_cast<uint64_t>(voff) > vv.length || n > (vv.length - voff) / elem) {
-        report_.add("ACCESSOR_TOO_LONG", vp, "Sparse values (offset: " + std::to_string(voff) + ", length: " + std::to_string(n * elem) + ") do not fit referenced bufferView [" + std::to_string(vview) + "] length " + std::to_string(vv.length) + ".");
-        continue;
-      }
-      if (!iv.ok || !vv.ok) continue;
-      a.sparse = true;
-      a.sparse_count = n;
-      a.sparse_index_type = static_cast<int>(ict);
-      a.sparse_indices = iv.data.substr(static_cast<size_t>(ioff), static_cast<size_t>(n * isz));
-      a.sparse_values = vv.data.substr(static_cast<size_t>(voff), static_cast<size_t>(n * elem));
-      bool in_range = true;
-      for (uint64_t k = 0; k < n && in_range; ++k) {
-        uint32_t target = 0;
-        std::memcpy(&target, a.sparse_indices.data() + k * isz, isz);  // little-endian hosts
-        if (target >= a.count) {
-          report_.add("ACCESSOR_SPARSE_INDEX_OOB", ip, "Accessor sparse indices element at index " + std::to_string(k) + " is greater than or equal to the number of accessor elements: " + std::to_string(target) + " >= " + std::to_string(a.count) + ".");
-          in_range = false;
-        }
-      }
-      if (!in_range) continue;
-    } else if (j.contains("sparse")) {
-      continue;  // mistyped: reported
-    }
-    a.usable = true;
+    load_accessor(j, ptr, accessors_[i]);
   }
+}
+
+void GltfData::load_accessor(const json& j, const std::string& ptr, AccessorDesc& a) {
+  int64_t view = -1, offset = 0;
+  if (!read_accessor_fields(j, ptr, a, view, offset)) return;
+  const size_t elem = element_layout(a);
+  if (!place_accessor(ptr, a, view, offset, elem)) return;
+  if (!load_sparse(j, ptr, a, elem)) return;
+  a.usable = true;
+}
+
+bool GltfData::read_accessor_fields(const json& j, const std::string& ptr, AccessorDesc& a, int64_t& view, int64_t& offset) {
+  int64_t ct = 0, count = 0;
+  const bool ok_view = !j.contains("bufferView") || props_.index(j, ptr, "bufferView", false, views_.size(), view);
+  const bool ok_offset = !j.contains("byteOffset") || props_.integer(j, ptr, "byteOffset", false, offset, 0);
+  bool ok_ct = props_.integer(j, ptr, "componentType", true, ct, std::numeric_limits<int64_t>::min());
+  if (ok_ct && gltf_component_size(static_cast<int>(ct)) == 0) {
+    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "componentType"), "Invalid value '" + std::to_string(ct) + "'. Valid values are (5120, 5121, 5122, 5123, 5125, 5126).");
+    ok_ct = false;
+  }
+  const bool ok_count = props_.integer(j, ptr, "count", true, count, 1);
+  std::string type;
+  bool ok_type = props_.string(j, ptr, "type", true, type);
+  if (ok_type && gltf_type_components(type) == 0) {
+    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "type"), "Invalid value '" + type + "'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').");
+    ok_type = false;
+  }
+  bool normalized = false;
+  if (j.contains("normalized") && !props_.boolean(j, ptr, "normalized", false, normalized)) return false;
+  if (!ok_view || !ok_offset || !ok_ct || !ok_count || !ok_type) return false;
+  a.component_type = static_cast<int>(ct);
+  a.components = gltf_type_components(type);
+  a.type = type;
+  a.count = static_cast<uint64_t>(count);
+  a.normalized = normalized;
+  a.component_size = gltf_component_size(a.component_type);
+  if (normalized && (ct == kFloat || ct == kUnsignedInt)) {
+    report_.add("ACCESSOR_NORMALIZED_INVALID", pointer_join(ptr, "normalized"), "Only (u)byte and (u)short accessors can be normalized.");
+    return false;
+  }
+  return true;
+}
+
+size_t GltfData::element_layout(AccessorDesc& a) {
+  const std::string& type = a.type;
+  // Matrix columns start on 4-byte boundaries (MAT2/MAT3 of bytes, MAT3 of shorts are padded).
+  a.rows = type == "MAT2" ? 2 : type == "MAT3" ? 3 : type == "MAT4" ? 4 : a.components;
+  const int columns = a.components / a.rows;
+  a.column_stride = (a.rows * a.component_size + 3) / 4 * 4;
+  if (columns == 1) a.column_stride = a.rows * a.component_size;
+  const size_t elem = a.column_stride * static_cast<size_t>(columns);
+  return elem;
+}
+
+bool GltfData::place_accessor(const std::string& ptr, AccessorDesc& a, int64_t view, int64_t offset, size_t elem) {
+  if (view >= 0) {
+    a.has_view = true;
+    const View& v = views_[static_cast<size_t>(view)];
+    a.view_has_stride = v.has_stride;
+    a.view_has_target = v.has_target;
+    if (static_cast<uint64_t>(offset) % a.component_size != 0)
+      report_.add("ACCESSOR_OFFSET_ALIGNMENT", pointer_join(ptr, "byteOffset"), "Offset " + std::to_string(offset) + " is not a multiple of componentType length " + std::to_string(a.component_size) + ".");
+    else if ((v.offset + static_cast<uint64_t>(offset)) % a.component_size != 0)
+      report_.add("ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ptr, "Accessor's total byteOffset " + std::to_string(v.offset + offset) + " isn't a multiple of componentType length " + std::to_string(a.component_size) + ".");
+    a.stride = v.stride ? v.stride : elem;
+    if (v.stride && v.stride < elem) {
+      report_.add("ACCESSOR_SMALL_BYTESTRIDE", ptr, "Referenced bufferView's byteStride value " + std::to_string(v.stride) + " is less than accessor element's length " + std::to_string(elem) + ".");
+      return false;
+    }
+    // offset + stride·(count − 1) + elem ≤ length, in a form that cannot overflow.
+    const uint64_t off = static_cast<uint64_t>(offset);
+    const bool fits = off <= v.length && elem <= v.length - off && a.count - 1 <= (v.length - off - elem) / a.stride;
+    if (!fits) {
+      const long double need = static_cast<long double>(a.stride) * static_cast<long double>(a.count - 1) + static_cast<long double>(elem);
+      char length[32];
+      std::snprintf(length, sizeof length, "%.0Lf", need);
+      report_.add("ACCESSOR_TOO_LONG", ptr, "Accessor (offset: " + std::to_string(offset) + ", length: " + length + ") does not fit referenced bufferView [" +
+                                                 std::to_string(view) + "] length " + std::to_string(v.length) + ".");
+      return false;
+    }
+    if (!v.ok) return false;  // its buffer is missing or short: reported there
+    a.bytes = v.data.substr(static_cast<size_t>(offset));
+  } else if (a.count > kMaxViewlessValues || a.count * static_cast<uint64_t>(a.components) > kMaxViewlessValues) {
+    report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "count"), "Value " + std::to_string(a.count) + " is out of range for an accessor without bufferView (at most " + std::to_string(kMaxViewlessValues) + " values are read).");
+    return false;
+  }
+  return true;
+}
+
+bool GltfData::load_sparse(const json& j, const std::string& ptr, AccessorDesc& a, size_t elem) {
+  if (const json* sparse = props_.object(j, ptr, "sparse", false)) {
+    const std::string sp = pointer_join(ptr, "sparse");
+    int64_t sc = 0;
+    if (!props_.integer(*sparse, sp, "count", true, sc, 1)) return false;
+    if (static_cast<uint64_t>(sc) > a.count) {
+      report_.add("ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", pointer_join(sp, "count"), "Sparse accessor overrides more elements (" + std::to_string(sc) + ") than the base accessor contains (" + std::to_string(a.count) + ").");
+      return false;
+    }
+    const json* idx = props_.object(*sparse, sp, "indices", true);
+    const json* val = props_.object(*sparse, sp, "values", true);
+    if (!idx || !val) return false;
+    const std::string ip = pointer_join(sp, "indices"), vp = pointer_join(sp, "values");
+    int64_t iview = -1, ioff = 0, ict = 0, vview = -1, voff = 0;
+    const bool ok = props_.index(*idx, ip, "bufferView", true, views_.size(), iview) &&
+                    (!idx->contains("byteOffset") || props_.integer(*idx, ip, "byteOffset", false, ioff, 0)) &&
+                    props_.integer(*idx, ip, "componentType", true, ict, std::numeric_limits<int64_t>::min());
+    const bool okv = props_.index(*val, vp, "bufferView", true, views_.size(), vview) &&
+                     (!val->contains("byteOffset") || props_.integer(*val, vp, "byteOffset", false, voff, 0));
+    if (!ok || !okv) return false;
+    if (ict != kUnsignedByte && ict != kUnsignedShort && ict != kUnsignedInt) {
+      report_.add("VALUE_NOT_IN_LIST", pointer_join(ip, "componentType"), "Invalid value '" + std::to_string(ict) + "'. Valid values are (5121, 5123, 5125).");
+      return false;
+    }
+    const View& iv = views_[static_cast<size_t>(iview)];
+    const View& vv = views_[static_cast<size_t>(vview)];
+    const uint64_t isz = gltf_component_size(static_cast<int>(ict));
+    const uint64_t n = static_cast<uint64_t>(sc);
+    if (static_cast<uint64_t>(ioff) > iv.length || n > (iv.length - ioff) / isz) {
+      report_.add("ACCESSOR_TOO_LONG", ip, "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) + ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
+      return false;
+    }
+    if (static_cast<uint64_t>(voff) > vv.length || n > (vv.length - voff) / elem) {
+      report_.add("ACCESSOR_TOO_LONG", vp, "Sparse values (offset: " + std::to_string(voff) + ", length: " + std::to_string(n * elem) + ") do not fit referenced bufferView [" + std::to_string(vview) + "] length " + std::to_string(vv.length) + ".");
+      return false;
+    }
+    if (!iv.ok || !vv.ok) return false;
+    a.sparse = true;
+    a.sparse_count = n;
+    a.sparse_index_type = static_cast<int>(ict);
+    a.sparse_indices = iv.data.substr(static_cast<size_t>(ioff), static_cast<size_t>(n * isz));
+    a.sparse_values = vv.data.substr(static_cast<size_t>(voff), static_cast<size_t>(n * elem));
+    bool in_range = true;
+    for (uint64_t k = 0; k < n && in_range; ++k) {
+      uint32_t target = 0;
+      std::memcpy(&target, a.sparse_indices.data() + k * isz, isz);  // little-endian hosts
+      if (target >= a.count) {
+        report_.add("ACCESSOR_SPARSE_INDEX_OOB", ip, "Accessor sparse indices element at index " + std::to_string(k) + " is greater than or equal to the number of accessor elements: " + std::to_string(target) + " >= " + std::to_string(a.count) + ".");
+        in_range = false;
+      }
+    }
+    if (!in_range) return false;
+  } else if (j.contains("sparse")) {
+    return false;  // mistyped: reported
+  }
+  return true;
 }
 
 bool GltfData::read_doubles(int64_t index, std::vector<double>& out) const {

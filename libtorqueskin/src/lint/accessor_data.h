@@ -72,6 +72,16 @@ class GltfData {
   void load_buffers(const json& doc, const Container& c, const std::string& base_dir, bool allow_external);
   void load_views(const json& doc);
   void load_accessors(const json& doc);
+  // One accessor: its fields, layout, place in its bufferView and sparse substitution; usable when all hold.
+  void load_accessor(const json& j, const std::string& ptr, AccessorDesc& a);
+  // The accessor's own properties, checked, into `a`; false when it cannot be read.
+  bool read_accessor_fields(const json& j, const std::string& ptr, AccessorDesc& a, int64_t& view, int64_t& offset);
+  // Rows and column stride (matrix columns start on 4-byte boundaries); returns the element's byte length.
+  static size_t element_layout(AccessorDesc& a);
+  // The accessor's bytes within its bufferView (or the viewless size limit); false when it does not fit.
+  bool place_accessor(const std::string& ptr, AccessorDesc& a, int64_t view, int64_t offset, size_t elem);
+  // Sparse indices and values within their views and the accessor; false when unusable or mistyped.
+  bool load_sparse(const json& j, const std::string& ptr, AccessorDesc& a, size_t elem);
   void check_floats();
 
   Collector& report_;
