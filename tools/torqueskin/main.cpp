@@ -9,17 +9,10 @@
 
 using namespace tsk::cli;
 
-int main(int argc, char** argv) {
-  CLI::App app{"torqueskin: fit, evaluate and validate torque-integrated skinning (TSK_torque_skinning) in glTF"};
-  app.require_subcommand(1);
-  app.fallthrough();  // -q / -v are accepted after the subcommand too
-  app.set_version_flag("--version", "torqueskin 0.1.0");
-  GlobalArgs global;
-  app.add_flag("-q,--quiet", global.quiet, "No progress output on stderr");
-  app.add_flag("-v,--verbose", global.verbose, "Print each stage's time on stderr");
-  int rc = 0;
+namespace {
 
-  FitArgs fit;
+// `fit`: manifest → fitted asset.
+void add_fit_command(CLI::App& app, const GlobalArgs& global, FitArgs& fit, int& rc) {
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
   fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required();
@@ -41,8 +34,10 @@ int main(int argc, char** argv) {
                     "Compress the skinned mesh with KHR_draco_mesh_compression (Draco's sequential encoder keeps the vertex order; lossless; "
                     "marks the extension required; refused for meshes with morph targets)");
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
+}
 
-  EvalArgs eval;
+// `eval`: the degree study and baselines on examples or held-out ones.
+void add_eval_command(CLI::App& app, const GlobalArgs& global, EvalArgs& eval, int& rc) {
   auto* eval_cmd = app.add_subcommand("eval", "The paper's nine (deg f_r, deg f_s) cells with two-way ANOVA and Scheffe tests, beside LBS, the torque-blind predictor and pose-space correctives; recommends degrees");
   eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
@@ -61,8 +56,10 @@ int main(int argc, char** argv) {
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
   eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
   eval_cmd->callback([&] { rc = run_eval(global, eval); });
+}
 
-  PoseArgs pose;
+// `pose`: a fitted asset at one pose and torque.
+void add_pose_command(CLI::App& app, const GlobalArgs& global, PoseArgs& pose, int& rc) {
   auto* pose_cmd = app.add_subcommand("pose", "Evaluate a fitted asset at a pose and a torque");
   pose_cmd->add_option("model", pose.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->required()->check(CLI::ExistingFile);
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")->required()->check(CLI::ExistingFile);
@@ -70,8 +67,10 @@ int main(int argc, char** argv) {
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")->required();
   pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
+}
 
-  BenchArgs bench;
+// `bench`: per-frame evaluation time against LBS.
+void add_bench_command(CLI::App& app, const GlobalArgs& global, BenchArgs& bench, int& rc) {
   auto* bench_cmd = app.add_subcommand("bench", "Per-frame CPU evaluation time against linear blend skinning, one thread");
   bench_cmd->add_option("model", bench.model, "Fitted asset")->required()->check(CLI::ExistingFile);
   bench_cmd->add_option("--frames", bench.frames, "Frames per measurement")->check(CLI::Range(1, 1000000));
@@ -79,8 +78,10 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--stages", bench.stages, "Also time each step of the evaluation (best repetition per step), in ms and in LBS frames");
   bench_cmd->add_option("--format", bench.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   bench_cmd->callback([&] { rc = run_bench(global, bench); });
+}
 
-  SynthArgs synth;
+// `synth`: sample limbs, MakeHuman or examples for any rig.
+void add_synth_command(CLI::App& app, const GlobalArgs& global, SynthArgs& synth, int& rc) {
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
   synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")->check(CLI::IsMember({"arm", "leg", "makehuman"}));
   synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")->check(CLI::ExistingDirectory);
@@ -94,8 +95,10 @@ int main(int argc, char** argv) {
   synth_cmd->add_option("--angles", synth.angles, "Sampled joint angles (0 = default)")->check(CLI::Range(0, 1000));
   synth_cmd->add_option("--torques", synth.torques, "Torques per angle, min and max included (0 = default)")->check(CLI::Range(0, 1000));
   synth_cmd->callback([&] { rc = run_synth(global, synth); });
+}
 
-  StatsArgs stats;
+// `stats`: two-way ANOVA on a CSV.
+void add_stats_command(CLI::App& app, const GlobalArgs& global, StatsArgs& stats, int& rc) {
   auto* stats_cmd = app.add_subcommand("stats", "Two-way ANOVA with interaction and Scheffe post hoc tests on a CSV of samples");
   stats_cmd->add_option("csv", stats.csv, "CSV with a header row")->required()->check(CLI::ExistingFile);
   stats_cmd->add_option("--factors", stats.factors, "The two factor columns, A,B (default: the first two)");
@@ -103,8 +106,10 @@ int main(int argc, char** argv) {
   stats_cmd->add_option("--format", stats.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   stats_cmd->add_option("--alpha", stats.alpha, "Significance level")->check(CLI::Range(1e-12, 0.5));
   stats_cmd->callback([&] { rc = run_stats(global, stats); });
+}
 
-  LintArgs lint;
+// `lint`: the checks of fitted assets.
+void add_lint_command(CLI::App& app, const GlobalArgs& global, LintArgs& lint, int& rc) {
   auto* lint_cmd = app.add_subcommand("lint", "Check fitted assets: GLB container, JSON, accessors, skin, TSK_torque_skinning against its schema, "
                                               "its factor and a smoke evaluation (Khronos glTF-Validator report format; codes in docs/lint-codes.md)");
   lint_cmd->add_option("files", lint.files, "Assets to check (.gltf or .glb)");
@@ -119,15 +124,19 @@ int main(int argc, char** argv) {
   lint_cmd->add_flag("--list-codes", lint.list_codes, "Print every code with its severity, meaning and fix (Markdown) and exit");
   lint_cmd->footer("Exit status: 0 no problem at the --fail-on level, 1 problems found, 2 could not run (unreadable file, bad arguments).");
   lint_cmd->callback([&] { rc = run_lint(global, lint); });
+}
 
-  InspectArgs inspect;
+// `inspect`: what the loader sees in a glTF.
+void add_inspect_command(CLI::App& app, const GlobalArgs& global, InspectArgs& inspect, int& rc) {
   auto* inspect_cmd = app.add_subcommand("inspect", "What the loader sees in a glTF: meshes, skins, joints, vertices before/after welding, influences, warnings");
   inspect_cmd->add_option("file", inspect.file, "Asset (.gltf or .glb)")->required()->check(CLI::ExistingFile);
   inspect_cmd->add_option("--format", inspect.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   inspect_cmd->add_option("--mesh", inspect.mesh, "Only this skinned mesh node (name or index)");
   inspect_cmd->callback([&] { rc = run_inspect(global, inspect); });
+}
 
-  PreviewArgs preview;
+// `preview`: hands its arguments to torqueskin-preview.
+void add_preview_command(CLI::App& app, const GlobalArgs& global, PreviewArgs& preview, int& rc) {
   auto* preview_cmd = app.add_subcommand("preview", "Shaded renders of a fitted asset at several torques, or an error heat map (runs torqueskin-preview; see its --help)");
   preview_cmd->prefix_command();  // everything after `preview` goes to torqueskin-preview unparsed
   preview_cmd->fallthrough(false);
@@ -136,6 +145,38 @@ int main(int argc, char** argv) {
     preview.args = preview_cmd->remaining();
     rc = run_preview(global, preview);
   });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"torqueskin: fit, evaluate and validate torque-integrated skinning (TSK_torque_skinning) in glTF"};
+  app.require_subcommand(1);
+  app.fallthrough();  // -q / -v are accepted after the subcommand too
+  app.set_version_flag("--version", "torqueskin 0.1.0");
+  GlobalArgs global;
+  app.add_flag("-q,--quiet", global.quiet, "No progress output on stderr");
+  app.add_flag("-v,--verbose", global.verbose, "Print each stage's time on stderr");
+  int rc = 0;
+
+  FitArgs fit;
+  add_fit_command(app, global, fit, rc);
+  EvalArgs eval;
+  add_eval_command(app, global, eval, rc);
+  PoseArgs pose;
+  add_pose_command(app, global, pose, rc);
+  BenchArgs bench;
+  add_bench_command(app, global, bench, rc);
+  SynthArgs synth;
+  add_synth_command(app, global, synth, rc);
+  StatsArgs stats;
+  add_stats_command(app, global, stats, rc);
+  LintArgs lint;
+  add_lint_command(app, global, lint, rc);
+  InspectArgs inspect;
+  add_inspect_command(app, global, inspect, rc);
+  PreviewArgs preview;
+  add_preview_command(app, global, preview, rc);
 
   try {
     app.parse(argc, argv);
