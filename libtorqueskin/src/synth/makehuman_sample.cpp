@@ -315,47 +315,51 @@ int add_indices(GltfBuilder& b, const std::vector<uint32_t>& idx, size_t vertex_
 
 }  // namespace
 
-MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOptions& o) {
-  if (dir.empty()) throw Error("synth makehuman: no output folder given");
-  if (o.data.empty()) throw Error("synth makehuman: give the MakeHuman_MPFB2 data folder with --data");
-  if (o.angles < 0 || o.torques < 0) throw Error("synth makehuman: sizes must not be negative");
-  const fs::path data(o.data);
-  MakehumanResult r;
-  r.dir = dir;
+namespace {
 
-  // --- Mesh: the body group, one glTF vertex per OBJ vertex (no UV seams, so no splitting).
-  const fs::path obj_file = data / "3dobjs" / "base.obj", groups_file = data / "mesh_metadata" / "basemesh_vertex_groups.json";
-  const Obj obj = read_obj(obj_file);
-  const ojson groups = read_json(groups_file);
+// The body group of base.obj: one glTF vertex per OBJ vertex (no UV seams, so no splitting).
+struct BodyMesh {
+  std::vector<uint32_t> indices;
+  std::vector<Triangle> tris;
+  std::vector<Vec3> rest;     // metres, float-rounded as rig.glb stores them
+  std::vector<Vec3> normals;
+  size_t nv = 0;
+};
+
+// The body mesh: its vertex range checked against the groups file, faces fanned into triangles.
+BodyMesh read_body_mesh(const Obj& obj, const ojson& groups, const fs::path& obj_file, const fs::path& groups_file) {
+  BodyMesh m;
   const std::vector<uint32_t> body_ids = group_vertices(groups, kMeshName, groups_file);
   for (size_t i = 0; i < body_ids.size(); ++i)
     if (body_ids[i] != i) throw Error(groups_file.string() + ": the 'body' group is not one range starting at vertex 0");
   const size_t nv = body_ids.size();
+  m.nv = nv;
   if (nv == 0 || nv > obj.v.size()) throw Error(groups_file.string() + ": the 'body' group does not fit base.obj");
-  std::vector<uint32_t> indices;
+  std::vector<uint32_t>& indices = m.indices;
   for (const auto& f : obj.body) {
     for (uint32_t k : f)
       if (k >= nv) throw Error(obj_file.string() + ": a face of group 'body' uses vertex " + std::to_string(k) + ", outside the body range");
     for (size_t k = 1; k + 1 < f.size(); ++k) indices.insert(indices.end(), {f[0], f[k], f[k + 1]});  // fan: quads split 0-2
   }
-  std::vector<Triangle> tris(indices.size() / 3);
-  for (size_t t = 0; t < tris.size(); ++t) tris[t] = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
-  std::vector<Vec3> rest(nv);
-  for (size_t i = 0; i < nv; ++i) rest[i] = (obj.v[i] * kUnit).cast<float>().cast<double>();  // as rig.glb stores them
-  std::vector<Vec3> normals(nv);
-  vertex_normals(rest.data(), nv, tris, normals.data());
+  m.tris.resize(indices.size() / 3);
+  for (size_t t = 0; t < m.tris.size(); ++t) m.tris[t] = {indices[3 * t], indices[3 * t + 1], indices[3 * t + 2]};
+  m.rest.resize(nv);
+  for (size_t i = 0; i < nv; ++i) m.rest[i] = (obj.v[i] * kUnit).cast<float>().cast<double>();  // as rig.glb stores them
+  m.normals.resize(nv);
+  vertex_normals(m.rest.data(), nv, m.tris, m.normals.data());
+  return m;
+}
 
-  // --- Skeleton.
-  const fs::path rig_file = data / "rigs" / "standard" / "rig.game_engine.json";
-  const Rig rig = read_rig(rig_file, obj.v, groups, groups_file);
-  const int nb = int(rig.bones.size());
-  if (nb > 256) throw Error(rig_file.string() + ": more than 256 bones do not fit UNSIGNED_BYTE joints");
-  const int J = rig.find(kTorqueJoint), P = rig.find(kParentJoint);
-  if (J < 0 || P < 0 || rig.bones[J].parent != P) throw Error(rig_file.string() + ": expected bone '" + kTorqueJoint + "' with parent '" + kParentJoint + "'");
-  const std::vector<Mat4> rest_world = rig.world();
+// Per body vertex: up to kMaxInfluences joints and weights, largest first.
+struct SkinWeights {
+  std::vector<std::array<uint8_t, kMaxInfluences>> joints;
+  std::vector<std::array<float, kMaxInfluences>> weights;
+  int sets = 1;  // JOINTS_n/WEIGHTS_n pairs needed
+};
 
-  // --- Weights: up to 8 per vertex, largest first, normalised in float (largest = 1 − the others).
-  const fs::path weights_file = data / "rigs" / "standard" / "weights.game_engine.json";
+// Weights: up to 8 per vertex, largest first, normalised in float (largest = 1 − the others).
+SkinWeights read_skin_weights(const fs::path& weights_file, const Rig& rig, size_t nv, MakehumanResult& r) {
+  SkinWeights sw;
   const ojson wj = read_json(weights_file);
   std::vector<std::vector<std::pair<int, double>>> inf(nv);
   for (const auto& [name, list] : wj.at("weights").items()) {
@@ -367,8 +371,10 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
       if (vi < nv && w > 0.0) inf[vi].push_back({b, w});
     }
   }
-  std::vector<std::array<uint8_t, kMaxInfluences>> joints(nv);
-  std::vector<std::array<float, kMaxInfluences>> weights(nv);
+  auto& joints = sw.joints;
+  auto& weights = sw.weights;
+  joints.resize(nv);
+  weights.resize(nv);
   int kept_max = 0;
   for (size_t i = 0; i < nv; ++i) {
     auto& l = inf[i];
@@ -390,24 +396,119 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     joints[i][0] = uint8_t(l[0].first);
     weights[i][0] = 1.0f - others;
   }
-  const int sets = kept_max > 4 ? 2 : 1;
+  sw.sets = kept_max > 4 ? 2 : 1;
+  return sw;
+}
 
-  // --- The muscle target: per-vertex offsets of the body, in metres.
+// The muscle target: per-vertex offsets of the body, in metres (helper geometry beyond the body skipped).
+std::vector<Vec3> read_muscle_target(const fs::path& data, size_t nv, MakehumanResult& r) {
   std::vector<Vec3> target(nv, Vec3::Zero());
-  {
-    std::istringstream in(gunzip(data / kTarget));
-    std::string line;
-    while (std::getline(in, line)) {
-      if (line.empty() || line[0] == '#') continue;
-      long vi = -1;
-      double x = 0, y = 0, z = 0;
-      if (std::sscanf(line.c_str(), "%ld %lf %lf %lf", &vi, &x, &y, &z) != 4 || vi < 0) throw Error((data / kTarget).string() + ": bad line '" + line + "'");
-      if (size_t(vi) >= nv) continue;  // helper geometry (tights, hair, ...) is not part of the body
-      target[vi] = Vec3(x, y, z) * kUnit;
-      ++r.target_vertices;
-      r.target_max_offset = std::max(r.target_max_offset, target[vi].norm());
-    }
+  std::istringstream in(gunzip(data / kTarget));
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    long vi = -1;
+    double x = 0, y = 0, z = 0;
+    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf", &vi, &x, &y, &z) != 4 || vi < 0) throw Error((data / kTarget).string() + ": bad line '" + line + "'");
+    if (size_t(vi) >= nv) continue;  // helper geometry (tights, hair, ...) is not part of the body
+    target[vi] = Vec3(x, y, z) * kUnit;
+    ++r.target_vertices;
+    r.target_max_offset = std::max(r.target_max_offset, target[vi].norm());
   }
+  return target;
+}
+
+// rig.glb: the rest body with normals, skin weights, inverse bind matrices and the game-engine skin.
+void write_rig_glb(const fs::path& root, const Rig& rig, const BodyMesh& body, const SkinWeights& sw, const std::vector<Mat4>& rest_world) {
+  const size_t nv = body.nv;
+  const int nb = int(rig.bones.size());
+  ojson doc = base_document(rig, true, -1, Quat::Identity(), ojson());
+  std::vector<uint8_t> bin;
+  GltfBuilder b(doc, bin);
+  ojson attr = {{"POSITION", b.add_floats(flatten(body.rest), "VEC3", 34962, true)}, {"NORMAL", b.add_floats(flatten(body.normals), "VEC3", 34962)}};
+  for (int s = 0; s < sw.sets; ++s) {
+    std::vector<uint8_t> jt;
+    std::vector<float> wt;
+    for (size_t i = 0; i < nv; ++i)
+      for (int k = 4 * s; k < 4 * s + 4; ++k) {
+        jt.push_back(sw.joints[i][k]);
+        wt.push_back(sw.weights[i][k]);
+      }
+    attr["JOINTS_" + std::to_string(s)] = b.add_uint8(jt, "VEC4", 34962);
+    attr["WEIGHTS_" + std::to_string(s)] = b.add_floats(wt, "VEC4", 34962);
+  }
+  const int idx = add_indices(b, body.indices, nv);
+  std::vector<float> ibm;
+  for (const Mat4& w : rest_world) {
+    const Mat4 inv = rigid_inverse(w);
+    for (int c = 0; c < 4; ++c)
+      for (int rr = 0; rr < 4; ++rr) ibm.push_back(float(inv(rr, c)));  // column-major
+  }
+  const int ibm_acc = b.add_floats(ibm, "MAT4");
+  b.finish();
+  doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", attr}, {"indices", idx}, {"mode", 4}}})}});
+  ojson skin_joints = ojson::array();
+  for (int i = 0; i < nb; ++i) skin_joints.push_back(1 + i);
+  ojson skin = {{"name", "game_engine"}, {"inverseBindMatrices", ibm_acc}, {"joints", skin_joints}};
+  if (rig.order.size() && rig.bones[rig.order[0]].parent < 0) skin["skeleton"] = 1 + rig.order[0];
+  doc["skins"].push_back(skin);
+  write_glb_atomic((root / "rig.glb").string(), doc, bin);
+}
+
+// Ground truth at (φ, τ): the rest body plus the bulge-scaled muscle target, dual-quaternion skinned
+// with the lower arm turned to q.
+std::vector<Vec3> makehuman_ground_truth(const Rig& rig, const BodyMesh& body, const SkinWeights& sw, const std::vector<Vec3>& target,
+                                         const std::vector<Mat4>& rest_world, const std::vector<bool>& moves, int J, double a, const Quat& q) {
+  const size_t nv = body.nv;
+  const int nb = int(rig.bones.size());
+  const std::vector<Mat4> world = rig.world(J, q);
+  std::vector<DualQuat> dq(nb);
+  for (int b = 0; b < nb; ++b)
+    if (moves[b]) dq[b] = dual_quat_from_rigid(world[b] * rigid_inverse(rest_world[b]));
+  std::vector<Vec3> y(nv);
+  DualQuat q8[kMaxInfluences];
+  double w8[kMaxInfluences];
+  for (size_t i = 0; i < nv; ++i) {
+    const Vec3 x = body.rest[i] + a * target[i];
+    int n = 0;
+    for (int k = 0; k < kMaxInfluences; ++k)
+      if (sw.weights[i][k] > 0.0f) {
+        q8[n] = dq[sw.joints[i][k]];
+        w8[n++] = sw.weights[i][k];
+      }
+    y[i] = dual_quat_blend_apply(q8, w8, n, x);
+  }
+  return y;
+}
+
+}  // namespace
+
+MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOptions& o) {
+  if (dir.empty()) throw Error("synth makehuman: no output folder given");
+  if (o.data.empty()) throw Error("synth makehuman: give the MakeHuman_MPFB2 data folder with --data");
+  if (o.angles < 0 || o.torques < 0) throw Error("synth makehuman: sizes must not be negative");
+  const fs::path data(o.data);
+  MakehumanResult r;
+  r.dir = dir;
+
+  // --- Mesh: the body group, one glTF vertex per OBJ vertex (no UV seams, so no splitting).
+  const fs::path obj_file = data / "3dobjs" / "base.obj", groups_file = data / "mesh_metadata" / "basemesh_vertex_groups.json";
+  const Obj obj = read_obj(obj_file);
+  const ojson groups = read_json(groups_file);
+  const BodyMesh body = read_body_mesh(obj, groups, obj_file, groups_file);
+  const size_t nv = body.nv;
+
+  // --- Skeleton.
+  const fs::path rig_file = data / "rigs" / "standard" / "rig.game_engine.json";
+  const Rig rig = read_rig(rig_file, obj.v, groups, groups_file);
+  const int nb = int(rig.bones.size());
+  if (nb > 256) throw Error(rig_file.string() + ": more than 256 bones do not fit UNSIGNED_BYTE joints");
+  const int J = rig.find(kTorqueJoint), P = rig.find(kParentJoint);
+  if (J < 0 || P < 0 || rig.bones[J].parent != P) throw Error(rig_file.string() + ": expected bone '" + kTorqueJoint + "' with parent '" + kParentJoint + "'");
+  const std::vector<Mat4> rest_world = rig.world();
+
+  const SkinWeights sw = read_skin_weights(data / "rigs" / "standard" / "weights.game_engine.json", rig, nv, r);
+  const std::vector<Vec3> target = read_muscle_target(data, nv, r);
 
   // --- Flexion: lowerarm_r turns about the normal of the plane of the two arm bones (within ~13° of
   // its own +X, the rig's hinge), so the flexion is exactly the angle between the bones.
@@ -434,76 +535,22 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   const double full = belly_state(muscle, kFlexMaxDeg * kDeg, kTorqueMax).radius - rho0;
   auto bulge = [&](double flexion_deg, double torque) { return (belly_state(muscle, flexion_deg * kDeg, torque).radius - rho0) / full; };
 
-  auto ground_truth = [&](double flexion_deg, double torque, const Quat& q) {
-    const std::vector<Mat4> world = rig.world(J, q);
-    std::vector<DualQuat> dq(nb);
-    for (int b = 0; b < nb; ++b)
-      if (moves[b]) dq[b] = dual_quat_from_rigid(world[b] * rigid_inverse(rest_world[b]));
-    const double a = bulge(flexion_deg, torque);
-    std::vector<Vec3> y(nv);
-    DualQuat q8[kMaxInfluences];
-    double w8[kMaxInfluences];
-    for (size_t i = 0; i < nv; ++i) {
-      const Vec3 x = rest[i] + a * target[i];
-      int n = 0;
-      for (int k = 0; k < kMaxInfluences; ++k)
-        if (weights[i][k] > 0.0f) {
-          q8[n] = dq[joints[i][k]];
-          w8[n++] = weights[i][k];
-        }
-      y[i] = dual_quat_blend_apply(q8, w8, n, x);
-    }
-    return y;
-  };
-
   // --- Files.
   const fs::path root(dir);
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
-  {
-    ojson doc = base_document(rig, true, -1, Quat::Identity(), ojson());
-    std::vector<uint8_t> bin;
-    GltfBuilder b(doc, bin);
-    ojson attr = {{"POSITION", b.add_floats(flatten(rest), "VEC3", 34962, true)}, {"NORMAL", b.add_floats(flatten(normals), "VEC3", 34962)}};
-    for (int s = 0; s < sets; ++s) {
-      std::vector<uint8_t> jt;
-      std::vector<float> wt;
-      for (size_t i = 0; i < nv; ++i)
-        for (int k = 4 * s; k < 4 * s + 4; ++k) {
-          jt.push_back(joints[i][k]);
-          wt.push_back(weights[i][k]);
-        }
-      attr["JOINTS_" + std::to_string(s)] = b.add_uint8(jt, "VEC4", 34962);
-      attr["WEIGHTS_" + std::to_string(s)] = b.add_floats(wt, "VEC4", 34962);
-    }
-    const int idx = add_indices(b, indices, nv);
-    std::vector<float> ibm;
-    for (const Mat4& w : rest_world) {
-      const Mat4 inv = rigid_inverse(w);
-      for (int c = 0; c < 4; ++c)
-        for (int rr = 0; rr < 4; ++rr) ibm.push_back(float(inv(rr, c)));  // column-major
-    }
-    const int ibm_acc = b.add_floats(ibm, "MAT4");
-    b.finish();
-    doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", attr}, {"indices", idx}, {"mode", 4}}})}});
-    ojson skin_joints = ojson::array();
-    for (int i = 0; i < nb; ++i) skin_joints.push_back(1 + i);
-    ojson skin = {{"name", "game_engine"}, {"inverseBindMatrices", ibm_acc}, {"joints", skin_joints}};
-    if (rig.order.size() && rig.bones[rig.order[0]].parent < 0) skin["skeleton"] = 1 + rig.order[0];
-    doc["skins"].push_back(skin);
-    write_glb_atomic((root / "rig.glb").string(), doc, bin);
-  }
+  write_rig_glb(root, rig, body, sw, rest_world);
   auto write_example = [&](const ExampleSpec& e) {
     const Quat q = flexed(e.flexion_deg);
-    const std::vector<Vec3> y = ground_truth(e.flexion_deg, e.torque, q);
-    for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - rest[i]).norm());
+    const std::vector<Vec3> y = makehuman_ground_truth(rig, body, sw, target, rest_world, moves, J, bulge(e.flexion_deg, e.torque), q);
+    for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - body.rest[i]).norm());
     const ojson extras = {{"torque_joint", kTorqueJoint}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)},
                           {"bulge", bulge(e.flexion_deg, e.torque)}};
     ojson doc = base_document(rig, false, J, q, extras);
     std::vector<uint8_t> bin;
     GltfBuilder b(doc, bin);
     const int pos = b.add_floats(flatten(y), "VEC3", 34962, true);
-    const int idx = add_indices(b, indices, nv);
+    const int idx = add_indices(b, body.indices, nv);
     b.finish();
     doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"mode", 4}}})}});
     write_glb_atomic((root / e.file).string(), doc, bin);
@@ -523,7 +570,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   remove_stale_examples(root / "heldout", plan.heldout);
 
   r.vertices = int(nv);
-  r.triangles = int(tris.size());
+  r.triangles = int(body.tris.size());
   r.joints = nb;
   r.examples = int(plan.examples.size());
   r.heldout = int(plan.heldout.size());
