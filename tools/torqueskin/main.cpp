@@ -11,8 +11,22 @@ using namespace tsk::cli;
 
 namespace {
 
+// Every subcommand's arguments: filled in by the parser, read by the callback that runs the command.
+struct CommandArgs {
+  FitArgs fit;
+  EvalArgs eval;
+  PoseArgs pose;
+  BenchArgs bench;
+  SynthArgs synth;
+  StatsArgs stats;
+  LintArgs lint;
+  InspectArgs inspect;
+  PreviewArgs preview;
+};
+
 // `fit`: manifest → fitted asset.
-void add_fit_command(CLI::App& app, const GlobalArgs& global, FitArgs& fit, int& rc) {
+void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  FitArgs& fit = args.fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
   fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required();
@@ -37,7 +51,8 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, FitArgs& fit, int&
 }
 
 // `eval`: the degree study and baselines on examples or held-out ones.
-void add_eval_command(CLI::App& app, const GlobalArgs& global, EvalArgs& eval, int& rc) {
+void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  EvalArgs& eval = args.eval;
   auto* eval_cmd = app.add_subcommand("eval", "The paper's nine (deg f_r, deg f_s) cells with two-way ANOVA and Scheffe tests, beside LBS, the torque-blind predictor and pose-space correctives; recommends degrees");
   eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
@@ -59,7 +74,8 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, EvalArgs& eval, i
 }
 
 // `pose`: a fitted asset at one pose and torque.
-void add_pose_command(CLI::App& app, const GlobalArgs& global, PoseArgs& pose, int& rc) {
+void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  PoseArgs& pose = args.pose;
   auto* pose_cmd = app.add_subcommand("pose", "Evaluate a fitted asset at a pose and a torque");
   pose_cmd->add_option("model", pose.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->required()->check(CLI::ExistingFile);
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")->required()->check(CLI::ExistingFile);
@@ -70,7 +86,8 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, PoseArgs& pose, i
 }
 
 // `bench`: per-frame evaluation time against LBS.
-void add_bench_command(CLI::App& app, const GlobalArgs& global, BenchArgs& bench, int& rc) {
+void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  BenchArgs& bench = args.bench;
   auto* bench_cmd = app.add_subcommand("bench", "Per-frame CPU evaluation time against linear blend skinning, one thread");
   bench_cmd->add_option("model", bench.model, "Fitted asset")->required()->check(CLI::ExistingFile);
   bench_cmd->add_option("--frames", bench.frames, "Frames per measurement")->check(CLI::Range(1, 1000000));
@@ -81,7 +98,8 @@ void add_bench_command(CLI::App& app, const GlobalArgs& global, BenchArgs& bench
 }
 
 // `synth`: sample limbs, MakeHuman or examples for any rig.
-void add_synth_command(CLI::App& app, const GlobalArgs& global, SynthArgs& synth, int& rc) {
+void add_synth_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  SynthArgs& synth = args.synth;
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
   synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")->check(CLI::IsMember({"arm", "leg", "makehuman"}));
   synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")->check(CLI::ExistingDirectory);
@@ -98,7 +116,8 @@ void add_synth_command(CLI::App& app, const GlobalArgs& global, SynthArgs& synth
 }
 
 // `stats`: two-way ANOVA on a CSV.
-void add_stats_command(CLI::App& app, const GlobalArgs& global, StatsArgs& stats, int& rc) {
+void add_stats_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  StatsArgs& stats = args.stats;
   auto* stats_cmd = app.add_subcommand("stats", "Two-way ANOVA with interaction and Scheffe post hoc tests on a CSV of samples");
   stats_cmd->add_option("csv", stats.csv, "CSV with a header row")->required()->check(CLI::ExistingFile);
   stats_cmd->add_option("--factors", stats.factors, "The two factor columns, A,B (default: the first two)");
@@ -109,7 +128,8 @@ void add_stats_command(CLI::App& app, const GlobalArgs& global, StatsArgs& stats
 }
 
 // `lint`: the checks of fitted assets.
-void add_lint_command(CLI::App& app, const GlobalArgs& global, LintArgs& lint, int& rc) {
+void add_lint_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  LintArgs& lint = args.lint;
   auto* lint_cmd = app.add_subcommand("lint", "Check fitted assets: GLB container, JSON, accessors, skin, TSK_torque_skinning against its schema, "
                                               "its factor and a smoke evaluation (Khronos glTF-Validator report format; codes in docs/lint-codes.md)");
   lint_cmd->add_option("files", lint.files, "Assets to check (.gltf or .glb)");
@@ -127,7 +147,8 @@ void add_lint_command(CLI::App& app, const GlobalArgs& global, LintArgs& lint, i
 }
 
 // `inspect`: what the loader sees in a glTF.
-void add_inspect_command(CLI::App& app, const GlobalArgs& global, InspectArgs& inspect, int& rc) {
+void add_inspect_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  InspectArgs& inspect = args.inspect;
   auto* inspect_cmd = app.add_subcommand("inspect", "What the loader sees in a glTF: meshes, skins, joints, vertices before/after welding, influences, warnings");
   inspect_cmd->add_option("file", inspect.file, "Asset (.gltf or .glb)")->required()->check(CLI::ExistingFile);
   inspect_cmd->add_option("--format", inspect.format, "text or json")->check(CLI::IsMember({"text", "json"}));
@@ -136,12 +157,13 @@ void add_inspect_command(CLI::App& app, const GlobalArgs& global, InspectArgs& i
 }
 
 // `preview`: hands its arguments to torqueskin-preview.
-void add_preview_command(CLI::App& app, const GlobalArgs& global, PreviewArgs& preview, int& rc) {
+void add_preview_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  PreviewArgs& preview = args.preview;
   auto* preview_cmd = app.add_subcommand("preview", "Shaded renders of a fitted asset at several torques, or an error heat map (runs torqueskin-preview; see its --help)");
   preview_cmd->prefix_command();  // everything after `preview` goes to torqueskin-preview unparsed
   preview_cmd->fallthrough(false);
   preview_cmd->set_help_flag();
-  preview_cmd->callback([&] {
+  preview_cmd->callback([&, preview_cmd] {  // preview_cmd by value: this function returns before the parse
     preview.args = preview_cmd->remaining();
     rc = run_preview(global, preview);
   });
@@ -159,24 +181,10 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", global.verbose, "Print each stage's time on stderr");
   int rc = 0;
 
-  FitArgs fit;
-  add_fit_command(app, global, fit, rc);
-  EvalArgs eval;
-  add_eval_command(app, global, eval, rc);
-  PoseArgs pose;
-  add_pose_command(app, global, pose, rc);
-  BenchArgs bench;
-  add_bench_command(app, global, bench, rc);
-  SynthArgs synth;
-  add_synth_command(app, global, synth, rc);
-  StatsArgs stats;
-  add_stats_command(app, global, stats, rc);
-  LintArgs lint;
-  add_lint_command(app, global, lint, rc);
-  InspectArgs inspect;
-  add_inspect_command(app, global, inspect, rc);
-  PreviewArgs preview;
-  add_preview_command(app, global, preview, rc);
+  CommandArgs args;
+  for (auto* add_command : {add_fit_command, add_eval_command, add_pose_command, add_bench_command, add_synth_command, add_stats_command,
+                            add_lint_command, add_inspect_command, add_preview_command})
+    add_command(app, global, args, rc);
 
   try {
     app.parse(argc, argv);
