@@ -2,9 +2,11 @@
 // in the library (see commands.h).
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 
+#include <torqueskin/load_policy.h>
 #include <torqueskin/version.h>
 
 #include "commands.h"
@@ -19,6 +21,9 @@ int main(int argc, char** argv) {
   GlobalArgs global;
   app.add_flag("-q,--quiet", global.quiet, "No progress output on stderr");
   app.add_flag("-v,--verbose", global.verbose, "Print each stage's time on stderr");
+  app.add_flag_function(
+      "--allow-external-uris", [](std::int64_t) { tsk::set_allow_external_uris(true); },
+      "Let glTF buffer URIs leave the asset's folder (absolute paths, .., symlinks out); for trusted input only");
   int rc = 0;
 
   FitArgs fit;

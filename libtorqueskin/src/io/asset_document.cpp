@@ -1,5 +1,7 @@
 #include "io/asset_document.h"
 
+#include "io/gltf_guard.h"
+
 #include <torqueskin/types.h>
 
 #include <cstring>
@@ -13,13 +15,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the file for reading");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+// Regular files only, size known before reading (io/gltf_guard.h).
+std::string read_all(const std::string& path) { return read_regular_file(path, path + ": cannot open the file for reading"); }
 
 uint32_t get32(const std::string& s, size_t at) {
   uint32_t v;
@@ -66,6 +63,7 @@ AssetDocument load_asset_document(const std::string& path) {
   AssetDocument doc;
   doc.source_dir = fs::path(path).parent_path().string();
   const std::string bytes = read_all(path);
+  check_gltf_bytes(bytes, path, doc.source_dir, disk_guard_source());  // before anything parses or allocates
   std::string json_text;
   std::string glb_bin;
   bool has_glb_bin = false;
@@ -111,7 +109,7 @@ AssetDocument load_asset_document(const std::string& path) {
           const auto d = decode_base64(uri.substr(comma + 1), what);
           data.assign(d.begin(), d.end());
         } else {
-          data = read_all((fs::path(doc.source_dir) / uri).string());
+          data = read_all(resolve_external_uri(uri, doc.source_dir, what + "/uri", true));  // percent-decoded, as tinygltf reads it
         }
       } else if (i == 0 && has_glb_bin) {
         data = glb_bin;

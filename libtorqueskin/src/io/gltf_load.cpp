@@ -1,7 +1,10 @@
 #include "io/gltf_load.h"
 
+#include <torqueskin/load_policy.h>
 #include <torqueskin/types.h>
 #include <tiny_gltf.h>
+
+#include "io/gltf_guard.h"
 
 #include <filesystem>
 #include <map>
@@ -83,38 +86,67 @@ void repair_draco_decoding(tinygltf::Model& model, const std::string& path) {
 
 namespace {
 
-bool has_suffix(const std::string& s, const std::string& suffix) {
-  if (s.size() < suffix.size()) return false;
-  for (size_t i = 0; i < suffix.size(); ++i)
-    if (std::tolower(static_cast<unsigned char>(s[s.size() - suffix.size() + i])) != suffix[i]) return false;
-  return true;
-}
-}  // namespace
-
-void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
+// tinygltf's own file access on disk, hardened like the rest (io/gltf_guard.h): only regular files,
+// size known first, nothing outside the asset's folder unless external URIs are allowed. Buffers are
+// checked before tinygltf runs; images (read by tinygltf, never decoded) that fail here only lose
+// their bytes: tinygltf warns and keeps the URI.
+struct DiskFs {
+  std::string base_dir;
+};
+bool disk_exists(const std::string& path, void*) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw Error(path + ": file not found (check the path; manifest paths are relative to the manifest)");
+  return std::filesystem::exists(path, ec);
+}
+std::string disk_expand(const std::string& path, void*) { return path; }
+bool disk_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  try {
+    if (!allow_external_uris()) {
+      const auto* d = static_cast<const DiskFs*>(user);
+      const std::filesystem::path base(d->base_dir.empty() ? std::string(".") : d->base_dir);
+      const std::string rel = std::filesystem::path(path).lexically_relative(base).generic_string();
+      resolve_external_uri(rel.empty() ? path : rel, d->base_dir, path, true);
+    }
+    const std::string bytes = read_regular_file(path);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const std::exception& e) {
+    if (err) *err += std::string(e.what()) + "\n";
+    return false;
+  }
+}
+bool disk_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+
+// The one path into tinygltf: `bytes` have passed check_gltf_bytes.
+void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model, std::vector<std::string>* warnings,
+                   const tinygltf::FsCallbacks& fs) {
+  if (bytes.size() > 0xFFFFFFFFull) throw Error(name + ": is larger than 4 GiB, more than glTF loaders read");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image_undecoded, nullptr);
   loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
+  loader.SetFsCallbacks(fs);
+  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   std::string err, warn;
-  // Decide by content, not by name: a GLB starts with the magic "glTF".
-  bool binary = has_suffix(path, ".glb");
-  {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw Error(path + ": cannot open the file for reading");
-    char magic[4] = {0, 0, 0, 0};
-    const size_t got = std::fread(magic, 1, 4, f);
-    std::fclose(f);
-    binary = got == 4 && magic[0] == 'g' && magic[1] == 'l' && magic[2] == 'T' && magic[3] == 'F';
-  }
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &err, &warn, path) : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  if (!warn.empty() && warnings) warnings->push_back(path + ": " + warn);
+  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                                       static_cast<unsigned int>(bytes.size()), dir)
+                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), dir);
+  if (!warn.empty() && warnings) warnings->push_back(name + ": " + warn);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw Error(path + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
+    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
   }
-  repair_draco_decoding(model, path);
+  repair_draco_decoding(model, name);
+}
+
+}  // namespace
+
+void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
+  const std::string bytes = read_regular_file(path, path + ": file not found (check the path; manifest paths are relative to the manifest)");
+  // The folder tinygltf joins URIs to, as its LoadXFromFile computes it.
+  const size_t slash = path.find_last_of("/\\");
+  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
+  check_gltf_bytes(bytes, path, dir, disk_guard_source());
+  DiskFs disk{dir};
+  parse_checked(bytes, path, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk});
 }
 
 namespace {
@@ -153,28 +185,27 @@ bool reader_no_write(std::string*, const std::string&, const std::vector<unsigne
 
 void load_gltf_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir, tinygltf::Model& model,
                            std::vector<std::string>* warnings, const std::function<std::string(const std::string&)>* read_file) {
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_image_undecoded, nullptr);
-  loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
-  ReaderFs fs{read_file, {}};
-  if (read_file) loader.SetFsCallbacks(tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
-  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  if (read_file) {
+    ReaderFs fs{read_file, {}};
+    GuardSource source;
+    source.on_disk = false;
+    source.size_of = [&fs](const std::string& path, uint64_t& size) {
+      const auto& b = fs.get(path);
+      if (!b) return false;
+      size = b->size();
+      return true;
+    };
+    check_gltf_bytes(bytes, name, base_dir, source);
+    parse_checked(bytes, name, base_dir, model, warnings, tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
+    return;
+  }
   std::string dir = base_dir;
-  if (!read_file) {
-    std::error_code ec;
-    const std::string abs_dir = std::filesystem::absolute(dir.empty() ? std::string(".") : dir, ec).string();
-    if (!ec) dir = abs_dir;
-  }
-  std::string err, warn;
-  const bool ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                       static_cast<unsigned int>(bytes.size()), dir)
-                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), dir);
-  if (!warn.empty() && warnings) warnings->push_back(name + ": " + warn);
-  if (!ok) {
-    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
-  }
-  repair_draco_decoding(model, name);
+  std::error_code ec;
+  const std::string abs_dir = std::filesystem::absolute(dir.empty() ? std::string(".") : dir, ec).string();
+  if (!ec) dir = abs_dir;
+  check_gltf_bytes(bytes, name, dir, disk_guard_source());
+  DiskFs disk{dir};
+  parse_checked(bytes, name, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk});
 }
 
 }  // namespace tsk
