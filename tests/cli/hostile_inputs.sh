@@ -79,7 +79,19 @@ while IFS='|' read -r name expect; do
   [ "$rc" -lt 124 ] || fail "$name: lint crashed or hung (exit $rc)"
   checked=$((checked + 1))
 done < "$scratch/cases.txt"
-[ "$checked" -ge 17 ] || fail "only $checked hostile cases (17 wanted)"
+[ "$checked" -ge 16 ] || fail "only $checked hostile cases (16 wanted)"
+
+# The input path itself a FIFO or a directory: an error naming it (1 or 2), never a blocking open.
+for p in "$scratch/corpus/in/fifo.bin" "$scratch/corpus/in/folder.bin"; do
+  for cmd in inspect lint; do
+    out=$(timeout 20 "$bin" $cmd "$p" 2>&1); rc=$?
+    { [ "$rc" = 1 ] || [ "$rc" = 2 ]; } || fail "$cmd $p: exit $rc, expected 1 or 2"
+    grep -qF "$(basename "$p")" <<< "$out" || fail "$cmd $p: the message does not name it"
+  done
+  out=$(timeout 20 "$bin" pose "$scratch/valid.glb" --pose "$p" --torque 10 -o "$scratch/p.glb" 2>&1); rc=$?
+  { [ "$rc" = 1 ] || [ "$rc" = 2 ]; } || fail "pose --pose $p: exit $rc, expected 1 or 2"
+  [ ! -e "$scratch/p.glb" ] || fail "pose --pose $p wrote an output"
+done
 
 # The opt-out: with --allow-external-uris the ../ escape names a valid buffer and loads.
 esc="$scratch/corpus/in/dotdot_uri.gltf"

@@ -299,8 +299,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
   size_t deepest_at = 0;
   const int depth = nesting_depth(json_begin, json_size, deepest_at);
   if (depth > kMaxGltfJsonDepth)
-    throw Error(name + ": the JSON nests " + std::to_string(depth) + " levels deep (deeper than " + std::to_string(kMaxGltfJsonDepth) +
-                " first at byte " + std::to_string(deepest_at + static_cast<size_t>(json_begin - bytes.data())) +
+    throw Error(name + ": the JSON nests " + std::to_string(depth) + " levels deep (at most " + std::to_string(kMaxGltfJsonDepth) + "; level " +
+                std::to_string(kMaxGltfJsonDepth + 1) + " opens at byte " + std::to_string(deepest_at + static_cast<size_t>(json_begin - bytes.data())) +
                 "); no glTF needs that many, the file is damaged or hostile: export it again");
   const json doc = json::parse(json_begin, json_begin + json_size, nullptr, false);
   if (!doc.is_object()) return;  // tinygltf reports the syntax error
