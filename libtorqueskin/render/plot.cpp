@@ -47,7 +47,8 @@ void draw_plot_panel(Image& img, int x, int y, int w, int h, const PlotPanel& p,
     const int steps = 100;
     for (int s = 0; s < steps; ++s) {
       const double t0 = s / double(steps), t1 = (s + 1) / double(steps);
-      draw_line(img, X(t0), Y(horner_clamped(p.curves[c].coefficients, t0)), X(t1), Y(horner_clamped(p.curves[c].coefficients, t1)), col, 2.0);
+      draw_line(img, X(t0), Y(horner_clamped(p.curves[c].coefficients, t0)), X(t1), Y(horner_clamped(p.curves[c].coefficients, t1)), col,
+                2.0);
     }
     // Legend, top right.
     const int ly = top + 4 + static_cast<int>(c) * (style.size + 4);

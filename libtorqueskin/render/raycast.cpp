@@ -23,7 +23,9 @@ std::vector<V3> smooth_normals(const RenderMesh& m) {
   std::map<std::array<float, 3>, uint32_t> same;
   std::vector<uint32_t> key(nv);
   for (size_t v = 0; v < nv; ++v)
-    key[v] = same.emplace(std::array<float, 3>{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}, static_cast<uint32_t>(v)).first->second;
+    key[v] =
+        same.emplace(std::array<float, 3>{m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]}, static_cast<uint32_t>(v))
+            .first->second;
   std::vector<V3> n(nv, V3::Zero());
   auto p = [&](uint32_t v) { return V3(m.positions[3 * v], m.positions[3 * v + 1], m.positions[3 * v + 2]); };
   for (size_t t = 0; t + 2 < m.triangles.size(); t += 3) {

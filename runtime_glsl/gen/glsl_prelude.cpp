@@ -101,7 +101,8 @@ std::string splice(const std::string& text, const std::string& what, const std::
         fail(what + ": cannot splice " + name);
         continue;
       }
-      if (seen.insert(name).second) out += "// >>> " + name + " (spliced by the build)\n" + splice(body, name, dirs, seen, depth + 1) + "// <<< " + name + "\n";
+      if (seen.insert(name).second)
+        out += "// >>> " + name + " (spliced by the build)\n" + splice(body, name, dirs, seen, depth + 1) + "// <<< " + name + "\n";
       continue;
     }
     out += line + "\n";
@@ -137,7 +138,8 @@ void check(const std::string& pass_name, const std::string& spliced, const PassP
     defines.insert(code.substr(at + 8, e - at - 8));
   }
   const std::string own = "TSK_PASS_" + upper(pass_name);
-  if (defines != std::set<std::string>{own}) fail(what + ": must #define " + own + " (and no other TSK_PASS_) before including tsk_prelude.glsl");
+  if (defines != std::set<std::string>{own})
+    fail(what + ": must #define " + own + " (and no other TSK_PASS_) before including tsk_prelude.glsl");
   // pc.<name>: every name read is the pass's; every slot of the pass is read.
   std::set<std::string> known, read_names;
   for (const ParamName& n : kCommonParamNames) known.insert(n.name);
@@ -147,11 +149,13 @@ void check(const std::string& pass_name, const std::string& spliced, const PassP
     size_t e = at + 3;
     while (e < code.size() && (std::isalnum(static_cast<unsigned char>(code[e])) || code[e] == '_')) ++e;
     const std::string name = code.substr(at + 3, e - at - 3);
-    if (read_names.insert(name).second && !known.count(name)) fail(what + ": reads pc." + name + ", which is not a PassParams name of pass " + pass_name + " (tsk_layout.h)");
+    if (read_names.insert(name).second && !known.count(name))
+      fail(what + ": reads pc." + name + ", which is not a PassParams name of pass " + pass_name + " (tsk_layout.h)");
   }
   for (uint32_t i = 0; i < pass.count; ++i)
     if (!read_names.count(pass.names[i].name))
-      fail(what + ": never reads pc." + std::string(pass.names[i].name) + ", the host's sec[" + std::to_string(i) + "] for pass " + pass_name);
+      fail(what + ": never reads pc." + std::string(pass.names[i].name) + ", the host's sec[" + std::to_string(i) + "] for pass " +
+           pass_name);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ EglContext::EglContext() {
     EGLint n = 0;
     if (!eglChooseConfig(display_, attribs, &config, 1, &n) || n < 1) throw Error("EGL: no OpenGL config");
   }
-  const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+  const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
                                 EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   context_ = eglCreateContext(display_, config, EGL_NO_CONTEXT, ctx_attribs);
   if (context_ == EGL_NO_CONTEXT) throw Error("EGL: could not create an OpenGL 4.5 core context (error 0x" + hex(eglGetError()) + ")");

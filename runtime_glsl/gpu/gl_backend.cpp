@@ -34,14 +34,18 @@ class GlBackend final : public GpuEvaluator::Backend {
     for (int b = 0; b < 4; ++b) {
       glBindBuffer(GL_SHADER_STORAGE_BUFFER, buffers_[b]);
       glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(sizes[b]), b == 0 ? blob.words.data() : nullptr,
-                   b == 0 ? GL_STATIC_DRAW : b == 1 ? GL_DYNAMIC_DRAW : b == 3 ? GL_DYNAMIC_READ : GL_DYNAMIC_COPY);
+                   b == 0   ? GL_STATIC_DRAW
+                   : b == 1 ? GL_DYNAMIC_DRAW
+                   : b == 3 ? GL_DYNAMIC_READ
+                            : GL_DYNAMIC_COPY);
       ranges[b] = {buffers_[b], 0, static_cast<GLsizeiptr>(sizes[b])};
     }
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
     std::string log;
     if (!runtime_.create(gpu::embedded::glsl, blob.words.data(), ranges[0], ranges[1], ranges[2], ranges[3], {}, &log, narrow_level))
       throw Error("OpenGL: a torqueskin shader did not compile: " + log);
-    if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw Error("OpenGL: error 0x" + hex(e) + " while setting up the torqueskin passes");
+    if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+      throw Error("OpenGL: error 0x" + hex(e) + " while setting up the torqueskin passes");
   }
 
   void run(const float* frame, size_t frame_bytes, float* output, size_t output_bytes) override {

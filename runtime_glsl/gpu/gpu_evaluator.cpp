@@ -13,11 +13,13 @@ const char* gpu_backend_name(GpuBackend b) { return b == GpuBackend::Vulkan ? "v
 GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton)
     : GpuEvaluator(backend, model, rig, skeleton, pack_gpu_blob(model, rig)) {}
 
-GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const GpuBlob& blob,
-                           uint32_t narrow_level)
+GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton,
+                           const GpuBlob& blob, uint32_t narrow_level)
     : model_(model), rig_(rig), skeleton_(skeleton), blob_(blob) {
-  if (blob_.words.size() < gpu::kHeaderWords || blob_.header(gpu::kHdrMagic) != gpu::kMagic || blob_.header(gpu::kHdrVersion) != gpu::kVersion)
-    throw Error("GPU evaluator: the blob is not a torqueskin GPU blob of version " + std::to_string(gpu::kVersion) + "; pack it with pack_gpu_blob");
+  if (blob_.words.size() < gpu::kHeaderWords || blob_.header(gpu::kHdrMagic) != gpu::kMagic ||
+      blob_.header(gpu::kHdrVersion) != gpu::kVersion)
+    throw Error("GPU evaluator: the blob is not a torqueskin GPU blob of version " + std::to_string(gpu::kVersion) +
+                "; pack it with pack_gpu_blob");
   frame_.assign(blob_.frame_bytes() / 4, 0.0f);
   output_.assign(6ull * model.gltf_vertex_count, 0.0f);
   backend_ = backend == GpuBackend::Vulkan ? make_vulkan_backend(blob_, 4 * output_.size(), narrow_level)

@@ -39,7 +39,8 @@ class VulkanBackend final : public GpuEvaluator::Backend {
     VkInstanceCreateInfo ici{};
     ici.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
     ici.pApplicationInfo = &app;
-    check(vkCreateInstance(&ici, nullptr, &instance_), "vkCreateInstance (is a Vulkan driver installed? mesa-vulkan-drivers gives lavapipe)");
+    check(vkCreateInstance(&ici, nullptr, &instance_),
+          "vkCreateInstance (is a Vulkan driver installed? mesa-vulkan-drivers gives lavapipe)");
     uint32_t count = 0;
     vkEnumeratePhysicalDevices(instance_, &count, nullptr);
     if (!count) throw Error("Vulkan: no physical device; install mesa-vulkan-drivers (lavapipe) for a CPU device");
@@ -50,7 +51,11 @@ class VulkanBackend final : public GpuEvaluator::Backend {
     const char* want = std::getenv("TSK_VULKAN_DEVICE");
     const bool gpu = want && std::strcmp(want, "gpu") == 0;
     auto rank = [&](VkPhysicalDeviceType t) {
-      if (gpu) return t == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU ? 3 : t == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2 : t == VK_PHYSICAL_DEVICE_TYPE_CPU ? 0 : 1;
+      if (gpu)
+        return t == VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU     ? 3
+               : t == VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU ? 2
+               : t == VK_PHYSICAL_DEVICE_TYPE_CPU            ? 0
+                                                             : 1;
       return t == VK_PHYSICAL_DEVICE_TYPE_CPU ? 3 : 1;
     };
     physical_ = devices[0];
@@ -169,7 +174,8 @@ class VulkanBackend final : public GpuEvaluator::Backend {
       if (vkGetQueryPoolResults(device_, queries_, 0, gpu::vk::Runtime::kTimestampCount, sizeof ts, ts, sizeof(uint64_t),
                                 VK_QUERY_RESULT_64_BIT) == VK_SUCCESS) {
         pass_ms_.resize(gpu::kPassCount);
-        for (uint32_t p = 0; p < gpu::kPassCount; ++p) pass_ms_[p] = 1e-6 * properties_.limits.timestampPeriod * static_cast<double>(ts[p + 1] - ts[p]);
+        for (uint32_t p = 0; p < gpu::kPassCount; ++p)
+          pass_ms_[p] = 1e-6 * properties_.limits.timestampPeriod * static_cast<double>(ts[p + 1] - ts[p]);
       }
     }
   }

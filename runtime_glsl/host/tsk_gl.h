@@ -29,8 +29,7 @@ class Runtime {
   // sources: GLSL text per pass (indexed by tsk::gpu::Pass), each starting with its #version line.
   // blob_words: a host copy of the blob. On failure returns false and puts the compiler log in *log.
   bool create(const char* const sources[kPassCount], const uint32_t* blob_words, BufferRange blob, BufferRange frame, BufferRange work,
-              BufferRange output, const OutputLayout& layout = {}, std::string* log = nullptr,
-              uint32_t narrow_level = kNarrowLevel) {
+              BufferRange output, const OutputLayout& layout = {}, std::string* log = nullptr, uint32_t narrow_level = kNarrowLevel) {
     ranges_[0] = blob;
     ranges_[1] = frame;
     ranges_[2] = work;
@@ -48,8 +47,8 @@ class Runtime {
     dispatches_.clear();
     for (size_t i = 0; i < list.size(); ++i) {
       const GLintptr offset = static_cast<GLintptr>(i) * stride_;
-      std::copy(reinterpret_cast<const unsigned char*>(&list[i].params), reinterpret_cast<const unsigned char*>(&list[i].params) + sizeof(PassParams),
-                params.begin() + offset);
+      std::copy(reinterpret_cast<const unsigned char*>(&list[i].params),
+                reinterpret_cast<const unsigned char*>(&list[i].params) + sizeof(PassParams), params.begin() + offset);
       dispatches_.push_back({list[i].pass, list[i].groups, offset});
     }
     glGenBuffers(1, &params_buffer_);
@@ -119,11 +118,15 @@ class Runtime {
  private:
   static std::string info_log(GLuint object, bool program) {
     GLint length = 0;
-    if (program) glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
-    else glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
+    if (program)
+      glGetProgramiv(object, GL_INFO_LOG_LENGTH, &length);
+    else
+      glGetShaderiv(object, GL_INFO_LOG_LENGTH, &length);
     std::string s(static_cast<size_t>(length > 0 ? length : 1), '\0');
-    if (program) glGetProgramInfoLog(object, length, nullptr, &s[0]);
-    else glGetShaderInfoLog(object, length, nullptr, &s[0]);
+    if (program)
+      glGetProgramInfoLog(object, length, nullptr, &s[0]);
+    else
+      glGetShaderInfoLog(object, length, nullptr, &s[0]);
     return s;
   }
   struct Dispatch {

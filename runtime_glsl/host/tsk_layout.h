@@ -51,58 +51,58 @@ enum Header : uint32_t {
   kHdrInfluences,
   kHdrFactorOffDiagonal,  // strictly-lower non-zeros of the factor
   kHdrRingEntries,
-  kHdrTorqueMin,  // float bits
-  kHdrTorqueMax,  // float bits
-  kHdrRotationBlend,                                     // 4 float coefficients c0..c3 (unused = 0)
+  kHdrTorqueMin,                                               // float bits
+  kHdrTorqueMax,                                               // float bits
+  kHdrRotationBlend,                                           // 4 float coefficients c0..c3 (unused = 0)
   kHdrScaleBlend = kHdrRotationBlend + kMaxBlendCoefficients,  // 4 float coefficients
   // The work buffer, in vec4 units.
   kHdrWorkVec4s = kHdrScaleBlend + kMaxBlendCoefficients,
-  kHdrWorkFeatures,  // [0] = (f_r, f_s, 0, 0), then x packed 4 per vec4
-  kHdrWorkFrames,    // paper: 3 vec4 (columns) per frame node
-  kHdrWorkPositions, // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones)
-  kHdrWorkGradients, // 3 vec4 (columns of D) per active triangle
-  kHdrWorkSolve,     // 1 vec4 per free vertex, in factor order: rhs → forward → backward
-  kHdrWorkLbs,       // 1 vec4 per welded vertex: its LBS position (kept for the normals pass)
+  kHdrWorkFeatures,   // [0] = (f_r, f_s, 0, 0), then x packed 4 per vec4
+  kHdrWorkFrames,     // paper: 3 vec4 (columns) per frame node
+  kHdrWorkPositions,  // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones)
+  kHdrWorkGradients,  // 3 vec4 (columns of D) per active triangle
+  kHdrWorkSolve,      // 1 vec4 per free vertex, in factor order: rhs → forward → backward
+  kHdrWorkLbs,        // 1 vec4 per welded vertex: its LBS position (kept for the normals pass)
   // The frame buffer (per-frame input), in vec4 units.
   kHdrInVec4s,
   kHdrInTorque,    // one vec4: (torque, 0, 0, 0)
   kHdrInJoints,    // 3 vec4 per skin joint: rows 0..2 of world(joint) · inverse_bind
   kHdrInFeatures,  // 1 vec4 (x, y, z, w) per feature node: its local rotation
   kHdrInNodes,     // 1 vec4 per frame node (paper): R_world(n) · R_rest_world(n)ᵀ as a quaternion
-  kHdrSection,        // section offsets follow (kSectionCount + 1 words, the last = total words)
+  kHdrSection,     // section offsets follow (kSectionCount + 1 words, the last = total words)
 };
 
 // Sections (all 32-bit words; "f" = float bits, "u" = uint).
 enum Section : uint32_t {
-  kSecFeatureRest = 0,  // f ×4 per feature node: rest local rotation quaternion (x, y, z, w)
-  kSecBind,             // f ×4 per welded vertex: bind-space position (x, y, z, 1)
-  kSecInfluenceOffset,  // u, welded + 1: CSR into kSecInfluence
-  kSecInfluence,        // 2 words per influence: u joint, f weight (weights sum to 1 per vertex)
-  kSecRest,             // f ×4 per welded vertex: rest shape x̂ (x, y, z, 0)
-  kSecTriangle,         // u ×4 per welded triangle: v0, v1, v2, mask (bit c set = corner c is free)
-  kSecActive,           // u per active triangle: its welded triangle
-  kSecArea,             // f per active triangle: rest area a_k
-  kSecRestFrameInverse, // f ×9 per active triangle: V⁻¹ column-major
-  kSecPredictorMin,     // f ×9F per active triangle: [tri][row][feature]
-  kSecPredictorMax,     // f ×9F per active triangle
-  kSecTriangleFrame,    // u per active triangle (paper): index of its frame node
-  kSecSolveFree,        // u per factor position i: the free vertex f = perm[i]
-  kSecSolveVertex,      // u per factor position i: the welded vertex free_vertices[perm[i]]
-  kSecIncidenceOffset,  // u, free + 1: per free vertex f, CSR into kSecIncidence
-  kSecIncidence,        // u per entry: active triangle << 2 | corner
-  kSecForwardPtr,       // u, free + 1: per factor row, CSR into kSecForward
-  kSecForward,          // 2 words per strictly-lower entry of row i: u column j (ascending), f L_ij
-  kSecDiagonal,         // f per factor position: L_ii
-  kSecForwardLevelPtr,  // u, forward levels + 1: CSR into kSecForwardLevelRows
-  kSecForwardLevelRows, // u per factor position, grouped by forward level
-  kSecBackwardPtr,      // u, free + 1: per factor column, CSR into kSecBackward
-  kSecBackward,         // 2 words per strictly-lower entry of column j: u row i (ascending), f L_ij
-  kSecBackwardLevelPtr, // u, backward levels + 1
-  kSecBackwardLevelRows,// u per factor position, grouped by backward level
-  kSecRingOffset,       // u, welded + 1: per welded vertex, CSR into kSecRing
-  kSecRing,             // u per entry: incident welded triangle (ascending)
-  kSecWeldMap,          // u per glTF vertex: its welded vertex
-  kSecRestNormal,       // f ×4 per glTF vertex: bind-space normal N_v (x, y, z, 0)
+  kSecFeatureRest = 0,    // f ×4 per feature node: rest local rotation quaternion (x, y, z, w)
+  kSecBind,               // f ×4 per welded vertex: bind-space position (x, y, z, 1)
+  kSecInfluenceOffset,    // u, welded + 1: CSR into kSecInfluence
+  kSecInfluence,          // 2 words per influence: u joint, f weight (weights sum to 1 per vertex)
+  kSecRest,               // f ×4 per welded vertex: rest shape x̂ (x, y, z, 0)
+  kSecTriangle,           // u ×4 per welded triangle: v0, v1, v2, mask (bit c set = corner c is free)
+  kSecActive,             // u per active triangle: its welded triangle
+  kSecArea,               // f per active triangle: rest area a_k
+  kSecRestFrameInverse,   // f ×9 per active triangle: V⁻¹ column-major
+  kSecPredictorMin,       // f ×9F per active triangle: [tri][row][feature]
+  kSecPredictorMax,       // f ×9F per active triangle
+  kSecTriangleFrame,      // u per active triangle (paper): index of its frame node
+  kSecSolveFree,          // u per factor position i: the free vertex f = perm[i]
+  kSecSolveVertex,        // u per factor position i: the welded vertex free_vertices[perm[i]]
+  kSecIncidenceOffset,    // u, free + 1: per free vertex f, CSR into kSecIncidence
+  kSecIncidence,          // u per entry: active triangle << 2 | corner
+  kSecForwardPtr,         // u, free + 1: per factor row, CSR into kSecForward
+  kSecForward,            // 2 words per strictly-lower entry of row i: u column j (ascending), f L_ij
+  kSecDiagonal,           // f per factor position: L_ii
+  kSecForwardLevelPtr,    // u, forward levels + 1: CSR into kSecForwardLevelRows
+  kSecForwardLevelRows,   // u per factor position, grouped by forward level
+  kSecBackwardPtr,        // u, free + 1: per factor column, CSR into kSecBackward
+  kSecBackward,           // 2 words per strictly-lower entry of column j: u row i (ascending), f L_ij
+  kSecBackwardLevelPtr,   // u, backward levels + 1
+  kSecBackwardLevelRows,  // u per factor position, grouped by backward level
+  kSecRingOffset,         // u, welded + 1: per welded vertex, CSR into kSecRing
+  kSecRing,               // u per entry: incident welded triangle (ascending)
+  kSecWeldMap,            // u per glTF vertex: its welded vertex
+  kSecRestNormal,         // f ×4 per glTF vertex: bind-space normal N_v (x, y, z, 0)
   kSectionCount,
 };
 static_assert(kHdrSection + kSectionCount + 1 <= kHeaderWords, "header too small");
@@ -123,8 +123,8 @@ constexpr const char* kPassNames[kPassCount] = {"features", "skin", "gradient", 
 // Push constants (Vulkan) / std140 uniform block at binding 0 (OpenGL): only 32-bit scalars, so the
 // two layouts agree. One struct for every pass (each reads the fields it names); 120 bytes.
 struct PassParams {
-  uint32_t count;    // invocations that do work (threads ≥ count return)
-  uint32_t level;    // solve passes: the level
+  uint32_t count;                           // invocations that do work (threads ≥ count return)
+  uint32_t level;                           // solve passes: the level
   uint32_t pos_offset, nrm_offset, stride;  // normals pass: output floats at offset + stride · vertex
   uint32_t work_features, work_frames, work_positions, work_gradients, work_solve;
   uint32_t frame_torque, frame_joints, frame_features, frame_nodes;
@@ -139,6 +139,8 @@ static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes
 // tsk_prelude.glsl; each shader includes it after `#define TSK_PASS_<PASS>`), so a shader reads a
 // slot by the name the host wrote it under. The build also fails when a shader reads a name its pass
 // does not have, or leaves one of its pass's slots unread. "float": the slot holds float bits.
+// The tables stay as written: clang-format does not settle on continued macro lines.
+// clang-format off
 #define TSK_PARAMS_COMMON(X)                                                                        \
   X(count, uint) X(level, uint) X(pos_offset, uint) X(nrm_offset, uint) X(stride, uint)             \
   X(work_features, uint) X(work_frames, uint) X(work_positions, uint) X(work_gradients, uint)       \
@@ -181,6 +183,7 @@ namespace solve { enum : uint32_t { TSK_PARAMS_SOLVE(TSK_SLOT_INDEX) kCount }; }
 namespace normals { enum : uint32_t { TSK_PARAMS_NORMALS(TSK_SLOT_INDEX) kCount }; }
 #undef TSK_SLOT_INDEX
 }  // namespace slot
+// clang-format on
 
 // The common names are PassParams' fields, at their places; every pass's list fits in sec[].
 #define TSK_CHECK_COMMON_FIELD(name, type) \
@@ -201,8 +204,8 @@ struct ParamName {
   const char* glsl_type;
 };
 struct PassParamNames {
-  const char* pass;         // kPassNames[p]
-  const ParamName* names;   // slot i of PassParams::sec
+  const char* pass;        // kPassNames[p]
+  const ParamName* names;  // slot i of PassParams::sec
   uint32_t count;
 };
 #define TSK_PARAM_NAME(name, type) ParamName{#name, #type},
@@ -324,8 +327,7 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[n::work_lbs] = header[kHdrWorkLbs];
       break;
     }
-    default:
-      p.count = 0;
+    default: p.count = 0;
   }
   return p.count;
 }

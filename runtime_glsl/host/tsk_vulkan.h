@@ -145,11 +145,13 @@ class Runtime {
       const bool last = i + 1 == dispatches_.size();
       VkMemoryBarrier b = between;
       if (last) b.dstAccessMask = final.access;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, last ? final.stage : VkPipelineStageFlags{VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT}, 0, 1, &b, 0,
-                           nullptr, 0, nullptr);
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                           last ? final.stage : VkPipelineStageFlags{VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT}, 0, 1, &b, 0, nullptr, 0,
+                           nullptr);
     }
     if (timestamps)
-      for (; stage < kPassCount; ++stage) vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, timestamps, first_query + stage + 1);
+      for (; stage < kPassCount; ++stage)
+        vkCmdWriteTimestamp(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, timestamps, first_query + stage + 1);
   }
 
   size_t dispatch_count() const { return dispatches_.size(); }

@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string bytes(reinterpret_cast<const char*>(data), size);
   const bool glb = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   const tsk::lint::LintOutcome outcome = tsk::lint::lint_bytes(bytes, glb ? "fuzz.glb" : "fuzz.gltf", "", tsk::lint::LintOptions{false});
-  const tsk::lint::FileReport report = tsk::lint::make_report("fuzz", outcome.mime_type, outcome.messages, tsk::lint::ReportOptions{}, outcome.info);
+  const tsk::lint::FileReport report =
+      tsk::lint::make_report("fuzz", outcome.mime_type, outcome.messages, tsk::lint::ReportOptions{}, outcome.info);
   const std::string json = tsk::lint::to_khronos_json(report, "fuzz").dump(-1, ' ', false, tsk::lint::ojson::error_handler_t::replace);
   const std::string text = tsk::lint::to_text_lines(report);
   if (json.empty() || (text.empty() && !report.messages.empty())) __builtin_trap();  // a report must always render

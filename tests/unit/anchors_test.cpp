@@ -70,8 +70,7 @@ TEST(Anchors, InvalidInputsThrow) {
 
 // A strip of eight triangles: top row 0..4, bottom row 5..9, column i = {i, i+5}; plus a separate
 // triangle 10, 11, 12 and an isolated vertex 13.
-const Triangles kStrip = {{0, 1, 5}, {1, 6, 5}, {1, 2, 6}, {2, 7, 6}, {2, 3, 7},
-                          {3, 8, 7}, {3, 4, 8}, {4, 9, 8}, {10, 11, 12}};
+const Triangles kStrip = {{0, 1, 5}, {1, 6, 5}, {1, 2, 6}, {2, 7, 6}, {2, 3, 7}, {3, 8, 7}, {3, 4, 8}, {4, 9, 8}, {10, 11, 12}};
 
 TEST(Anchors, DilationGrowsOneRingPerStep) {
   // Columns 3 and 4 free. Ring 1 frees column 2 (its triangles touch column 3), ring 2 column 1.

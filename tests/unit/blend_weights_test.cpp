@@ -67,8 +67,7 @@ TEST(BlendWeights, RotationWeightRecoversSynthesisWeight) {
       const Quat q = slerp_shortest(set.rho_min[k], set.rho_max[k], w_true);
       rho_i.push_back(flip(rng) ? negated(q) : q);  // the example's sign must not matter either
     }
-    EXPECT_NEAR(fit_rotation_blend_weight(set.rho_min, set.rho_max, rho_i, set.area), w_true, 1e-8)
-        << "w_true " << w_true;
+    EXPECT_NEAR(fit_rotation_blend_weight(set.rho_min, set.rho_max, rho_i, set.area), w_true, 1e-8) << "w_true " << w_true;
   }
 }
 

@@ -143,10 +143,10 @@ TEST(EvalRecommendation, LowestTotalDegreeNotWorseThanBestTiesToLowerFs) {
   const DegreeRecommendation r = recommend_degrees(g, a, 0.05);
   EXPECT_EQ(r.best_fr, 3);
   EXPECT_EQ(r.best_fs, 3);
-  EXPECT_LT(r.p_vs_best[0], 0.05);   // (1,1) is significantly worse
-  EXPECT_GE(r.p_vs_best[1], 0.05);   // (1,2) and (2,1) are not; total degree 3 each
+  EXPECT_LT(r.p_vs_best[0], 0.05);  // (1,1) is significantly worse
+  EXPECT_GE(r.p_vs_best[1], 0.05);  // (1,2) and (2,1) are not; total degree 3 each
   EXPECT_GE(r.p_vs_best[3], 0.05);
-  EXPECT_EQ(r.fr, 2);                // the tie goes to the lower f_s: (2,1)
+  EXPECT_EQ(r.fr, 2);  // the tie goes to the lower f_s: (2,1)
   EXPECT_EQ(r.fs, 1);
   // With f_s fixed at 2 the candidates are (1,2), (2,2), (3,2): (1,2) is acceptable.
   const DegreeRecommendation fixed = recommend_degrees(g, a, 0.05, 0, 2);

@@ -38,7 +38,8 @@ TEST(Evaluator, EvaluateDoesNotAllocate) {
     ev.evaluate(set.examples[3].local.data(), 10.0, pos.data(), nrm.data());  // first frame: warm
     g_allocations = 0;
     g_counting = true;
-    for (size_t i = 0; i < set.examples.size(); ++i) ev.evaluate(set.examples[i].local.data(), set.examples[i].torque, pos.data(), nrm.data());
+    for (size_t i = 0; i < set.examples.size(); ++i)
+      ev.evaluate(set.examples[i].local.data(), set.examples[i].torque, pos.data(), nrm.data());
     ev.evaluate_lbs(set.examples[7].local.data(), pos.data(), nrm.data());
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0) << tsk::formulation_name(formulation);

@@ -64,7 +64,8 @@ const Sample& sample(const std::string& key) {
       fs::last_write_time(fitted) < fs::last_write_time(fs::path(TSK_CLI))) {
     // Fitted under a private name, then renamed: test processes running in parallel never see half a file.
     const fs::path tmp = scratch / (key + "_" + std::to_string(::getpid()) + ".glb");
-    EXPECT_EQ(run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + tmp.string() + (paper ? " --formulation paper" : "")), 0);
+    EXPECT_EQ(
+        run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + tmp.string() + (paper ? " --formulation paper" : "")), 0);
     fs::rename(tmp, fitted);
   }
   // Built aside and cached only when complete, so a failed load fails every test that needs it.
@@ -102,7 +103,8 @@ struct Deviation {
   double normal_deg = 0.0;
 };
 
-Deviation compare(const std::vector<float>& p_ref, const std::vector<float>& n_ref, const std::vector<float>& p, const std::vector<float>& n) {
+Deviation compare(const std::vector<float>& p_ref, const std::vector<float>& n_ref, const std::vector<float>& p,
+                  const std::vector<float>& n) {
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
   for (size_t v = 0; v < p_ref.size() / 3; ++v) {
     const Vec3 q(p_ref[3 * v], p_ref[3 * v + 1], p_ref[3 * v + 2]);
@@ -124,14 +126,15 @@ Deviation compare(const std::vector<float>& p_ref, const std::vector<float>& n_r
 
 // nullptr (the test skips) only when the machine has no such device or context; any other failure
 // (packing, shader compilation, pipeline creation) propagates and fails the test.
-std::unique_ptr<GpuEvaluator> make_gpu(GpuBackend b, const FittedAsset& a, const GpuBlob* blob = nullptr, uint32_t narrow_level = gpu::kNarrowLevel) {
+std::unique_ptr<GpuEvaluator> make_gpu(GpuBackend b, const FittedAsset& a, const GpuBlob* blob = nullptr,
+                                       uint32_t narrow_level = gpu::kNarrowLevel) {
   const GpuBlob packed = blob ? *blob : pack_gpu_blob(a.model, a.geometry);
   try {
     return std::make_unique<GpuEvaluator>(b, a.model, a.geometry, a.skeleton, packed, narrow_level);
   } catch (const Error& e) {
     const std::string what = e.what();
-    const bool no_device = what.rfind("Vulkan: vkCreateInstance", 0) == 0 || what.rfind("Vulkan: no physical device", 0) == 0 ||
-                           what.rfind("EGL:", 0) == 0;
+    const bool no_device =
+        what.rfind("Vulkan: vkCreateInstance", 0) == 0 || what.rfind("Vulkan: no physical device", 0) == 0 || what.rfind("EGL:", 0) == 0;
     if (!no_device) throw;
     std::printf("[ note     ] %s backend unavailable: %s\n", gpu_backend_name(b), e.what());
     return nullptr;
@@ -167,9 +170,10 @@ TEST_P(GpuParity, MatchesCpuReferenceAtRandomPosesAndTorques) {
   auto gpu = make_gpu(backend, s.asset);
   if (!gpu) GTEST_SKIP() << "no " << gpu_backend_name(backend) << " device";
   const Deviation d = worst_over_pairs(s, *gpu, 1234);
-  std::printf("[ parity   ] %s %s (%s): %zu vertices, %zu free, %u+%u levels: max deviation %.3g x bbox diagonal, max normal angle %.3g deg\n",
-              name.c_str(), gpu_backend_name(backend), gpu->device_name().c_str(), s.asset.geometry.vertex_count(), s.asset.model.free_count(),
-              gpu->blob().header(gpu::kHdrForwardLevels), gpu->blob().header(gpu::kHdrBackwardLevels), d.position, d.normal_deg);
+  std::printf(
+      "[ parity   ] %s %s (%s): %zu vertices, %zu free, %u+%u levels: max deviation %.3g x bbox diagonal, max normal angle %.3g deg\n",
+      name.c_str(), gpu_backend_name(backend), gpu->device_name().c_str(), s.asset.geometry.vertex_count(), s.asset.model.free_count(),
+      gpu->blob().header(gpu::kHdrForwardLevels), gpu->blob().header(gpu::kHdrBackwardLevels), d.position, d.normal_deg);
   RecordProperty("max_relative_deviation", std::to_string(d.position));
   RecordProperty("max_normal_degrees", std::to_string(d.normal_deg));
   EXPECT_LE(d.position, kMaxRelativeDeviation);
@@ -199,9 +203,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, GpuParityPerLevel, ::testing::Values(GpuBacke
 INSTANTIATE_TEST_SUITE_P(Samples, GpuParity,
                          ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg"), std::string("arm_paper")),
                                             ::testing::Values(GpuBackend::Vulkan, GpuBackend::GL)),
-                         [](const auto& info) {
-                           return std::get<0>(info.param) + "_" + gpu_backend_name(std::get<1>(info.param));
-                         });
+                         [](const auto& info) { return std::get<0>(info.param) + "_" + gpu_backend_name(std::get<1>(info.param)); });
 
 // The parity check must fail when the data the shaders read is wrong: one predictor coefficient (the
 // bias of a rotation row at maximum torque), or one off-diagonal value of the factor.

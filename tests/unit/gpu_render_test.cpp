@@ -213,9 +213,9 @@ std::array<float, 16> framing(const Vec3& lo, const Vec3& hi) {
 }
 
 struct ImageDifference {
-  double mean = 0.0;            // mean |Δ| per channel (0..255)
-  int max = 0;                  // largest |Δ| of any channel
-  double differing = 0.0;       // fraction of pixels with a channel off by more than 8
+  double mean = 0.0;       // mean |Δ| per channel (0..255)
+  int max = 0;             // largest |Δ| of any channel
+  double differing = 0.0;  // fraction of pixels with a channel off by more than 8
 };
 
 ImageDifference difference(const std::vector<unsigned char>& a, const std::vector<unsigned char>& b) {
@@ -294,7 +294,8 @@ TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
   const size_t sizes[5] = {blob.bytes(), blob.frame_bytes(), blob.work_bytes(), out_bytes, out_bytes};
   for (int b = 0; b < 5; ++b) {
     glBindBuffer(GL_SHADER_STORAGE_BUFFER, buf[b]);
-    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(std::max<size_t>(16, sizes[b])), b == 0 ? blob.words.data() : nullptr, GL_DYNAMIC_DRAW);
+    glBufferData(GL_SHADER_STORAGE_BUFFER, GLsizeiptr(std::max<size_t>(16, sizes[b])), b == 0 ? blob.words.data() : nullptr,
+                 GL_DYNAMIC_DRAW);
   }
   glBindBuffer(GL_SHADER_STORAGE_BUFFER, 0);
   std::vector<std::string> texts;
@@ -340,8 +341,8 @@ TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
   for (int i = 0; i < 3; ++i)
     for (int j = i + 1; j < 3; ++j) {
       const ImageDifference d = difference(gpu_images[i], gpu_images[j]);
-      std::printf("[ render   ] GPU tau %s vs %s: mean |diff| %.4g / 255, max %d, %.4g%% pixels off by > 8\n", labels[i], labels[j], d.mean, d.max,
-                  100.0 * d.differing);
+      std::printf("[ render   ] GPU tau %s vs %s: mean |diff| %.4g / 255, max %d, %.4g%% pixels off by > 8\n", labels[i], labels[j], d.mean,
+                  d.max, 100.0 * d.differing);
       EXPECT_GT(d.mean, kMinTorqueMeanDifference) << "tau " << labels[i] << " and " << labels[j] << " render alike";
       EXPECT_GT(d.differing, kMinTorqueDifferingPixels) << "tau " << labels[i] << " and " << labels[j] << " render alike";
     }

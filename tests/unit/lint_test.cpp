@@ -67,7 +67,9 @@ std::string glb(std::string json, std::string bin) {
   return out;
 }
 
-LintOutcome lint_text(const std::string& bytes, const std::string& name = "test.gltf") { return lint_bytes(bytes, name, "", LintOptions{false}); }
+LintOutcome lint_text(const std::string& bytes, const std::string& name = "test.gltf") {
+  return lint_bytes(bytes, name, "", LintOptions{false});
+}
 
 // One fitted arm for the pipeline tests, made once with the CLI.
 const std::string& fitted_arm() {
@@ -75,7 +77,8 @@ const std::string& fitted_arm() {
     const fs::path dir = fs::temp_directory_path() / ("tsk_lint_test_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     const std::string synth = std::string(TSK_CLI) + " --quiet synth arm -o " + (dir / "arm").string();
-    const std::string fit = std::string(TSK_CLI) + " --quiet fit " + (dir / "arm" / "manifest.json").string() + " -o " + (dir / "arm.glb").string();
+    const std::string fit =
+        std::string(TSK_CLI) + " --quiet fit " + (dir / "arm" / "manifest.json").string() + " -o " + (dir / "arm.glb").string();
     if (std::system(synth.c_str()) != 0 || std::system(fit.c_str()) != 0) return std::string();
     std::string b = read_file(dir / "arm.glb");
     fs::remove_all(dir);
@@ -107,8 +110,9 @@ TEST(LintCodes, TableIsConsistent) {
 // Every code the lint sources emit is in the table (a code missing there would be reported as an
 // unregistered error, and --ignore could not name it).
 TEST(LintCodes, EverySourceCodeIsRegistered) {
-  const std::regex literal("\"((?:GLB|ACCESSOR|BUFFER|MESH|NODE|SKIN|TSK|INVALID|TYPE|UNDEFINED|VALUE|INTEGER|ARRAY|DUPLICATE|EMPTY|UNKNOWN|"
-                           "UNRESOLVED|UNDECLARED|UNEXPECTED|FILE|NON)_[A-Z0-9_]+)\"");
+  const std::regex literal(
+      "\"((?:GLB|ACCESSOR|BUFFER|MESH|NODE|SKIN|TSK|INVALID|TYPE|UNDEFINED|VALUE|INTEGER|ARRAY|DUPLICATE|EMPTY|UNKNOWN|"
+      "UNRESOLVED|UNDECLARED|UNEXPECTED|FILE|NON)_[A-Z0-9_]+)\"");
   size_t found = 0;
   for (const auto& entry : fs::directory_iterator(fs::path(TSK_SOURCE_DIR) / "libtorqueskin/src/lint")) {
     if (entry.path().extension() != ".cpp" || entry.path().filename() == "codes.cpp") continue;
@@ -238,7 +242,8 @@ TEST(LintJson, SyntaxErrorsCarryLineColumnAndOffset) {
 
 TEST(LintJson, NumbersMustBeFloat32) {
   EXPECT_TRUE(has(lint_text("{\"asset\":{\"version\":\"2.0\"},\"extras\":{\"a\":[1e39]}}"), "TSK_NUMBER_NOT_FLOAT32"));
-  EXPECT_FALSE(has(lint_text("{\"asset\":{\"version\":\"2.0\"},\"extras\":{\"a\":[3.4e38, -1e-30, 18446744073709551615]}}"), "TSK_NUMBER_NOT_FLOAT32"));
+  EXPECT_FALSE(has(lint_text("{\"asset\":{\"version\":\"2.0\"},\"extras\":{\"a\":[3.4e38, -1e-30, 18446744073709551615]}}"),
+                   "TSK_NUMBER_NOT_FLOAT32"));
 }
 
 TEST(LintCore, AccessorBoundsAndFloats) {

@@ -28,8 +28,9 @@ std::string load_error(const std::string& bytes, const std::function<std::string
 }
 
 std::string with_accessor(const std::string& count, const std::string& buffer_length = "12") {
-  return kAsset + R"(,"buffers":[{"uri":)" + kData12 + R"(,"byteLength":)" + buffer_length + R"(}],"bufferViews":[{"buffer":0,"byteLength":12}],)" +
-         R"("accessors":[{"bufferView":0,"componentType":5126,"count":)" + count + R"(,"type":"VEC3"}]})";
+  return kAsset + R"(,"buffers":[{"uri":)" + kData12 + R"(,"byteLength":)" + buffer_length +
+         R"(}],"bufferViews":[{"buffer":0,"byteLength":12}],)" + R"("accessors":[{"bufferView":0,"componentType":5126,"count":)" + count +
+         R"(,"type":"VEC3"}]})";
 }
 
 TEST(LoadGuard, ValidFromMemoryLoads) { EXPECT_EQ(load_error(with_accessor("1")), ""); }

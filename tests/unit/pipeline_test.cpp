@@ -65,8 +65,7 @@ std::string write_fitted(const TorqueModel& model, const std::string& rig, const
 TEST(Pipeline, SeamVerticesAreWelded) {
   const ExampleSet& set = arm_set();
   EXPECT_LT(set.weld.size(), set.rig.vertex_count());  // the UV seam duplicates vertices
-  for (size_t v = 0; v < set.rig.vertex_count(); ++v)
-    EXPECT_LT((set.rig.positions[v] - set.bind[set.weld.weld_map[v]]).norm(), 1e-9);
+  for (size_t v = 0; v < set.rig.vertex_count(); ++v) EXPECT_LT((set.rig.positions[v] - set.bind[set.weld.weld_map[v]]).norm(), 1e-9);
 }
 
 TEST(Pipeline, HeldOutErrorIsFarBelowLbs) {
@@ -92,7 +91,8 @@ TEST(Pipeline, RestPoseAtMinimumTorqueReproducesRestShape) {
   double worst = 0;
   for (size_t v = 0; v < set.weld.size(); ++v) worst = std::max(worst, (ev.welded_positions()[v] - set.rest[v]).norm());
   EXPECT_LT(worst, 1e-2 * set.limb_length());  // measured 0.4% on this arm: the predictors are smooth fits, not interpolants
-  for (size_t i = 0; i < nrm.size(); i += 3) EXPECT_NEAR(std::sqrt(nrm[i] * nrm[i] + nrm[i + 1] * nrm[i + 1] + nrm[i + 2] * nrm[i + 2]), 1.0, 1e-5);
+  for (size_t i = 0; i < nrm.size(); i += 3)
+    EXPECT_NEAR(std::sqrt(nrm[i] * nrm[i] + nrm[i + 1] * nrm[i + 1] + nrm[i + 2] * nrm[i + 2]), 1.0, 1e-5);
 }
 
 TEST(Pipeline, IdentityRelativeGradientsGiveExactlyLbs) {
@@ -110,7 +110,8 @@ TEST(Pipeline, IdentityRelativeGradientsGiveExactlyLbs) {
   std::vector<float> pos(3 * set.rig.vertex_count());
   const Example& e = set.examples[17];
   ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
-  for (size_t v = 0; v < set.weld.size(); ++v) EXPECT_LT((ev.welded_positions()[v] - e.lbs[v]).norm(), 1e-5 * set.limb_length()) << "vertex " << v;
+  for (size_t v = 0; v < set.weld.size(); ++v)
+    EXPECT_LT((ev.welded_positions()[v] - e.lbs[v]).norm(), 1e-5 * set.limb_length()) << "vertex " << v;
 }
 
 TEST(Pipeline, ExtensionRoundTripEvaluatesIdentically) {
@@ -164,7 +165,8 @@ TEST(Pipeline, FitIsDeterministicAndKeepsTheRig) {
     const auto& rv = rig.bufferViews[ra.bufferView];
     const auto& ov = out.bufferViews[oa.bufferView];
     ASSERT_EQ(rv.byteLength, ov.byteLength);
-    EXPECT_EQ(0, std::memcmp(rig.buffers[0].data.data() + rv.byteOffset, out.buffers[0].data.data() + ov.byteOffset, rv.byteLength)) << "accessor " << i;
+    EXPECT_EQ(0, std::memcmp(rig.buffers[0].data.data() + rv.byteOffset, out.buffers[0].data.data() + ov.byteOffset, rv.byteLength))
+        << "accessor " << i;
   }
   EXPECT_EQ(out.extensionsUsed, std::vector<std::string>{"TSK_torque_skinning"});
   EXPECT_TRUE(out.extensionsRequired.empty());

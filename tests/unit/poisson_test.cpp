@@ -87,14 +87,11 @@ Mat3 frame(const Vec3& v0, const Vec3& v1, const Vec3& v2) {
 // Exact D_k = Ṽ V⁻¹ for every triangle of the mesh.
 std::vector<Mat3> exact_gradients(const Mesh& m, const std::vector<Vec3>& y) {
   std::vector<Mat3> D;
-  for (const Triangle& t : m.tris)
-    D.push_back(frame(y[t[0]], y[t[1]], y[t[2]]) * frame(m.x[t[0]], m.x[t[1]], m.x[t[2]]).inverse());
+  for (const Triangle& t : m.tris) D.push_back(frame(y[t[0]], y[t[1]], y[t[2]]) * frame(m.x[t[0]], m.x[t[1]], m.x[t[2]]).inverse());
   return D;
 }
 
-double rest_area(const Mesh& m, const Triangle& t) {
-  return 0.5 * (m.x[t[1]] - m.x[t[0]]).cross(m.x[t[2]] - m.x[t[0]]).norm();
-}
+double rest_area(const Mesh& m, const Triangle& t) { return 0.5 * (m.x[t[1]] - m.x[t[0]]).cross(m.x[t[2]] - m.x[t[0]]).norm(); }
 
 // The energy of poisson.h over all triangles: Σ_k a_k Σ_{edges (i,j)} ‖(y_j − y_i) − D_k (x̂_j − x̂_i)‖².
 double energy(const Mesh& m, const std::vector<Mat3>& D, const std::vector<Vec3>& y) {
@@ -118,8 +115,8 @@ std::vector<Mat3> active_gradients(const PoissonSystem& s, const std::vector<Mat
 
 // Full reconstruction: anchors keep `y`, free vertices come from the factor.
 template <typename Real>
-std::vector<Vec3> reconstruct(const PoissonSystem& s, const CholeskyFactor<Real>& factor, const Mesh& m,
-                              const std::vector<Mat3>& D_all, const std::vector<Vec3>& y) {
+std::vector<Vec3> reconstruct(const PoissonSystem& s, const CholeskyFactor<Real>& factor, const Mesh& m, const std::vector<Mat3>& D_all,
+                              const std::vector<Vec3>& y) {
   const std::vector<Mat3> D = active_gradients(s, D_all);
   std::vector<double> b(3 * s.free_vertices.size(), -1.0), scratch(3 * factor.n + 1, 0.0);
   assemble_poisson_rhs(s, m.tris, m.x, D.data(), y.data(), b.data());

@@ -66,8 +66,8 @@ TEST(Polar, ReflectionKeepsProperRotation) {
 TEST(Polar, NearSingularAndSingular) {
   std::mt19937 rng(4);
   for (const double smallest : {1e-9, 1e-15, 0.0, -1e-9}) {
-    const Mat3 D = rotation_exp(random_unit(rng)) * Vec3(1.5, 0.7, smallest).asDiagonal() *
-                   rotation_exp(random_unit(rng) * 0.8).transpose();
+    const Mat3 D =
+        rotation_exp(random_unit(rng)) * Vec3(1.5, 0.7, smallest).asDiagonal() * rotation_exp(random_unit(rng) * 0.8).transpose();
     expect_valid_polar(D, 1e-12);
   }
   expect_valid_polar(Mat3::Zero(), 1e-12);

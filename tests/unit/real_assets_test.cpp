@@ -32,12 +32,12 @@ bool shared_data_required() {
   const char* v = std::getenv("TSK_REQUIRE_SHARED_DATA");
   return v && std::string(v) == "1";
 }
-#define SKIP_WITHOUT_SHARED_DATA()                                                                   \
-  do {                                                                                               \
-    if (!fs::is_directory(kData)) {                                                                  \
+#define SKIP_WITHOUT_SHARED_DATA()                                                                \
+  do {                                                                                            \
+    if (!fs::is_directory(kData)) {                                                               \
       if (shared_data_required()) FAIL() << kData << " not found, and TSK_REQUIRE_SHARED_DATA=1"; \
-      GTEST_SKIP() << kData << " not found";                                                         \
-    }                                                                                                \
+      GTEST_SKIP() << kData << " not found";                                                      \
+    }                                                                                             \
   } while (0)
 
 struct Loaded {
@@ -103,20 +103,22 @@ void expect_same_surface(const std::vector<std::string>& variants, size_t welded
 }  // namespace
 
 TEST(RealAssets, RiggedSimpleVariantsAgree) {
-  expect_same_surface({"RiggedSimple/glTF/RiggedSimple.gltf", "RiggedSimple/glTF-Binary/RiggedSimple.glb", "RiggedSimple/glTF-Embedded/RiggedSimple.gltf",
-                       "RiggedSimple/glTF-Draco-legacy2017/RiggedSimple.gltf", "RiggedSimple/glTF-Draco-regenerated/RiggedSimple.draco.glb"},
-                      96, 0);
+  expect_same_surface(
+      {"RiggedSimple/glTF/RiggedSimple.gltf", "RiggedSimple/glTF-Binary/RiggedSimple.glb", "RiggedSimple/glTF-Embedded/RiggedSimple.gltf",
+       "RiggedSimple/glTF-Draco-legacy2017/RiggedSimple.gltf", "RiggedSimple/glTF-Draco-regenerated/RiggedSimple.draco.glb"},
+      96, 0);
 }
 
 TEST(RealAssets, RiggedFigureVariantsAgreeAndWeightsAreRenormalized) {
-  expect_same_surface({"RiggedFigure/glTF/RiggedFigure.gltf", "RiggedFigure/glTF-Binary/RiggedFigure.glb", "RiggedFigure/glTF-Embedded/RiggedFigure.gltf",
-                       "RiggedFigure/glTF-Draco-legacy2017/RiggedFigure.gltf", "RiggedFigure/glTF-Draco-regenerated/RiggedFigure.draco.glb"},
-                      130, 31);
+  expect_same_surface(
+      {"RiggedFigure/glTF/RiggedFigure.gltf", "RiggedFigure/glTF-Binary/RiggedFigure.glb", "RiggedFigure/glTF-Embedded/RiggedFigure.gltf",
+       "RiggedFigure/glTF-Draco-legacy2017/RiggedFigure.gltf", "RiggedFigure/glTF-Draco-regenerated/RiggedFigure.draco.glb"},
+      130, 31);
 }
 
 TEST(RealAssets, CesiumManVariantsAgree) {
-  expect_same_surface({"CesiumMan/glTF/CesiumMan.gltf", "CesiumMan/glTF-Binary/CesiumMan.glb", "CesiumMan/glTF-Draco-legacy2017/CesiumMan.gltf",
-                       "CesiumMan/glTF-Draco-regenerated/CesiumMan.draco.glb"},
+  expect_same_surface({"CesiumMan/glTF/CesiumMan.gltf", "CesiumMan/glTF-Binary/CesiumMan.glb",
+                       "CesiumMan/glTF-Draco-legacy2017/CesiumMan.gltf", "CesiumMan/glTF-Draco-regenerated/CesiumMan.draco.glb"},
                       2338, 210);
 }
 
@@ -218,13 +220,23 @@ std::string write_quirky_asset(const fs::path& dir) {
   const uint8_t sparse_index[1] = {3};
   const int16_t sparse_value[3] = {32767, 32767, -16384};
   const int si = r.view(sparse_index, 1), sv = r.view(sparse_value, sizeof sparse_value);
-  const int pa = r.accessor({{"bufferView", pv}, {"componentType", 5122}, {"normalized", true}, {"count", 4}, {"type", "VEC3"},
-                             {"min", {0, 0, -0.5}}, {"max", {1, 1, 0}},
-                             {"sparse", {{"count", 1}, {"indices", {{"bufferView", si}, {"componentType", 5121}}}, {"values", {{"bufferView", sv}}}}}});
+  const int pa = r.accessor(
+      {{"bufferView", pv},
+       {"componentType", 5122},
+       {"normalized", true},
+       {"count", 4},
+       {"type", "VEC3"},
+       {"min", {0, 0, -0.5}},
+       {"max", {1, 1, 0}},
+       {"sparse", {{"count", 1}, {"indices", {{"bufferView", si}, {"componentType", 5121}}}, {"values", {{"bufferView", sv}}}}}});
   // Morph target: float displacement +0.2 in z on vertex 1, default weight 0.5.
   const float morph[12] = {0, 0, 0, 0, 0, 0.2f, 0, 0, 0, 0, 0, 0};
-  const int ma = r.accessor({{"bufferView", r.view(morph, sizeof morph)}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"},
-                             {"min", {0, 0, 0}}, {"max", {0, 0, 0.2}}});
+  const int ma = r.accessor({{"bufferView", r.view(morph, sizeof morph)},
+                             {"componentType", 5126},
+                             {"count", 4},
+                             {"type", "VEC3"},
+                             {"min", {0, 0, 0}},
+                             {"max", {0, 0, 0.2}}});
   // Six influences per vertex: JOINTS_0/WEIGHTS_0 (UNSIGNED_BYTE normalized) + JOINTS_1/WEIGHTS_1 (float).
   // Vertex 2's weights sum to 0.5: renormalized.
   const uint8_t j0[16] = {0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3, 0, 1, 2, 3};
@@ -232,7 +244,8 @@ std::string write_quirky_asset(const fs::path& dir) {
   const uint8_t j1[16] = {4, 5, 0, 0, 4, 5, 0, 0, 4, 5, 0, 0, 4, 5, 0, 0};
   const float w1[16] = {0.1f, 0.1f, 0, 0, 0, 0, 0, 0, 0.05f, 0.05f, 0, 0, 0.5f, 0.5f, 0, 0};
   const int ja0 = r.accessor({{"bufferView", r.view(j0, 16)}, {"componentType", 5121}, {"count", 4}, {"type", "VEC4"}});
-  const int wa0 = r.accessor({{"bufferView", r.view(w0, 16)}, {"componentType", 5121}, {"normalized", true}, {"count", 4}, {"type", "VEC4"}});
+  const int wa0 =
+      r.accessor({{"bufferView", r.view(w0, 16)}, {"componentType", 5121}, {"normalized", true}, {"count", 4}, {"type", "VEC4"}});
   const int ja1 = r.accessor({{"bufferView", r.view(j1, 16)}, {"componentType", 5121}, {"count", 4}, {"type", "VEC4"}});
   const int wa1 = r.accessor({{"bufferView", r.view(w1, sizeof w1)}, {"componentType", 5126}, {"count", 4}, {"type", "VEC4"}});
   const uint16_t idx[6] = {0, 1, 2, 1, 3, 2};
@@ -242,12 +255,14 @@ std::string write_quirky_asset(const fs::path& dir) {
   std::vector<float> ibm;
   for (int j = 0; j < kJoints; ++j)
     for (int k = 0; k < 16; ++k) ibm.push_back(k % 5 == 0 ? 1.f : 0.f);
-  const int ba = r.accessor({{"bufferView", r.view(ibm.data(), ibm.size() * 4)}, {"componentType", 5126}, {"count", kJoints}, {"type", "MAT4"}});
-  r.doc["meshes"] = ojson::array({ojson{{"weights", {0.5}},
-                                        {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pa}, {"JOINTS_0", ja0}, {"WEIGHTS_0", wa0},
-                                                                                             {"JOINTS_1", ja1}, {"WEIGHTS_1", wa1}}},
-                                                                           {"targets", ojson::array({ojson{{"POSITION", ma}}})},
-                                                                           {"indices", ia}}})}}});
+  const int ba =
+      r.accessor({{"bufferView", r.view(ibm.data(), ibm.size() * 4)}, {"componentType", 5126}, {"count", kJoints}, {"type", "MAT4"}});
+  r.doc["meshes"] = ojson::array({ojson{
+      {"weights", {0.5}},
+      {"primitives",
+       ojson::array({ojson{{"attributes", {{"POSITION", pa}, {"JOINTS_0", ja0}, {"WEIGHTS_0", wa0}, {"JOINTS_1", ja1}, {"WEIGHTS_1", wa1}}},
+                           {"targets", ojson::array({ojson{{"POSITION", ma}}})},
+                           {"indices", ia}}})}}});
   r.doc["skins"] = ojson::array({ojson{{"joints", {0, 1, 2, 3, 4, 5}}, {"inverseBindMatrices", ba}}});
   while (r.bin.size() % 4) r.bin.push_back(0);
   r.doc["buffers"] = ojson::array({ojson{{"byteLength", r.bin.size()}}});

@@ -93,9 +93,7 @@ TEST(RotationalRegression, StillJointGivesIdentityAndZero) {
   EXPECT_NEAR(fit.residual, 0.14, 1e-15);
 }
 
-TEST(RotationalRegression, MismatchedLengthsThrow) {
-  EXPECT_THROW(fit_rotational_regression({Vec3::Zero()}, {}), Error);
-}
+TEST(RotationalRegression, MismatchedLengthsThrow) { EXPECT_THROW(fit_rotational_regression({Vec3::Zero()}, {}), Error); }
 
 }  // namespace
 }  // namespace tsk

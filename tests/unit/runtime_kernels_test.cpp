@@ -109,7 +109,8 @@ TEST(RotationBlend, MatchesTheReferenceFunctions) {
       const double a[3] = {scale * u(rng), scale * u(rng), scale * u(rng)};
       const double b[3] = {a[0] + 0.3 * scale * u(rng), a[1] + 0.3 * scale * u(rng), a[2] + 0.3 * scale * u(rng)};
       const double t = 1.5 * u(rng) + 0.5;
-      const tsk::Mat3 ref = tsk::slerp_shortest(tsk::quat_exp(tsk::Vec3(a[0], a[1], a[2])), tsk::quat_exp(tsk::Vec3(b[0], b[1], b[2])), t).toRotationMatrix();
+      const tsk::Mat3 ref =
+          tsk::slerp_shortest(tsk::quat_exp(tsk::Vec3(a[0], a[1], a[2])), tsk::quat_exp(tsk::Vec3(b[0], b[1], b[2])), t).toRotationMatrix();
       EXPECT_LT((tsk::blend_rotation(a, b, t) - ref).cwiseAbs().maxCoeff(), 1e-13) << "scale " << scale << " t " << t;
     }
   }
@@ -125,7 +126,8 @@ TEST(TriangleKernel, LanesMatchTheDoubleReference) {
     const tsk::PredictorBasis bmin = tsk::derive_predictor_basis(m.predictor_min, na, m.feature_count());
     const tsk::PredictorBasis bmax = tsk::derive_predictor_basis(m.predictor_max, na, m.feature_count());
     std::vector<tsk::Vec3> rest(m.welded_count());
-    for (size_t v = 0; v < rest.size(); ++v) rest[v] = tsk::Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
+    for (size_t v = 0; v < rest.size(); ++v)
+      rest[v] = tsk::Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
     // Every corner gets a row (not only the free ones), so every share is checked.
     std::vector<int32_t> row(m.welded_count());
     for (size_t v = 0; v < row.size(); ++v) row[v] = static_cast<int32_t>(v);

@@ -47,10 +47,8 @@ TEST(IncompleteBeta, MatchesScipy) {
   };
   // scipy.special.betainc / betaincc.
   const Case cases[] = {
-      {0.5, 0.5, 0.3, 0.36901011956554536, 0.6309898804344546},
-      {10, 20, 0.3, 0.3640040810719437, 0.6359959189280557},
-      {50, 0.5, 0.99, 0.3173043978741973, 0.6826956021258026},
-      {0.1, 10, 0.01, 0.8244896709066988, 0.17551032909330125},
+      {0.5, 0.5, 0.3, 0.36901011956554536, 0.6309898804344546},      {10, 20, 0.3, 0.3640040810719437, 0.6359959189280557},
+      {50, 0.5, 0.99, 0.3173043978741973, 0.6826956021258026},       {0.1, 10, 0.01, 0.8244896709066988, 0.17551032909330125},
       {15156, 1, 0.999, 2.5974042869406008e-07, 0.9999997402595713},  // = 0.999^15156
   };
   for (const Case& c : cases) {
@@ -94,11 +92,9 @@ TEST(FDistribution, MatchesScipy) {
   };
   // scipy.stats.f.sf.
   const Case cases[] = {
-      {33.845, 2, 30312, 2.0782163813441456e-15}, {0.546, 2, 30312, 0.5792679282678636},
-      {0.001, 4, 30312, 0.9999980025332339},      {0.342, 2, 16848, 0.7103531360486316},
-      {0.426, 2, 16848, 0.6531233768775545},      {3.0, 5, 10, 0.06555756209384411},
-      {1e-8, 3, 7, 0.9999999999984758},           {400, 1, 1000000, 5.733087047390268e-89},
-      {2.5, 2, 27, 0.10089882501470847},
+      {33.845, 2, 30312, 2.0782163813441456e-15}, {0.546, 2, 30312, 0.5792679282678636},    {0.001, 4, 30312, 0.9999980025332339},
+      {0.342, 2, 16848, 0.7103531360486316},      {0.426, 2, 16848, 0.6531233768775545},    {3.0, 5, 10, 0.06555756209384411},
+      {1e-8, 3, 7, 0.9999999999984758},           {400, 1, 1000000, 5.733087047390268e-89}, {2.5, 2, 27, 0.10089882501470847},
   };
   for (const Case& c : cases) {
     expect_rel(f_sf(c.f, c.d1, c.d2), c.sf, 1e-9);
@@ -147,12 +143,10 @@ CellGrid paper_grid(std::size_t n, const double mean[3][3], const double sd[3][3
   return g;
 }
 
-const double kLegMean[3][3] = {{0.00483203, 0.00478021, 0.00481102},
-                               {0.00453176, 0.0044848, 0.00450976},
-                               {0.00490894, 0.00485697, 0.00488836}};
-const double kLegSd[3][3] = {{0.003402375, 0.003405308, 0.003389172},
-                             {0.003535153, 0.00353487, 0.003524109},
-                             {0.003367239, 0.003370255, 0.003354456}};
+const double kLegMean[3][3] = {
+    {0.00483203, 0.00478021, 0.00481102}, {0.00453176, 0.0044848, 0.00450976}, {0.00490894, 0.00485697, 0.00488836}};
+const double kLegSd[3][3] = {
+    {0.003402375, 0.003405308, 0.003389172}, {0.003535153, 0.00353487, 0.003524109}, {0.003367239, 0.003370255, 0.003354456}};
 
 double round3(double x) { return std::round(x * 1000.0) / 1000.0; }
 
@@ -196,12 +190,10 @@ TEST(PaperTables, LegFig6) {
 }
 
 TEST(PaperTables, ArmFig5WithCorrectedFirstSd) {
-  const double mean[3][3] = {{0.00291259, 0.00293518, 0.00290336},
-                             {0.0028879, 0.00291126, 0.00287895},
-                             {0.00292662, 0.00295322, 0.00291479}};
-  double sd[3][3] = {{0.0022298195, 0.0022740830, 0.002221413},
-                     {0.002259423, 0.002310925, 0.002252499},
-                     {0.002232847, 0.002276725, 0.002226049}};
+  const double mean[3][3] = {
+      {0.00291259, 0.00293518, 0.00290336}, {0.0028879, 0.00291126, 0.00287895}, {0.00292662, 0.00295322, 0.00291479}};
+  double sd[3][3] = {
+      {0.0022298195, 0.0022740830, 0.002221413}, {0.002259423, 0.002310925, 0.002252499}, {0.002232847, 0.002276725, 0.002226049}};
   const AnovaTable t = two_way_anova(paper_grid(1873, mean, sd));
   EXPECT_EQ(t.residual.df, 16848);
   EXPECT_DOUBLE_EQ(round3(t.b.F), 0.426);
@@ -250,9 +242,7 @@ struct Type3Reference {
 };
 Type3Reference type3_by_regression(const Design& d) {
   const std::size_t na = d.a.levels.size(), nb = d.b.levels.size(), n = d.y.size();
-  auto code = [](std::size_t level, std::size_t k, std::size_t levels) {
-    return level == k ? 1.0 : (level == levels - 1 ? -1.0 : 0.0);
-  };
+  auto code = [](std::size_t level, std::size_t k, std::size_t levels) { return level == k ? 1.0 : (level == levels - 1 ? -1.0 : 0.0); };
   const std::size_t pa = na - 1, pb = nb - 1, pab = pa * pb;
   Eigen::MatrixXd X(n, 1 + pa + pb + pab);
   Eigen::VectorXd y(n);
@@ -277,7 +267,8 @@ Type3Reference type3_by_regression(const Design& d) {
 AnovaTable anova_of(const Design& d) { return two_way_anova(cell_statistics(d.a, d.b, d.ia, d.ib, d.y)); }
 
 TEST(TwoWayAnova, UnbalancedMatchesRegressionTypeIII) {
-  const Design d = random_design(3, 4, [](std::size_t i, std::size_t j) { return 2 + (i * 7 + j * 3) % 6; }, 11);
+  const Design d = random_design(
+      3, 4, [](std::size_t i, std::size_t j) { return 2 + (i * 7 + j * 3) % 6; }, 11);
   const AnovaTable t = anova_of(d);
   const Type3Reference ref = type3_by_regression(d);
   EXPECT_FALSE(t.balanced);
@@ -293,7 +284,8 @@ TEST(TwoWayAnova, UnbalancedMatchesRegressionTypeIII) {
 TEST(TwoWayAnova, UnbalancedWithSingletonCells) {
   // Cells with one sample have no SD but still count; 2 × 2 with n = 1, 3, 5, 2.
   const std::size_t sizes[2][2] = {{1, 3}, {5, 2}};
-  const Design d = random_design(2, 2, [&](std::size_t i, std::size_t j) { return sizes[i][j]; }, 5);
+  const Design d = random_design(
+      2, 2, [&](std::size_t i, std::size_t j) { return sizes[i][j]; }, 5);
   const CellGrid g = cell_statistics(d.a, d.b, d.ia, d.ib, d.y);
   EXPECT_TRUE(std::isnan(g.cell(0, 0).sd));
   const AnovaTable t = two_way_anova(g);
@@ -306,7 +298,8 @@ TEST(TwoWayAnova, UnbalancedWithSingletonCells) {
 
 TEST(TwoWayAnova, BalancedMatchesTextbookFormulas) {
   const std::size_t n = 6;
-  const Design d = random_design(3, 2, [&](std::size_t, std::size_t) { return n; }, 3);
+  const Design d = random_design(
+      3, 2, [&](std::size_t, std::size_t) { return n; }, 3);
   const AnovaTable t = anova_of(d);
   EXPECT_TRUE(t.balanced);
   // SS_A = b n Σ (row mean - grand)², SS_AB = n Σ (cell - row - col + grand)², from cell means.
@@ -330,7 +323,8 @@ TEST(TwoWayAnova, BalancedMatchesTextbookFormulas) {
 }
 
 TEST(TwoWayAnova, InvariantUnderShiftScaleAndOrder) {
-  const Design d = random_design(3, 3, [](std::size_t i, std::size_t j) { return 3 + (i + 2 * j) % 4; }, 21);
+  const Design d = random_design(
+      3, 3, [](std::size_t i, std::size_t j) { return 3 + (i + 2 * j) % 4; }, 21);
   const AnovaTable t = anova_of(d);
   Design shifted = d;
   for (double& v : shifted.y) v = 1e6 + 10.0 * v;  // large offset: the two-pass cell SDs must hold up
@@ -375,8 +369,7 @@ TEST(TwoWayAnova, Errors) {
   // One sample per cell: no residual df.
   EXPECT_THROW(two_way_anova(cell_statistics(a, b, {0, 0, 1, 1}, {0, 1, 0, 1}, {1, 2, 3, 4})), tsk::Error);
   // Zero residual variance.
-  EXPECT_THROW(two_way_anova(cell_statistics(a, b, {0, 0, 0, 1, 1}, {0, 0, 1, 0, 1}, {1, 1, 2, 3, 4})),
-               tsk::Error);
+  EXPECT_THROW(two_way_anova(cell_statistics(a, b, {0, 0, 0, 1, 1}, {0, 0, 1, 0, 1}, {1, 1, 2, 3, 4})), tsk::Error);
   EXPECT_THROW(cell_statistics(a, b, {0, 2}, {0, 0}, {1, 2}), tsk::Error);
 }
 
@@ -414,9 +407,10 @@ std::string error_of(const std::string& path, const ColumnChoice& choice = {}) {
 }
 
 TEST(SamplesCsv, ReadsAndSortsLevels) {
-  const std::string path = write_temp(
-      "ok.csv", "\xEF\xBB\xBF" "deg_fr,deg_fs,label,err\r\n10,b,\"x, y\",1.5\r\n2,a,\"say \"\"hi\"\"\",+2\r\n\r\n"
-                "1, b ,z, 3e-3 \r\n2,b,w,-4\r\n");
+  const std::string path = write_temp("ok.csv",
+                                      "\xEF\xBB\xBF"
+                                      "deg_fr,deg_fs,label,err\r\n10,b,\"x, y\",1.5\r\n2,a,\"say \"\"hi\"\"\",+2\r\n\r\n"
+                                      "1, b ,z, 3e-3 \r\n2,b,w,-4\r\n");
   const TwoWaySamples s = read_two_way_csv(path, {});
   EXPECT_EQ(s.a.name, "deg_fr");
   EXPECT_EQ(s.b.name, "deg_fs");

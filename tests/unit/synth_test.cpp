@@ -66,7 +66,8 @@ template <class T>
 std::vector<T> accessor(const Glb& g, int index) {
   const auto& a = g.json["accessors"][index];
   const auto& v = g.json["bufferViews"][a["bufferView"].get<int>()];
-  const int nc = std::map<std::string, int>{{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}}.at(a["type"].get<std::string>());
+  const int nc =
+      std::map<std::string, int>{{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}}.at(a["type"].get<std::string>());
   const size_t n = a["count"].get<size_t>() * nc;
   const size_t off = v.value("byteOffset", size_t(0)) + a.value("byteOffset", size_t(0));
   EXPECT_LE(off + n * sizeof(T), g.bin.size());

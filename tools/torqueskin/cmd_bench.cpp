@@ -73,7 +73,9 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
     const int reps = args.repetitions;
-    auto tsk_frame = [&](int f) { ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data()); };
+    auto tsk_frame = [&](int f) {
+      ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data());
+    };
     const auto [t_tsk, t_lbs] = seconds_per_frame(args.frames, reps, tsk_frame,
                                                   [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
     const double ratio = t_tsk / t_lbs;
@@ -91,11 +93,12 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
                                   {"lbs_ms_per_frame", 1e3 * t_lbs},
                                   {"ratio", ratio}};
       if (args.stages)
-        for (const auto& s : kStages) j["stages"][s.first] = {{"ms_per_frame", 1e3 * (stages.*s.second)}, {"lbs_frames", stages.*s.second / t_lbs}};
+        for (const auto& s : kStages)
+          j["stages"][s.first] = {{"ms_per_frame", 1e3 * (stages.*s.second)}, {"lbs_frames", stages.*s.second / t_lbs}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
-      std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", args.model.c_str(), a.geometry.vertex_count(),
-                  a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
+      std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", args.model.c_str(),
+                  a.geometry.vertex_count(), a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
       std::printf("torque skinning  %9.4f ms/frame\n", 1e3 * t_tsk);
       std::printf("LBS              %9.4f ms/frame\n", 1e3 * t_lbs);
       std::printf("ratio            %9.2f (one thread, best of %d alternating repetitions x %d frames)\n", ratio, reps, args.frames);

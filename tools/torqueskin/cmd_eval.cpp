@@ -48,8 +48,13 @@ std::string json_output(const EvalSummary& s, const DegreeStudy& study, const st
   const DegreeRecommendation& r = s.recommendation;
   nlohmann::ordered_json p = nlohmann::ordered_json::array();
   for (int c = 0; c < 9; ++c) p.push_back({{"fr_degree", c / 3 + 1}, {"fs_degree", c % 3 + 1}, {"p_vs_best", r.p_vs_best[c]}});
-  j["recommendation"] = {{"fr_degree", r.fr}, {"fs_degree", r.fs}, {"best_fr_degree", r.best_fr}, {"best_fs_degree", r.best_fs},
-                         {"alpha", r.alpha}, {"rule", recommendation_rule(r.alpha)}, {"scheffe", p}};
+  j["recommendation"] = {{"fr_degree", r.fr},
+                         {"fs_degree", r.fs},
+                         {"best_fr_degree", r.best_fr},
+                         {"best_fs_degree", r.best_fs},
+                         {"alpha", r.alpha},
+                         {"rule", recommendation_rule(r.alpha)},
+                         {"scheffe", p}};
   if (!csv.empty()) j["csv"] = csv;
   return j.dump(2) + "\n";
 }
@@ -114,14 +119,17 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     s.anova = analyse_two_way(args.manifest, "sq_error", degree_grid(study, weld, per_vertex), args.alpha);
     s.recommendation = recommend_degrees(s.anova.grid, s.anova.anova, args.alpha);
     for (const DegreeCell& c : study.cells)
-      s.methods.push_back({"f_r deg " + std::to_string(c.fr) + ", f_s deg " + std::to_string(c.fs), c.fr, c.fs, gltf_mean(c.squared, weld)});
+      s.methods.push_back(
+          {"f_r deg " + std::to_string(c.fr) + ", f_s deg " + std::to_string(c.fs), c.fr, c.fs, gltf_mean(c.squared, weld)});
     for (const MethodErrors& m : study.baselines) s.methods.push_back({m.method, 0, 0, gltf_mean(m.squared, weld)});
 
     if (!args.csv.empty()) write_degree_csv(args.csv, study, weld);
     if (!args.report_dir.empty()) {
       std::string cmd = "torqueskin eval " + args.manifest;
-      if (!args.heldout.empty()) cmd += " --heldout " + args.heldout;
-      else cmd += " --protocol " + args.protocol;
+      if (!args.heldout.empty())
+        cmd += " --heldout " + args.heldout;
+      else
+        cmd += " --protocol " + args.protocol;
       cmd += " --unit " + args.unit + " --report " + args.report_dir;
       for (const auto& w : write_eval_report(args.report_dir, s, study, set, measured_set, cmd)) warn(w);
     }
@@ -131,7 +139,8 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
       out = json_output(s, study, args.csv);
     } else {
       out = args.manifest + ": protocol " + protocol_text + "; " + std::to_string(s.measured) + " examples measured; unit " + args.unit +
-            (per_vertex ? " (each glTF vertex's squared error averaged over the measured examples)" : " (every glTF vertex of every measured example)") +
+            (per_vertex ? " (each glTF vertex's squared error averaged over the measured examples)"
+                        : " (every glTF vertex of every measured example)") +
             "\n\n" + text_report(s.anova) + "\n" + method_table_text(s) + "\n" + recommendation_text(s);
     }
     std::fwrite(out.data(), 1, out.size(), stdout);

@@ -54,7 +54,8 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     TorqueModel model = fit_model(set, opt, &report);
     if (show_progress) std::fprintf(stderr, "\n");
     if (auto_fr || auto_fs) {
-      const DegreeRecommendation r = choose_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);
+      const DegreeRecommendation r =
+          choose_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);
       model = with_blend_degrees(model, report, r.fr, r.fs);
       log_line(global, "auto degrees (eval's rule, in-sample, alpha 0.05): f_r " + std::to_string(r.fr) + ", f_s " + std::to_string(r.fs) +
                            " (best cell: f_r " + std::to_string(r.best_fr) + ", f_s " + std::to_string(r.best_fs) + ")");
@@ -65,8 +66,8 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     write_options.draco = args.draco;
     const FittedAssetWriteSummary d = write_fitted_asset(set.manifest.rig, model, args.output, write_options);
     if (args.draco)
-      log_line(global, "draco: " + std::to_string(d.draco_primitives) + " primitive(s) compressed, binary " + std::to_string(d.bin_bytes_before) + " -> " +
-                           std::to_string(d.bin_bytes_after) + " bytes");
+      log_line(global, "draco: " + std::to_string(d.draco_primitives) + " primitive(s) compressed, binary " +
+                           std::to_string(d.bin_bytes_before) + " -> " + std::to_string(d.bin_bytes_after) + " bytes");
     const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tw).count();
 
     if (global.verbose) {
@@ -81,9 +82,10 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
       for (double c : model.scale_blend) std::fprintf(stderr, " %.6g", c);
       std::fprintf(stderr, "\n");
     }
-    log_line(global, "fitted " + std::to_string(set.examples.size()) + " examples: " + std::to_string(set.weld.size()) + " welded vertices, " +
-                         std::to_string(report.free) + " free (" + std::to_string(report.anchors) + " anchored to LBS), " +
-                         std::to_string(report.active_triangles) + " active triangles, formulation " + formulation_name(opt.formulation));
+    log_line(global, "fitted " + std::to_string(set.examples.size()) + " examples: " + std::to_string(set.weld.size()) +
+                         " welded vertices, " + std::to_string(report.free) + " free (" + std::to_string(report.anchors) +
+                         " anchored to LBS), " + std::to_string(report.active_triangles) + " active triangles, formulation " +
+                         formulation_name(opt.formulation));
     log_line(global, "wrote " + args.output);
     return 0;
   } catch (const Error& e) {

@@ -28,8 +28,8 @@ void print_text(const AssetInspection& a) {
   for (const auto& m : a.meshes) {
     std::printf("  mesh node %s (node %d%s): mesh %d%s, skin %d\n", m.label.c_str(), m.node, m.root ? ", a root" : ", not a root", m.mesh,
                 m.mesh_name.empty() ? "" : (" '" + m.mesh_name + "'").c_str(), m.skin);
-    std::printf("    primitives: %zu (%zu Draco, %zu non-indexed); attributes: %s\n", m.primitives, m.draco_primitives, m.non_indexed_primitives,
-                join(m.attributes).c_str());
+    std::printf("    primitives: %zu (%zu Draco, %zu non-indexed); attributes: %s\n", m.primitives, m.draco_primitives,
+                m.non_indexed_primitives, join(m.attributes).c_str());
     if (!m.quantized_attributes.empty()) std::printf("    quantized attributes: %s\n", join(m.quantized_attributes).c_str());
     if (m.morph_targets) {
       std::string w;
@@ -45,7 +45,8 @@ void print_text(const AssetInspection& a) {
     if (m.skin < 0) continue;
     std::string hist;
     for (size_t k = 1; k < m.influence_histogram.size(); ++k)
-      if (m.influence_histogram[k]) hist += (hist.empty() ? "" : ", ") + std::to_string(k) + ": " + std::to_string(m.influence_histogram[k]);
+      if (m.influence_histogram[k])
+        hist += (hist.empty() ? "" : ", ") + std::to_string(k) + ": " + std::to_string(m.influence_histogram[k]);
     std::printf("    influences per vertex: max %zu, mean %.2f (%zu JOINTS_n sets) [%s]; renormalized: %zu vertices\n", m.max_influences,
                 m.mean_influences, m.joint_sets, hist.c_str(), m.renormalized_vertices);
     std::printf("    joints (%zu): skin index, node, label, parent joint, welded vertices mainly on it\n", m.joints.size());
@@ -64,8 +65,10 @@ int run_inspect(const GlobalArgs& global, const InspectArgs& args) {
   (void)global;
   try {
     const AssetInspection a = inspect_asset(args.file, args.mesh);
-    if (args.format == "json") std::printf("%s\n", inspection_to_json(a).c_str());
-    else print_text(a);
+    if (args.format == "json")
+      std::printf("%s\n", inspection_to_json(a).c_str());
+    else
+      print_text(a);
     for (const auto& m : a.meshes)
       if (!m.error.empty()) return 1;
     return 0;

@@ -51,7 +51,8 @@ int run_lint(const GlobalArgs& global, const LintArgs& args) {
     LintSeverity sev;
     if (eq == std::string::npos || !parse_lint_severity(o.substr(eq + 1), sev))
       return report_error("lint: --override " + o + ": expected CODE=error|warning|info|hint", 2);
-    if (!is_lint_code(o.substr(0, eq))) return report_error("lint: --override: unknown code '" + o.substr(0, eq) + "' (torqueskin lint --list-codes lists them)", 2);
+    if (!is_lint_code(o.substr(0, eq)))
+      return report_error("lint: --override: unknown code '" + o.substr(0, eq) + "' (torqueskin lint --list-codes lists them)", 2);
     options.overrides[o.substr(0, eq)] = sev;
   }
   const bool fail_on_warning = args.fail_on == "warning";
@@ -75,7 +76,8 @@ int run_lint(const GlobalArgs& global, const LintArgs& args) {
     }
     reports.push_back(std::move(r));
     if (global.verbose)
-      std::fprintf(stderr, "lint: %s: %.3f s\n", file.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      std::fprintf(stderr, "lint: %s: %.3f s\n", file.c_str(),
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   const std::string out = lint_report_json(reports);
   if (args.format == "json") std::printf("%s\n", out.c_str());

@@ -29,7 +29,7 @@ using namespace tsk::render;
 
 struct Options {
   std::string model, pose, torques, error_against, output, job;
-  int width = 0, height = 0;  // the sheet; 0 = default
+  int width = 0, height = 0;   // the sheet; 0 = default
   double tint_scale_mm = 0.0;  // displacement shown at full tint; 0 = the sheet's largest
   bool builtin_font = false, quiet = false;
 };
@@ -56,7 +56,8 @@ std::vector<double> parse_torques(const std::string& list) {
       used = 0;
     }
     while (used < item.size() && item[used] == ' ') ++used;
-    if (used != item.size() || !std::isfinite(v)) throw Error("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120)");
+    if (used != item.size() || !std::isfinite(v))
+      throw Error("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120)");
     out.push_back(v);
   }
   if (out.empty()) throw Error("--torques: the list is empty");
@@ -204,7 +205,8 @@ int run_job(const Options& o) {
       panel.x_label = jp.value("x_label", "");
       panel.y_label = jp.value("y_label", "");
       for (const auto& pt : jp.at("points")) panel.points.emplace_back(pt[0].get<double>(), pt[1].get<double>());
-      for (const auto& c : jp.at("curves")) panel.curves.push_back({c.at("label").get<std::string>(), c.at("coefficients").get<std::vector<double>>()});
+      for (const auto& c : jp.at("curves"))
+        panel.curves.push_back({c.at("label").get<std::string>(), c.at("coefficients").get<std::vector<double>>()});
       draw_plot_panel(img, k++ * pw, 0, pw, H, panel, style);
     }
     save_image(img, p.at("output").get<std::string>());
@@ -218,16 +220,19 @@ int main(int argc, char** argv) {
   CLI::App app{"torqueskin preview: ray-cast renders of a fitted asset at several torques (PNG/EXR by extension), or an error heat map"};
   Options o;
   app.add_option("model", o.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->check(CLI::ExistingFile);
-  app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")->check(CLI::ExistingFile);
+  app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")
+      ->check(CLI::ExistingFile);
   app.add_option("--torques", o.torques, "Comma-separated torques, one panel each (default: min, middle, max of the trained range)");
-  app.add_option("--error-against", o.error_against, "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
+  app.add_option("--error-against", o.error_against,
+                 "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", o.output, "Output image: .png, .exr, ... (OpenImageIO picks the format by extension)");
   app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
   app.add_option("--height", o.height, "Sheet height in pixels (default 320)")->check(CLI::Range(16, 16384));
   app.add_option("--tint-scale", o.tint_scale_mm, "Displacement (mm) drawn at full tint (default: the sheet's largest), to compare sheets")
       ->check(CLI::Range(0.0, 1e6));
-  app.add_flag("--builtin-font", o.builtin_font, "Label with the built-in bitmap font even where a system font exists (reproducible pixels)");
+  app.add_flag("--builtin-font", o.builtin_font,
+               "Label with the built-in bitmap font even where a system font exists (reproducible pixels)");
   app.add_flag("-q,--quiet", o.quiet, "No warnings on stderr");
   app.add_option("--job", o.job, "Render the images of an `eval --report` job file (internal)")->check(CLI::ExistingFile);
   try {

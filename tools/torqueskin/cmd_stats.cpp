@@ -37,8 +37,7 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
       choice.factor_a = trimmed(args.factors.substr(0, comma));
       choice.factor_b = trimmed(args.factors.substr(comma + 1));
     }
-    if (comma == std::string::npos || choice.factor_a.empty() || choice.factor_b.empty() ||
-        choice.factor_b.find(',') != std::string::npos)
+    if (comma == std::string::npos || choice.factor_a.empty() || choice.factor_b.empty() || choice.factor_b.find(',') != std::string::npos)
       return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 1);
   }
   // An unreadable file means the command could not run (exit 2), unlike a file with bad content (exit 1).
@@ -61,15 +60,15 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
   const auto t1 = std::chrono::steady_clock::now();
   try {
     r = analyse_two_way(args.csv, samples.value_name,
-                        stats::cell_statistics({samples.a.name, samples.a.levels}, {samples.b.name, samples.b.levels},
-                                               samples.a.index, samples.b.index, samples.value),
+                        stats::cell_statistics({samples.a.name, samples.a.levels}, {samples.b.name, samples.b.levels}, samples.a.index,
+                                               samples.b.index, samples.value),
                         args.alpha);
   } catch (const Error& e) {
     return report_error(args.csv + ": " + e.what(), 1);
   }
   if (global.verbose)
-    log_line(global, "read " + std::to_string(samples.value.size()) + " rows in " + format("%.3f", t_read) +
-                         " s, analysis in " + format("%.3f", seconds_since(t1)) + " s");
+    log_line(global, "read " + std::to_string(samples.value.size()) + " rows in " + format("%.3f", t_read) + " s, analysis in " +
+                         format("%.3f", seconds_since(t1)) + " s");
 
   const std::string out = args.format == "json" ? json_report(r) : text_report(r);
   std::fwrite(out.data(), 1, out.size(), stdout);

@@ -25,7 +25,8 @@ std::string fmt_vec(const Vec3& v) {
 
 // The closing lines of every synth source: the two manifests and the examples beside them.
 void log_manifests(const GlobalArgs& global, const std::string& d, const std::string& manifest_note, int examples, int heldout) {
-  log_line(global, "wrote " + d + "/manifest.json" + manifest_note + " and " + std::to_string(examples) + " examples in " + d + "/examples/");
+  log_line(global,
+           "wrote " + d + "/manifest.json" + manifest_note + " and " + std::to_string(examples) + " examples in " + d + "/examples/");
   log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(heldout) + " held-out examples in " + d + "/heldout/");
 }
 
@@ -41,8 +42,8 @@ int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
   const synth::RigSynthResult r = synth::write_rig_samples(args.output_dir, o);
   for (const auto& w : r.warnings) warn(w);
   const std::string& d = r.dir;
-  log_line(global, "rig " + args.from + ": mesh node " + r.mesh_label + ", " + std::to_string(r.vertices) + " vertices (" + std::to_string(r.welded) +
-                       " welded), " + std::to_string(r.triangles) + " triangles");
+  log_line(global, "rig " + args.from + ": mesh node " + r.mesh_label + ", " + std::to_string(r.vertices) + " vertices (" +
+                       std::to_string(r.welded) + " welded), " + std::to_string(r.triangles) + " triangles");
   if (r.joint_chosen)
     log_line(global, "no --joint given: chose joint " + r.joint_label + " (node " + std::to_string(r.joint_node) + "): " + r.choice_reason);
   char line[256];
@@ -51,9 +52,12 @@ int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
   log_line(global, line);
   log_line(global, "muscle side " + fmt_vec(r.side) + ": " + r.side_reason);
   if (r.range_reduced)
-    log_line(global, "the skin folds over itself beyond " + std::to_string(int(std::lround(r.flex_max_deg))) + " deg of flexion, so the range stops there");
+    log_line(global, "the skin folds over itself beyond " + std::to_string(int(std::lround(r.flex_max_deg))) +
+                         " deg of flexion, so the range stops there");
   if (r.footprint_stretched)
-    log_line(global, "the mesh has too few vertices over the belly, so its skin footprint spans the bone from a quarter of its length to past the joint");
+    log_line(global,
+             "the mesh has too few vertices over the belly, so its skin footprint spans the bone from a quarter of its length to past the "
+             "joint");
   std::snprintf(line, sizeof line, "largest muscle offset %.4g (%.2f%% of the bone)", r.max_offset, 100.0 * r.max_offset / r.bone_length);
   log_line(global, line);
   log_manifests(global, d, " (rig \"" + r.rig_reference + "\")", r.examples, r.heldout);
@@ -72,11 +76,12 @@ int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
   const synth::MakehumanResult r = synth::write_makehuman_sample(args.output_dir, o);
   const std::string& d = r.dir;
   char line[256];
-  std::snprintf(line, sizeof line, "wrote %s/rig.glb (%d vertices, %d triangles, %d joints, up to %d influences)", d.c_str(), r.vertices, r.triangles,
-                r.joints, r.max_influences);
+  std::snprintf(line, sizeof line, "wrote %s/rig.glb (%d vertices, %d triangles, %d joints, up to %d influences)", d.c_str(), r.vertices,
+                r.triangles, r.joints, r.max_influences);
   log_line(global, line);
-  std::snprintf(line, sizeof line, "muscle target: %d body vertices, up to %.1f mm; rest elbow flexion %.1f deg; largest skin change %.1f mm", r.target_vertices,
-                1e3 * r.target_max_offset, r.rest_flexion_deg, 1e3 * r.max_skin_change);
+  std::snprintf(line, sizeof line,
+                "muscle target: %d body vertices, up to %.1f mm; rest elbow flexion %.1f deg; largest skin change %.1f mm",
+                r.target_vertices, 1e3 * r.target_max_offset, r.rest_flexion_deg, 1e3 * r.max_skin_change);
   log_line(global, line);
   log_manifests(global, d, "", r.examples, r.heldout);
   return 0;

@@ -21,7 +21,7 @@ struct FitArgs {
   double anchor_threshold = 0.01;
   int free_rings = 1;
   double ridge = 1e-2;
-  int threads = 0;  // 0 = all cores
+  int threads = 0;     // 0 = all cores
   bool draco = false;  // compress the skinned mesh with KHR_draco_mesh_compression (sequential, lossless)
 };
 
@@ -44,15 +44,15 @@ struct BenchArgs {
 struct SynthArgs {
   std::string what;  // "arm" or "leg"
   std::string output_dir;
-  int rings = 0;     // 0 = the shipped sample's resolution
+  int rings = 0;  // 0 = the shipped sample's resolution
   int segments = 0;
-  int angles = 0;    // 0 = default
-  int torques = 0;   // per angle, including min and max; 0 = default
-  std::string from;  // --from RIG: examples for this rig instead of a sample limb
-  std::string joint; // --joint NAME|NODE_INDEX (with --from; empty = choose one)
-  std::string mesh;  // --mesh NAME (with --from; the skinned mesh node)
+  int angles = 0;        // 0 = default
+  int torques = 0;       // per angle, including min and max; 0 = default
+  std::string from;      // --from RIG: examples for this rig instead of a sample limb
+  std::string joint;     // --joint NAME|NODE_INDEX (with --from; empty = choose one)
+  std::string mesh;      // --mesh NAME (with --from; the skinned mesh node)
   double max_angle = 0;  // --max-angle DEG (with --from; 0 = 90)
-  std::string data;  // --data DIR (with makehuman: the MakeHuman_MPFB2 folder)
+  std::string data;      // --data DIR (with makehuman: the MakeHuman_MPFB2 folder)
 };
 
 struct StatsArgs {
@@ -65,14 +65,14 @@ struct StatsArgs {
 
 struct EvalArgs {
   std::string manifest;
-  std::string heldout;               // a second manifest of examples kept out of the fit
+  std::string heldout;                 // a second manifest of examples kept out of the fit
   std::string protocol = "in-sample";  // in-sample | loo | kfold=K (ignored with --heldout)
   std::string format = "text";
-  std::string unit = "vertex";       // vertex (errors averaged over the examples) | vertex-example
-  std::string csv;                   // raw errors of the nine cells, for `stats`
-  std::string report_dir;            // Markdown report with tables, heat maps and the blend plot
+  std::string unit = "vertex";  // vertex (errors averaged over the examples) | vertex-example
+  std::string csv;              // raw errors of the nine cells, for `stats`
+  std::string report_dir;       // Markdown report with tables, heat maps and the blend plot
   double alpha = 0.05;
-  FitArgs fit;                       // the torque model's options (degrees, formulation, ridge, ...)
+  FitArgs fit;  // the torque model's options (degrees, formulation, ridge, ...)
 };
 
 // `torqueskin preview ...` runs the separate torqueskin-preview executable (it links Embree and
@@ -85,12 +85,12 @@ struct PreviewArgs {
 // 2 when a file cannot be read or an argument is wrong (see docs/lint-codes.md).
 struct LintArgs {
   std::vector<std::string> files;
-  std::string format = "text";      // of stdout: "text" (one line per message) or "json" (the validator's report)
-  std::string output;               // also write the JSON report here
-  int max_issues = 0;               // per file; 0 = no limit
+  std::string format = "text";                       // of stdout: "text" (one line per message) or "json" (the validator's report)
+  std::string output;                                // also write the JSON report here
+  int max_issues = 0;                                // per file; 0 = no limit
   std::vector<std::string> ignore, only, overrides;  // codes; overrides as CODE=SEVERITY
-  std::string fail_on = "error";    // or "warning"
-  bool list_codes = false;          // print the code table (Markdown) and exit
+  std::string fail_on = "error";                     // or "warning"
+  bool list_codes = false;                           // print the code table (Markdown) and exit
 };
 
 // `torqueskin inspect FILE`: what the loader sees (meshes, skins, joints, welding, influences, warnings).

@@ -48,7 +48,8 @@ nlohmann::ordered_json blend_panel(const std::string& title, const std::string& 
   for (size_t i = 0; i < t.size(); ++i) pts.push_back({t[i], w[i]});
   p["points"] = pts;
   p["curves"] = nlohmann::ordered_json::array();
-  for (int d = 1; d <= 3; ++d) p["curves"].push_back({{"label", "degree " + std::to_string(d)}, {"coefficients", fit_blend_polynomial(t, w, d)}});
+  for (int d = 1; d <= 3; ++d)
+    p["curves"].push_back({{"label", "degree " + std::to_string(d)}, {"coefficients", fit_blend_polynomial(t, w, d)}});
   return p;
 }
 
@@ -78,10 +79,13 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
     for (size_t v = 0; v < e.shape.size(); ++v) err += (e.lbs[v] - e.shape[v]).squaredNorm();
     if (err > shown_err) shown_err = err, shown = i;
   }
-  auto cell_name = [&](size_t c) { return "f_r deg " + std::to_string(study.cells[c].fr) + ", f_s deg " + std::to_string(study.cells[c].fs); };
+  auto cell_name = [&](size_t c) {
+    return "f_r deg " + std::to_string(study.cells[c].fr) + ", f_s deg " + std::to_string(study.cells[c].fs);
+  };
   nlohmann::ordered_json job;
-  job["heatmaps"] = {heatmap_job((fs::path(dir) / "errors_best.png").string(), "best: " + cell_name(best), vb, hi, set, measured_set.examples[shown]),
-                     heatmap_job((fs::path(dir) / "errors_worst.png").string(), "worst: " + cell_name(worst), vw, hi, set, measured_set.examples[shown])};
+  job["heatmaps"] = {
+      heatmap_job((fs::path(dir) / "errors_best.png").string(), "best: " + cell_name(best), vb, hi, set, measured_set.examples[shown]),
+      heatmap_job((fs::path(dir) / "errors_worst.png").string(), "worst: " + cell_name(worst), vw, hi, set, measured_set.examples[shown])};
   const FitReport& fr = study.first_report;
   nlohmann::ordered_json plot;
   plot["output"] = (fs::path(dir) / "blend.png").string();
@@ -99,9 +103,11 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
     images = true;
     fs::remove(job_path, ec);
   } else if (rc < 0) {
-    warnings.push_back("--report: torqueskin-preview is not built (TSK_BUILD_RENDER), so the report has no images; the job is in " + job_path.string());
+    warnings.push_back("--report: torqueskin-preview is not built (TSK_BUILD_RENDER), so the report has no images; the job is in " +
+                       job_path.string());
   } else {
-    warnings.push_back("--report: torqueskin-preview failed (exit " + std::to_string(rc) + "); the report has no images; the job is in " + job_path.string());
+    warnings.push_back("--report: torqueskin-preview failed (exit " + std::to_string(rc) + "); the report has no images; the job is in " +
+                       job_path.string());
   }
 
   const Example& ex = measured_set.examples[shown];
@@ -112,11 +118,15 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
   md += "## Against the baselines\n\n```text\n" + method_table_text(s) + "```\n\n";
   md += "## Recommendation\n\n```text\n" + recommendation_text(s) + "```\n\n";
   if (images) {
-    md += "## Error heat maps\n\nPer-vertex squared error averaged over the measured examples, drawn on the measured example where LBS errs most "
-          "(manifest index " + std::to_string(shown) + ", torque " + format("%g", ex.torque) + "); one colour scale for both.\n\n";
+    md +=
+        "## Error heat maps\n\nPer-vertex squared error averaged over the measured examples, drawn on the measured example where LBS errs "
+        "most "
+        "(manifest index " +
+        std::to_string(shown) + ", torque " + format("%g", ex.torque) + "); one colour scale for both.\n\n";
     md += "| best cell | worst cell |\n|---|---|\n| ![best](errors_best.png) | ![worst](errors_worst.png) |\n\n";
     md += "## Blend functions\n\nThe per-example weights w_r, w_s of the " + std::string(study.folds > 1 ? "first fitted fold" : "fit") +
-          " against the normalised torque, with the fitted polynomials of degree 1, 2 and 3 (clamped to [0, 1] at run time).\n\n![blend](blend.png)\n";
+          " against the normalised torque, with the fitted polynomials of degree 1, 2 and 3 (clamped to [0, 1] at run "
+          "time).\n\n![blend](blend.png)\n";
   }
   const fs::path md_path = fs::path(dir) / "report.md";
   std::ofstream f(md_path);

@@ -8,8 +8,10 @@ namespace tsk::cli {
 
 std::string method_table_text(const EvalSummary& s) {
   char buf[256];
-  std::string out = "Against the baselines (same protocol and examples; MSE over measured examples and glTF vertices;\n"
-                    "length = rest bounding-box diagonal " + format("%.4f", s.length) + "):\n";
+  std::string out =
+      "Against the baselines (same protocol and examples; MSE over measured examples and glTF vertices;\n"
+      "length = rest bounding-box diagonal " +
+      format("%.4f", s.length) + "):\n";
   std::snprintf(buf, sizeof buf, "%-24s %14s %10s %11s\n", "method", "MSE", "MSE/LBS", "RMS/length");
   out += buf;
   const DegreeRecommendation& r = s.recommendation;
@@ -29,8 +31,9 @@ std::string recommendation_text(const EvalSummary& s) {
   std::string out = "Recommendation: --fr-degree " + std::to_string(r.fr) + " --fs-degree " + std::to_string(r.fs) + " (best cell: f_r " +
                     std::to_string(r.best_fr) + ", f_s " + std::to_string(r.best_fs) + ").\n";
   out += "Scheffe p of each cell against the best (alpha " + format("%g", r.alpha) + "):";
-  for (int c = 0; c < 9; ++c) out += std::string(c % 3 ? "  " : "\n  ") + "f_r " + std::to_string(c / 3 + 1) + ", f_s " + std::to_string(c % 3 + 1) + ": " +
-                                     format("%.4g", r.p_vs_best[c]);
+  for (int c = 0; c < 9; ++c)
+    out += std::string(c % 3 ? "  " : "\n  ") + "f_r " + std::to_string(c / 3 + 1) + ", f_s " + std::to_string(c % 3 + 1) + ": " +
+           format("%.4g", r.p_vs_best[c]);
   out += "\nRule: " + recommendation_rule(r.alpha) + ".\n";
   return out;
 }

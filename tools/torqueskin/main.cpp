@@ -34,42 +34,58 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
   fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required();
-  fit_cmd->add_option("--fr-degree", fit.fr_degree, "Degree of the rotation blend polynomial f_r: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")->check(CLI::IsMember({"1", "2", "3", "auto"}));
-  fit_cmd->add_option("--fs-degree", fit.fs_degree, "Degree of the scale/shear blend polynomial f_s: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")->check(CLI::IsMember({"1", "2", "3", "auto"}));
-  fit_cmd->add_option("--formulation", fit.formulation,
-                      "lbs-relative (default: gradients regressed relative to the LBS gradient, LBS-error anchors) "
-                      "or paper (absolute gradients, the paper as written)")
+  fit_cmd
+      ->add_option("--fr-degree", fit.fr_degree,
+                   "Degree of the rotation blend polynomial f_r: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")
+      ->check(CLI::IsMember({"1", "2", "3", "auto"}));
+  fit_cmd
+      ->add_option("--fs-degree", fit.fs_degree,
+                   "Degree of the scale/shear blend polynomial f_s: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")
+      ->check(CLI::IsMember({"1", "2", "3", "auto"}));
+  fit_cmd
+      ->add_option("--formulation", fit.formulation,
+                   "lbs-relative (default: gradients regressed relative to the LBS gradient, LBS-error anchors) "
+                   "or paper (absolute gradients, the paper as written)")
       ->check(CLI::IsMember({"lbs-relative", "paper"}));
-  fit_cmd->add_option("--anchor-threshold", fit.anchor_threshold,
-                      "Vertices whose LBS error is below this fraction of the largest are anchored to LBS")
+  fit_cmd
+      ->add_option("--anchor-threshold", fit.anchor_threshold,
+                   "Vertices whose LBS error is below this fraction of the largest are anchored to LBS")
       ->check(CLI::Range(0.0, 1.0));
-  fit_cmd->add_option("--free-rings", fit.free_rings,
-                      "Rings of neighbours freed around the high-error vertices (0 is faster per frame, 1 is more accurate)")
+  fit_cmd
+      ->add_option("--free-rings", fit.free_rings,
+                   "Rings of neighbours freed around the high-error vertices (0 is faster per frame, 1 is more accurate)")
       ->check(CLI::Range(0, 8));
   fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(CLI::Range(0.0, 1e3));
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
-  fit_cmd->add_flag("--draco", fit.draco,
-                    "Compress the skinned mesh with KHR_draco_mesh_compression (Draco's sequential encoder keeps the vertex order; lossless; "
-                    "marks the extension required; refused for meshes with morph targets)");
+  fit_cmd->add_flag(
+      "--draco", fit.draco,
+      "Compress the skinned mesh with KHR_draco_mesh_compression (Draco's sequential encoder keeps the vertex order; lossless; "
+      "marks the extension required; refused for meshes with morph targets)");
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
 }
 
 // `eval`: the degree study and baselines on examples or held-out ones.
 void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   EvalArgs& eval = args.eval;
-  auto* eval_cmd = app.add_subcommand("eval", "The paper's nine (deg f_r, deg f_s) cells with two-way ANOVA and Scheffe tests, beside LBS, the torque-blind predictor and pose-space correctives; recommends degrees");
+  auto* eval_cmd = app.add_subcommand("eval",
+                                      "The paper's nine (deg f_r, deg f_s) cells with two-way ANOVA and Scheffe tests, beside LBS, the "
+                                      "torque-blind predictor and pose-space correctives; recommends degrees");
   eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
   eval_cmd->add_option("--protocol", eval.protocol, "in-sample, loo or kfold=K (without --heldout)");
   eval_cmd->add_option("--format", eval.format, "text or json")->check(CLI::IsMember({"text", "json"}));
-  eval_cmd->add_option("--unit", eval.unit, "ANOVA unit: vertex (each vertex's error averaged over the examples, the paper's n) or vertex-example")
+  eval_cmd
+      ->add_option("--unit", eval.unit,
+                   "ANOVA unit: vertex (each vertex's error averaged over the examples, the paper's n) or vertex-example")
       ->check(CLI::IsMember({"vertex", "vertex-example"}));
   eval_cmd->add_option("--csv", eval.csv, "Write the nine cells' raw errors (fr_degree,fs_degree,example,vertex,sq_error) for `stats`");
   eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder");
-  eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")->check(CLI::Range(1e-12, 0.5));
+  eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")
+      ->check(CLI::Range(1e-12, 0.5));
   eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
-  eval_cmd->add_option("--formulation", eval.fit.formulation, "As for fit: lbs-relative or paper")->check(CLI::IsMember({"lbs-relative", "paper"}));
+  eval_cmd->add_option("--formulation", eval.fit.formulation, "As for fit: lbs-relative or paper")
+      ->check(CLI::IsMember({"lbs-relative", "paper"}));
   eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(CLI::Range(0.0, 1.0));
   eval_cmd->add_option("--free-rings", eval.fit.free_rings, "As for fit")->check(CLI::Range(0, 8));
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
@@ -82,10 +98,13 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   PoseArgs& pose = args.pose;
   auto* pose_cmd = app.add_subcommand("pose", "Evaluate a fitted asset at a pose and a torque");
   pose_cmd->add_option("model", pose.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->required()->check(CLI::ExistingFile);
-  pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")->required()->check(CLI::ExistingFile);
+  pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")
+      ->required()
+      ->check(CLI::ExistingFile);
   pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required();
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")->required();
-  pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
+  pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")
+      ->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
 }
 
@@ -95,8 +114,10 @@ void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
   auto* bench_cmd = app.add_subcommand("bench", "Per-frame CPU evaluation time against linear blend skinning, one thread");
   bench_cmd->add_option("model", bench.model, "Fitted asset")->required()->check(CLI::ExistingFile);
   bench_cmd->add_option("--frames", bench.frames, "Frames per measurement")->check(CLI::Range(1, 1000000));
-  bench_cmd->add_option("--repetitions", bench.repetitions, "Alternating repetitions of each; the best counts")->check(CLI::Range(1, 10000));
-  bench_cmd->add_flag("--stages", bench.stages, "Also time each step of the evaluation (best repetition per step), in ms and in LBS frames");
+  bench_cmd->add_option("--repetitions", bench.repetitions, "Alternating repetitions of each; the best counts")
+      ->check(CLI::Range(1, 10000));
+  bench_cmd->add_flag("--stages", bench.stages,
+                      "Also time each step of the evaluation (best repetition per step), in ms and in LBS frames");
   bench_cmd->add_option("--format", bench.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   bench_cmd->callback([&] { rc = run_bench(global, bench); });
 }
@@ -105,8 +126,10 @@ void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
 void add_synth_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   SynthArgs& synth = args.synth;
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
-  synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")->check(CLI::IsMember({"arm", "leg", "makehuman"}));
-  synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")->check(CLI::ExistingDirectory);
+  synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")
+      ->check(CLI::IsMember({"arm", "leg", "makehuman"}));
+  synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")
+      ->check(CLI::ExistingDirectory);
   synth_cmd->add_option("--from", synth.from, "Make examples for this skinned glTF/GLB instead of a sample limb")->check(CLI::ExistingFile);
   synth_cmd->add_option("--joint", synth.joint, "With --from: the joint to flex, node name or index (default: a mid-chain joint)");
   synth_cmd->add_option("--mesh", synth.mesh, "With --from: the skinned mesh node (when the rig has several)");
@@ -134,17 +157,24 @@ void add_stats_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
 // `lint`: the checks of fitted assets.
 void add_lint_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   LintArgs& lint = args.lint;
-  auto* lint_cmd = app.add_subcommand("lint", "Check fitted assets: GLB container, JSON, accessors, skin, TSK_torque_skinning against its schema, "
-                                              "its factor and a smoke evaluation (Khronos glTF-Validator report format; codes in docs/lint-codes.md)");
+  auto* lint_cmd =
+      app.add_subcommand("lint",
+                         "Check fitted assets: GLB container, JSON, accessors, skin, TSK_torque_skinning against its schema, "
+                         "its factor and a smoke evaluation (Khronos glTF-Validator report format; codes in docs/lint-codes.md)");
   lint_cmd->add_option("files", lint.files, "Assets to check (.gltf or .glb)");
-  lint_cmd->add_option("--format", lint.format, "Standard output: text (one line per message) or json (the validator's report; an array for several files)")
+  lint_cmd
+      ->add_option("--format", lint.format,
+                   "Standard output: text (one line per message) or json (the validator's report; an array for several files)")
       ->check(CLI::IsMember({"text", "json"}));
   lint_cmd->add_option("-o,--output", lint.output, "Also write the JSON report to this file");
   lint_cmd->add_option("--max-issues", lint.max_issues, "Report at most N messages per file (0 = all)")->check(CLI::Range(0, 1000000000));
   lint_cmd->add_option("--ignore", lint.ignore, "Codes to leave out, comma-separated")->delimiter(',')->allow_extra_args(false);
   lint_cmd->add_option("--only", lint.only, "Report only these codes, comma-separated")->delimiter(',')->allow_extra_args(false);
-  lint_cmd->add_option("--override", lint.overrides, "Severity overrides CODE=error|warning|info|hint, comma-separated")->delimiter(',')->allow_extra_args(false);
-  lint_cmd->add_option("--fail-on", lint.fail_on, "Exit 1 on errors (default) or on warnings too")->check(CLI::IsMember({"error", "warning"}));
+  lint_cmd->add_option("--override", lint.overrides, "Severity overrides CODE=error|warning|info|hint, comma-separated")
+      ->delimiter(',')
+      ->allow_extra_args(false);
+  lint_cmd->add_option("--fail-on", lint.fail_on, "Exit 1 on errors (default) or on warnings too")
+      ->check(CLI::IsMember({"error", "warning"}));
   lint_cmd->add_flag("--list-codes", lint.list_codes, "Print every code with its severity, meaning and fix (Markdown) and exit");
   lint_cmd->footer("Exit status: 0 no problem at the --fail-on level, 1 problems found, 2 could not run (unreadable file, bad arguments).");
   lint_cmd->callback([&] { rc = run_lint(global, lint); });
@@ -153,7 +183,8 @@ void add_lint_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
 // `inspect`: what the loader sees in a glTF.
 void add_inspect_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   InspectArgs& inspect = args.inspect;
-  auto* inspect_cmd = app.add_subcommand("inspect", "What the loader sees in a glTF: meshes, skins, joints, vertices before/after welding, influences, warnings");
+  auto* inspect_cmd = app.add_subcommand(
+      "inspect", "What the loader sees in a glTF: meshes, skins, joints, vertices before/after welding, influences, warnings");
   inspect_cmd->add_option("file", inspect.file, "Asset (.gltf or .glb)")->required()->check(CLI::ExistingFile);
   inspect_cmd->add_option("--format", inspect.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   inspect_cmd->add_option("--mesh", inspect.mesh, "Only this skinned mesh node (name or index)");
@@ -163,7 +194,8 @@ void add_inspect_command(CLI::App& app, const GlobalArgs& global, CommandArgs& a
 // `preview`: hands its arguments to torqueskin-preview.
 void add_preview_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   PreviewArgs& preview = args.preview;
-  auto* preview_cmd = app.add_subcommand("preview", "Shaded renders of a fitted asset at several torques, or an error heat map (runs torqueskin-preview; see its --help)");
+  auto* preview_cmd = app.add_subcommand(
+      "preview", "Shaded renders of a fitted asset at several torques, or an error heat map (runs torqueskin-preview; see its --help)");
   preview_cmd->prefix_command();  // everything after `preview` goes to torqueskin-preview unparsed
   preview_cmd->fallthrough(false);
   preview_cmd->set_help_flag();

@@ -51,7 +51,9 @@ int run_preview_child(const std::vector<std::string>& args) {
 int run_preview(const GlobalArgs& global, const PreviewArgs& args) {
   const std::string exe = preview_executable();
   if (exe.empty())
-    return report_error("preview: torqueskin-preview is not installed beside this executable (configure with Embree and OpenImageIO, TSK_BUILD_RENDER=ON)", 2);
+    return report_error(
+        "preview: torqueskin-preview is not installed beside this executable (configure with Embree and OpenImageIO, TSK_BUILD_RENDER=ON)",
+        2);
   std::vector<std::string> a;
   if (global.quiet) a.push_back("-q");
   a.insert(a.end(), args.args.begin(), args.args.end());

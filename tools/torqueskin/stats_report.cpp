@@ -40,21 +40,18 @@ std::string m_sd(const Summary& s, bool with_n) {
          (with_n ? " n=" + std::to_string(s.n) : std::string());
 }
 
-std::string pad(const std::string& s, std::size_t width) {
-  return s.size() >= width ? s : s + std::string(width - s.size(), ' ');
-}
+std::string pad(const std::string& s, std::size_t width) { return s.size() >= width ? s : s + std::string(width - s.size(), ' '); }
 
 std::string effect_line(const std::string& label, const Effect& e, double df_residual) {
-  return label + ": F(" + std::to_string(static_cast<long long>(e.df)) + "," +
-         std::to_string(static_cast<long long>(df_residual)) + ")=" + apa(e.F) + ", p=" + apa(e.p) + ", " + stars(e.p);
+  return label + ": F(" + std::to_string(static_cast<long long>(e.df)) + "," + std::to_string(static_cast<long long>(df_residual)) +
+         ")=" + apa(e.F) + ", p=" + apa(e.p) + ", " + stars(e.p);
 }
 
 // The paper's summary of a post hoc test, "[Scheffe post hoc test: quadratic f_s < linear f_s, cubic f_s]":
 // each level, taken in increasing mean, followed by the levels significantly larger than it (also in
 // increasing mean).
-std::string scheffe_line(const std::string& factor, const std::vector<std::string>& levels,
-                         const std::vector<Summary>& marginal, const std::vector<PairwiseComparison>& comps,
-                         double alpha) {
+std::string scheffe_line(const std::string& factor, const std::vector<std::string>& levels, const std::vector<Summary>& marginal,
+                         const std::vector<PairwiseComparison>& comps, double alpha) {
   const std::size_t k = levels.size();
   std::vector<std::vector<bool>> larger(k, std::vector<bool>(k, false));  // larger[i][j]: j significantly above i
   for (const PairwiseComparison& c : comps) {
@@ -64,8 +61,7 @@ std::string scheffe_line(const std::string& factor, const std::vector<std::strin
   }
   std::vector<std::size_t> by_mean(k);
   for (std::size_t i = 0; i < k; ++i) by_mean[i] = i;
-  std::stable_sort(by_mean.begin(), by_mean.end(),
-                   [&](std::size_t x, std::size_t y) { return marginal[x].mean < marginal[y].mean; });
+  std::stable_sort(by_mean.begin(), by_mean.end(), [&](std::size_t x, std::size_t y) { return marginal[x].mean < marginal[y].mean; });
   std::string out;
   for (const std::size_t i : by_mean) {
     std::string rhs;
@@ -81,8 +77,8 @@ nlohmann::ordered_json summary_json(const Summary& s) {
   return {{"n", s.n}, {"mean", s.mean}, {"sd", s.sd}};  // NaN (n < 2) is written as null
 }
 
-nlohmann::ordered_json posthoc_json(const stats::Factor& f, const Effect& e, bool tested,
-                                    const std::vector<PairwiseComparison>& comps, const StatsReport& r) {
+nlohmann::ordered_json posthoc_json(const stats::Factor& f, const Effect& e, bool tested, const std::vector<PairwiseComparison>& comps,
+                                    const StatsReport& r) {
   nlohmann::ordered_json j;
   j["method"] = "scheffe";
   j["alpha"] = r.alpha;
@@ -116,9 +112,7 @@ std::string text_report(const StatsReport& r) {
   // "total (n=10107)"); an unbalanced one gives n inside every cell instead.
   const bool bal = r.anova.balanced;
   const std::size_t n_cell = g.cells.front().n;
-  auto label = [&](const std::string& name, std::size_t n) {
-    return bal ? name + " (n=" + std::to_string(n) + ")" : name;
-  };
+  auto label = [&](const std::string& name, std::size_t n) { return bal ? name + " (n=" + std::to_string(n) + ")" : name; };
   std::vector<std::vector<std::string>> table;
   std::vector<std::string> head{g.b.name};
   for (std::size_t i = 0; i < na; ++i) head.push_back(label(g.a.levels[i], n_cell));
@@ -159,17 +153,18 @@ std::string text_report(const StatsReport& r) {
   std::snprintf(buf, sizeof buf, "%-*s  %15s  %8s  %15s  %10s  %10s\n", int(w), "Source", "SS", "df", "MS", "F", "p");
   out += buf;
   auto row = [&](const std::string& name, const Effect& e, bool test) {
-    std::snprintf(buf, sizeof buf, "%-*s  %15.9g  %8lld  %15.9g  %10s  %10s\n", int(w), name.c_str(), e.ss,
-                  static_cast<long long>(e.df), e.ms, test ? format("%.5g", e.F).c_str() : "",
-                  test ? format("%.4g", e.p).c_str() : "");
+    std::snprintf(buf, sizeof buf, "%-*s  %15.9g  %8lld  %15.9g  %10s  %10s\n", int(w), name.c_str(), e.ss, static_cast<long long>(e.df),
+                  e.ms, test ? format("%.5g", e.F).c_str() : "", test ? format("%.4g", e.p).c_str() : "");
     out += buf;
   };
   row(g.a.name, r.anova.a, true);
   row(g.b.name, r.anova.b, true);
   row(ab, r.anova.ab, true);
   row("residual", r.anova.residual, false);
-  out += "(Type III sums of squares, sum-to-zero coding; Scheffe tests on the observed marginal means with "
-         "MS_residual, alpha=" + format("%g", r.alpha) + ")\n";
+  out +=
+      "(Type III sums of squares, sum-to-zero coding; Scheffe tests on the observed marginal means with "
+      "MS_residual, alpha=" +
+      format("%g", r.alpha) + ")\n";
   return out;
 }
 
@@ -203,13 +198,12 @@ std::string json_report(const StatsReport& r) {
     o["p"] = test ? ordered_json(e.p) : ordered_json(nullptr);
     return o;
   };
-  j["anova"] = {effect(g.a.name, r.anova.a, true), effect(g.b.name, r.anova.b, true),
-                effect(g.a.name + ":" + g.b.name, r.anova.ab, true), effect("residual", r.anova.residual, false)};
+  j["anova"] = {effect(g.a.name, r.anova.a, true), effect(g.b.name, r.anova.b, true), effect(g.a.name + ":" + g.b.name, r.anova.ab, true),
+                effect("residual", r.anova.residual, false)};
   j["posthoc"] = {{g.a.name, posthoc_json(g.a, r.anova.a, r.tested_a, r.posthoc_a, r)},
                   {g.b.name, posthoc_json(g.b, r.anova.b, r.tested_b, r.posthoc_b, r)}};
   return j.dump(2) + "\n";
 }
-
 
 StatsReport analyse_two_way(const std::string& file, const std::string& value_name, stats::CellGrid grid, double alpha) {
   StatsReport r;

@@ -20,8 +20,6 @@ namespace tsk {
 
 // ---- Accuracy of each method (eval/method_comparison.cpp)
 
-
-
 struct MethodErrors {
   std::string method;
   std::vector<std::vector<double>> squared;  // [test example][welded vertex]
@@ -42,10 +40,7 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
 std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
                                           const std::vector<size_t>& test, const FitOptions& options);
 
-
 // ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
-
-
 
 enum class StudyProtocol {
   InSample,  // fit on every example, measure on every example (the paper's protocol)
@@ -97,20 +92,17 @@ std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const Fi
 std::vector<double> gltf_vertex_errors(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map,
                                        bool per_vertex);
 
-
 // ---- Changing the blend degrees without refitting (eval/blend_degrees.cpp)
 //
 // Everything a fit computes except f_r and f_s is independent of the degrees (docs/method.md §4), and the
 // per-example weights the polynomials are fitted to are in the FitReport. `eval` uses this to study
 // the nine cells from one fit per fold; `fit --fr-degree auto` to apply its choice.
 
-
 // `fitted` with f_r, f_s refitted at the given degrees to report.tau_hat / w_r / w_s, rounded to
 // float32 as fit_model stores them, so the result equals fit_model(..., degrees) bit for bit.
 // Throws tsk::Error when the weights cannot support a degree (too few distinct torques), or when
 // the report holds no weights (a torque-blind fit).
 TorqueModel with_blend_degrees(const TorqueModel& fitted, const FitReport& report, int fr_degree, int fs_degree);
-
 
 // Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i) (the blend
 // polynomials' fit, fit/blend_polynomial.cpp). Throws tsk::Error when there are fewer distinct t_i
@@ -119,7 +111,6 @@ std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std
 
 // ---- The degree choice (eval/degree_choice.cpp): the two-way ANOVA (factors fr_degree, fs_degree)
 // and the recommendation rule shared by `eval` and `fit --fr-degree auto --fs-degree auto`.
-
 
 // The 3×3 grid of cell statistics (A = fr_degree, B = fs_degree, levels "1".."3") over glTF
 // vertices: one value per (row, glTF vertex), or with per_vertex one per glTF vertex averaged over
@@ -136,8 +127,8 @@ struct DegreeRecommendation {
   int fr = 0, fs = 0;            // recommended
   int best_fr = 0, best_fs = 0;  // lowest mean
   double alpha = 0.05;
-  std::vector<int> candidate;    // cell indices (f_r-major) considered
-  std::vector<double> p_vs_best; // per cell (9): Scheffé p of the difference to the best; NaN if not a candidate
+  std::vector<int> candidate;     // cell indices (f_r-major) considered
+  std::vector<double> p_vs_best;  // per cell (9): Scheffé p of the difference to the best; NaN if not a candidate
 };
 
 // fixed_fr / fixed_fs: 0 = free, 1..3 = that degree is given. Throws tsk::Error when the ANOVA's
@@ -153,11 +144,9 @@ DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const Torqu
 // One sentence stating the rule with its alpha, for reports.
 std::string recommendation_rule(double alpha);
 
-
 // ---- The raw errors of the nine cells as CSV (`eval --csv`): fr_degree,fs_degree,example,vertex,sq_error,
 // one row per (cell, measured example, glTF vertex), values with 17 significant digits (exact
 // round trip). `torqueskin stats` reads it as is (factors: the first two columns; value: the last).
-
 
 // `example` is the 0-based index in the measured manifest; `vertex` the 0-based glTF vertex index
 // over the rig mesh's primitives in order (each gets its welded vertex's error). Throws tsk::Error

@@ -41,15 +41,15 @@ struct Manifest {
 struct Example {
   std::string file;
   double torque = 0.0;
-  std::vector<Mat4> local;      // per rig node: the example pose (rest where the example lacks the node)
-  std::vector<Vec3> shape;      // per welded vertex: the example's world-space positions
-  std::vector<Vec3> lbs;        // per welded vertex: linear blend skinning at the example pose
+  std::vector<Mat4> local;  // per rig node: the example pose (rest where the example lacks the node)
+  std::vector<Vec3> shape;  // per welded vertex: the example's world-space positions
+  std::vector<Vec3> lbs;    // per welded vertex: linear blend skinning at the example pose
 };
 
 struct ExampleSet {
   Manifest manifest;
   Skeleton skeleton;
-  MeshGeometry rig;                 // the skinned mesh, per glTF vertex
+  MeshGeometry rig;  // the skinned mesh, per glTF vertex
   WeldedMesh weld;
   std::vector<Triangle> triangles;  // welded, degenerate (zero rest area) ones removed
   std::vector<Vec3> bind;           // per welded vertex: bind-space position (LBS input)
@@ -91,6 +91,7 @@ struct ExampleShape {
 
 // `mesh_node_name`: the rig's mesh node (the example's mesh node of that name is read);
 // `vertex_count`: the rig mesh's (checked). Throws tsk::Error naming the file.
-ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& mesh_node_name, size_t vertex_count);
+ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& mesh_node_name,
+                                size_t vertex_count);
 
 }  // namespace tsk

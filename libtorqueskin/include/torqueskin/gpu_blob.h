@@ -40,7 +40,7 @@ struct GpuFrameScratch {
 // / 4 floats): the torque, the skinning matrices (3 rows per joint), the feature joints' local rotations
 // and (paper formulation) the frame nodes' world rotations relative to rest. Allocates nothing after
 // the first call with a given `scratch`.
-void gpu_frame_input(const GpuBlob& blob, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton,
-                     const Mat4* local, double torque, GpuFrameScratch& scratch, float* frame);
+void gpu_frame_input(const GpuBlob& blob, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const Mat4* local,
+                     double torque, GpuFrameScratch& scratch, float* frame);
 
 }  // namespace tsk

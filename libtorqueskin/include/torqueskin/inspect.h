@@ -14,21 +14,21 @@ namespace tsk {
 
 struct InspectedJoint {
   int node = -1;
-  std::string label;         // 'name' or #index
-  int parent_joint = -1;     // index into the skin's joints, −1 when the parent node is not a joint
+  std::string label;             // 'name' or #index
+  int parent_joint = -1;         // index into the skin's joints, −1 when the parent node is not a joint
   size_t dominant_vertices = 0;  // welded vertices (of the inspected mesh) whose largest weight is on it
 };
 
 struct InspectedMesh {
   int node = -1, mesh = -1, skin = -1;
   std::string label, mesh_name;
-  bool root = true;                // the mesh node has no parent
+  bool root = true;  // the mesh node has no parent
   size_t primitives = 0, draco_primitives = 0, non_indexed_primitives = 0;
   size_t morph_targets = 0;
   std::vector<double> morph_weights;  // the defaults applied (node's, else the mesh's)
   size_t vertices = 0, welded_vertices = 0, triangles = 0, welded_triangles = 0, collapsed_triangles = 0;
-  double weld_tolerance = 0;       // absolute, in the mesh's units
-  size_t joint_sets = 0;           // JOINTS_n / WEIGHTS_n pairs
+  double weld_tolerance = 0;  // absolute, in the mesh's units
+  size_t joint_sets = 0;      // JOINTS_n / WEIGHTS_n pairs
   size_t max_influences = 0;
   double mean_influences = 0;
   std::vector<size_t> influence_histogram;  // [k] = vertices with k non-zero weights
@@ -36,7 +36,7 @@ struct InspectedMesh {
   std::vector<std::string> quantized_attributes;  // non-float attributes (KHR_mesh_quantization)
   std::vector<std::string> attributes;
   std::vector<InspectedJoint> joints;  // of its skin
-  std::string error;               // non-empty when the mesh could not be read
+  std::string error;                   // non-empty when the mesh could not be read
 };
 
 struct AssetInspection {

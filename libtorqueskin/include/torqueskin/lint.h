@@ -36,7 +36,7 @@ bool is_lint_code(const std::string& code);
 const char* lint_version();
 
 struct LintReportOptions {
-  size_t max_issues = 0;  // per file; 0: no limit
+  size_t max_issues = 0;               // per file; 0: no limit
   std::set<std::string> ignore, only;  // codes (check them with is_lint_code)
   std::map<std::string, LintSeverity> overrides;
 };
@@ -62,7 +62,8 @@ struct LintResult {
 // Throws tsk::Error only when the file cannot be read at all.
 LintResult lint_file(const std::string& path, const LintReportOptions& options = {});
 // `name`: the file type (.glb) and messages; `base_dir` resolves a .gltf's relative buffer URIs.
-LintResult lint_bytes(const std::string& bytes, const std::string& name, const std::string& base_dir, const LintReportOptions& options = {});
+LintResult lint_bytes(const std::string& bytes, const std::string& name, const std::string& base_dir,
+                      const LintReportOptions& options = {});
 
 // One line about a file: its verdict (`failed` decides FAILED / passed), its counts, and what the
 // model holds when there is one (without a newline).

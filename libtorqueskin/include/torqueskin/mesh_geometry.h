@@ -39,11 +39,11 @@ struct MeshGeometry {
 // Welded glTF vertices: glTF primitives split a vertex wherever UVs or normals are discontinuous;
 // those copies share a position and move as one (mesh/weld.cpp welds them).
 struct WeldedMesh {
-  std::vector<uint32_t> weld_map;        // per glTF vertex: its welded vertex
-  std::vector<uint32_t> representative;  // per welded vertex: its first glTF vertex
-  std::vector<Triangle> triangles;       // welded triangles (collapsed ones dropped)
-  std::vector<uint32_t> source_triangle; // per welded triangle: index of the glTF triangle it came from
-  size_t collapsed_triangles = 0;        // glTF triangles with two corners welded together
+  std::vector<uint32_t> weld_map;         // per glTF vertex: its welded vertex
+  std::vector<uint32_t> representative;   // per welded vertex: its first glTF vertex
+  std::vector<Triangle> triangles;        // welded triangles (collapsed ones dropped)
+  std::vector<uint32_t> source_triangle;  // per welded triangle: index of the glTF triangle it came from
+  size_t collapsed_triangles = 0;         // glTF triangles with two corners welded together
   size_t size() const { return representative.size(); }
 };
 
@@ -52,8 +52,8 @@ void joint_matrices(const MeshGeometry& geometry, const std::vector<Mat4>& world
 
 // Linear blend skinning of `rest` (per vertex of the geometry, or of any vertex subset given by
 // `vertex_ids`: rest and out then have one entry per id). Allocation-free.
-void linear_blend_skin(const MeshGeometry& geometry, const Mat4* joint_matrix, const Vec3* rest, const uint32_t* vertex_ids,
-                       size_t count, Vec3* out);
+void linear_blend_skin(const MeshGeometry& geometry, const Mat4* joint_matrix, const Vec3* rest, const uint32_t* vertex_ids, size_t count,
+                       Vec3* out);
 
 // World-space positions of a mesh node as glTF defines them: skinned nodes by their skin (the node's
 // own transform ignored), others by their world matrix.

@@ -56,12 +56,12 @@ struct TorqueModel {
 
   // Poisson reconstruction (fit/poisson.h): free vertices, the triangles that touch them, incidence,
   // and the float32 Cholesky factor of the reduced Laplacian.
-  std::vector<uint32_t> free_vertices;        // welded indices, ascending
-  std::vector<uint32_t> active_triangles;     // indices into `triangles`, ascending
-  std::vector<float> area;                    // per active triangle
-  std::vector<uint32_t> incidence_offset;     // #free + 1
-  std::vector<uint32_t> incidence_triangle;   // indices into active_triangles
-  std::vector<uint8_t> incidence_corner;      // 0..2
+  std::vector<uint32_t> free_vertices;       // welded indices, ascending
+  std::vector<uint32_t> active_triangles;    // indices into `triangles`, ascending
+  std::vector<float> area;                   // per active triangle
+  std::vector<uint32_t> incidence_offset;    // #free + 1
+  std::vector<uint32_t> incidence_triangle;  // indices into active_triangles
+  std::vector<uint8_t> incidence_corner;     // 0..2
   uint32_t factor_n = 0;
   std::vector<uint32_t> factor_perm, factor_col_ptr, factor_row_index;
   std::vector<float> factor_values;

@@ -23,11 +23,11 @@ namespace tsk {
 std::vector<Mat4> load_pose(const std::string& path, const Skeleton& skeleton, std::vector<std::string>* warnings);
 
 // The same from a file's bytes; `name` is used in messages, `base_dir` resolves a .gltf's buffers.
-std::vector<Mat4> load_pose_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir, const Skeleton& skeleton,
-                                        std::vector<std::string>* warnings);
+std::vector<Mat4> load_pose_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir,
+                                        const Skeleton& skeleton, std::vector<std::string>* warnings);
 
 // .glb or .gltf (+ .bin) by the extension of `path`, written atomically. Throws tsk::Error naming the file.
-void write_posed_mesh(const std::string& path, const MeshGeometry& geometry, const std::string& node_name, const std::vector<float>& positions,
-                      const std::vector<float>& normals);
+void write_posed_mesh(const std::string& path, const MeshGeometry& geometry, const std::string& node_name,
+                      const std::vector<float>& positions, const std::vector<float>& normals);
 
 }  // namespace tsk

@@ -14,10 +14,10 @@
 namespace tsk {
 
 struct Skeleton {
-  std::vector<int> parent;            // per node, −1 for roots
-  std::vector<std::string> name;      // per node ("" when unnamed)
-  std::vector<Mat4> rest_local;       // per node: its stored transform (the rest pose)
-  std::vector<int> order;             // all nodes, parents before children
+  std::vector<int> parent;        // per node, −1 for roots
+  std::vector<std::string> name;  // per node ("" when unnamed)
+  std::vector<Mat4> rest_local;   // per node: its stored transform (the rest pose)
+  std::vector<int> order;         // all nodes, parents before children
 
   size_t size() const { return parent.size(); }
   // Node index with this name, or −1. With `allow_index`, a decimal string is taken as a node index.

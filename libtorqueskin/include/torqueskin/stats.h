@@ -26,7 +26,6 @@
 
 namespace tsk::stats {
 
-
 // Count, mean and sample standard deviation (n - 1 in the denominator; NaN when n < 2).
 struct Summary {
   std::size_t n = 0;
@@ -83,9 +82,7 @@ struct AnovaTable {
 // has one sample) or the residual variance is zero (F undefined).
 AnovaTable two_way_anova(const CellGrid& grid);
 
-
 // ---- Scheffé post hoc comparisons
-
 
 struct PairwiseComparison {
   std::size_t i = 0;  // level indices, i < j
@@ -102,12 +99,9 @@ struct PairwiseComparison {
 //   F = ψ² / ((k − 1) · MS_error · (1/n_i + 1/n_j)),  p = P(F(k − 1, df_error) > F).
 // The groups are the factor's observed marginal means and counts (equal to the unweighted means in
 // a balanced design).
-std::vector<PairwiseComparison> scheffe_pairwise(const std::vector<Summary>& groups, double ms_error,
-                                                 double df_error, double alpha);
-
+std::vector<PairwiseComparison> scheffe_pairwise(const std::vector<Summary>& groups, double ms_error, double df_error, double alpha);
 
 // ---- CSV input
-
 
 // A factor column: its header name, its distinct level names in natural order, and per data row
 // the index of that row's level.

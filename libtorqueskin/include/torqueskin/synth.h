@@ -66,34 +66,33 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
 
 // ---- 2. Examples for any skinned glTF
 
-
 struct RigSynthOptions {
-  std::string rig;        // .gltf / .glb with a skin
-  std::string joint;      // node name or node index; empty = choose one
-  std::string mesh;       // skinned mesh node name (or index); empty = the only one
-  int angles = 0;         // sampled flexion angles, 0 = 6
-  int torques = 0;        // torques per angle, min and max included, 0 = 5
+  std::string rig;           // .gltf / .glb with a skin
+  std::string joint;         // node name or node index; empty = choose one
+  std::string mesh;          // skinned mesh node name (or index); empty = the only one
+  int angles = 0;            // sampled flexion angles, 0 = 6
+  int torques = 0;           // torques per angle, min and max included, 0 = 5
   double max_angle_deg = 0;  // flexion range 0..max, 0 = 90°
 };
 
 struct RigSynthResult {
   std::string dir;
-  std::string rig_reference;   // the manifest's "rig" (relative to dir)
+  std::string rig_reference;  // the manifest's "rig" (relative to dir)
   int mesh_node = -1;
   std::string mesh_label;
   int joint_node = -1, parent_node = -1;
   std::string joint_label, parent_label;
-  bool joint_chosen = false;   // picked automatically
-  std::string choice_reason;   // why this joint (when picked)
-  Vec3 side = Vec3::Zero();    // world direction the muscle lies on and the child folds towards
-  Vec3 axis = Vec3::Zero();    // world flexion axis (bone × side)
+  bool joint_chosen = false;  // picked automatically
+  std::string choice_reason;  // why this joint (when picked)
+  Vec3 side = Vec3::Zero();   // world direction the muscle lies on and the child folds towards
+  Vec3 axis = Vec3::Zero();   // world flexion axis (bone × side)
   std::string side_reason;
   double flex_max_deg = 0;
-  bool range_reduced = false;  // the default 90° folded the skin over; the range was reduced
-  size_t folded_triangles = 0; // welded triangles folded over at the largest flexion
-  double bone_length = 0;      // |P → J| in the rig's units
-  double max_offset = 0;       // largest muscle offset over the examples, rig units
-  size_t muscle_vertices = 0;  // welded vertices the muscle moves at full activation
+  bool range_reduced = false;        // the default 90° folded the skin over; the range was reduced
+  size_t folded_triangles = 0;       // welded triangles folded over at the largest flexion
+  double bone_length = 0;            // |P → J| in the rig's units
+  double max_offset = 0;             // largest muscle offset over the examples, rig units
+  size_t muscle_vertices = 0;        // welded vertices the muscle moves at full activation
   bool footprint_stretched = false;  // too few vertices over the belly: its skin footprint spans the bone
   int vertices = 0, welded = 0, triangles = 0;
   int examples = 0, heldout = 0;
@@ -103,9 +102,7 @@ struct RigSynthResult {
 // Writes the example set. Throws tsk::Error naming the file / the joint and what to do.
 RigSynthResult write_rig_samples(const std::string& dir, const RigSynthOptions& options);
 
-
 // ---- 3. The MakeHuman body
-
 
 struct MakehumanOptions {
   std::string data;  // the MakeHuman_MPFB2 folder
@@ -116,11 +113,11 @@ struct MakehumanOptions {
 struct MakehumanResult {
   std::string dir;
   int vertices = 0, triangles = 0, joints = 0;
-  int max_influences = 0;          // per vertex, before the cap of 8
-  int target_vertices = 0;         // body vertices the muscle target moves
-  double target_max_offset = 0;    // m, the target at full strength
-  double rest_flexion_deg = 0;     // angle between the upper- and lower-arm bones in the rest mesh
-  double max_skin_change = 0;      // m, largest |example − rest| over all examples
+  int max_influences = 0;        // per vertex, before the cap of 8
+  int target_vertices = 0;       // body vertices the muscle target moves
+  double target_max_offset = 0;  // m, the target at full strength
+  double rest_flexion_deg = 0;   // angle between the upper- and lower-arm bones in the rest mesh
+  double max_skin_change = 0;    // m, largest |example − rest| over all examples
   int examples = 0, heldout = 0;
   std::vector<std::string> copied;  // licence files copied into dir
 };

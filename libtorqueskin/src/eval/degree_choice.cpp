@@ -77,7 +77,8 @@ std::string recommendation_rule(double alpha) {
   char a[32];
   std::snprintf(a, sizeof a, "%g", alpha);
   return std::string("the lowest degrees whose cell mean is not significantly worse than the best cell's: a cell is acceptable when the ") +
-         "Scheffe test of its difference to the best cell, over the family of candidate cells with the two-way ANOVA's MS_residual, gives p >= " +
+         "Scheffe test of its difference to the best cell, over the family of candidate cells with the two-way ANOVA's MS_residual, gives "
+         "p >= " +
          a + "; among acceptable cells the lowest deg f_r + deg f_s wins, ties to the lower f_s, then the lower f_r";
 }
 

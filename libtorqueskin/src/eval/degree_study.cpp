@@ -43,7 +43,8 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
   if (protocol == StudyProtocol::HeldOut && !heldout) throw Error("run_degree_study: the held-out protocol needs a held-out example set");
   const size_t n = set.examples.size();
   if (protocol == StudyProtocol::Folds && (folds < 2 || folds > n))
-    throw Error(set.manifest.path + ": kfold=K needs 2 <= K <= " + std::to_string(n) + " (the number of examples); got " + std::to_string(folds));
+    throw Error(set.manifest.path + ": kfold=K needs 2 <= K <= " + std::to_string(n) + " (the number of examples); got " +
+                std::to_string(folds));
   DegreeStudy study;
   for (int fr = 1; fr <= 3; ++fr)
     for (int fs = 1; fs <= 3; ++fs) study.cells.push_back({fr, fs, {}});

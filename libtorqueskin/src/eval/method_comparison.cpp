@@ -47,8 +47,9 @@ std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, 
 namespace {
 
 // The errors on `test` of a model fitted (without progress reports) on `training`.
-std::vector<std::vector<double>> fitted_model_errors(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
-                                                     const std::vector<size_t>& test, FitOptions options, bool torque_blind) {
+std::vector<std::vector<double>> fitted_model_errors(const ExampleSet& fit_set, const std::vector<size_t>& training,
+                                                     const ExampleSet& test_set, const std::vector<size_t>& test, FitOptions options,
+                                                     bool torque_blind) {
   options.progress = nullptr;
   FitVariant variant;
   variant.training = training;

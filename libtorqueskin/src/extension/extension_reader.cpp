@@ -53,40 +53,50 @@ struct Reader {
       bool ok = it.key() == "extensions" || it.key() == "extras";
       for (const char* k : known) ok = ok || it.key() == k;
       if (!ok)
-        sink.add("TSK_UNKNOWN_PROPERTY", pointer_join(p, it.key()), "Property '" + it.key() + "' is not part of TSK_torque_skinning layout version 1; readers ignore it.");
+        sink.add("TSK_UNKNOWN_PROPERTY", pointer_join(p, it.key()),
+                 "Property '" + it.key() + "' is not part of TSK_torque_skinning layout version 1; readers ignore it.");
     }
   }
 
   // An accessor property: the index resolves, the format is the layout's, the count is the one the
   // rest of the data implies.
-  bool resolve(const json& obj, const std::string& p0, const char* key, int ct, const char* type, uint64_t expected, const std::string& why, int64_t& index) const {
+  bool resolve(const json& obj, const std::string& p0, const char* key, int ct, const char* type, uint64_t expected, const std::string& why,
+               int64_t& index) const {
     if (!props.index(obj, p0, key, true, host.accessor_count(), index)) return false;
     const std::string p = pointer_join(p0, key);
     const ExtensionAccessor& a = *host.accessor(index);
     if (!a.valid) {
-      sink.add("TSK_ACCESSOR_INVALID_FORMAT", p, "Accessor " + std::to_string(index) + " is invalid (see /accessors/" + std::to_string(index) + "); the layout requires " + ct_name(ct) + " " + type + ".");
+      sink.add("TSK_ACCESSOR_INVALID_FORMAT", p,
+               "Accessor " + std::to_string(index) + " is invalid (see /accessors/" + std::to_string(index) + "); the layout requires " +
+                   ct_name(ct) + " " + type + ".");
       return false;
     }
     if (a.component_type != ct || a.type != type || a.normalized || a.sparse) {
       sink.add("TSK_ACCESSOR_INVALID_FORMAT", p,
-               "Accessor " + std::to_string(index) + " is " + (a.normalized ? "normalized " : "") + (a.sparse ? "sparse " : "") + ct_name(a.component_type) + " " + a.type +
-                   "; the layout requires " + ct_name(ct) + " " + type + ", neither normalized nor sparse.");
+               "Accessor " + std::to_string(index) + " is " + (a.normalized ? "normalized " : "") + (a.sparse ? "sparse " : "") +
+                   ct_name(a.component_type) + " " + a.type + "; the layout requires " + ct_name(ct) + " " + type +
+                   ", neither normalized nor sparse.");
       return false;
     }
     if (a.view_has_stride || a.view_has_target)
       sink.add("TSK_ACCESSOR_INVALID_FORMAT", p,
-               "Accessor " + std::to_string(index) + "'s bufferView has " + (a.view_has_stride ? "byteStride" : "target") + "; the extension's data is tightly packed non-vertex data (neither byteStride nor target).");
+               "Accessor " + std::to_string(index) + "'s bufferView has " + (a.view_has_stride ? "byteStride" : "target") +
+                   "; the extension's data is tightly packed non-vertex data (neither byteStride nor target).");
     if (expected != kAny && a.count != expected) {
-      sink.add("TSK_ACCESSOR_COUNT_MISMATCH", p, "Accessor " + std::to_string(index) + " has count " + std::to_string(a.count) + "; expected " + std::to_string(expected) + " (" + why + ").");
+      sink.add("TSK_ACCESSOR_COUNT_MISMATCH", p,
+               "Accessor " + std::to_string(index) + " has count " + std::to_string(a.count) + "; expected " + std::to_string(expected) +
+                   " (" + why + ").");
       return false;
     }
     return a.usable;
   }
-  bool uints(const json& obj, const std::string& p, const char* key, int ct, uint64_t expected, const std::string& why, std::vector<uint32_t>& v) const {
+  bool uints(const json& obj, const std::string& p, const char* key, int ct, uint64_t expected, const std::string& why,
+             std::vector<uint32_t>& v) const {
     int64_t index;
     return resolve(obj, p, key, ct, "SCALAR", expected, why, index) && host.read_uints(index, v);
   }
-  bool floats(const json& obj, const std::string& p, const char* key, const char* type, uint64_t expected, const std::string& why, std::vector<float>& v) const {
+  bool floats(const json& obj, const std::string& p, const char* key, const char* type, uint64_t expected, const std::string& why,
+              std::vector<float>& v) const {
     int64_t index;
     std::vector<double> d;
     if (!resolve(obj, p, key, kFloat, type, expected, why, index) || !host.read_doubles(index, d)) return false;
@@ -95,7 +105,8 @@ struct Reader {
       if (!std::isfinite(v[i])) {
         // lint reports ACCESSOR_INVALID_FLOAT on the accessor itself.
         if (!host.numbers_prechecked())
-          sink.add("ACCESSOR_INVALID_FLOAT", pointer_join(p, key), "Element " + std::to_string(i) + " of accessor " + std::to_string(index) + " is NaN or infinite.");
+          sink.add("ACCESSOR_INVALID_FLOAT", pointer_join(p, key),
+                   "Element " + std::to_string(i) + " of accessor " + std::to_string(index) + " is NaN or infinite.");
         return false;
       }
     return true;
@@ -105,11 +116,15 @@ struct Reader {
   bool ascending_below(const std::vector<uint32_t>& v, uint64_t limit, const std::string& p, const std::string& what) const {
     for (size_t i = 0; i < v.size(); ++i) {
       if (v[i] >= limit) {
-        sink.add("TSK_INDEX_OUT_OF_RANGE", p, "Element " + std::to_string(i) + " is " + std::to_string(v[i]) + ", not a " + what + " (< " + std::to_string(limit) + ").");
+        sink.add(
+            "TSK_INDEX_OUT_OF_RANGE", p,
+            "Element " + std::to_string(i) + " is " + std::to_string(v[i]) + ", not a " + what + " (< " + std::to_string(limit) + ").");
         return false;
       }
       if (i && v[i] <= v[i - 1]) {
-        sink.add("TSK_NOT_ASCENDING", p, "Element " + std::to_string(i) + " (" + std::to_string(v[i]) + ") is not greater than element " + std::to_string(i - 1) + " (" + std::to_string(v[i - 1]) + "); the list must be strictly ascending.");
+        sink.add("TSK_NOT_ASCENDING", p,
+                 "Element " + std::to_string(i) + " (" + std::to_string(v[i]) + ") is not greater than element " + std::to_string(i - 1) +
+                     " (" + std::to_string(v[i - 1]) + "); the list must be strictly ascending.");
         return false;
       }
     }
@@ -134,7 +149,9 @@ bool Reader::version(const json& e) {
   int64_t version = 0;
   if (!props.integer(e, ptr, "version", true, version, std::numeric_limits<int64_t>::min())) return false;
   if (version != TorqueModel::kVersion) {
-    sink.add("TSK_VERSION_UNSUPPORTED", pointer_join(ptr, "version"), "Layout version " + std::to_string(version) + " is not supported (this torqueskin reads version " + std::to_string(TorqueModel::kVersion) + "); nothing else was checked.");
+    sink.add("TSK_VERSION_UNSUPPORTED", pointer_join(ptr, "version"),
+             "Layout version " + std::to_string(version) + " is not supported (this torqueskin reads version " +
+                 std::to_string(TorqueModel::kVersion) + "); nothing else was checked.");
     return false;
   }
   return true;
@@ -145,9 +162,11 @@ bool Reader::header(const json& e, int64_t node) {
   bool ok = true;
   std::string formulation;
   if (props.string(e, ptr, "formulation", true, formulation)) {
-    if (formulation == "paper") m.formulation = Formulation::Paper;
+    if (formulation == "paper")
+      m.formulation = Formulation::Paper;
     else if (formulation != "lbs-relative") {
-      sink.add("TSK_FORMULATION_UNSUPPORTED", pointer_join(ptr, "formulation"), "formulation is \"" + formulation + "\"; it must be \"lbs-relative\" or \"paper\".");
+      sink.add("TSK_FORMULATION_UNSUPPORTED", pointer_join(ptr, "formulation"),
+               "formulation is \"" + formulation + "\"; it must be \"lbs-relative\" or \"paper\".");
       ok = false;
     }
   } else {
@@ -156,17 +175,21 @@ bool Reader::header(const json& e, int64_t node) {
   const int64_t node_mesh = host.node_mesh(node), node_skin = host.node_skin(node);
   const bool no_mesh = node_mesh < 0 && !host.node_has(node, "mesh"), no_skin = node_skin < 0 && !host.node_has(node, "skin");
   if (no_mesh || no_skin) {
-    sink.add("TSK_NOT_ON_SKINNED_MESH", ptr, std::string("The extension's node has no ") + (no_mesh ? "mesh" : "skin") + "; it belongs on the skinned mesh node it was fitted for.");
+    sink.add("TSK_NOT_ON_SKINNED_MESH", ptr,
+             std::string("The extension's node has no ") + (no_mesh ? "mesh" : "skin") +
+                 "; it belongs on the skinned mesh node it was fitted for.");
     ok = false;
   }
   if (node_mesh >= 0 && host.mesh_not_triangles(node_mesh)) {
-    sink.add("TSK_MESH_NOT_TRIANGLES", pointer_join(pointer_join("/meshes", static_cast<size_t>(node_mesh)), "primitives"), "The fitted mesh has a primitive whose mode is not TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN.");
+    sink.add("TSK_MESH_NOT_TRIANGLES", pointer_join(pointer_join("/meshes", static_cast<size_t>(node_mesh)), "primitives"),
+             "The fitted mesh has a primitive whose mode is not TRIANGLES, TRIANGLE_STRIP or TRIANGLE_FAN.");
     ok = false;
   }
   if (props.index(e, ptr, "skin", true, host.skin_count(), skin)) {
     m.skin = static_cast<int>(skin);
     if (node_skin >= 0 && skin != node_skin) {
-      sink.add("TSK_SKIN_MISMATCH", pointer_join(ptr, "skin"), "The extension names skin " + std::to_string(skin) + ", the node uses skin " + std::to_string(node_skin) + ".");
+      sink.add("TSK_SKIN_MISMATCH", pointer_join(ptr, "skin"),
+               "The extension names skin " + std::to_string(skin) + ", the node uses skin " + std::to_string(node_skin) + ".");
       ok = false;
     }
     skin_joints = host.skin_joints(skin);
@@ -186,14 +209,16 @@ bool Reader::torque(const json& e) {
   if (ok) {
     m.torque_node = static_cast<int>(joint);
     if (skin_joints && !contains(*skin_joints, joint)) {
-      sink.add("TSK_TORQUE_JOINT_NOT_IN_SKIN", pointer_join(tp, "joint"), "Node " + std::to_string(joint) + " is not a joint of skin " + std::to_string(skin) + ".");
+      sink.add("TSK_TORQUE_JOINT_NOT_IN_SKIN", pointer_join(tp, "joint"),
+               "Node " + std::to_string(joint) + " is not a joint of skin " + std::to_string(skin) + ".");
       ok = false;
     }
   }
   const bool lo = props.number(*torque, tp, "min", true, m.torque_min);
   const bool hi = props.number(*torque, tp, "max", true, m.torque_max);
   if (lo && hi && !(m.torque_min < m.torque_max)) {
-    sink.add("TSK_TORQUE_RANGE_EMPTY", tp, "min (" + std::to_string(m.torque_min) + ") must be smaller than max (" + std::to_string(m.torque_max) + ").");
+    sink.add("TSK_TORQUE_RANGE_EMPTY", tp,
+             "min (" + std::to_string(m.torque_min) + ") must be smaller than max (" + std::to_string(m.torque_max) + ").");
     ok = false;
   }
   if (torque->contains("unit") && !props.string(*torque, tp, "unit", false, m.torque_unit)) ok = false;
@@ -208,7 +233,8 @@ bool Reader::features(const json& e) {
   std::string terms;
   bool terms_ok = props.string(*features, fp, "terms", true, terms);
   if (terms_ok && terms != "quadratic") {
-    sink.add("TSK_FEATURE_TERMS_UNSUPPORTED", pointer_join(fp, "terms"), "features.terms is \"" + terms + "\"; layout version 1 defines only \"quadratic\".");
+    sink.add("TSK_FEATURE_TERMS_UNSUPPORTED", pointer_join(fp, "terms"),
+             "features.terms is \"" + terms + "\"; layout version 1 defines only \"quadratic\".");
     terms_ok = false;
   }
   const json* js = props.array(*features, fp, "joints", true);
@@ -219,7 +245,8 @@ bool Reader::features(const json& e) {
     ok = false;
   }
   if (js && rots && js->size() != rots->size()) {
-    sink.add("TSK_ARRAY_LENGTH_INVALID", pointer_join(fp, "restRotations"), "restRotations has " + std::to_string(rots->size()) + " entries, joints " + std::to_string(js->size()) + "; they must match.");
+    sink.add("TSK_ARRAY_LENGTH_INVALID", pointer_join(fp, "restRotations"),
+             "restRotations has " + std::to_string(rots->size()) + " entries, joints " + std::to_string(js->size()) + "; they must match.");
     ok = false;
   }
   std::set<int64_t> seen;
@@ -230,7 +257,8 @@ bool Reader::features(const json& e) {
     if (!props.as_integer((*js)[i], p, j)) {
       ok = false;
     } else if (j < 0 || static_cast<size_t>(j) >= host.node_count()) {
-      sink.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(j) + " (there are " + std::to_string(host.node_count()) + " nodes).");
+      sink.add("UNRESOLVED_REFERENCE", p,
+               "Unresolved reference: " + std::to_string(j) + " (there are " + std::to_string(host.node_count()) + " nodes).");
       ok = false;
     } else if (!seen.insert(j).second) {
       sink.add("DUPLICATE_ELEMENTS", p, "Duplicate element: feature joint " + std::to_string(j) + ".");
@@ -252,7 +280,8 @@ bool Reader::features(const json& e) {
       continue;
     }
     if (q.size() != 4) {
-      sink.add("ARRAY_LENGTH_NOT_IN_LIST", p, "Invalid array length " + std::to_string(q.size()) + ". Valid lengths are: (4): a quaternion [x, y, z, w].");
+      sink.add("ARRAY_LENGTH_NOT_IN_LIST", p,
+               "Invalid array length " + std::to_string(q.size()) + ". Valid lengths are: (4): a quaternion [x, y, z, w].");
       ok = false;
       continue;
     }
@@ -271,7 +300,8 @@ bool Reader::features(const json& e) {
       in_range = in_range && v[k] >= -1.0 && v[k] <= 1.0;
     }
     if (!in_range || std::abs(std::sqrt(norm2) - 1.0) > kUnitQuaternionTolerance) {
-      sink.add("TSK_QUATERNION_NOT_UNIT", p, "The rest rotation has length " + std::to_string(std::sqrt(norm2)) + "; it must be a unit quaternion (within 1e-5).");
+      sink.add("TSK_QUATERNION_NOT_UNIT", p,
+               "The rest rotation has length " + std::to_string(std::sqrt(norm2)) + "; it must be a unit quaternion (within 1e-5).");
       ok = false;
       continue;
     }
@@ -296,7 +326,8 @@ bool Reader::blend(const json& e) {
     }
     const std::string p = pointer_join(bp, key);
     if (coeffs->empty() || coeffs->size() > 4) {
-      sink.add("TSK_ARRAY_LENGTH_INVALID", p, "The polynomial has " + std::to_string(coeffs->size()) + " coefficients; it must have 1 to 4 (degree 0 to 3).");
+      sink.add("TSK_ARRAY_LENGTH_INVALID", p,
+               "The polynomial has " + std::to_string(coeffs->size()) + " coefficients; it must have 1 to 4 (degree 0 to 3).");
       ok = false;
     }
     std::vector<double>& out_c = std::string(key) == "rotation" ? m.rotation_blend : m.scale_blend;
@@ -307,7 +338,8 @@ bool Reader::blend(const json& e) {
       } else if (std::abs(v) > kFloat32Max) {
         // lint reports every such number of the document (TSK_NUMBER_NOT_FLOAT32).
         if (!host.numbers_prechecked())
-          sink.add("TSK_NUMBER_NOT_FLOAT32", pointer_join(p, i), "Value " + (*coeffs)[i].dump() + " is outside the float32 range; runtimes read it as Infinity.");
+          sink.add("TSK_NUMBER_NOT_FLOAT32", pointer_join(p, i),
+                   "Value " + (*coeffs)[i].dump() + " is outside the float32 range; runtimes read it as Infinity.");
         ok = false;
       } else {
         out_c.push_back(v);
@@ -329,9 +361,13 @@ void Reader::surface(const json& e, int64_t node) {
   const int64_t mesh_vertices = mesh >= 0 ? host.mesh_vertex_count(mesh) : -1;
   const uint64_t gv = mesh_vertices >= 0 ? static_cast<uint64_t>(mesh_vertices) : kAny;
   bool ok = w_ok;
-  const bool weld_ok = uints(*surface, sp, "weldMap", kUnsignedInt, gv, "the number of glTF vertices of mesh " + std::to_string(mesh) + ", its primitives' POSITION counts", m.weld_map);
-  const bool rep_ok = uints(*surface, sp, "representatives", kUnsignedInt, w_ok ? static_cast<uint64_t>(W) : kAny, "surface/vertexCount", m.representative);
-  const bool rest_ok = floats(*surface, sp, "restPositions", "VEC3", w_ok ? static_cast<uint64_t>(W) : kAny, "surface/vertexCount", m.rest_positions);
+  const bool weld_ok =
+      uints(*surface, sp, "weldMap", kUnsignedInt, gv,
+            "the number of glTF vertices of mesh " + std::to_string(mesh) + ", its primitives' POSITION counts", m.weld_map);
+  const bool rep_ok =
+      uints(*surface, sp, "representatives", kUnsignedInt, w_ok ? static_cast<uint64_t>(W) : kAny, "surface/vertexCount", m.representative);
+  const bool rest_ok =
+      floats(*surface, sp, "restPositions", "VEC3", w_ok ? static_cast<uint64_t>(W) : kAny, "surface/vertexCount", m.rest_positions);
   std::vector<uint32_t> tris;
   bool tri_ok = uints(*surface, sp, "triangles", kUnsignedInt, kAny, "", tris);
   m.gltf_vertex_count = static_cast<uint32_t>(m.weld_map.size());
@@ -339,7 +375,9 @@ void Reader::surface(const json& e, int64_t node) {
   if (weld)
     for (size_t v = 0; v < m.weld_map.size(); ++v)
       if (m.weld_map[v] >= static_cast<uint64_t>(W)) {
-        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(sp, "weldMap"), "Element " + std::to_string(v) + " is welded vertex " + std::to_string(m.weld_map[v]) + ", but vertexCount is " + std::to_string(W) + ".");
+        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(sp, "weldMap"),
+                 "Element " + std::to_string(v) + " is welded vertex " + std::to_string(m.weld_map[v]) + ", but vertexCount is " +
+                     std::to_string(W) + ".");
         weld = false;
         break;
       }
@@ -348,7 +386,10 @@ void Reader::surface(const json& e, int64_t node) {
       const uint32_t r = m.representative[w];
       if (r >= m.weld_map.size() || m.weld_map[r] != w) {
         sink.add("TSK_WELD_INCONSISTENT", pointer_join(sp, "representatives"),
-                 "Element " + std::to_string(w) + " is glTF vertex " + std::to_string(r) + (r >= m.weld_map.size() ? ", which does not exist." : ", which weldMap welds to " + std::to_string(m.weld_map[r]) + ", not to " + std::to_string(w) + "."));
+                 "Element " + std::to_string(w) + " is glTF vertex " + std::to_string(r) +
+                     (r >= m.weld_map.size()
+                          ? ", which does not exist."
+                          : ", which weldMap welds to " + std::to_string(m.weld_map[r]) + ", not to " + std::to_string(w) + "."));
         weld = false;
         break;
       }
@@ -356,19 +397,24 @@ void Reader::surface(const json& e, int64_t node) {
   out.weld_ok = weld;
   ok = ok && weld && rest_ok && tri_ok;
   if (tri_ok && tris.size() % 3 != 0) {
-    sink.add("TSK_ACCESSOR_COUNT_MISMATCH", pointer_join(sp, "triangles"), "Count " + std::to_string(tris.size()) + " is not a multiple of 3 (three corners per triangle).");
+    sink.add("TSK_ACCESSOR_COUNT_MISMATCH", pointer_join(sp, "triangles"),
+             "Count " + std::to_string(tris.size()) + " is not a multiple of 3 (three corners per triangle).");
     ok = tri_ok = false;
   }
   if (tri_ok && w_ok) {
     for (size_t t = 0; t + 2 < tris.size(); t += 3) {
       const Triangle tri{tris[t], tris[t + 1], tris[t + 2]};
       if (std::max({tri[0], tri[1], tri[2]}) >= static_cast<uint64_t>(W)) {
-        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(sp, "triangles"), "Triangle " + std::to_string(t / 3) + " names vertex " + std::to_string(std::max({tri[0], tri[1], tri[2]})) + ", but vertexCount is " + std::to_string(W) + ".");
+        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(sp, "triangles"),
+                 "Triangle " + std::to_string(t / 3) + " names vertex " + std::to_string(std::max({tri[0], tri[1], tri[2]})) +
+                     ", but vertexCount is " + std::to_string(W) + ".");
         ok = tri_ok = false;
         break;
       }
       if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
-        sink.add("TSK_TRIANGLE_DEGENERATE", pointer_join(sp, "triangles"), "Triangle " + std::to_string(t / 3) + " repeats a corner (" + std::to_string(tri[0]) + ", " + std::to_string(tri[1]) + ", " + std::to_string(tri[2]) + ").");
+        sink.add("TSK_TRIANGLE_DEGENERATE", pointer_join(sp, "triangles"),
+                 "Triangle " + std::to_string(t / 3) + " repeats a corner (" + std::to_string(tri[0]) + ", " + std::to_string(tri[1]) +
+                     ", " + std::to_string(tri[2]) + ").");
         ok = tri_ok = false;
         break;
       }
@@ -384,21 +430,24 @@ void Reader::poisson(const json& e) {
   const json* poisson = props.object(e, ptr, "poisson", true);
   if (!poisson) return;
   const std::string pp = pointer_join(ptr, "poisson");
-  unknown_properties(*poisson, pp, {"freeVertices", "activeTriangles", "areas", "incidenceOffsets", "incidenceTriangles", "incidenceCorners", "factor"});
+  unknown_properties(*poisson, pp,
+                     {"freeVertices", "activeTriangles", "areas", "incidenceOffsets", "incidenceTriangles", "incidenceCorners", "factor"});
   const uint64_t W = m.representative.size();
   const bool surface = out.surface_ok;
   const bool free_ok = uints(*poisson, pp, "freeVertices", kUnsignedInt, kAny, "", m.free_vertices) &&
                        (!surface || ascending_below(m.free_vertices, W, pointer_join(pp, "freeVertices"), "welded vertex"));
   const uint64_t N = free_ok ? m.free_vertices.size() : kAny;
-  const bool active_ok = uints(*poisson, pp, "activeTriangles", kUnsignedInt, kAny, "", m.active_triangles) &&
-                         (!surface || ascending_below(m.active_triangles, m.triangles.size(), pointer_join(pp, "activeTriangles"), "triangle"));
+  const bool active_ok =
+      uints(*poisson, pp, "activeTriangles", kUnsignedInt, kAny, "", m.active_triangles) &&
+      (!surface || ascending_below(m.active_triangles, m.triangles.size(), pointer_join(pp, "activeTriangles"), "triangle"));
   const uint64_t A = active_ok ? m.active_triangles.size() : kAny;
   const bool area_ok = floats(*poisson, pp, "areas", "SCALAR", A, "the count of poisson/activeTriangles", m.area);
   bool ok = free_ok && active_ok && area_ok && surface;
   if (area_ok)
     for (size_t k = 0; k < m.area.size(); ++k)
       if (!(m.area[k] > 0.f)) {
-        sink.add("TSK_AREA_INVALID", pointer_join(pp, "areas"), "Element " + std::to_string(k) + " is " + std::to_string(m.area[k]) + "; every active triangle's area must be positive.");
+        sink.add("TSK_AREA_INVALID", pointer_join(pp, "areas"),
+                 "Element " + std::to_string(k) + " is " + std::to_string(m.area[k]) + "; every active triangle's area must be positive.");
         ok = false;
         break;
       }
@@ -414,22 +463,27 @@ void Reader::poisson(const json& e) {
       const bool listed = k < m.active_triangles.size() && m.active_triangles[k] == t;
       if (listed) ++k;
       if (has_free != listed) {
-        sink.add("TSK_ACTIVE_SET_MISMATCH", pointer_join(pp, "activeTriangles"), "Triangle " + std::to_string(t) + (has_free ? " has a free corner but is not listed." : " is listed but has no free corner."));
+        sink.add(
+            "TSK_ACTIVE_SET_MISMATCH", pointer_join(pp, "activeTriangles"),
+            "Triangle " + std::to_string(t) + (has_free ? " has a free corner but is not listed." : " is listed but has no free corner."));
         ok = false;
       }
     }
   }
   // Incidence: CSR lists of (active triangle, corner) per free vertex.
-  const bool off_ok = uints(*poisson, pp, "incidenceOffsets", kUnsignedInt, N == kAny ? kAny : N + 1, "the count of poisson/freeVertices + 1", m.incidence_offset);
+  const bool off_ok = uints(*poisson, pp, "incidenceOffsets", kUnsignedInt, N == kAny ? kAny : N + 1,
+                            "the count of poisson/freeVertices + 1", m.incidence_offset);
   bool off_valid = off_ok && !m.incidence_offset.empty() && m.incidence_offset[0] == 0;
   if (off_ok && !off_valid) sink.add("TSK_INCIDENCE_INVALID", pointer_join(pp, "incidenceOffsets"), "Element 0 must be 0.");
   for (size_t i = 1; off_valid && i < m.incidence_offset.size(); ++i)
     if (m.incidence_offset[i] < m.incidence_offset[i - 1]) {
-      sink.add("TSK_INCIDENCE_INVALID", pointer_join(pp, "incidenceOffsets"), "Element " + std::to_string(i) + " is smaller than element " + std::to_string(i - 1) + "; offsets must not decrease.");
+      sink.add("TSK_INCIDENCE_INVALID", pointer_join(pp, "incidenceOffsets"),
+               "Element " + std::to_string(i) + " is smaller than element " + std::to_string(i - 1) + "; offsets must not decrease.");
       off_valid = false;
     }
   const uint64_t I = off_valid ? m.incidence_offset.back() : kAny;
-  const bool it_ok = uints(*poisson, pp, "incidenceTriangles", kUnsignedInt, I, "the last element of poisson/incidenceOffsets", m.incidence_triangle);
+  const bool it_ok =
+      uints(*poisson, pp, "incidenceTriangles", kUnsignedInt, I, "the last element of poisson/incidenceOffsets", m.incidence_triangle);
   std::vector<uint32_t> corners;
   const bool ic_ok = uints(*poisson, pp, "incidenceCorners", kUnsignedByte, I, "the last element of poisson/incidenceOffsets", corners);
   m.incidence_corner.assign(corners.begin(), corners.end());
@@ -441,15 +495,17 @@ void Reader::poisson(const json& e) {
     bool good = m.incidence_triangle.size() == expected;
     if (!good)
       sink.add("TSK_INCIDENCE_INVALID", pointer_join(pp, "incidenceTriangles"),
-               "There are " + std::to_string(m.incidence_triangle.size()) + " incidences; the active triangles have " + std::to_string(expected) + " free corners.");
+               "There are " + std::to_string(m.incidence_triangle.size()) + " incidences; the active triangles have " +
+                   std::to_string(expected) + " free corners.");
     for (size_t f = 0; good && f < m.free_vertices.size(); ++f)
       for (uint32_t i = m.incidence_offset[f]; good && i < m.incidence_offset[f + 1]; ++i) {
         const uint32_t t = m.incidence_triangle[i], corner = corners[i];
         if (t >= m.active_triangles.size() || corner > 2 || m.triangles[m.active_triangles[t]][corner] != m.free_vertices[f] ||
             (i > m.incidence_offset[f] && t <= m.incidence_triangle[i - 1])) {
           sink.add("TSK_INCIDENCE_INVALID", pointer_join(pp, "incidenceTriangles"),
-                   "Entry " + std::to_string(i) + " (active triangle " + std::to_string(t) + ", corner " + std::to_string(corner) + ") is not the next corner of free vertex " +
-                       std::to_string(f) + " (welded " + std::to_string(m.free_vertices[f]) + ") in ascending triangle order.");
+                   "Entry " + std::to_string(i) + " (active triangle " + std::to_string(t) + ", corner " + std::to_string(corner) +
+                       ") is not the next corner of free vertex " + std::to_string(f) + " (welded " + std::to_string(m.free_vertices[f]) +
+                       ") in ascending triangle order.");
           good = false;
         }
       }
@@ -469,7 +525,8 @@ void Reader::factor(const json& poisson, const std::string& pp, uint64_t N) {
   int64_t size = 0;
   bool fok = props.integer(*factor, fp, "size", true, size, 1, UINT32_MAX);
   if (fok && N != kAny && static_cast<uint64_t>(size) != N) {
-    sink.add("TSK_FACTOR_SIZE_MISMATCH", pointer_join(fp, "size"), "size is " + std::to_string(size) + " but there are " + std::to_string(N) + " free vertices.");
+    sink.add("TSK_FACTOR_SIZE_MISMATCH", pointer_join(fp, "size"),
+             "size is " + std::to_string(size) + " but there are " + std::to_string(N) + " free vertices.");
     fok = false;
   }
   const uint64_t n = N != kAny ? N : fok ? static_cast<uint64_t>(size) : kAny;
@@ -481,7 +538,9 @@ void Reader::factor(const json& poisson, const std::string& pp, uint64_t N) {
       const uint32_t p = m.factor_perm[i];
       if (p >= seen.size() || seen[p]) {
         sink.add("TSK_FACTOR_PERMUTATION_INVALID", pointer_join(fp, "permutation"),
-                 "Element " + std::to_string(i) + " (" + std::to_string(p) + ") " + (p >= seen.size() ? "is out of range" : "repeats an earlier element") + ": not a permutation of 0.." + std::to_string(seen.size() - 1) + ".");
+                 "Element " + std::to_string(i) + " (" + std::to_string(p) + ") " +
+                     (p >= seen.size() ? "is out of range" : "repeats an earlier element") + ": not a permutation of 0.." +
+                     std::to_string(seen.size() - 1) + ".");
         fok = false;
         break;
       }
@@ -494,7 +553,8 @@ void Reader::factor(const json& poisson, const std::string& pp, uint64_t N) {
   for (size_t j = 1; cp_valid && j < m.factor_col_ptr.size(); ++j)
     if (m.factor_col_ptr[j] <= m.factor_col_ptr[j - 1]) {
       sink.add("TSK_FACTOR_STRUCTURE_INVALID", pointer_join(fp, "columnPointers"),
-               "Element " + std::to_string(j) + " is not greater than element " + std::to_string(j - 1) + ": column " + std::to_string(j - 1) + " would have no diagonal entry.");
+               "Element " + std::to_string(j) + " is not greater than element " + std::to_string(j - 1) + ": column " +
+                   std::to_string(j - 1) + " would have no diagonal entry.");
       cp_valid = false;
     }
   const uint64_t nnz = cp_valid ? m.factor_col_ptr.back() : kAny;
@@ -506,16 +566,20 @@ void Reader::factor(const json& poisson, const std::string& pp, uint64_t N) {
       const uint32_t b0 = m.factor_col_ptr[j], b1 = m.factor_col_ptr[j + 1];
       if (m.factor_row_index[b0] != j) {
         sink.add("TSK_FACTOR_STRUCTURE_INVALID", pointer_join(fp, "rowIndices"),
-                 "Column " + std::to_string(j) + " starts with row " + std::to_string(m.factor_row_index[b0]) + "; it must start with its diagonal (row " + std::to_string(j) + ").");
+                 "Column " + std::to_string(j) + " starts with row " + std::to_string(m.factor_row_index[b0]) +
+                     "; it must start with its diagonal (row " + std::to_string(j) + ").");
         fok = false;
       } else if (!(m.factor_values[b0] > 0.f)) {
-        sink.add("TSK_FACTOR_PIVOT_NOT_POSITIVE", pointer_join(fp, "values"), "Column " + std::to_string(j) + "'s diagonal is " + std::to_string(m.factor_values[b0]) + "; a Cholesky factor's pivots are positive.");
+        sink.add("TSK_FACTOR_PIVOT_NOT_POSITIVE", pointer_join(fp, "values"),
+                 "Column " + std::to_string(j) + "'s diagonal is " + std::to_string(m.factor_values[b0]) +
+                     "; a Cholesky factor's pivots are positive.");
         fok = false;
       }
       for (uint32_t i = b0 + 1; i < b1 && fok; ++i)
         if (m.factor_row_index[i] <= m.factor_row_index[i - 1] || m.factor_row_index[i] >= n) {
           sink.add("TSK_FACTOR_STRUCTURE_INVALID", pointer_join(fp, "rowIndices"),
-                   "Entry " + std::to_string(i) + " of column " + std::to_string(j) + " is row " + std::to_string(m.factor_row_index[i]) + "; rows below the diagonal must ascend and stay below " + std::to_string(n) + ".");
+                   "Entry " + std::to_string(i) + " of column " + std::to_string(j) + " is row " + std::to_string(m.factor_row_index[i]) +
+                       "; rows below the diagonal must ascend and stay below " + std::to_string(n) + ".");
           fok = false;
         }
     }
@@ -535,7 +599,8 @@ void Reader::predictors(const json& e) {
   bool ok = props.integer(*pred, pp, "featureCount", true, F, terms + 1, terms * static_cast<int64_t>(host.node_count()) + 1);
   if (ok && joints >= 0 && F != terms * joints + 1) {
     sink.add("TSK_FEATURE_COUNT_MISMATCH", pointer_join(pp, "featureCount"),
-             "featureCount is " + std::to_string(F) + "; with " + std::to_string(joints) + " feature joints it must be 9 x " + std::to_string(joints) + " + 1 = " + std::to_string(terms * joints + 1) + ".");
+             "featureCount is " + std::to_string(F) + "; with " + std::to_string(joints) + " feature joints it must be 9 x " +
+                 std::to_string(joints) + " + 1 = " + std::to_string(terms * joints + 1) + ".");
     ok = false;
   }
   const int64_t f_used = joints >= 0 ? terms * joints + 1 : F;
@@ -552,7 +617,9 @@ void Reader::predictors(const json& e) {
 bool Reader::frames(const json& pred, const std::string& pp, uint64_t A) {
   const json* frames = props.object(pred, pp, "frames", m.formulation == Formulation::Paper);
   if (m.formulation != Formulation::Paper) {
-    if (frames) sink.add("TSK_FRAMES_IGNORED", pointer_join(pp, "frames"), "predictors.frames is only read by the \"paper\" formulation; this model is lbs-relative.");
+    if (frames)
+      sink.add("TSK_FRAMES_IGNORED", pointer_join(pp, "frames"),
+               "predictors.frames is only read by the \"paper\" formulation; this model is lbs-relative.");
     return true;
   }
   if (!frames) return false;
@@ -570,7 +637,8 @@ bool Reader::frames(const json& pred, const std::string& pp, uint64_t A) {
     if (!props.as_integer((*nodes)[i], p, v)) {
       nodes_ok = false;
     } else if (v < -1 || v >= static_cast<int64_t>(host.node_count())) {
-      sink.add(v < -1 ? "VALUE_NOT_IN_RANGE" : "UNRESOLVED_REFERENCE", p, (v < -1 ? "Value " : "Unresolved reference: ") + std::to_string(v) + " (a node index, or -1 for the identity frame).");
+      sink.add(v < -1 ? "VALUE_NOT_IN_RANGE" : "UNRESOLVED_REFERENCE", p,
+               (v < -1 ? "Value " : "Unresolved reference: ") + std::to_string(v) + " (a node index, or -1 for the identity frame).");
       nodes_ok = false;
     } else if (contains_int(m.frame_nodes, static_cast<int>(v))) {
       sink.add("DUPLICATE_ELEMENTS", p, "Duplicate element: frame node " + std::to_string(v) + ".");
@@ -585,7 +653,9 @@ bool Reader::frames(const json& pred, const std::string& pp, uint64_t A) {
   if (ok)
     for (size_t k = 0; k < tf.size(); ++k)
       if (tf[k] >= m.frame_nodes.size()) {
-        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(fp, "triangleFrames"), "Element " + std::to_string(k) + " is frame " + std::to_string(tf[k]) + ", but frames.nodes has " + std::to_string(m.frame_nodes.size()) + ".");
+        sink.add("TSK_INDEX_OUT_OF_RANGE", pointer_join(fp, "triangleFrames"),
+                 "Element " + std::to_string(k) + " is frame " + std::to_string(tf[k]) + ", but frames.nodes has " +
+                     std::to_string(m.frame_nodes.size()) + ".");
         ok = false;
         break;
       }
@@ -593,7 +663,9 @@ bool Reader::frames(const json& pred, const std::string& pp, uint64_t A) {
   return ok;
 }
 
-Vec3 rest_vertex(const TorqueModel& m, uint32_t v) { return Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]); }
+Vec3 rest_vertex(const TorqueModel& m, uint32_t v) {
+  return Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
+}
 
 }  // namespace
 
@@ -611,8 +683,9 @@ void check_areas_against_rest(const TorqueModel& m, const std::string& pointer, 
   }
   if (bad)
     sink.add("TSK_AREA_MISMATCH", pointer_join(pointer_join(pointer, "poisson"), "areas"),
-             "Element " + std::to_string(first) + " is " + std::to_string(first_stored) + " but the rest triangle's area is " + std::to_string(first_rest) + " (" +
-                 std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " differ by more than 1e-5 relative).");
+             "Element " + std::to_string(first) + " is " + std::to_string(first_stored) + " but the rest triangle's area is " +
+                 std::to_string(first_rest) + " (" + std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) +
+                 " differ by more than 1e-5 relative).");
 }
 
 void check_frames_against_rest(const TorqueModel& m, const std::string& pointer, IssueSink& sink) {
@@ -634,11 +707,13 @@ void check_frames_against_rest(const TorqueModel& m, const std::string& pointer,
   }
   if (bad)
     sink.add("TSK_REST_FRAME_MISMATCH", pointer_join(pointer_join(pointer, "predictors"), "restFrameInverses"),
-             "Matrix " + std::to_string(first) + " is not the inverse of its rest triangle's frame (|V*Vinv - I| is " + std::to_string(first_ratio) + " of |V|*|Vinv|; tolerance 1e-5); " +
-                 std::to_string(bad) + " of " + std::to_string(m.active_triangles.size()) + " matrices differ.");
+             "Matrix " + std::to_string(first) + " is not the inverse of its rest triangle's frame (|V*Vinv - I| is " +
+                 std::to_string(first_ratio) + " of |V|*|Vinv|; tolerance 1e-5); " + std::to_string(bad) + " of " +
+                 std::to_string(m.active_triangles.size()) + " matrices differ.");
 }
 
-ExtensionRead read_extension(const nlohmann::json& e, const std::string& pointer, int64_t node, const ExtensionHost& host, IssueSink& sink) {
+ExtensionRead read_extension(const nlohmann::json& e, const std::string& pointer, int64_t node, const ExtensionHost& host,
+                             IssueSink& sink) {
   ExtensionRead out;
   Reader r{host, sink, Props(sink), pointer, out, out.model};
   out.model.mesh_node = static_cast<int>(node);

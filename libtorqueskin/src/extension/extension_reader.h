@@ -33,7 +33,7 @@ inline constexpr double kWeldTolerance = 1e-6 * (1.0 + 1e-6);
 struct ExtensionAccessor {
   bool valid = false;  // componentType and type are valid glTF
   int component_type = 0;
-  std::string type;    // "SCALAR", "VEC3", ...
+  std::string type;  // "SCALAR", "VEC3", ...
   uint64_t count = 0;
   bool normalized = false, sparse = false;
   bool view_has_stride = false, view_has_target = false;
@@ -50,8 +50,8 @@ class ExtensionHost {
   virtual bool node_has(int64_t node, const char* key) const = 0;  // the node's JSON has the key
   virtual size_t skin_count() const = 0;
   virtual const std::vector<int64_t>* skin_joints(int64_t skin) const = 0;  // nullptr when unknown
-  virtual int64_t mesh_vertex_count(int64_t mesh) const = 0;  // sum of POSITION counts, -1 when unknown
-  virtual bool mesh_not_triangles(int64_t mesh) const = 0;    // some primitive is not TRIANGLES/STRIP/FAN
+  virtual int64_t mesh_vertex_count(int64_t mesh) const = 0;                // sum of POSITION counts, -1 when unknown
+  virtual bool mesh_not_triangles(int64_t mesh) const = 0;                  // some primitive is not TRIANGLES/STRIP/FAN
   virtual size_t accessor_count() const = 0;
   virtual const ExtensionAccessor* accessor(int64_t index) const = 0;  // nullptr when out of range
   virtual bool read_uints(int64_t index, std::vector<uint32_t>& out) const = 0;
@@ -74,7 +74,8 @@ struct ExtensionRead {
 };
 
 // Reads the extension object `ext` of node `node`, found at JSON pointer `pointer`.
-ExtensionRead read_extension(const nlohmann::json& ext, const std::string& pointer, int64_t node, const ExtensionHost& host, IssueSink& sink);
+ExtensionRead read_extension(const nlohmann::json& ext, const std::string& pointer, int64_t node, const ExtensionHost& host,
+                             IssueSink& sink);
 
 // Two of its stages, on a model whose surface and poisson parts are valid: each active triangle's
 // area (TSK_AREA_MISMATCH) and rest frame inverse (TSK_REST_FRAME_MISMATCH) against restPositions.

@@ -130,7 +130,9 @@ class TinyHost : public ExtensionHost {
   }
   bool mesh_not_triangles(int64_t mesh) const override {
     for (const auto& p : asset_.meshes[static_cast<size_t>(mesh)].primitives)
-      if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP && p.mode != TINYGLTF_MODE_TRIANGLE_FAN) return true;
+      if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES && p.mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          p.mode != TINYGLTF_MODE_TRIANGLE_FAN)
+        return true;
     return false;
   }
   size_t accessor_count() const override { return asset_.accessors.size(); }
@@ -138,9 +140,16 @@ class TinyHost : public ExtensionHost {
     if (index < 0 || static_cast<size_t>(index) >= asset_.accessors.size()) return nullptr;
     const tinygltf::Accessor& a = asset_.accessors[static_cast<size_t>(index)];
     ExtensionAccessor& e = cache_;
-    const char* type = a.type == TINYGLTF_TYPE_SCALAR ? "SCALAR" : a.type == TINYGLTF_TYPE_VEC2 ? "VEC2" : a.type == TINYGLTF_TYPE_VEC3 ? "VEC3" : a.type == TINYGLTF_TYPE_VEC4 ? "VEC4"
-                     : a.type == TINYGLTF_TYPE_MAT2 ? "MAT2" : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3" : a.type == TINYGLTF_TYPE_MAT4 ? "MAT4" : "";
-    e.valid = *type && a.componentType >= TINYGLTF_COMPONENT_TYPE_BYTE && a.componentType <= TINYGLTF_COMPONENT_TYPE_FLOAT && a.componentType != TINYGLTF_COMPONENT_TYPE_INT;
+    const char* type = a.type == TINYGLTF_TYPE_SCALAR ? "SCALAR"
+                       : a.type == TINYGLTF_TYPE_VEC2 ? "VEC2"
+                       : a.type == TINYGLTF_TYPE_VEC3 ? "VEC3"
+                       : a.type == TINYGLTF_TYPE_VEC4 ? "VEC4"
+                       : a.type == TINYGLTF_TYPE_MAT2 ? "MAT2"
+                       : a.type == TINYGLTF_TYPE_MAT3 ? "MAT3"
+                       : a.type == TINYGLTF_TYPE_MAT4 ? "MAT4"
+                                                      : "";
+    e.valid = *type && a.componentType >= TINYGLTF_COMPONENT_TYPE_BYTE && a.componentType <= TINYGLTF_COMPONENT_TYPE_FLOAT &&
+              a.componentType != TINYGLTF_COMPONENT_TYPE_INT;
     e.component_type = a.componentType;
     e.type = type;
     e.count = a.count;

@@ -31,7 +31,8 @@ LintResult to_result(const std::string& uri, const lint::LintOutcome& outcome, c
   LintResult out;
   out.uri = r.uri;
   out.mime_type = r.mime_type;
-  for (const lint::Message& m : r.messages) out.messages.push_back({m.code, m.message, static_cast<LintSeverity>(m.severity), m.pointer, m.offset});
+  for (const lint::Message& m : r.messages)
+    out.messages.push_back({m.code, m.message, static_cast<LintSeverity>(m.severity), m.pointer, m.offset});
   out.truncated = r.truncated;
   for (int k = 0; k < 4; ++k) out.counts[k] = r.counts[k], out.all_counts[k] = r.all_counts[k];
   out.text = lint::to_text_lines(r);
@@ -80,19 +81,27 @@ LintResult lint_bytes(const std::string& bytes, const std::string& name, const s
 
 std::string lint_summary_line(const LintResult& r, bool failed) {
   const ojson info = ojson::parse(r.summary_json);
-  std::string s = r.uri + ": " + (failed ? "FAILED" : r.all_counts[1] ? "passed with warnings" : "passed") + ": " + plural(r.all_counts[0], "error") + ", " +
-                  plural(r.all_counts[1], "warning") + ", " + plural(r.all_counts[2], "info");
+  std::string s = r.uri + ": " +
+                  (failed            ? "FAILED"
+                   : r.all_counts[1] ? "passed with warnings"
+                                     : "passed") +
+                  ": " + plural(r.all_counts[0], "error") + ", " + plural(r.all_counts[1], "warning") + ", " +
+                  plural(r.all_counts[2], "info");
   if (r.truncated) s += " (report truncated)";
   auto it = info.find("TSK_torque_skinning");
   if (!failed && it != info.end() && it->is_object()) {
     const ojson& t = *it;
     const ojson& tq = t["torque"];
     const std::string name = tq["jointName"].get<std::string>();
-    s += "; " + t["formulation"].get<std::string>() + ", " + plural(t["triangles"].get<size_t>(), "triangle") + " (" + std::to_string(t["activeTriangles"].get<size_t>()) +
-         " active), " + plural(t["weldedVertices"].get<size_t>(), "welded vertex", "welded vertices") + ", " + plural(t["skinJoints"].get<size_t>(), "joint") + ", torque on node " +
-         std::to_string(tq["joint"].get<int>()) + (name.empty() ? "" : " '" + name + "'") + " in [" + number(tq["min"].get<double>()) + ", " + number(tq["max"].get<double>()) + "] " +
-         tq["unit"].get<std::string>() + ", factor " + std::to_string(t["factor"]["size"].get<size_t>()) + " (" + std::to_string(t["factor"]["nonZeros"].get<size_t>()) + " non-zeros)";
-    if (t.contains("restShape")) s += ", rest shape reproduced to " + number(t["restShape"]["deviation"].get<double>()) + " of the bbox diagonal";
+    s += "; " + t["formulation"].get<std::string>() + ", " + plural(t["triangles"].get<size_t>(), "triangle") + " (" +
+         std::to_string(t["activeTriangles"].get<size_t>()) + " active), " +
+         plural(t["weldedVertices"].get<size_t>(), "welded vertex", "welded vertices") + ", " +
+         plural(t["skinJoints"].get<size_t>(), "joint") + ", torque on node " + std::to_string(tq["joint"].get<int>()) +
+         (name.empty() ? "" : " '" + name + "'") + " in [" + number(tq["min"].get<double>()) + ", " + number(tq["max"].get<double>()) +
+         "] " + tq["unit"].get<std::string>() + ", factor " + std::to_string(t["factor"]["size"].get<size_t>()) + " (" +
+         std::to_string(t["factor"]["nonZeros"].get<size_t>()) + " non-zeros)";
+    if (t.contains("restShape"))
+      s += ", rest shape reproduced to " + number(t["restShape"]["deviation"].get<double>()) + " of the bbox diagonal";
   }
   auto bytes = info.find("fileBytes");
   if (bytes != info.end()) s += ", " + std::to_string(bytes->get<size_t>()) + " bytes";

@@ -15,8 +15,8 @@ void check_triangles(const char* function, size_t vertex_count, const std::vecto
   for (size_t k = 0; k < triangles.size(); ++k) {
     for (const uint32_t v : triangles[k]) {
       if (v >= vertex_count) {
-        throw Error(std::string(function) + ": triangle " + std::to_string(k) + " references vertex " +
-                    std::to_string(v) + " but there are only " + std::to_string(vertex_count) +
+        throw Error(std::string(function) + ": triangle " + std::to_string(k) + " references vertex " + std::to_string(v) +
+                    " but there are only " + std::to_string(vertex_count) +
                     " vertices; pass per-vertex data for the welded mesh the triangles index.");
       }
     }
@@ -53,19 +53,18 @@ std::vector<int64_t> component_labels(size_t vertex_count, const std::vector<std
 
 }  // namespace
 
-std::vector<uint8_t> select_anchors(const std::vector<double>& lbs_error,
-                                    const std::vector<std::array<uint32_t, 3>>& triangles,
+std::vector<uint8_t> select_anchors(const std::vector<double>& lbs_error, const std::vector<std::array<uint32_t, 3>>& triangles,
                                     double threshold_relative, int min_anchors_per_component) {
   const size_t n = lbs_error.size();
   check_triangles("select_anchors", n, triangles);
   if (!(threshold_relative >= 0.0)) {
-    throw Error("select_anchors: the relative threshold must be >= 0 (got " + std::to_string(threshold_relative) +
-                "); about 0.01 works.");
+    throw Error("select_anchors: the relative threshold must be >= 0 (got " + std::to_string(threshold_relative) + "); about 0.01 works.");
   }
   if (min_anchors_per_component < 1) {
-    throw Error("select_anchors: each connected component needs at least 1 anchor for the Poisson system to be "
-                "solvable (got min_anchors_per_component = " +
-                std::to_string(min_anchors_per_component) + ").");
+    throw Error(
+        "select_anchors: each connected component needs at least 1 anchor for the Poisson system to be "
+        "solvable (got min_anchors_per_component = " +
+        std::to_string(min_anchors_per_component) + ").");
   }
   double largest = 0.0;
   for (size_t v = 0; v < n; ++v) {

@@ -16,8 +16,7 @@ namespace tsk {
 // connected component of the mesh (over triangles) keeps at least `min_anchors_per_component`
 // anchors (the component's lowest-error vertices are added), so the reduced system is SPD.
 // Vertices referenced by no triangle are anchors.
-std::vector<uint8_t> select_anchors(const std::vector<double>& lbs_error,
-                                    const std::vector<std::array<uint32_t, 3>>& triangles,
+std::vector<uint8_t> select_anchors(const std::vector<double>& lbs_error, const std::vector<std::array<uint32_t, 3>>& triangles,
                                     double threshold_relative, int min_anchors_per_component = 3);
 
 // Grows the free set by `rings` rings of neighbours (the free region's border needs room to blend

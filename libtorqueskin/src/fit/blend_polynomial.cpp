@@ -12,8 +12,7 @@ namespace tsk {
 
 std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree) {
   if (degree < 0) {
-    throw Error("fit_blend_polynomial: the degree must be >= 0 (got " + std::to_string(degree) +
-                "); the paper uses 1, 2 or 3.");
+    throw Error("fit_blend_polynomial: the degree must be >= 0 (got " + std::to_string(degree) + "); the paper uses 1, 2 or 3.");
   }
   if (t.size() != w.size()) {
     throw Error("fit_blend_polynomial: got " + std::to_string(t.size()) + " torques but " + std::to_string(w.size()) +
@@ -30,8 +29,8 @@ std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std
   const size_t distinct = static_cast<size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
   const size_t needed = static_cast<size_t>(degree) + 1;
   if (distinct < needed) {
-    throw Error("fit_blend_polynomial: a degree-" + std::to_string(degree) + " blend polynomial needs at least " +
-                std::to_string(needed) + " distinct torques, but the examples have " + std::to_string(distinct) +
+    throw Error("fit_blend_polynomial: a degree-" + std::to_string(degree) + " blend polynomial needs at least " + std::to_string(needed) +
+                " distinct torques, but the examples have " + std::to_string(distinct) +
                 "; add examples at more torque levels or lower the degree.");
   }
   // Vandermonde least squares, solved by QR (τ̂ lies in about [0, 1], so the system is well scaled).

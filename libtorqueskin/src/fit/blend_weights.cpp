@@ -17,9 +17,9 @@ namespace {
 
 void check_inputs(const char* function, size_t n_min, size_t n_max, size_t n_i, const std::vector<double>& area) {
   if (n_max != n_min || n_i != n_min || area.size() != n_min) {
-    throw Error(std::string(function) + ": the inputs disagree on the triangle count (min " + std::to_string(n_min) +
-                ", max " + std::to_string(n_max) + ", example " + std::to_string(n_i) + ", areas " +
-                std::to_string(area.size()) + "); pass one entry per triangle in each.");
+    throw Error(std::string(function) + ": the inputs disagree on the triangle count (min " + std::to_string(n_min) + ", max " +
+                std::to_string(n_max) + ", example " + std::to_string(n_i) + ", areas " + std::to_string(area.size()) +
+                "); pass one entry per triangle in each.");
   }
   for (size_t k = 0; k < area.size(); ++k) {
     if (!(area[k] >= 0.0) || !std::isfinite(area[k])) {
@@ -130,8 +130,8 @@ struct ScaleResidual {
   }
 };
 
-double rotation_objective(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max,
-                          const std::vector<Quat>& rho_i, const std::vector<double>& area, double w) {
+double rotation_objective(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max, const std::vector<Quat>& rho_i,
+                          const std::vector<double>& area, double w) {
   double total = 0.0;
   for (size_t k = 0; k < area.size(); ++k) {
     if (area[k] == 0.0) continue;
@@ -143,8 +143,8 @@ double rotation_objective(const std::vector<Quat>& rho_min, const std::vector<Qu
 
 }  // namespace
 
-double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max,
-                                 const std::vector<Quat>& rho_i, const std::vector<double>& area) {
+double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max, const std::vector<Quat>& rho_i,
+                                 const std::vector<double>& area) {
   check_inputs("fit_rotation_blend_weight", rho_min.size(), rho_max.size(), rho_i.size(), area);
   bool informative = false;
   for (size_t k = 0; k < area.size() && !informative; ++k) {
@@ -178,8 +178,8 @@ double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::ve
   return solve_weight(problem, w, "fit_rotation_blend_weight", "rotations");
 }
 
-double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
-                              const std::vector<Vec6>& s_i, const std::vector<double>& area) {
+double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max, const std::vector<Vec6>& s_i,
+                              const std::vector<double>& area) {
   check_inputs("fit_scale_blend_weight", s_min.size(), s_max.size(), s_i.size(), area);
   bool informative = false;
   for (size_t k = 0; k < area.size() && !informative; ++k) {
@@ -201,8 +201,8 @@ double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<
   return solve_weight(problem, w, "fit_scale_blend_weight", "scale/shear values");
 }
 
-double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
-                                      const std::vector<Vec6>& s_i, const std::vector<double>& area) {
+double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max, const std::vector<Vec6>& s_i,
+                                      const std::vector<double>& area) {
   check_inputs("scale_blend_weight_closed_form", s_min.size(), s_max.size(), s_i.size(), area);
   double numerator = 0.0;
   double denominator = 0.0;

@@ -13,8 +13,8 @@ namespace tsk {
 // starting from the best of w ∈ {0, 0.5, 1}; the result is not clamped (the polynomial fit and the
 // run-time clamp handle the range). All vectors have #triangles entries; quaternions are unit.
 // When min and max agree everywhere (no information), returns 0.
-double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max,
-                                 const std::vector<Quat>& rho_i, const std::vector<double>& area);
+double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::vector<Quat>& rho_max, const std::vector<Quat>& rho_i,
+                                 const std::vector<double>& area);
 
 // w_s = argmin_w Σ_k a_k ‖(1−w) s_min[k] + w s_max[k] − s_i[k]‖² (6-vectors), solved with Ceres.
 // Not clamped; returns 0 when min and max agree everywhere.
@@ -22,12 +22,12 @@ double fit_rotation_blend_weight(const std::vector<Quat>& rho_min, const std::ve
 // shorter-arc sign of each (ρ_min, ρ_max) pair is fixed before solving and the sign of ρ_i is
 // irrelevant. Zero-area triangles are ignored. Throws tsk::Error when the vectors differ in length
 // or an area is negative or not finite.
-double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
-                              const std::vector<Vec6>& s_i, const std::vector<double>& area);
+double fit_scale_blend_weight(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max, const std::vector<Vec6>& s_i,
+                              const std::vector<double>& area);
 
 // The same minimiser in closed form: Σ a (s_i − s_min)·(s_max − s_min) / Σ a ‖s_max − s_min‖²
 // (0 when the denominator is 0).
-double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max,
-                                      const std::vector<Vec6>& s_i, const std::vector<double>& area);
+double scale_blend_weight_closed_form(const std::vector<Vec6>& s_min, const std::vector<Vec6>& s_max, const std::vector<Vec6>& s_i,
+                                      const std::vector<double>& area);
 
 }  // namespace tsk

@@ -40,18 +40,20 @@ int find_mesh_node(const tinygltf::Model& model, const std::string& file, const 
     for (int n : skinned)
       if (model.nodes[n].name == wanted) return n;
     std::string list;
-    for (int n : skinned) list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
-    throw Error(file + ": no skinned mesh node is named '" + wanted + "'" + (list.empty() ? " (the asset has no skinned mesh)" : "; candidates: " + list));
+    for (int n : skinned)
+      list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
+    throw Error(file + ": no skinned mesh node is named '" + wanted + "'" +
+                (list.empty() ? " (the asset has no skinned mesh)" : "; candidates: " + list));
   }
   if (skinned.empty()) throw Error(file + ": the rig has no node with both a mesh and a skin; torqueskin needs a skinned mesh");
   if (skinned.size() > 1) {
     std::string list;
-    for (int n : skinned) list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
+    for (int n : skinned)
+      list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
     throw Error(file + ": the rig has several skinned mesh nodes (" + list + "); name one in the manifest's \"mesh\"");
   }
   return skinned[0];
 }
-
 
 // Loads a glTF the manifest refers to (by its resolved path) into `model`.
 using GltfLoader = std::function<void(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings)>;
@@ -66,10 +68,12 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
   set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
   if (set.rig.renormalized_vertices)
-    set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) + " vertices had skin weights not summing to 1; renormalized");
+    set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) +
+                           " vertices had skin weights not summing to 1; renormalized");
   set.weld = weld_vertices(set.rig.positions, set.rig.triangles);
   if (set.weld.collapsed_triangles)
-    set.warnings.push_back(m.rig + ": " + std::to_string(set.weld.collapsed_triangles) + " triangles collapse when seam vertices are welded; ignored");
+    set.warnings.push_back(m.rig + ": " + std::to_string(set.weld.collapsed_triangles) +
+                           " triangles collapse when seam vertices are welded; ignored");
   set.bind.resize(set.weld.size());
   for (size_t v = 0; v < set.weld.size(); ++v) set.bind[v] = set.rig.positions[set.weld.representative[v]];
   skin_welded(set, set.skeleton.rest_local, set.rest);
@@ -90,12 +94,14 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   }
   if (set.triangles.empty()) throw Error(m.rig + ": the skinned mesh has no triangle with a non-zero area");
   if (degenerate)
-    set.warnings.push_back(m.rig + ": " + std::to_string(degenerate) + " degenerate (zero-area) triangles ignored, the first is glTF triangle " +
-                           std::to_string(first_bad) + " of the mesh");
+    set.warnings.push_back(m.rig + ": " + std::to_string(degenerate) +
+                           " degenerate (zero-area) triangles ignored, the first is glTF triangle " + std::to_string(first_bad) +
+                           " of the mesh");
 
   set.torque_node = set.skeleton.find(m.torque_joint, true);
   if (set.torque_node < 0)
-    throw Error(m.path + ": /torque/joint: no node named '" + m.torque_joint + "' in the rig " + m.rig + " (use a node name or a node index)");
+    throw Error(m.path + ": /torque/joint: no node named '" + m.torque_joint + "' in the rig " + m.rig +
+                " (use a node name or a node index)");
   if (std::find(set.rig.joints.begin(), set.rig.joints.end(), set.torque_node) == set.rig.joints.end())
     throw Error(m.path + ": /torque/joint: node " + set.skeleton.label(set.torque_node) + " is not a joint of the mesh's skin");
 
@@ -107,8 +113,8 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   set.torque_min = m.torque_min.value_or(lo);
   set.torque_max = m.torque_max.value_or(hi);
   if (!(set.torque_min < set.torque_max))
-    throw Error(m.path + ": /torque: the torque range is empty (min " + std::to_string(set.torque_min) + ", max " + std::to_string(set.torque_max) +
-                "); the examples need at least two different torques");
+    throw Error(m.path + ": /torque: the torque range is empty (min " + std::to_string(set.torque_min) + ", max " +
+                std::to_string(set.torque_max) + "); the examples need at least two different torques");
 
   const std::string mesh_name = rig.nodes[mesh_node].name;
   for (size_t i = 0; i < m.examples.size(); ++i) {
@@ -124,7 +130,9 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     for (size_t n = 0; n < ex.nodes.size(); ++n)
       if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == mesh_name) node = static_cast<int>(n);
     if (node < 0 && mesh_name.empty() && mesh_node < static_cast<int>(ex.nodes.size()) && ex.nodes[mesh_node].mesh >= 0) node = mesh_node;
-    if (node < 0) throw Error(me.file + ": has no mesh node named '" + mesh_name + "' (each example needs the rig's mesh node, with the example shape)");
+    if (node < 0)
+      throw Error(me.file + ": has no mesh node named '" + mesh_name +
+                  "' (each example needs the rig's mesh node, with the example shape)");
     const MeshGeometry g = read_mesh_geometry(ex, node, me.file);
     if (g.vertex_count() != set.rig.vertex_count())
       throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
@@ -146,8 +154,10 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     has_max |= std::abs(e.torque - set.torque_max) <= eps;
   }
   if (!require_extremes) return set;
-  if (!has_min) throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
-  if (!has_max) throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
+  if (!has_min)
+    throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
+  if (!has_max)
+    throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
   return set;
 }
 
@@ -182,7 +192,8 @@ ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_ske
   compute_world(sk, sk.rest_local, world);
   ExampleShape out;
   out.positions = world_positions(g, sk, world);
-  if (ex.asset.extras.Has("torque") && ex.asset.extras.Get("torque").IsNumber()) out.torque = ex.asset.extras.Get("torque").GetNumberAsDouble();
+  if (ex.asset.extras.Has("torque") && ex.asset.extras.Get("torque").IsNumber())
+    out.torque = ex.asset.extras.Get("torque").GetNumberAsDouble();
   out.local = pose_from_asset(ex, path, rig_skeleton, &out.pose_warnings);
   return out;
 }

@@ -24,7 +24,6 @@
 
 namespace tsk {
 
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -109,7 +108,8 @@ std::vector<uint8_t> anchors_and_free_region(const ExampleSet& set, const std::v
   const size_t nv = set.weld.size();
   std::vector<double> lbs_error(nv, 0.0);
   for (size_t t : train)
-    for (size_t v = 0; v < nv; ++v) lbs_error[v] = std::max(lbs_error[v], (set.examples[t].shape[v] - set.examples[t].lbs[v]).squaredNorm());
+    for (size_t v = 0; v < nv; ++v)
+      lbs_error[v] = std::max(lbs_error[v], (set.examples[t].shape[v] - set.examples[t].lbs[v]).squaredNorm());
   std::vector<uint8_t> anchor = select_anchors(lbs_error, set.triangles, opt.anchor_threshold);
   if (opt.free_rings > 0) dilate_free_region(anchor, set.triangles, opt.free_rings);
   return anchor;
@@ -155,7 +155,8 @@ void store_poisson_system(const PoissonSystem& sys, size_t nv, TorqueModel& mode
 void choose_feature_joints(const ExampleSet& set, TorqueModel& model) {
   model.feature_nodes = moving_joints(set);
   if (model.feature_nodes.empty())
-    throw Error(set.manifest.path + ": no joint of the skin moves in the examples; the predictors need poses that differ from the rest pose");
+    throw Error(set.manifest.path +
+                ": no joint of the skin moves in the examples; the predictors need poses that differ from the rest pose");
   for (int j : model.feature_nodes) model.feature_rest_rotation.push_back(Quat(rotation_part(set.skeleton.rest_local[j])).normalized());
   // The asset stores the rest rotations as float32: use the rounded ones from here on.
   for (auto& q : model.feature_rest_rotation) {
@@ -242,7 +243,8 @@ std::vector<Mat3> triangle_targets(const TriangleFit& c, size_t k, const Triangl
 }
 
 // Ridge regression of target rows row0.. (0-2 rotation, 3-8 scale/shear) on feature columns `cols` over `subset`, into P.
-void fit_rows(const TriangleFit& c, size_t k, const std::vector<size_t>& subset, const std::vector<int>& cols, int row0, int rows, float* P) {
+void fit_rows(const TriangleFit& c, size_t k, const std::vector<size_t>& subset, const std::vector<int>& cols, int row0, int rows,
+              float* P) {
   const int F = c.F;
   MatX Xs(subset.size(), cols.size()), Ys(subset.size(), rows);
   for (size_t a = 0; a < subset.size(); ++a) {
@@ -274,7 +276,8 @@ int best_candidate_joint(const TriangleFit& c, const Triangle& tri, const std::v
   const ExampleSet& set = c.set;
   std::vector<int> candidates;
   for (uint32_t v : tri)
-    for (uint32_t i = set.rig.influence_offset[set.weld.representative[v]]; i < set.rig.influence_offset[set.weld.representative[v] + 1]; ++i)
+    for (uint32_t i = set.rig.influence_offset[set.weld.representative[v]]; i < set.rig.influence_offset[set.weld.representative[v] + 1];
+         ++i)
       candidates.push_back(set.rig.joints[set.rig.influence_joint[i]]);
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
@@ -352,11 +355,11 @@ void fit_predictors(const TriangleFit& c, int threads) {
   c.model.predictor_max.assign(9 * c.F * na, 0.f);
   c.samples.resize(na * c.nt);
   std::vector<int> tri_frame_node(na, -1);
-  parallel_for(na, threads, [&](size_t k) {
-    tri_frame_node[k] = fit_triangle(c, k);
-  }, [&](double f) {
-    if (c.opt.progress) c.opt.progress("predictors", std::min(f, 1.0));
-  });
+  parallel_for(
+      na, threads, [&](size_t k) { tri_frame_node[k] = fit_triangle(c, k); },
+      [&](double f) {
+        if (c.opt.progress) c.opt.progress("predictors", std::min(f, 1.0));
+      });
   if (c.opt.formulation == Formulation::Paper) {
     for (size_t k = 0; k < na; ++k) {
       auto it = std::find(c.model.frame_nodes.begin(), c.model.frame_nodes.end(), tri_frame_node[k]);
@@ -373,29 +376,32 @@ void fit_example_blend_weights(const TorqueModel& model, const MatX& X, const st
   const int F = model.feature_count();
   std::vector<double> area(na);
   for (size_t k = 0; k < na; ++k) area[k] = model.area[k];
-  parallel_for(nt, threads, [&](size_t t) {
-    std::vector<Quat> qmin(na), qmax(na), qi(na);
-    std::vector<Vec6> smin(na), smax(na), si(na);
-    const VecX x = X.row(t).transpose();
-    for (size_t k = 0; k < na; ++k) {
-      Eigen::Matrix<double, 9, 1> ymin, ymax;
-      apply_predictor(&model.predictor_min[9 * F * k], x.data(), F, ymin.data());
-      apply_predictor(&model.predictor_max[9 * F * k], x.data(), F, ymax.data());
-      qmin[k] = quat_exp(ymin.head<3>());
-      qmax[k] = quat_exp(ymax.head<3>());
-      smin[k] = ymin.tail<6>();
-      smax[k] = ymax.tail<6>();
-      qi[k] = quat_exp(samples[k * nt + t].r);
-      si[k] = samples[k * nt + t].s;
-    }
-    // Where the min and max predictions nearly agree a weight is barely determined and can run off to
-    // huge values that would wreck the polynomial fit; the run-time blend clamps to [0, 1] anyway,
-    // so weights are kept within [kWeightLow, kWeightHigh].
-    w_r[t] = std::clamp(fit_rotation_blend_weight(qmin, qmax, qi, area), kWeightLow, kWeightHigh);
-    w_s[t] = std::clamp(fit_scale_blend_weight(smin, smax, si, area), kWeightLow, kWeightHigh);
-  }, [&](double f) {
-    if (opt.progress) opt.progress("weights", std::min(f, 1.0));
-  });
+  parallel_for(
+      nt, threads,
+      [&](size_t t) {
+        std::vector<Quat> qmin(na), qmax(na), qi(na);
+        std::vector<Vec6> smin(na), smax(na), si(na);
+        const VecX x = X.row(t).transpose();
+        for (size_t k = 0; k < na; ++k) {
+          Eigen::Matrix<double, 9, 1> ymin, ymax;
+          apply_predictor(&model.predictor_min[9 * F * k], x.data(), F, ymin.data());
+          apply_predictor(&model.predictor_max[9 * F * k], x.data(), F, ymax.data());
+          qmin[k] = quat_exp(ymin.head<3>());
+          qmax[k] = quat_exp(ymax.head<3>());
+          smin[k] = ymin.tail<6>();
+          smax[k] = ymax.tail<6>();
+          qi[k] = quat_exp(samples[k * nt + t].r);
+          si[k] = samples[k * nt + t].s;
+        }
+        // Where the min and max predictions nearly agree a weight is barely determined and can run off to
+        // huge values that would wreck the polynomial fit; the run-time blend clamps to [0, 1] anyway,
+        // so weights are kept within [kWeightLow, kWeightHigh].
+        w_r[t] = std::clamp(fit_rotation_blend_weight(qmin, qmax, qi, area), kWeightLow, kWeightHigh);
+        w_s[t] = std::clamp(fit_scale_blend_weight(smin, smax, si, area), kWeightLow, kWeightHigh);
+      },
+      [&](double f) {
+        if (opt.progress) opt.progress("weights", std::min(f, 1.0));
+      });
 }
 
 // The blend polynomials through the weights over normalised torque; errors name the manifest.
@@ -419,7 +425,8 @@ void round_blend_polynomials(TorqueModel& model) {
 
 TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* report) { return fit_model(set, opt, FitVariant{}, report); }
 
-TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVariant& variant, FitReport* report, FitDiagnostics* diagnostics) {
+TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVariant& variant, FitReport* report,
+                      FitDiagnostics* diagnostics) {
   const int threads = resolve_threads(opt.threads);
   StageTimer timer{report, opt};
   const TrainingSplit split = split_training(set, variant);

@@ -25,8 +25,8 @@ namespace {
 using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
 std::string triangle_text(size_t k, const Triangle& t) {
-  return "triangle " + std::to_string(k) + " (vertices " + std::to_string(t[0]) + ", " + std::to_string(t[1]) +
-         ", " + std::to_string(t[2]) + ")";
+  return "triangle " + std::to_string(k) + " (vertices " + std::to_string(t[0]) + ", " + std::to_string(t[1]) + ", " +
+         std::to_string(t[2]) + ")";
 }
 
 // Union-find with path halving; only used once per build to find components without anchors.
@@ -191,12 +191,13 @@ SparseMatrix free_laplacian(const std::vector<Triangle>& triangles, const Poisso
   const size_t free_count = s.free_vertices.size();
   size_t weakest = 0;
   for (size_t f = 1; f < free_count; ++f) {
-    if (lff.coeff(static_cast<int>(f), static_cast<int>(f)) < lff.coeff(static_cast<int>(weakest), static_cast<int>(weakest)))
-      weakest = f;
+    if (lff.coeff(static_cast<int>(f), static_cast<int>(f)) < lff.coeff(static_cast<int>(weakest), static_cast<int>(weakest))) weakest = f;
   }
-  throw Error("Poisson system: the sparse Cholesky factorisation failed (the reduced matrix is numerically not "
-              "positive definite), near vertex " + std::to_string(s.free_vertices[weakest]) +
-              "; remove slivers and near-zero-area triangles from the rest mesh or add anchors near that vertex.");
+  throw Error(
+      "Poisson system: the sparse Cholesky factorisation failed (the reduced matrix is numerically not "
+      "positive definite), near vertex " +
+      std::to_string(s.free_vertices[weakest]) +
+      "; remove slivers and near-zero-area triangles from the rest mesh or add anchors near that vertex.");
 }
 
 using FreeLaplacianLLT = Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::AMDOrdering<int>>;
@@ -225,8 +226,7 @@ void store_factor(const FreeLaplacianLLT& llt, size_t free_count, CholeskyFactor
     // Eigen already writes rows ascending with the diagonal first; sorting makes the contract independent of that.
     std::sort(column.begin(), column.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     if (column.empty() || column.front().first != j || !(column.front().second > 0.0)) {
-      throw Error("internal: Poisson factor column " + std::to_string(j) +
-                  " has no positive diagonal entry; please report this mesh.");
+      throw Error("internal: Poisson factor column " + std::to_string(j) + " has no positive diagonal entry; please report this mesh.");
     }
     for (const auto& [row, value] : column) {
       factor.row_index.push_back(static_cast<uint32_t>(row));
@@ -260,13 +260,12 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
   return s;
 }
 
-void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles,
-                          const std::vector<Vec3>& rest, const Mat3* D, const Vec3* y, double* b) {
-  if (rest.size() != system.vertex_count ||
-      (!system.active_triangles.empty() && system.active_triangles.back() >= triangles.size())) {
-    throw Error("Poisson right-hand side: the mesh (" + std::to_string(rest.size()) + " vertices, " +
-                std::to_string(triangles.size()) + " triangles) is not the one the system was built for (" +
-                std::to_string(system.vertex_count) + " vertices); rebuild the system for this mesh.");
+void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest, const Mat3* D,
+                          const Vec3* y, double* b) {
+  if (rest.size() != system.vertex_count || (!system.active_triangles.empty() && system.active_triangles.back() >= triangles.size())) {
+    throw Error("Poisson right-hand side: the mesh (" + std::to_string(rest.size()) + " vertices, " + std::to_string(triangles.size()) +
+                " triangles) is not the one the system was built for (" + std::to_string(system.vertex_count) +
+                " vertices); rebuild the system for this mesh.");
   }
   const size_t free_count = system.free_vertices.size();
   for (size_t f = 0; f < free_count; ++f) {
@@ -311,8 +310,7 @@ CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor) {
   }
   for (uint32_t j = 0; j < out.n; ++j) {
     if (!(out.values[out.col_ptr[j]] > 0.0f)) {
-      throw Error("Poisson factor: the diagonal of column " + std::to_string(j) + " (" +
-                  std::to_string(factor.values[factor.col_ptr[j]]) +
+      throw Error("Poisson factor: the diagonal of column " + std::to_string(j) + " (" + std::to_string(factor.values[factor.col_ptr[j]]) +
                   ") underflows float32; rescale the mesh (e.g. to metres) before fitting.");
     }
   }

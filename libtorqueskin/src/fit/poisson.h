@@ -21,15 +21,15 @@ namespace tsk {
 using Triangle = std::array<uint32_t, 3>;
 
 struct PoissonSystem {
-  uint32_t vertex_count = 0;                // welded vertices
-  std::vector<uint32_t> free_vertices;      // welded indices of the free vertices, ascending
-  std::vector<int32_t> free_index;          // per welded vertex: its index in free_vertices, or −1 (anchor)
-  std::vector<uint32_t> active_triangles;   // indices into the triangle list of the triangles with a free vertex, ascending
-  std::vector<double> area;                 // per active triangle: a_k (rest area)
+  uint32_t vertex_count = 0;               // welded vertices
+  std::vector<uint32_t> free_vertices;     // welded indices of the free vertices, ascending
+  std::vector<int32_t> free_index;         // per welded vertex: its index in free_vertices, or −1 (anchor)
+  std::vector<uint32_t> active_triangles;  // indices into the triangle list of the triangles with a free vertex, ascending
+  std::vector<double> area;                // per active triangle: a_k (rest area)
   // For the gather-form right-hand side: free vertex f is incident to the active triangles
   // incidence_triangle[incidence_offset[f] .. incidence_offset[f+1]) (indices into active_triangles),
   // at corner incidence_corner[...] (0, 1 or 2) of that triangle.
-  std::vector<uint32_t> incidence_offset;   // #free + 1
+  std::vector<uint32_t> incidence_offset;  // #free + 1
   std::vector<uint32_t> incidence_triangle;
   std::vector<uint8_t> incidence_corner;
   CholeskyFactor<double> factor;
@@ -45,8 +45,8 @@ PoissonSystem build_poisson_system(const std::vector<Triangle>& triangles, const
 // b (#free × 3, row-major: b[3f + c]) for the given per-active-triangle gradients D (one Mat3 per
 // entry of active_triangles) and current positions y of all welded vertices (only anchors are read).
 // `triangles` and `rest` must be those the system was built from. Allocation-free.
-void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles,
-                          const std::vector<Vec3>& rest, const Mat3* D, const Vec3* y, double* b);
+void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangle>& triangles, const std::vector<Vec3>& rest, const Mat3* D,
+                          const Vec3* y, double* b);
 
 // The float32 copy of a factor (what the asset stores).
 CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor);

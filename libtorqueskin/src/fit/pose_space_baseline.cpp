@@ -65,7 +65,8 @@ PoseSpaceBaseline fit_pose_space_baseline(const ExampleSet& set, const std::vect
   return b;
 }
 
-void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, double tau_hat, std::vector<Vec3>& out) {
+void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, double tau_hat,
+                                  std::vector<Vec3>& out) {
   const VecX z = inputs_of(b, local, tau_hat);
   std::vector<Eigen::Matrix<double, 3, 4>> M;
   blended_matrices(set, local, M);

@@ -14,13 +14,14 @@ struct ExampleSet;
 struct PoseSpaceBaseline {
   std::vector<int> feature_nodes;
   std::vector<Quat> feature_rest_rotation;
-  int inputs = 0;                  // 3·#features + 2
+  int inputs = 0;                    // 3·#features + 2
   std::vector<double> coefficients;  // per welded vertex: 3 × inputs, row-major
 };
 
 PoseSpaceBaseline fit_pose_space_baseline(const ExampleSet& set, const std::vector<size_t>& training, double ridge, int threads = 0);
 
 // Welded positions of the baseline at example `i`'s pose and torque.
-void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, double tau_hat, std::vector<Vec3>& out);
+void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, double tau_hat,
+                                  std::vector<Vec3>& out);
 
 }  // namespace tsk

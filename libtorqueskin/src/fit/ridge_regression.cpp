@@ -17,8 +17,7 @@ MatX fit_ridge(const MatX& X, const MatX& Y, double ridge_relative, bool unpenal
                 std::to_string(Y.rows()) + "; pass one row of each per example.");
   }
   if (!(ridge_relative >= 0.0) || !std::isfinite(ridge_relative)) {
-    throw Error("fit_ridge: the relative ridge must be a finite number >= 0 (got " + std::to_string(ridge_relative) +
-                "); use about 1e-2.");
+    throw Error("fit_ridge: the relative ridge must be a finite number >= 0 (got " + std::to_string(ridge_relative) + "); use about 1e-2.");
   }
   if (!X.allFinite() || !Y.allFinite()) {
     throw Error("fit_ridge: the features or targets contain NaN or infinity; check the examples they came from.");

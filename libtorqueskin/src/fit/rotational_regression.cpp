@@ -26,8 +26,8 @@ Mat3 nearest_rotation(const Mat3& A) {
 
 RotationalRegression fit_rotational_regression(const std::vector<Vec3>& theta, const std::vector<Vec3>& rho) {
   if (theta.size() != rho.size()) {
-    throw Error("fit_rotational_regression: got " + std::to_string(theta.size()) + " joint rotations but " +
-                std::to_string(rho.size()) + " triangle rotations; pass one of each per example.");
+    throw Error("fit_rotational_regression: got " + std::to_string(theta.size()) + " joint rotations but " + std::to_string(rho.size()) +
+                " triangle rotations; pass one of each per example.");
   }
   RotationalRegression result;
   double theta_sq = 0.0;

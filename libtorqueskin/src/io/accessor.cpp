@@ -31,7 +31,8 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
     throw Error(what + ": bufferView " + std::to_string(view_index) + " does not exist");
   const auto& view = model.bufferViews[view_index];
   if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size()))
-    throw Error(what + ": bufferView " + std::to_string(view_index) + " names buffer " + std::to_string(view.buffer) + ", which does not exist");
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " names buffer " + std::to_string(view.buffer) +
+                ", which does not exist");
   const auto& buffer = model.buffers[view.buffer].data;
   const size_t cs = component_size(ct);
   const size_t elem = cs * nc;
@@ -105,7 +106,8 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
     throw Error(what + ": accessor " + std::to_string(accessor) + " does not exist");
   const auto& acc = model.accessors[accessor];
   const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
-  if (nc <= 0 || component_size(acc.componentType) == 0) throw Error(what + ": accessor " + std::to_string(accessor) + " has an invalid type or componentType");
+  if (nc <= 0 || component_size(acc.componentType) == 0)
+    throw Error(what + ": accessor " + std::to_string(accessor) + " has an invalid type or componentType");
   std::vector<double> out(acc.count * nc, 0.0);
   if (acc.bufferView >= 0)
     read_view(model, acc.bufferView, acc.byteOffset, acc.count, nc, acc.componentType, acc.normalized, 0, what, out.data());
@@ -118,7 +120,8 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
               component_size(acc.componentType) * nc, what + " (sparse values)", vals.data());
     for (size_t i = 0; i < n; ++i) {
       const size_t target = static_cast<size_t>(idx[i]);
-      if (target >= acc.count) throw Error(what + ": sparse index " + std::to_string(target) + " is outside the accessor's count " + std::to_string(acc.count));
+      if (target >= acc.count)
+        throw Error(what + ": sparse index " + std::to_string(target) + " is outside the accessor's count " + std::to_string(acc.count));
       for (int c = 0; c < nc; ++c) out[target * nc + c] = vals[i * nc + c];
     }
   }
@@ -134,7 +137,8 @@ std::vector<uint32_t> read_accessor_as_uint(const tinygltf::Model& model, int ac
   const std::vector<double> d = read_accessor_as_double(model, accessor, what);
   std::vector<uint32_t> out(d.size());
   for (size_t i = 0; i < d.size(); ++i) {
-    if (d[i] < 0) throw Error(what + ": negative index " + std::to_string(static_cast<long long>(d[i])) + " at element " + std::to_string(i));
+    if (d[i] < 0)
+      throw Error(what + ": negative index " + std::to_string(static_cast<long long>(d[i])) + " at element " + std::to_string(i));
     out[i] = static_cast<uint32_t>(d[i]);
   }
   return out;

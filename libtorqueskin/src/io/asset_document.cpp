@@ -70,12 +70,14 @@ AssetDocument load_asset_document(const std::string& path) {
   if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
     if (bytes.size() < 20) throw Error(path + ": GLB header is truncated");
     const uint32_t total = get32(bytes, 8);
-    if (total > bytes.size()) throw Error(path + ": GLB header says " + std::to_string(total) + " bytes but the file has " + std::to_string(bytes.size()));
+    if (total > bytes.size())
+      throw Error(path + ": GLB header says " + std::to_string(total) + " bytes but the file has " + std::to_string(bytes.size()));
     size_t at = 12;
     bool first = true;
     while (at + 8 <= total) {
       const uint32_t len = get32(bytes, at), type = get32(bytes, at + 4);
-      if (at + 8 + static_cast<size_t>(len) > total) throw Error(path + ": GLB chunk at byte " + std::to_string(at) + " runs past the end of the file");
+      if (at + 8 + static_cast<size_t>(len) > total)
+        throw Error(path + ": GLB chunk at byte " + std::to_string(at) + " runs past the end of the file");
       if (first && type != 0x4E4F534Au) throw Error(path + ": the first GLB chunk must be JSON");
       if (type == 0x4E4F534Au) json_text = bytes.substr(at + 8, len);
       if (type == 0x004E4942u && !has_glb_bin) {
@@ -117,7 +119,8 @@ AssetDocument load_asset_document(const std::string& path) {
         throw Error(what + ": has no uri and is not the GLB binary chunk");
       }
       const size_t len = buffers[i].value("byteLength", static_cast<size_t>(0));
-      if (data.size() < len) throw Error(what + ": byteLength is " + std::to_string(len) + " but only " + std::to_string(data.size()) + " bytes are there");
+      if (data.size() < len)
+        throw Error(what + ": byteLength is " + std::to_string(len) + " but only " + std::to_string(data.size()) + " bytes are there");
       data.resize(len);
       while (doc.bin.size() % 16 != 0) doc.bin.push_back(0);
       base.push_back(doc.bin.size());

@@ -86,7 +86,9 @@ class Context {
     return accs[i];
   }
 
-  size_t size(const ojson& o, const char* key, size_t fallback, const std::string& pointer) const { return size_at(o, key, fallback, file_ + ": " + pointer); }
+  size_t size(const ojson& o, const char* key, size_t fallback, const std::string& pointer) const {
+    return size_at(o, key, fallback, file_ + ": " + pointer);
+  }
 
   // `count` elements of `element` bytes starting at accessor/sparse offset `extra` of bufferView
   // `view`, `stride` apart (0: the view's byteStride, else tightly packed).
@@ -112,7 +114,9 @@ class Context {
     a.component_type = acc.value("componentType", 0);
     const std::string type = acc.value("type", std::string());
     a.components = type == "SCALAR" ? 1 : type == "VEC2" ? 2 : type == "VEC3" ? 3 : type == "VEC4" ? 4 : 0;
-    if (a.components == 0) fail(pointer, "accessor " + std::to_string(index) + " has type \"" + type + "\"; Draco attributes must be SCALAR or VEC2..VEC4 (fit without --draco)");
+    if (a.components == 0)
+      fail(pointer, "accessor " + std::to_string(index) + " has type \"" + type +
+                        "\"; Draco attributes must be SCALAR or VEC2..VEC4 (fit without --draco)");
     if (gltf_component_size(a.component_type) == 0) fail(pointer, "accessor " + std::to_string(index) + " has an unknown componentType");
     a.normalized = acc.value("normalized", false);
     a.element = gltf_component_size(a.component_type) * a.components;
@@ -130,14 +134,18 @@ class Context {
       const size_t isz = gltf_component_size(ict);
       if (isz == 0 || ict == 5126 || !si.contains("bufferView") || !sv.contains("bufferView")) fail(where + "/sparse", "is malformed");
       std::vector<uint8_t> idx(n * isz), val(n * a.element);
-      copy_view(size(si, "bufferView", 0, where + "/sparse/indices"), size(si, "byteOffset", 0, where + "/sparse/indices"), isz, n, isz, idx.data(),
-                where + "/sparse/indices");
-      copy_view(size(sv, "bufferView", 0, where + "/sparse/values"), size(sv, "byteOffset", 0, where + "/sparse/values"), a.element, n, a.element,
-                val.data(), where + "/sparse/values");
+      copy_view(size(si, "bufferView", 0, where + "/sparse/indices"), size(si, "byteOffset", 0, where + "/sparse/indices"), isz, n, isz,
+                idx.data(), where + "/sparse/indices");
+      copy_view(size(sv, "bufferView", 0, where + "/sparse/values"), size(sv, "byteOffset", 0, where + "/sparse/values"), a.element, n,
+                a.element, val.data(), where + "/sparse/values");
       for (size_t k = 0; k < n; ++k) {
         uint32_t i = 0;
         if (isz == 1) i = idx[k];
-        if (isz == 2) { uint16_t t; std::memcpy(&t, &idx[2 * k], 2); i = t; }
+        if (isz == 2) {
+          uint16_t t;
+          std::memcpy(&t, &idx[2 * k], 2);
+          i = t;
+        }
         if (isz == 4) std::memcpy(&i, &idx[4 * k], 4);
         if (i >= count) fail(where + "/sparse/indices", "index " + std::to_string(i) + " is not below count " + std::to_string(count));
         std::memcpy(a.bytes.data() + i * a.element, val.data() + k * a.element, a.element);
@@ -197,7 +205,8 @@ void visit_buffer_views(ojson& j, std::set<size_t>* seen, const std::vector<long
   }
 }
 
-void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const DracoOptions& options, const Context& ctx, const std::string& pointer) {
+void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const DracoOptions& options, const Context& ctx,
+                       const std::string& pointer) {
   draco::Mesh mesh;
   mesh.set_num_points(static_cast<uint32_t>(p.count));
   int position = -1, position_id = -1;  // index in p.attributes, Draco attribute id
@@ -205,7 +214,8 @@ void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const D
     // Identity point → value mapping, one value per glTF vertex: nothing is merged or reordered.
     auto pa = std::make_unique<draco::PointAttribute>();
     pa->Init(draco_semantic(a.name), static_cast<int8_t>(a.components), draco_type(a.component_type), a.normalized, p.count);
-    for (size_t i = 0; i < p.count; ++i) pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), a.bytes.data() + i * a.element);
+    for (size_t i = 0; i < p.count; ++i)
+      pa->SetAttributeValue(draco::AttributeValueIndex(static_cast<uint32_t>(i)), a.bytes.data() + i * a.element);
     const int id = mesh.AddAttribute(std::move(pa));
     if (id < 0) ctx.fail(pointer + "/attributes/" + a.name, "Draco refused the attribute");
     a.unique_id = static_cast<int>(mesh.attribute(id)->unique_id());
@@ -220,13 +230,15 @@ void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const D
                  {draco::PointIndex(indices[3 * f]), draco::PointIndex(indices[3 * f + 1]), draco::PointIndex(indices[3 * f + 2])});
 
   draco::ExpertEncoder encoder(mesh);
-  encoder.SetEncodingMethod(draco::MESH_SEQUENTIAL_ENCODING);  // edgebreaker would reorder the vertices
-  encoder.SetSpeedOptions(0, 0);                               // the best entropy coding; decoding stays fast
+  encoder.SetEncodingMethod(draco::MESH_SEQUENTIAL_ENCODING);      // edgebreaker would reorder the vertices
+  encoder.SetSpeedOptions(0, 0);                                   // the best entropy coding; decoding stays fast
   encoder.options().SetGlobalBool("compress_connectivity", true);  // else the indices are stored raw
-  const bool quantized = options.position_bits > 0 && position >= 0 && p.attributes[position].component_type == 5126 && p.attributes[position].components == 3;
+  const bool quantized =
+      options.position_bits > 0 && position >= 0 && p.attributes[position].component_type == 5126 && p.attributes[position].components == 3;
   if (quantized) encoder.SetAttributeQuantization(position_id, options.position_bits);
   const draco::Status status = encoder.EncodeToBuffer(&p.encoded);
-  if (!status.ok()) ctx.fail(pointer, std::string("Draco could not encode the primitive: ") + status.error_msg() + " (fit without --draco)");
+  if (!status.ok())
+    ctx.fail(pointer, std::string("Draco could not encode the primitive: ") + status.error_msg() + " (fit without --draco)");
 
   // Decode it again, as a loader would, and require the same vertices in the same order.
   draco::DecoderBuffer in;
@@ -239,7 +251,8 @@ void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const D
   if (out.num_points() != p.count || out.num_faces() != indices.size() / 3) ctx.fail(pointer, again + "vertex or triangle count differs");
   for (draco::FaceIndex f(0); f < out.num_faces(); ++f)
     for (int c = 0; c < 3; ++c)
-      if (out.face(f)[c].value() != indices[3 * f.value() + c]) ctx.fail(pointer, again + "triangle " + std::to_string(f.value()) + " differs");
+      if (out.face(f)[c].value() != indices[3 * f.value() + c])
+        ctx.fail(pointer, again + "triangle " + std::to_string(f.value()) + " differs");
   for (size_t k = 0; k < p.attributes.size(); ++k) {
     const Attribute& a = p.attributes[k];
     const draco::PointAttribute* d = out.GetAttributeByUniqueId(static_cast<uint32_t>(a.unique_id));
@@ -269,7 +282,8 @@ void encode_and_verify(Pending& p, const std::vector<uint32_t>& indices, const D
       const uint8_t* got = d->GetAddressOfMappedIndex(draco::PointIndex(static_cast<uint32_t>(i)));
       const uint8_t* want = a.bytes.data() + i * a.element;
       if (!lossy) {
-        if (std::memcmp(got, want, a.element) != 0) ctx.fail(pointer + "/attributes/" + a.name, again + "vertex " + std::to_string(i) + " differs");
+        if (std::memcmp(got, want, a.element) != 0)
+          ctx.fail(pointer + "/attributes/" + a.name, again + "vertex " + std::to_string(i) + " differs");
         continue;
       }
       for (int c = 0; c < 3; ++c) {
@@ -342,7 +356,8 @@ void add_unique(ojson& j, const char* key, const std::string& name) {
 }  // namespace
 
 DracoSummary draco_compress_mesh(AssetDocument& doc, int mesh, const std::string& file, const DracoOptions& options) {
-  if (options.position_bits < 0 || options.position_bits > 30) throw Error(file + ": Draco position quantization must be 0 (none) or 1..30 bits");
+  if (options.position_bits < 0 || options.position_bits > 30)
+    throw Error(file + ": Draco position quantization must be 0 (none) or 1..30 bits");
   const Context ctx(doc, file);
   const ojson& meshes = member(doc.json, "meshes");
   if (mesh < 0 || static_cast<size_t>(mesh) >= meshes.size()) ctx.fail("/meshes/" + std::to_string(mesh), "the mesh does not exist");
@@ -358,8 +373,11 @@ DracoSummary draco_compress_mesh(AssetDocument& doc, int mesh, const std::string
     const std::string ptr = mesh_ptr + "/primitives/" + std::to_string(pi);
     if (prim.contains("extensions") && prim["extensions"].contains(kDraco)) continue;  // already compressed
     if (!member(prim, "targets").empty())
-      ctx.fail(ptr + "/targets", "mesh " + std::to_string(mesh) + (mesh_json.contains("name") && mesh_json["name"].is_string() ? " (\"" + mesh_json["name"].get<std::string>() + "\")" : std::string()) +
-                                     " has morph targets, which --draco does not compress; fit without --draco");
+      ctx.fail(ptr + "/targets",
+               "mesh " + std::to_string(mesh) +
+                   (mesh_json.contains("name") && mesh_json["name"].is_string() ? " (\"" + mesh_json["name"].get<std::string>() + "\")"
+                                                                                : std::string()) +
+                   " has morph targets, which --draco does not compress; fit without --draco");
     if (prim.value("mode", 4) != 4) ctx.fail(ptr + "/mode", "Draco compresses triangle lists only (mode 4); fit without --draco");
     Pending p;
     p.primitive = static_cast<int>(pi);
@@ -368,7 +386,9 @@ DracoSummary draco_compress_mesh(AssetDocument& doc, int mesh, const std::string
     auto check_unshared = [&](int acc, const std::string& where) {
       auto u = uses.find(acc);
       if (u != uses.end() && u->second > 1)
-        ctx.fail(where, "accessor " + std::to_string(acc) + " is also used elsewhere in the asset; Draco would take its data away from the other users (fit without --draco)");
+        ctx.fail(where,
+                 "accessor " + std::to_string(acc) +
+                     " is also used elsewhere in the asset; Draco would take its data away from the other users (fit without --draco)");
     };
     for (const auto& [name, value] : attrs.items()) {
       if (!value.is_number_integer()) ctx.fail(ptr + "/attributes/" + name, "must be an accessor index");
@@ -390,9 +410,14 @@ DracoSummary draco_compress_mesh(AssetDocument& doc, int mesh, const std::string
       for (size_t k = 0; k < n; ++k) {
         uint32_t v = 0;
         if (isz == 1) v = ia.bytes[k];
-        if (isz == 2) { uint16_t t; std::memcpy(&t, &ia.bytes[2 * k], 2); v = t; }
+        if (isz == 2) {
+          uint16_t t;
+          std::memcpy(&t, &ia.bytes[2 * k], 2);
+          v = t;
+        }
         if (isz == 4) std::memcpy(&v, &ia.bytes[4 * k], 4);
-        if (v >= p.count) ctx.fail(ptr + "/indices", "index " + std::to_string(v) + " is not below the vertex count " + std::to_string(p.count));
+        if (v >= p.count)
+          ctx.fail(ptr + "/indices", "index " + std::to_string(v) + " is not below the vertex count " + std::to_string(p.count));
         indices[k] = v;
       }
     } else {

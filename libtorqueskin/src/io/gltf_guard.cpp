@@ -40,7 +40,8 @@ const char* kind_of(mode_t mode) {
 }
 
 std::string not_regular(const std::string& path, mode_t mode) {
-  return path + ": is " + std::string(kind_of(mode)) + ", not a regular file; only regular files are read (give the path of a .gltf, .glb or .bin file)";
+  return path + ": is " + std::string(kind_of(mode)) +
+         ", not a regular file; only regular files are read (give the path of a .gltf, .glb or .bin file)";
 }
 
 }  // namespace
@@ -124,7 +125,8 @@ bool is_within(const fs::path& outer, const fs::path& inner) {
   return true;
 }
 
-constexpr const char* kAllowHint = "; keep resources next to the asset, or allow external URIs for trusted input (--allow-external-uris, tsk::set_allow_external_uris)";
+constexpr const char* kAllowHint =
+    "; keep resources next to the asset, or allow external URIs for trusted input (--allow-external-uris, tsk::set_allow_external_uris)";
 
 }  // namespace
 
@@ -141,14 +143,14 @@ std::string resolve_external_uri(const std::string& uri, const std::string& base
     throw Error(where + ": the URI " + quoted + " is an absolute path; only paths relative to the asset's folder are read" + kAllowHint);
   if (decoded.find('\0') != std::string::npos) throw Error(where + ": the URI " + quoted + " holds a NUL byte");
   const fs::path rel = fs::path(decoded).lexically_normal();
-  if (!rel.empty() && *rel.begin() == "..")
-    throw Error(where + ": the URI " + quoted + " leads out of the asset's folder" + kAllowHint);
+  if (!rel.empty() && *rel.begin() == "..") throw Error(where + ": the URI " + quoted + " leads out of the asset's folder" + kAllowHint);
   if (on_disk) {
     std::error_code e1, e2;
     const fs::path cbase = fs::weakly_canonical(fs::absolute(base, e1), e1);
     const fs::path target = fs::weakly_canonical(fs::absolute(base / decoded, e2), e2);
     if (e1 || e2 || !is_within(cbase, target))
-      throw Error(where + ": the URI " + quoted + " resolves (through a symbolic link) to " + target.generic_string() + ", outside the asset's folder" + kAllowHint);
+      throw Error(where + ": the URI " + quoted + " resolves (through a symbolic link) to " + target.generic_string() +
+                  ", outside the asset's folder" + kAllowHint);
   }
   return joined;
 }
@@ -169,12 +171,16 @@ int nesting_depth(const char* text, size_t size, size_t& deepest_at) {
   for (size_t i = 0; i < size; ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
+    if (c == '"')
+      in_string = true;
     else if (c == '[' || c == '{') {
       if (++depth > max_depth) {
         max_depth = depth;
@@ -222,9 +228,12 @@ bool get_uint(const json& obj, const char* key, uint64_t& out) {
 
 uint64_t component_size(uint64_t type) {
   switch (type) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
+    case 5120:
+    case 5121: return 1;
+    case 5122:
+    case 5123: return 2;
+    case 5125:
+    case 5126: return 4;
     default: return 0;
   }
 }
@@ -269,14 +278,15 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
   if (bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0) {
     glb = true;
     if (bytes.size() < 20)
-      throw Error(name + ": the GLB header is truncated (" + std::to_string(bytes.size()) + " bytes; 20 needed); the file is damaged, export it again");
+      throw Error(name + ": the GLB header is truncated (" + std::to_string(bytes.size()) +
+                  " bytes; 20 needed); the file is damaged, export it again");
     const uint64_t total = get32(bytes, 8), json_len = get32(bytes, 12);
     if (total > bytes.size())
-      throw Error(name + ": the GLB header says the file has " + std::to_string(total) + " bytes but it has " + std::to_string(bytes.size()) +
-                  "; the file is truncated, export it again");
+      throw Error(name + ": the GLB header says the file has " + std::to_string(total) + " bytes but it has " +
+                  std::to_string(bytes.size()) + "; the file is truncated, export it again");
     if (20 + json_len > total)
-      throw Error(name + ": the GLB JSON chunk claims " + std::to_string(json_len) + " bytes, past the end of the file (" + std::to_string(total) +
-                  " bytes); the file is damaged, export it again");
+      throw Error(name + ": the GLB JSON chunk claims " + std::to_string(json_len) + " bytes, past the end of the file (" +
+                  std::to_string(total) + " bytes); the file is damaged, export it again");
     json_begin = bytes.data() + 20;
     json_size = static_cast<size_t>(json_len);
     uint64_t at = 20 + json_len;
@@ -286,8 +296,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
         throw Error(name + ": the GLB ends inside a chunk header at byte " + std::to_string(at) + "; the file is damaged, export it again");
       const uint64_t len = get32(bytes, static_cast<size_t>(at)), type = get32(bytes, static_cast<size_t>(at) + 4);
       if (at + 8 + len > total)
-        throw Error(name + ": the GLB chunk at byte " + std::to_string(at) + " claims " + std::to_string(len) + " bytes, past the end of the file (" +
-                    std::to_string(total) + " bytes); the file is damaged, export it again");
+        throw Error(name + ": the GLB chunk at byte " + std::to_string(at) + " claims " + std::to_string(len) +
+                    " bytes, past the end of the file (" + std::to_string(total) + " bytes); the file is damaged, export it again");
       if (type == 0x004E4942u && first_bin) {
         has_bin = true;
         bin_size = len;
@@ -299,8 +309,9 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
   size_t deepest_at = 0;
   const int depth = nesting_depth(json_begin, json_size, deepest_at);
   if (depth > kMaxGltfJsonDepth)
-    throw Error(name + ": the JSON nests " + std::to_string(depth) + " levels deep (at most " + std::to_string(kMaxGltfJsonDepth) + "; level " +
-                std::to_string(kMaxGltfJsonDepth + 1) + " opens at byte " + std::to_string(deepest_at + static_cast<size_t>(json_begin - bytes.data())) +
+    throw Error(name + ": the JSON nests " + std::to_string(depth) + " levels deep (at most " + std::to_string(kMaxGltfJsonDepth) +
+                "; level " + std::to_string(kMaxGltfJsonDepth + 1) + " opens at byte " +
+                std::to_string(deepest_at + static_cast<size_t>(json_begin - bytes.data())) +
                 "); no glTF needs that many, the file is damaged or hostile: export it again");
   const json doc = json::parse(json_begin, json_begin + json_size, nullptr, false);
   if (!doc.is_object()) return;  // tinygltf reports the syntax error
@@ -364,11 +375,11 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
       const bool has_len = get_uint(v, "byteLength", len);
       if (get_uint(v, "buffer", b)) {
         if (b >= buffer_len.size())
-          throw Error(file + ptr + "/buffer: names buffer " + std::to_string(b) + " but the asset has " + std::to_string(buffer_len.size()) +
-                      "; the file is damaged, export it again");
+          throw Error(file + ptr + "/buffer: names buffer " + std::to_string(b) + " but the asset has " +
+                      std::to_string(buffer_len.size()) + "; the file is damaged, export it again");
         if (has_len && u128(off) + len > buffer_len[b])
-          throw Error(file + ptr + ": byteOffset " + std::to_string(off) + " + byteLength " + std::to_string(len) + " runs past buffer " + std::to_string(b) +
-                      " (" + num(buffer_len[b]) + " bytes); the file is damaged, export it again");
+          throw Error(file + ptr + ": byteOffset " + std::to_string(off) + " + byteLength " + std::to_string(len) + " runs past buffer " +
+                      std::to_string(b) + " (" + num(buffer_len[b]) + " bytes); the file is damaged, export it again");
       }
       view_len.push_back(has_len ? len : 0);
       view_stride.push_back(stride);
@@ -377,8 +388,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
   auto view_index = [&](const json& obj, const std::string& ptr, uint64_t& view) {
     if (!get_uint(obj, "bufferView", view)) return false;
     if (view >= view_len.size())
-      throw Error(file + ptr + "/bufferView: names bufferView " + std::to_string(view) + " but the asset has " + std::to_string(view_len.size()) +
-                  "; the file is damaged, export it again");
+      throw Error(file + ptr + "/bufferView: names bufferView " + std::to_string(view) + " but the asset has " +
+                  std::to_string(view_len.size()) + "; the file is damaged, export it again");
     return true;
   };
 
@@ -397,8 +408,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
         const u128 need = count == 0 ? u128(0) : u128(off) + u128(count - 1) * stride + elem;
         if (need > view_len[view])
           throw Error(file + ptr + "/count: " + std::to_string(count) + " elements of " + std::to_string(elem) + " bytes from byteOffset " +
-                      std::to_string(off) + " need " + num(need) + " bytes but bufferView " + std::to_string(view) + " has " + std::to_string(view_len[view]) +
-                      "; the file is damaged or hostile, export it again");
+                      std::to_string(off) + " need " + num(need) + " bytes but bufferView " + std::to_string(view) + " has " +
+                      std::to_string(view_len[view]) + "; the file is damaged or hostile, export it again");
       } else {
         // No data: zeros (or decoded Draco data, or sparse). Bound what a reader would allocate.
         const u128 need = u128(count) * elem;
@@ -413,8 +424,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
       uint64_t scount = 0;
       if (!get_uint(*sparse, "count", scount)) continue;
       if (scount > count)
-        throw Error(file + ptr + "/sparse/count: " + std::to_string(scount) + " is more than the accessor's count " + std::to_string(count) +
-                    "; the file is damaged, export it again");
+        throw Error(file + ptr + "/sparse/count: " + std::to_string(scount) + " is more than the accessor's count " +
+                    std::to_string(count) + "; the file is damaged, export it again");
       struct Part {
         const char* key;
         uint64_t elem;
@@ -446,7 +457,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
         const json* ext = member((*prims)[p], "extensions");
         const json* draco = ext ? member(*ext, "KHR_draco_mesh_compression") : nullptr;
         if (!draco || !draco->is_object()) continue;
-        const std::string ptr = "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p) + "/extensions/KHR_draco_mesh_compression";
+        const std::string ptr =
+            "/meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p) + "/extensions/KHR_draco_mesh_compression";
         const json* bv = member(*draco, "bufferView");
         if (!bv) continue;
         uint64_t view = 0;

@@ -49,17 +49,20 @@ void repair_draco_decoding(tinygltf::Model& model, const std::string& path) {
       const std::string where = path + ": /meshes/" + std::to_string(m) + "/primitives/" + std::to_string(p);
       const auto& bv = ext->second.Get("bufferView");
       const auto& attrs = ext->second.Get("attributes");
-      if (!bv.IsInt() || !attrs.IsObject()) throw Error(where + "/extensions/KHR_draco_mesh_compression: needs an integer bufferView and an attributes object");
+      if (!bv.IsInt() || !attrs.IsObject())
+        throw Error(where + "/extensions/KHR_draco_mesh_compression: needs an integer bufferView and an attributes object");
       const int source = bv.Get<int>();
       std::vector<std::pair<std::string, int>> wanted;  // accessor of each compressed attribute, and the indices
       for (const auto& key : attrs.Keys()) {
         auto it = prim.attributes.find(key);
-        if (it == prim.attributes.end()) throw Error(where + "/extensions/KHR_draco_mesh_compression/attributes/" + key + ": the primitive has no such attribute");
+        if (it == prim.attributes.end())
+          throw Error(where + "/extensions/KHR_draco_mesh_compression/attributes/" + key + ": the primitive has no such attribute");
         wanted.emplace_back(key, it->second);
       }
       if (prim.indices >= 0) wanted.emplace_back("(indices)", prim.indices);
       for (const auto& [key, acc_index] : wanted) {
-        if (acc_index < 0 || acc_index >= static_cast<int>(model.accessors.size())) throw Error(where + ": " + key + " names an accessor that does not exist");
+        if (acc_index < 0 || acc_index >= static_cast<int>(model.accessors.size()))
+          throw Error(where + ": " + key + " names an accessor that does not exist");
         auto& acc = model.accessors[acc_index];
         const auto id = std::make_pair(source, key);
         if (acc.bufferView < 0) {
@@ -117,8 +120,8 @@ bool disk_read(std::vector<unsigned char>* out, std::string* err, const std::str
 bool disk_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
 
 // The one path into tinygltf: `bytes` have passed check_gltf_bytes.
-void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model, std::vector<std::string>* warnings,
-                   const tinygltf::FsCallbacks& fs) {
+void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model,
+                   std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs) {
   if (bytes.size() > 0xFFFFFFFFull) throw Error(name + ": is larger than 4 GiB, more than glTF loaders read");
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image_undecoded, nullptr);
@@ -140,7 +143,8 @@ void parse_checked(const std::string& bytes, const std::string& name, const std:
 }  // namespace
 
 void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
-  const std::string bytes = read_regular_file(path, path + ": file not found (check the path; manifest paths are relative to the manifest)");
+  const std::string bytes =
+      read_regular_file(path, path + ": file not found (check the path; manifest paths are relative to the manifest)");
   // The folder tinygltf joins URIs to, as its LoadXFromFile computes it.
   const size_t slash = path.find_last_of("/\\");
   const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
@@ -196,7 +200,8 @@ void load_gltf_from_memory(const std::string& bytes, const std::string& name, co
       return true;
     };
     check_gltf_bytes(bytes, name, base_dir, source);
-    parse_checked(bytes, name, base_dir, model, warnings, tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
+    parse_checked(bytes, name, base_dir, model, warnings,
+                  tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
     return;
   }
   std::string dir = base_dir;

@@ -21,9 +21,12 @@ const char* type_name(const json& v) {
 std::string pointer_join(const std::string& base, const std::string& token) {
   std::string out = base + "/";
   for (char c : token) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -90,8 +93,10 @@ bool Props::as_integer(const json& v, const std::string& ptr, int64_t& value) co
   }
   if (v.is_number_float()) {
     const double d = v.get<double>();
-    if (std::isfinite(d) && std::floor(d) == d) report_.add("INTEGER_WRITTEN_AS_FLOAT", ptr, "Integer value is written with fractional part: " + v.dump() + ".");
-    else mismatch(v, ptr, "integer");
+    if (std::isfinite(d) && std::floor(d) == d)
+      report_.add("INTEGER_WRITTEN_AS_FLOAT", ptr, "Integer value is written with fractional part: " + v.dump() + ".");
+    else
+      mismatch(v, ptr, "integer");
     return false;
   }
   mismatch(v, ptr, "integer");
@@ -108,7 +113,8 @@ bool Props::as_number(const json& v, const std::string& ptr, double& value) cons
 }
 
 // The getters below leave `value` untouched unless they succeed: a caller never sees an unchecked index.
-bool Props::integer(const json& obj, const std::string& ptr, const char* key, bool required, int64_t& value, int64_t min, int64_t max) const {
+bool Props::integer(const json& obj, const std::string& ptr, const char* key, bool required, int64_t& value, int64_t min,
+                    int64_t max) const {
   const json* v = get(obj, ptr, key, required);
   if (!v) return false;
   const std::string p = pointer_join(ptr, key);

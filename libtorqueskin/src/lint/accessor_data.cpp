@@ -47,15 +47,21 @@ bool decode_base64(std::string_view text, std::string& out) {
   size_t pad = 0;
   for (char c : text) {
     int v;
-    if (c >= 'A' && c <= 'Z') v = c - 'A';
-    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
-    else if (c >= '0' && c <= '9') v = c - '0' + 52;
-    else if (c == '+') v = 62;
-    else if (c == '/') v = 63;
+    if (c >= 'A' && c <= 'Z')
+      v = c - 'A';
+    else if (c >= 'a' && c <= 'z')
+      v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9')
+      v = c - '0' + 52;
+    else if (c == '+')
+      v = 62;
+    else if (c == '/')
+      v = 63;
     else if (c == '=') {
       ++pad;
       continue;
-    } else return false;
+    } else
+      return false;
     if (pad) return false;  // data after padding
     acc = (acc << 6) | static_cast<uint32_t>(v);
     bits += 6;
@@ -116,7 +122,8 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
     if (!has_uri) {
       if (i != 0 || !c.is_glb) {
         report_.add(i == 0 ? "BUFFER_MISSING_GLB_DATA" : "BUFFER_NON_FIRST_GLB", ptr,
-                    i == 0 ? "Buffer refers to an unresolved GLB binary chunk (this is not a GLB)." : "Buffer referring to GLB binary chunk must be the first.");
+                    i == 0 ? "Buffer refers to an unresolved GLB binary chunk (this is not a GLB)."
+                           : "Buffer referring to GLB binary chunk must be the first.");
         continue;
       }
       if (!c.has_bin) {
@@ -125,9 +132,12 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
       }
       data = c.bin;
       if (data.size() < buf.byte_length)
-        report_.add("BUFFER_EXTERNAL_BYTELENGTH_MISMATCH", ptr, "Actual data length " + std::to_string(data.size()) + " is less than the declared buffer byteLength " + std::to_string(buf.byte_length) + ".");
+        report_.add("BUFFER_EXTERNAL_BYTELENGTH_MISMATCH", ptr,
+                    "Actual data length " + std::to_string(data.size()) + " is less than the declared buffer byteLength " +
+                        std::to_string(buf.byte_length) + ".");
       else if (data.size() > buf.byte_length + 3)
-        report_.add("BUFFER_GLB_CHUNK_TOO_BIG", ptr, "GLB-stored BIN chunk contains " + std::to_string(data.size() - buf.byte_length) + " extra padding byte(s).");
+        report_.add("BUFFER_GLB_CHUNK_TOO_BIG", ptr,
+                    "GLB-stored BIN chunk contains " + std::to_string(data.size() - buf.byte_length) + " extra padding byte(s).");
     } else if (uri.rfind("data:", 0) == 0) {
       const size_t comma = uri.find(',');
       const std::string header = comma == std::string::npos ? std::string() : uri.substr(5, comma - 5);
@@ -138,7 +148,9 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
         continue;
       }
       if (mime != "application/octet-stream" && mime != "application/gltf-buffer")
-        report_.add("BUFFER_DATA_URI_MIME_TYPE_INVALID", pointer_join(ptr, "uri"), "Buffer's Data URI MIME-Type must be 'application/octet-stream' or 'application/gltf-buffer'. Found '" + mime + "' instead.");
+        report_.add(
+            "BUFFER_DATA_URI_MIME_TYPE_INVALID", pointer_join(ptr, "uri"),
+            "Buffer's Data URI MIME-Type must be 'application/octet-stream' or 'application/gltf-buffer'. Found '" + mime + "' instead.");
       auto owned = std::make_unique<std::string>();
       if (!decode_base64(std::string_view(uri).substr(comma + 1), *owned)) {
         report_.add("INVALID_URI", pointer_join(ptr, "uri"), "Invalid URI: the data URI's base64 payload has invalid characters.");
@@ -147,7 +159,9 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
       data = *owned;
       owned_.push_back(std::move(owned));
       if (data.size() != buf.byte_length)
-        report_.add("BUFFER_EMBEDDED_BYTELENGTH_MISMATCH", ptr, "Actual data length " + std::to_string(data.size()) + " is not equal to the declared buffer byteLength " + std::to_string(buf.byte_length) + ".");
+        report_.add("BUFFER_EMBEDDED_BYTELENGTH_MISMATCH", ptr,
+                    "Actual data length " + std::to_string(data.size()) + " is not equal to the declared buffer byteLength " +
+                        std::to_string(buf.byte_length) + ".");
     } else {
       if (has_scheme(uri) || (!uri.empty() && uri[0] == '/')) {
         report_.add("NON_RELATIVE_URI", pointer_join(ptr, "uri"), "Non-relative URI found: " + uri + " (not followed).");
@@ -177,7 +191,9 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
       data = *owned;
       owned_.push_back(std::move(owned));
       if (size < buf.byte_length)
-        report_.add("BUFFER_EXTERNAL_BYTELENGTH_MISMATCH", ptr, "Actual data length " + std::to_string(size) + " is less than the declared buffer byteLength " + std::to_string(buf.byte_length) + ".");
+        report_.add("BUFFER_EXTERNAL_BYTELENGTH_MISMATCH", ptr,
+                    "Actual data length " + std::to_string(size) + " is less than the declared buffer byteLength " +
+                        std::to_string(buf.byte_length) + ".");
     }
     buf.loaded = true;
     buf.data = data.substr(0, static_cast<size_t>(std::min<uint64_t>(data.size(), buf.byte_length)));
@@ -205,7 +221,8 @@ void GltfData::load_views(const json& doc) {
     if (v.contains("byteStride")) {
       ok_stride = props_.integer(v, ptr, "byteStride", false, stride, 4, 252);
       if (ok_stride && stride % 4 != 0) {
-        report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "byteStride"), "Value " + std::to_string(stride) + " is out of range: byteStride must be a multiple of 4.");
+        report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "byteStride"),
+                    "Value " + std::to_string(stride) + " is out of range: byteStride must be a multiple of 4.");
         ok_stride = false;
       }
     }
@@ -217,12 +234,15 @@ void GltfData::load_views(const json& doc) {
     view.has_stride = v.contains("byteStride");
     view.has_target = v.contains("target");
     if (buf.byte_length && (view.offset > buf.byte_length || view.length > buf.byte_length - view.offset)) {
-      report_.add("BUFFER_VIEW_TOO_LONG", ptr, "BufferView does not fit buffer (" + std::to_string(buffer) + ") byteLength (" + std::to_string(buf.byte_length) + ").");
+      report_.add("BUFFER_VIEW_TOO_LONG", ptr,
+                  "BufferView does not fit buffer (" + std::to_string(buffer) + ") byteLength (" + std::to_string(buf.byte_length) + ").");
       continue;
     }
     view.ok = buf.loaded;
-    if (buf.loaded && view.offset + view.length <= buf.data.size()) view.data = buf.data.substr(static_cast<size_t>(view.offset), static_cast<size_t>(view.length));
-    else view.ok = false;  // the buffer's data is short: reported on the buffer
+    if (buf.loaded && view.offset + view.length <= buf.data.size())
+      view.data = buf.data.substr(static_cast<size_t>(view.offset), static_cast<size_t>(view.length));
+    else
+      view.ok = false;  // the buffer's data is short: reported on the buffer
   }
 }
 
@@ -256,14 +276,16 @@ bool GltfData::read_accessor_fields(const json& j, const std::string& ptr, Acces
   const bool ok_offset = !j.contains("byteOffset") || props_.integer(j, ptr, "byteOffset", false, offset, 0);
   bool ok_ct = props_.integer(j, ptr, "componentType", true, ct, std::numeric_limits<int64_t>::min());
   if (ok_ct && gltf_component_size(static_cast<int>(ct)) == 0) {
-    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "componentType"), "Invalid value '" + std::to_string(ct) + "'. Valid values are (5120, 5121, 5122, 5123, 5125, 5126).");
+    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "componentType"),
+                "Invalid value '" + std::to_string(ct) + "'. Valid values are (5120, 5121, 5122, 5123, 5125, 5126).");
     ok_ct = false;
   }
   const bool ok_count = props_.integer(j, ptr, "count", true, count, 1);
   std::string type;
   bool ok_type = props_.string(j, ptr, "type", true, type);
   if (ok_type && gltf_type_components(type) == 0) {
-    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "type"), "Invalid value '" + type + "'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').");
+    report_.add("VALUE_NOT_IN_LIST", pointer_join(ptr, "type"),
+                "Invalid value '" + type + "'. Valid values are ('SCALAR', 'VEC2', 'VEC3', 'VEC4', 'MAT2', 'MAT3', 'MAT4').");
     ok_type = false;
   }
   bool normalized = false;
@@ -300,12 +322,18 @@ bool GltfData::place_accessor(const std::string& ptr, AccessorDesc& a, int64_t v
     a.view_has_stride = v.has_stride;
     a.view_has_target = v.has_target;
     if (static_cast<uint64_t>(offset) % a.component_size != 0)
-      report_.add("ACCESSOR_OFFSET_ALIGNMENT", pointer_join(ptr, "byteOffset"), "Offset " + std::to_string(offset) + " is not a multiple of componentType length " + std::to_string(a.component_size) + ".");
+      report_.add(
+          "ACCESSOR_OFFSET_ALIGNMENT", pointer_join(ptr, "byteOffset"),
+          "Offset " + std::to_string(offset) + " is not a multiple of componentType length " + std::to_string(a.component_size) + ".");
     else if ((v.offset + static_cast<uint64_t>(offset)) % a.component_size != 0)
-      report_.add("ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ptr, "Accessor's total byteOffset " + std::to_string(v.offset + offset) + " isn't a multiple of componentType length " + std::to_string(a.component_size) + ".");
+      report_.add("ACCESSOR_TOTAL_OFFSET_ALIGNMENT", ptr,
+                  "Accessor's total byteOffset " + std::to_string(v.offset + offset) + " isn't a multiple of componentType length " +
+                      std::to_string(a.component_size) + ".");
     a.stride = v.stride ? v.stride : elem;
     if (v.stride && v.stride < elem) {
-      report_.add("ACCESSOR_SMALL_BYTESTRIDE", ptr, "Referenced bufferView's byteStride value " + std::to_string(v.stride) + " is less than accessor element's length " + std::to_string(elem) + ".");
+      report_.add("ACCESSOR_SMALL_BYTESTRIDE", ptr,
+                  "Referenced bufferView's byteStride value " + std::to_string(v.stride) + " is less than accessor element's length " +
+                      std::to_string(elem) + ".");
       return false;
     }
     // offset + stride·(count − 1) + elem ≤ length, in a form that cannot overflow.
@@ -315,14 +343,17 @@ bool GltfData::place_accessor(const std::string& ptr, AccessorDesc& a, int64_t v
       const long double need = static_cast<long double>(a.stride) * static_cast<long double>(a.count - 1) + static_cast<long double>(elem);
       char length[32];
       std::snprintf(length, sizeof length, "%.0Lf", need);
-      report_.add("ACCESSOR_TOO_LONG", ptr, "Accessor (offset: " + std::to_string(offset) + ", length: " + length + ") does not fit referenced bufferView [" +
-                                                 std::to_string(view) + "] length " + std::to_string(v.length) + ".");
+      report_.add("ACCESSOR_TOO_LONG", ptr,
+                  "Accessor (offset: " + std::to_string(offset) + ", length: " + length + ") does not fit referenced bufferView [" +
+                      std::to_string(view) + "] length " + std::to_string(v.length) + ".");
       return false;
     }
     if (!v.ok) return false;  // its buffer is missing or short: reported there
     a.bytes = v.data.substr(static_cast<size_t>(offset));
   } else if (a.count > kMaxViewlessValues || a.count * static_cast<uint64_t>(a.components) > kMaxViewlessValues) {
-    report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "count"), "Value " + std::to_string(a.count) + " is out of range for an accessor without bufferView (at most " + std::to_string(kMaxViewlessValues) + " values are read).");
+    report_.add("VALUE_NOT_IN_RANGE", pointer_join(ptr, "count"),
+                "Value " + std::to_string(a.count) + " is out of range for an accessor without bufferView (at most " +
+                    std::to_string(kMaxViewlessValues) + " values are read).");
     return false;
   }
   return true;
@@ -334,7 +365,9 @@ bool GltfData::load_sparse(const json& j, const std::string& ptr, AccessorDesc& 
     int64_t sc = 0;
     if (!props_.integer(*sparse, sp, "count", true, sc, 1)) return false;
     if (static_cast<uint64_t>(sc) > a.count) {
-      report_.add("ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", pointer_join(sp, "count"), "Sparse accessor overrides more elements (" + std::to_string(sc) + ") than the base accessor contains (" + std::to_string(a.count) + ").");
+      report_.add("ACCESSOR_SPARSE_COUNT_OUT_OF_RANGE", pointer_join(sp, "count"),
+                  "Sparse accessor overrides more elements (" + std::to_string(sc) + ") than the base accessor contains (" +
+                      std::to_string(a.count) + ").");
       return false;
     }
     const json* idx = props_.object(*sparse, sp, "indices", true);
@@ -349,7 +382,8 @@ bool GltfData::load_sparse(const json& j, const std::string& ptr, AccessorDesc& 
                      (!val->contains("byteOffset") || props_.integer(*val, vp, "byteOffset", false, voff, 0));
     if (!ok || !okv) return false;
     if (ict != kUnsignedByte && ict != kUnsignedShort && ict != kUnsignedInt) {
-      report_.add("VALUE_NOT_IN_LIST", pointer_join(ip, "componentType"), "Invalid value '" + std::to_string(ict) + "'. Valid values are (5121, 5123, 5125).");
+      report_.add("VALUE_NOT_IN_LIST", pointer_join(ip, "componentType"),
+                  "Invalid value '" + std::to_string(ict) + "'. Valid values are (5121, 5123, 5125).");
       return false;
     }
     const View& iv = views_[static_cast<size_t>(iview)];
@@ -357,11 +391,15 @@ bool GltfData::load_sparse(const json& j, const std::string& ptr, AccessorDesc& 
     const uint64_t isz = gltf_component_size(static_cast<int>(ict));
     const uint64_t n = static_cast<uint64_t>(sc);
     if (static_cast<uint64_t>(ioff) > iv.length || n > (iv.length - ioff) / isz) {
-      report_.add("ACCESSOR_TOO_LONG", ip, "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) + ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
+      report_.add("ACCESSOR_TOO_LONG", ip,
+                  "Sparse indices (offset: " + std::to_string(ioff) + ", length: " + std::to_string(n * isz) +
+                      ") do not fit referenced bufferView [" + std::to_string(iview) + "] length " + std::to_string(iv.length) + ".");
       return false;
     }
     if (static_cast<uint64_t>(voff) > vv.length || n > (vv.length - voff) / elem) {
-      report_.add("ACCESSOR_TOO_LONG", vp, "Sparse values (offset: " + std::to_string(voff) + ", length: " + std::to_string(n * elem) + ") do not fit referenced bufferView [" + std::to_string(vview) + "] length " + std::to_string(vv.length) + ".");
+      report_.add("ACCESSOR_TOO_LONG", vp,
+                  "Sparse values (offset: " + std::to_string(voff) + ", length: " + std::to_string(n * elem) +
+                      ") do not fit referenced bufferView [" + std::to_string(vview) + "] length " + std::to_string(vv.length) + ".");
       return false;
     }
     if (!iv.ok || !vv.ok) return false;
@@ -375,7 +413,10 @@ bool GltfData::load_sparse(const json& j, const std::string& ptr, AccessorDesc& 
       uint32_t target = 0;
       std::memcpy(&target, a.sparse_indices.data() + k * isz, isz);  // little-endian hosts
       if (target >= a.count) {
-        report_.add("ACCESSOR_SPARSE_INDEX_OOB", ip, "Accessor sparse indices element at index " + std::to_string(k) + " is greater than or equal to the number of accessor elements: " + std::to_string(target) + " >= " + std::to_string(a.count) + ".");
+        report_.add("ACCESSOR_SPARSE_INDEX_OOB", ip,
+                    "Accessor sparse indices element at index " + std::to_string(k) +
+                        " is greater than or equal to the number of accessor elements: " + std::to_string(target) +
+                        " >= " + std::to_string(a.count) + ".");
         in_range = false;
       }
     }
@@ -433,7 +474,8 @@ void GltfData::check_floats() {
       if (!std::isfinite(values[k]) && bad++ == 0) first = k;
     if (bad)
       report_.add("ACCESSOR_INVALID_FLOAT", pointer_join("/accessors", i),
-                  "Accessor element at index " + std::to_string(first) + " is NaN or Infinity" + (bad > 1 ? " (" + std::to_string(bad) + " such values)." : "."));
+                  "Accessor element at index " + std::to_string(first) + " is NaN or Infinity" +
+                      (bad > 1 ? " (" + std::to_string(bad) + " such values)." : "."));
   }
 }
 

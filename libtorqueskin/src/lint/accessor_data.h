@@ -18,19 +18,19 @@ namespace tsk::lint {
 enum : int { kByte = 5120, kUnsignedByte = 5121, kShort = 5122, kUnsignedShort = 5123, kUnsignedInt = 5125, kFloat = 5126 };
 
 struct AccessorDesc {
-  bool usable = false;       // every element can be read
-  int component_type = 0;    // 0 when invalid
-  int components = 0;        // 1 (SCALAR) .. 16 (MAT4); 0 when the type is invalid
-  std::string type;          // "SCALAR", "VEC3", ... as written
+  bool usable = false;     // every element can be read
+  int component_type = 0;  // 0 when invalid
+  int components = 0;      // 1 (SCALAR) .. 16 (MAT4); 0 when the type is invalid
+  std::string type;        // "SCALAR", "VEC3", ... as written
   uint64_t count = 0;
   bool normalized = false;
   bool sparse = false;
   bool has_view = false;
   bool view_has_stride = false, view_has_target = false;  // the bufferView declares byteStride / target
   // Layout of the dense data (when has_view).
-  std::string_view bytes;    // from the accessor's first byte to the end of its bufferView
+  std::string_view bytes;  // from the accessor's first byte to the end of its bufferView
   size_t stride = 0, component_size = 0;
-  int rows = 1;              // matrix rows (column padding: glTF aligns matrix columns to 4 bytes)
+  int rows = 1;  // matrix rows (column padding: glTF aligns matrix columns to 4 bytes)
   size_t column_stride = 0;
   // Sparse substitution.
   std::string_view sparse_indices, sparse_values;

@@ -33,7 +33,8 @@ bool numbers_array(const Props& props, const json& node, const std::string& ptr,
   if (!v) return false;
   const std::string p = pointer_join(ptr, key);
   if (v->size() != length) {
-    props.report().add("ARRAY_LENGTH_NOT_IN_LIST", p, "Invalid array length " + std::to_string(v->size()) + ". Valid lengths are: (" + std::to_string(length) + ").");
+    props.report().add("ARRAY_LENGTH_NOT_IN_LIST", p,
+                       "Invalid array length " + std::to_string(v->size()) + ". Valid lengths are: (" + std::to_string(length) + ").");
     return false;
   }
   out.resize(length);
@@ -72,11 +73,13 @@ void check_nodes(const json& doc, const Props& props, CoreFacts& f, size_t mesh_
           continue;
         }
         if (c < 0 || static_cast<size_t>(c) >= n) {
-          report.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(c) + " (there are " + std::to_string(n) + " nodes).");
+          report.add("UNRESOLVED_REFERENCE", p,
+                     "Unresolved reference: " + std::to_string(c) + " (there are " + std::to_string(n) + " nodes).");
           f.hierarchy_ok = false;
         } else if (f.parent[c] != -1 || static_cast<size_t>(c) == i) {
           report.add(static_cast<size_t>(c) == i ? "NODE_LOOP" : "NODE_PARENT_OVERRIDE", p,
-                     static_cast<size_t>(c) == i ? "Node is a part of a node loop (it is its own child)." : "Value overrides parent of node " + std::to_string(c) + ".");
+                     static_cast<size_t>(c) == i ? "Node is a part of a node loop (it is its own child)."
+                                                 : "Value overrides parent of node " + std::to_string(c) + ".");
           f.hierarchy_ok = false;
         } else {
           f.parent[c] = static_cast<int64_t>(i);
@@ -91,11 +94,14 @@ void check_nodes(const json& doc, const Props& props, CoreFacts& f, size_t mesh_
     if (node.contains("translation")) numbers_array(props, node, ptr, "translation", 3, t);
     if (node.contains("rotation") && numbers_array(props, node, ptr, "rotation", 4, r)) {
       const double len = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-      if (std::abs(len - 1.0) > kUnitQuaternionTolerance) report.add("NODE_ROTATION_NON_UNIT", pointer_join(ptr, "rotation"), "Rotation quaternion must be normalized (its length is " + std::to_string(len) + ").");
+      if (std::abs(len - 1.0) > kUnitQuaternionTolerance)
+        report.add("NODE_ROTATION_NON_UNIT", pointer_join(ptr, "rotation"),
+                   "Rotation quaternion must be normalized (its length is " + std::to_string(len) + ").");
     }
     if (node.contains("scale")) numbers_array(props, node, ptr, "scale", 3, s);
     if (has_matrix && (node.contains("translation") || node.contains("rotation") || node.contains("scale")))
-      report.add("NODE_MATRIX_TRS", ptr, "A node can have either a matrix or any combination of translation/rotation/scale (TRS) properties.");
+      report.add("NODE_MATRIX_TRS", ptr,
+                 "A node can have either a matrix or any combination of translation/rotation/scale (TRS) properties.");
   }
   // A node that no walk from a root reaches sits on a cycle.
   if (f.hierarchy_ok) {
@@ -135,7 +141,8 @@ std::map<std::string, int64_t> resolved_attributes(const json& attrs, const std:
     const std::string p = pointer_join(aptr, it.key());
     if (!props.as_integer(it.value(), p, a)) continue;
     if (!data.accessor(a)) {
-      report.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(a) + " (there are " + std::to_string(data.accessor_count()) + " accessors).");
+      report.add("UNRESOLVED_REFERENCE", p,
+                 "Unresolved reference: " + std::to_string(a) + " (there are " + std::to_string(data.accessor_count()) + " accessors).");
       continue;
     }
     acc[it.key()] = a;
@@ -152,11 +159,14 @@ int64_t check_attribute_formats(const std::map<std::string, int64_t>& acc, const
     const AccessorDesc& d = *data.accessor(a);
     if (!d.components) {  // its own problems are reported on it; its use here is wrong as well
       if (name == "POSITION" || name.rfind("JOINTS_", 0) == 0 || name.rfind("WEIGHTS_", 0) == 0)
-        report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name), "Accessor " + std::to_string(a) + " is invalid (see /accessors/" + std::to_string(a) + ").");
+        report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name),
+                   "Accessor " + std::to_string(a) + " is invalid (see /accessors/" + std::to_string(a) + ").");
       continue;
     }
-    if (count < 0) count = static_cast<int64_t>(d.count);
-    else if (count != static_cast<int64_t>(d.count)) counts_equal = false;
+    if (count < 0)
+      count = static_cast<int64_t>(d.count);
+    else if (count != static_cast<int64_t>(d.count))
+      counts_equal = false;
     bool ok = true;
     const char* want = nullptr;
     if (name == "POSITION") {
@@ -174,7 +184,8 @@ int64_t check_attribute_formats(const std::map<std::string, int64_t>& acc, const
       report.add("MESH_PRIMITIVE_ATTRIBUTES_ACCESSOR_INVALID_FORMAT", pointer_join(aptr, name),
                  "Invalid accessor format '" + format_name(d) + "' for this attribute semantic. Must be one of (" + want + ").");
   }
-  if (!counts_equal) report.add("MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", aptr, "All accessors of the same primitive must have the same count.");
+  if (!counts_equal)
+    report.add("MESH_PRIMITIVE_UNEQUAL_ACCESSOR_COUNT", aptr, "All accessors of the same primitive must have the same count.");
   return count;
 }
 
@@ -188,7 +199,8 @@ void check_joint_weight_sets(const std::map<std::string, int64_t>& acc, const st
   }
   for (const std::string& s : sets)
     if (!acc.count("JOINTS_" + s) || !acc.count("WEIGHTS_" + s))
-      report.add("MESH_PRIMITIVE_JOINTS_WEIGHTS_MISMATCH", aptr, "Number of JOINTS attribute semantics must match number of WEIGHTS (set " + s + " is not a pair).");
+      report.add("MESH_PRIMITIVE_JOINTS_WEIGHTS_MISMATCH", aptr,
+                 "Number of JOINTS attribute semantics must match number of WEIGHTS (set " + s + " is not a pair).");
   if (!acc.count("JOINTS_0") || !acc.count("WEIGHTS_0")) mf.skinned = false;
 }
 
@@ -200,8 +212,11 @@ void check_primitive_indices(const json& prim, const std::string& pptr, int64_t 
   if (props.index(prim, pptr, "indices", false, data.accessor_count(), ind)) {
     const AccessorDesc& d = *data.accessor(ind);
     const std::string ip = pointer_join(pptr, "indices");
-    if (!d.components || d.type != "SCALAR" || d.normalized || (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt)) {
-      report.add("MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", ip, "Invalid indices accessor format '" + format_name(d) + "'. Must be one of ('{UNSIGNED_BYTE, SCALAR}', '{UNSIGNED_SHORT, SCALAR}', '{UNSIGNED_INT, SCALAR}').");
+    if (!d.components || d.type != "SCALAR" || d.normalized ||
+        (d.component_type != kUnsignedByte && d.component_type != kUnsignedShort && d.component_type != kUnsignedInt)) {
+      report.add("MESH_PRIMITIVE_INDICES_ACCESSOR_INVALID_FORMAT", ip,
+                 "Invalid indices accessor format '" + format_name(d) +
+                     "'. Must be one of ('{UNSIGNED_BYTE, SCALAR}', '{UNSIGNED_SHORT, SCALAR}', '{UNSIGNED_INT, SCALAR}').");
     } else if (d.components) {
       const int64_t n = static_cast<int64_t>(d.count);
       mf.triangle_count += mode == 4 ? n / 3 : (mode == 5 || mode == 6) ? std::max<int64_t>(0, n - 2) : 0;
@@ -209,7 +224,9 @@ void check_primitive_indices(const json& prim, const std::string& pptr, int64_t 
       if (!draco && count >= 0 && data.read_uints(ind, idx)) {
         for (size_t k = 0; k < idx.size(); ++k)
           if (static_cast<int64_t>(idx[k]) >= count) {
-            report.add("ACCESSOR_INDEX_OOB", ip, "Indices accessor element at index " + std::to_string(k) + " has vertex index " + std::to_string(idx[k]) + " that exceeds number of available vertices " + std::to_string(count) + ".");
+            report.add("ACCESSOR_INDEX_OOB", ip,
+                       "Indices accessor element at index " + std::to_string(k) + " has vertex index " + std::to_string(idx[k]) +
+                           " that exceeds number of available vertices " + std::to_string(count) + ".");
           }
       }
     }
@@ -221,7 +238,8 @@ void check_primitive_indices(const json& prim, const std::string& pptr, int64_t 
 }
 
 // Morph targets: objects whose POSITION resolves and has the base POSITION's count (`position`, -1 when none).
-void check_morph_targets(const json& prim, const std::string& pptr, int64_t position, const GltfData& data, const Props& props, MeshFacts& mf) {
+void check_morph_targets(const json& prim, const std::string& pptr, int64_t position, const GltfData& data, const Props& props,
+                         MeshFacts& mf) {
   IssueSink& report = props.report();
   if (const json* targets = props.array(prim, pptr, "targets", false)) {
     for (size_t t = 0; t < targets->size(); ++t) {
@@ -237,7 +255,8 @@ void check_morph_targets(const json& prim, const std::string& pptr, int64_t posi
         if (!props.index(target, tp, "POSITION", false, data.accessor_count(), a)) {
           mf.ok = false;
         } else if (position >= 0 && data.accessor(a)->components && data.accessor(a)->count != data.accessor(position)->count) {
-          report.add("MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT", pointer_join(tp, "POSITION"), "Base accessor has different count.");
+          report.add("MESH_PRIMITIVE_MORPH_TARGET_INVALID_ATTRIBUTE_COUNT", pointer_join(tp, "POSITION"),
+                     "Base accessor has different count.");
           mf.ok = false;
         }
       }
@@ -259,7 +278,8 @@ void check_primitive(const json& prim, const std::string& pptr, const GltfData& 
   int64_t mode = 4;
   if (prim.contains("mode") && !props.integer(prim, pptr, "mode", false, mode, 0, 6)) mf.ok = false;
   if (mode < 4) mf.triangles_only = false;
-  const bool draco = prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression");
+  const bool draco =
+      prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression");
   if (draco) {
     mf.draco = true;
     report.add("TSK_DRACO_NOT_CHECKED", pptr, "The primitive is Draco-compressed: its vertex data is checked by the loader only.");
@@ -361,7 +381,8 @@ void check_skins(const json& doc, const GltfData& data, const Props& props, Core
           continue;
         }
         if (j < 0 || static_cast<size_t>(j) >= f.node_count) {
-          report.add("UNRESOLVED_REFERENCE", p, "Unresolved reference: " + std::to_string(j) + " (there are " + std::to_string(f.node_count) + " nodes).");
+          report.add("UNRESOLVED_REFERENCE", p,
+                     "Unresolved reference: " + std::to_string(j) + " (there are " + std::to_string(f.node_count) + " nodes).");
           ok = false;
         } else if (!seen.insert(j).second) {
           report.add("DUPLICATE_ELEMENTS", p, "Duplicate element: joint node " + std::to_string(j) + ".");
@@ -377,17 +398,20 @@ void check_skins(const json& doc, const GltfData& data, const Props& props, Core
       const AccessorDesc& d = *data.accessor(ibm);
       const std::string ip = pointer_join(sptr, "inverseBindMatrices");
       if (!d.components || d.type != "MAT4" || d.component_type != kFloat || d.normalized) {
-        report.add("SKIN_IBM_INVALID_FORMAT", ip, "Invalid IBM accessor format '" + format_name(d) + "'. Must be one of ('{FLOAT, MAT4}').");
+        report.add("SKIN_IBM_INVALID_FORMAT", ip,
+                   "Invalid IBM accessor format '" + format_name(d) + "'. Must be one of ('{FLOAT, MAT4}').");
         ok = false;
       } else if (d.components && joints && d.count != joints->size()) {
-        report.add("INVALID_IBM_ACCESSOR_COUNT", ip, "Accessor of count " + std::to_string(joints->size()) + " expected. Found " + std::to_string(d.count) + ".");
+        report.add("INVALID_IBM_ACCESSOR_COUNT", ip,
+                   "Accessor of count " + std::to_string(joints->size()) + " expected. Found " + std::to_string(d.count) + ".");
         ok = false;
       } else if (d.components) {
         std::vector<double> m;
         if (data.read_doubles(ibm, m))
           for (size_t k = 0; k < d.count; ++k)
             if (!invertible(&m[16 * k])) {
-              report.add("TSK_IBM_NOT_INVERTIBLE", ip, "Inverse bind matrix " + std::to_string(k) + " (joint " + std::to_string(k) + ") is singular or nearly so.");
+              report.add("TSK_IBM_NOT_INVERTIBLE", ip,
+                         "Inverse bind matrix " + std::to_string(k) + " (joint " + std::to_string(k) + ") is singular or nearly so.");
               ok = false;
             }
       }
@@ -430,7 +454,8 @@ void check_influences(const json& doc, const GltfData& data, const Props& props,
     const json& prims = meshes[mi]["primitives"];
     for (size_t pi = 0; pi < prims.size(); ++pi) {
       const json& prim = prims[pi];
-      if (prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression")) continue;
+      if (prim.contains("extensions") && prim["extensions"].is_object() && prim["extensions"].contains("KHR_draco_mesh_compression"))
+        continue;
       const json& attrs = prim["attributes"];
       const int64_t pos = mf.positions[pi];
       if (pos < 0 || !data.accessor(pos)->components) continue;
@@ -452,8 +477,8 @@ void check_influences(const json& doc, const GltfData& data, const Props& props,
         const AccessorDesc* wd = data.accessor(wa);
         js.emplace_back();
         ws.emplace_back();
-        if (!jd || !wd || jd->count != nv || wd->count != nv || jd->components != 4 || wd->components != 4 || !data.read_uints(ja, js.back()) ||
-            !data.read_doubles(wa, ws.back())) {
+        if (!jd || !wd || jd->count != nv || wd->count != nv || jd->components != 4 || wd->components != 4 ||
+            !data.read_uints(ja, js.back()) || !data.read_doubles(wa, ws.back())) {
           readable = false;
           break;
         }
@@ -471,30 +496,35 @@ void check_influences(const json& doc, const GltfData& data, const Props& props,
             const uint64_t element = 4 * v + c;
             if (static_cast<int64_t>(j) > max_joints - 1) {
               report.add("ACCESSOR_JOINTS_INDEX_OOB", pointer_join(aptr, "JOINTS_" + std::to_string(s)),
-                         "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) + ") has value " + std::to_string(j) +
-                             " that is greater than the maximum joint index (" + std::to_string(max_joints - 1) + ") set by skin " + std::to_string(limiting_skin) + ".");
+                         "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) +
+                             ") has value " + std::to_string(j) + " that is greater than the maximum joint index (" +
+                             std::to_string(max_joints - 1) + ") set by skin " + std::to_string(limiting_skin) + ".");
               continue;
             }
             if (w != 0) {
               bool unique = used.insert(j).second;
               if (!unique)
                 report.add("ACCESSOR_JOINTS_INDEX_DUPLICATE", pointer_join(aptr, "JOINTS_" + std::to_string(s)),
-                           "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) + ") has value " + std::to_string(j) + " that is already in use for the vertex.");
+                           "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) +
+                               ") has value " + std::to_string(j) + " that is already in use for the vertex.");
               if (w < 0)
                 report.add("ACCESSOR_WEIGHTS_NEGATIVE", pointer_join(aptr, "WEIGHTS_" + std::to_string(s)),
-                           "Weights accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) + ") has negative value " + std::to_string(w) + ".");
+                           "Weights accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) +
+                               ") has negative value " + std::to_string(w) + ".");
               else if (unique)
                 sum = static_cast<float>(sum + w);  // the validator keeps the sum in float32
             } else if (j != 0) {
               report.add("ACCESSOR_JOINTS_USED_ZERO_WEIGHT", pointer_join(aptr, "JOINTS_" + std::to_string(s)),
-                         "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) + ") is used with zero weight but has non-zero value (" + std::to_string(j) + ").");
+                         "Joints accessor element at index " + std::to_string(element) + " (component index " + std::to_string(c) +
+                             ") is used with zero weight but has non-zero value (" + std::to_string(j) + ").");
             }
           }
         if (std::abs(static_cast<double>(sum) - 1.0) > kUnitSumThresholdPerWeight * static_cast<double>(used.size())) {
           char buf[32];
           std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(sum));
           report.add("ACCESSOR_WEIGHTS_NON_NORMALIZED", pointer_join(aptr, "WEIGHTS_0"),
-                     "Weights accessor elements (at indices " + std::to_string(4 * v) + ".." + std::to_string(4 * v + 3) + ") have non-normalized sum: " + buf + ".");
+                     "Weights accessor elements (at indices " + std::to_string(4 * v) + ".." + std::to_string(4 * v + 3) +
+                         ") have non-normalized sum: " + buf + ".");
         }
       }
     }
@@ -544,7 +574,8 @@ bool mesh_bind_positions(const json& doc, const GltfData& data, const CoreFacts&
   const json& prims = m["primitives"];
   for (size_t p = 0; p < prims.size(); ++p) {
     std::vector<double> pos;
-    if (!data.read_doubles(facts.meshes[mesh].positions[p], pos) || data.accessor(facts.meshes[mesh].positions[p])->components != 3) return false;
+    if (!data.read_doubles(facts.meshes[mesh].positions[p], pos) || data.accessor(facts.meshes[mesh].positions[p])->components != 3)
+      return false;
     const json* targets = prims[p].contains("targets") && prims[p]["targets"].is_array() ? &prims[p]["targets"] : nullptr;
     for (size_t t = 0; targets && t < targets->size() && t < weights.size(); ++t) {
       if (weights[t] == 0.0 || !(*targets)[t].is_object() || !(*targets)[t].contains("POSITION")) continue;

@@ -13,20 +13,20 @@
 namespace tsk::lint {
 
 struct MeshFacts {
-  bool ok = false;                // primitives could be read
-  int64_t vertex_count = -1;      // sum of the primitives' POSITION counts (-1 when unknown)
-  int64_t triangle_count = 0;     // triangles of TRIANGLES/STRIP/FAN primitives
+  bool ok = false;             // primitives could be read
+  int64_t vertex_count = -1;   // sum of the primitives' POSITION counts (-1 when unknown)
+  int64_t triangle_count = 0;  // triangles of TRIANGLES/STRIP/FAN primitives
   bool triangles_only = true;
-  bool skinned = false;           // every primitive has JOINTS_0 and WEIGHTS_0
-  bool any_joints = false;        // some primitive has JOINTS_n
-  bool draco = false;             // some primitive is Draco-compressed
-  std::vector<int64_t> positions; // POSITION accessor per primitive (-1 when missing)
+  bool skinned = false;            // every primitive has JOINTS_0 and WEIGHTS_0
+  bool any_joints = false;         // some primitive has JOINTS_n
+  bool draco = false;              // some primitive is Draco-compressed
+  std::vector<int64_t> positions;  // POSITION accessor per primitive (-1 when missing)
 };
 
 struct CoreFacts {
   size_t node_count = 0;
-  bool hierarchy_ok = true;            // a forest: no loop, no node with two parents, references resolve
-  std::vector<int64_t> parent;         // per node, -1 for roots
+  bool hierarchy_ok = true;                   // a forest: no loop, no node with two parents, references resolve
+  std::vector<int64_t> parent;                // per node, -1 for roots
   std::vector<int64_t> node_mesh, node_skin;  // per node, -1 when absent or invalid
   std::vector<MeshFacts> meshes;
   std::vector<std::vector<int64_t>> skin_joints;  // per skin, its joints when valid (else empty)

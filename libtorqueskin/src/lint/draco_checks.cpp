@@ -5,8 +5,8 @@
 
 namespace tsk::lint {
 
-DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, const std::map<std::string, int64_t>& attributes, const GltfData& data,
-                                 IssueSink& report) {
+DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, const std::map<std::string, int64_t>& attributes,
+                                 const GltfData& data, IssueSink& report) {
   DracoFacts out;
   Props props(report);
   const std::string ptr = pointer_join(pointer_join(pointer, "extensions"), "KHR_draco_mesh_compression");
@@ -20,7 +20,8 @@ DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, c
   if (!props.index(ext, ptr, "bufferView", true, data.view_count(), view) || !attrs) return out;
   const std::string_view bytes = data.view_data(view);
   if (bytes.empty()) {
-    report.add("TSK_DRACO_INVALID", pointer_join(ptr, "bufferView"), "bufferView " + std::to_string(view) + " is not readable (see /bufferViews/" + std::to_string(view) + ").");
+    report.add("TSK_DRACO_INVALID", pointer_join(ptr, "bufferView"),
+               "bufferView " + std::to_string(view) + " is not readable (see /bufferViews/" + std::to_string(view) + ").");
     return out;
   }
   draco::DecoderBuffer buffer;
@@ -28,7 +29,8 @@ DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, c
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
   if (!decoded.ok()) {
-    report.add("TSK_DRACO_INVALID", pointer_join(ptr, "bufferView"), "The Draco bitstream does not decode: " + decoded.status().error_msg_string() + ".");
+    report.add("TSK_DRACO_INVALID", pointer_join(ptr, "bufferView"),
+               "The Draco bitstream does not decode: " + decoded.status().error_msg_string() + ".");
     return out;
   }
   const std::unique_ptr<draco::Mesh>& mesh = decoded.value();
@@ -53,7 +55,9 @@ DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, c
       report.add("TSK_DRACO_INVALID", p, "The Draco bitstream has no attribute with id " + std::to_string(id) + ".");
       ok = false;
     } else if (a->num_components() < 1 || a->num_components() > 4) {
-      report.add("TSK_DRACO_INVALID", p, "Draco attribute " + std::to_string(id) + " has " + std::to_string(a->num_components()) + " components; glTF vertex attributes have 1 to 4.");
+      report.add("TSK_DRACO_INVALID", p,
+                 "Draco attribute " + std::to_string(id) + " has " + std::to_string(a->num_components()) +
+                     " components; glTF vertex attributes have 1 to 4.");
       ok = false;
     }
   }

@@ -18,7 +18,7 @@ struct DracoFacts {
 
 // `prim` is a primitive object whose extensions hold KHR_draco_mesh_compression; `attributes` its
 // validated attribute → accessor map.
-DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, const std::map<std::string, int64_t>& attributes, const GltfData& data,
-                                 IssueSink& report);
+DracoFacts check_draco_primitive(const json& prim, const std::string& pointer, const std::map<std::string, int64_t>& attributes,
+                                 const GltfData& data, IssueSink& report);
 
 }  // namespace tsk::lint

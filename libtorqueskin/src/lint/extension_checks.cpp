@@ -79,8 +79,9 @@ void check_weld_positions(const json& doc, const GltfData& data, const CoreFacts
     for (int k = 0; k < 3; ++k) d2 += (bind[3 * v + k] - bind[3 * r + k]) * (bind[3 * v + k] - bind[3 * r + k]);
     if (std::sqrt(d2) > kWeldTolerance * diag) {
       report.add("TSK_WELD_POSITION_MISMATCH", pointer_join(pointer_join(f.pointer, "surface"), "weldMap"),
-                 "glTF vertex " + std::to_string(v) + " is welded to vertex " + std::to_string(m.weld_map[v]) + " but lies " + std::to_string(std::sqrt(d2)) +
-                     " from its representative (glTF vertex " + std::to_string(r) + "); the mesh was edited after fitting.");
+                 "glTF vertex " + std::to_string(v) + " is welded to vertex " + std::to_string(m.weld_map[v]) + " but lies " +
+                     std::to_string(std::sqrt(d2)) + " from its representative (glTF vertex " + std::to_string(r) +
+                     "); the mesh was edited after fitting.");
       return;
     }
   }
@@ -94,7 +95,8 @@ void find_misplaced(const json& v, const std::string& ptr, Collector& report) {
       if (it.key() == "extensions" && it.value().is_object()) {
         for (auto e = it.value().begin(); e != it.value().end(); ++e) {
           if (e.key() == kName)
-            report.add("UNEXPECTED_EXTENSION_OBJECT", pointer_join(p, e.key()), "Unexpected location for this extension: TSK_torque_skinning belongs on a node.");
+            report.add("UNEXPECTED_EXTENSION_OBJECT", pointer_join(p, e.key()),
+                       "Unexpected location for this extension: TSK_torque_skinning belongs on a node.");
           find_misplaced(e.value(), pointer_join(p, e.key()), report);
         }
       } else {
@@ -130,21 +132,26 @@ std::vector<ExtensionFinding> check_extension(const json& doc, const GltfData& d
       }
     } else {
       // The root's own "extensions" object is an "extensions" key one level up: wrap it.
-      if (it.key() == "extensions") find_misplaced(json{{"extensions", it.value()}}, "", report);
-      else find_misplaced(it.value(), pointer_join("", it.key()), report);
+      if (it.key() == "extensions")
+        find_misplaced(json{{"extensions", it.value()}}, "", report);
+      else
+        find_misplaced(it.value(), pointer_join("", it.key()), report);
     }
   }
   std::vector<int64_t> nodes;
   for (size_t i = 0; i < facts.node_count; ++i) {
     const json& n = doc["nodes"][i];
-    if (n.is_object() && n.contains("extensions") && n["extensions"].is_object() && n["extensions"].contains(kName)) nodes.push_back(static_cast<int64_t>(i));
+    if (n.is_object() && n.contains("extensions") && n["extensions"].is_object() && n["extensions"].contains(kName))
+      nodes.push_back(static_cast<int64_t>(i));
   }
   if (nodes.empty()) {
-    report.add("TSK_EXTENSION_MISSING", doc.contains("nodes") ? "/nodes" : "", "No node carries TSK_torque_skinning: this is not a fitted asset (run `torqueskin fit`).");
+    report.add("TSK_EXTENSION_MISSING", doc.contains("nodes") ? "/nodes" : "",
+               "No node carries TSK_torque_skinning: this is not a fitted asset (run `torqueskin fit`).");
     return found;
   }
   if (nodes.size() > 1)
-    report.add("TSK_EXTENSION_MULTIPLE", pointer_join(pointer_join(pointer_join("/nodes", static_cast<size_t>(nodes[1])), "extensions"), kName),
+    report.add("TSK_EXTENSION_MULTIPLE",
+               pointer_join(pointer_join(pointer_join("/nodes", static_cast<size_t>(nodes[1])), "extensions"), kName),
                std::to_string(nodes.size()) + " nodes carry TSK_torque_skinning; torqueskin's commands read an asset with one.");
   // Declaration.
   bool declared = false;
@@ -153,7 +160,8 @@ std::vector<ExtensionFinding> check_extension(const json& doc, const GltfData& d
   if (const json* required = props.array(doc, "", "extensionsRequired", false))
     for (size_t i = 0; i < required->size(); ++i)
       if ((*required)[i].is_string() && (*required)[i].get<std::string>() == kName)
-        report.add("TSK_EXTENSION_REQUIRED", pointer_join("/extensionsRequired", i), "TSK_torque_skinning is required, so loaders without it refuse the asset although its plain skin is a valid fallback.");
+        report.add("TSK_EXTENSION_REQUIRED", pointer_join("/extensionsRequired", i),
+                   "TSK_torque_skinning is required, so loaders without it refuse the asset although its plain skin is a valid fallback.");
   for (int64_t n : nodes) {
     ExtensionFinding f;
     f.node = n;

@@ -36,8 +36,12 @@ Container read_container(const std::string& bytes, bool named_glb, Collector& ou
   const bool magic = bytes.size() >= 4 && le32(bytes, 0) == kMagic;
   if (!magic) {
     if (named_glb) {
-      if (bytes.size() < 4) out.add_at_offset("GLB_UNEXPECTED_END_OF_HEADER", static_cast<int64_t>(bytes.size()), "Unexpected end of header: the file has " + std::to_string(bytes.size()) + " bytes.");
-      else out.add_at_offset("GLB_INVALID_MAGIC", 0, "Invalid GLB magic value (" + hex32(le32(bytes, 0)) + "); a .glb must start with \"glTF\".");
+      if (bytes.size() < 4)
+        out.add_at_offset("GLB_UNEXPECTED_END_OF_HEADER", static_cast<int64_t>(bytes.size()),
+                          "Unexpected end of header: the file has " + std::to_string(bytes.size()) + " bytes.");
+      else
+        out.add_at_offset("GLB_INVALID_MAGIC", 0,
+                          "Invalid GLB magic value (" + hex32(le32(bytes, 0)) + "); a .glb must start with \"glTF\".");
       return c;
     }
     c.json = std::string_view(bytes);
@@ -46,7 +50,8 @@ Container read_container(const std::string& bytes, bool named_glb, Collector& ou
   }
   c.is_glb = true;
   if (bytes.size() < 12) {
-    out.add_at_offset("GLB_UNEXPECTED_END_OF_HEADER", static_cast<int64_t>(bytes.size()), "Unexpected end of header: the file has " + std::to_string(bytes.size()) + " bytes, a GLB header 12.");
+    out.add_at_offset("GLB_UNEXPECTED_END_OF_HEADER", static_cast<int64_t>(bytes.size()),
+                      "Unexpected end of header: the file has " + std::to_string(bytes.size()) + " bytes, a GLB header 12.");
     return c;
   }
   const uint32_t version = le32(bytes, 4);
@@ -59,7 +64,9 @@ Container read_container(const std::string& bytes, bool named_glb, Collector& ou
   if (declared < 20) {
     out.add_at_offset("GLB_LENGTH_TOO_SMALL", 8, "Declared GLB length (" + std::to_string(declared) + ") is too small.");
   } else if (declared != bytes.size()) {
-    out.add_at_offset("GLB_LENGTH_MISMATCH", 8, "Declared length (" + std::to_string(declared) + ") does not match GLB length (" + std::to_string(bytes.size()) + ").");
+    out.add_at_offset(
+        "GLB_LENGTH_MISMATCH", 8,
+        "Declared length (" + std::to_string(declared) + ") does not match GLB length (" + std::to_string(bytes.size()) + ").");
     if (declared < end) end = declared;  // what follows the declared end is not part of the GLB
   }
   size_t at = 12;
@@ -72,17 +79,24 @@ Container read_container(const std::string& bytes, bool named_glb, Collector& ou
     }
     const uint32_t len = le32(bytes, at), type = le32(bytes, at + 4);
     const size_t data = at + 8;
-    if (len % 4 != 0) out.add_at_offset("GLB_CHUNK_LENGTH_UNALIGNED", static_cast<int64_t>(at), "Length of " + chunk_name(type) + " chunk is not aligned to 4-byte boundaries.");
+    if (len % 4 != 0)
+      out.add_at_offset("GLB_CHUNK_LENGTH_UNALIGNED", static_cast<int64_t>(at),
+                        "Length of " + chunk_name(type) + " chunk is not aligned to 4-byte boundaries.");
     if (data + static_cast<size_t>(len) > bytes.size()) {
-      out.add_at_offset("GLB_UNEXPECTED_END_OF_CHUNK_DATA", static_cast<int64_t>(at), "Unexpected end of chunk data: the " + chunk_name(type) + " chunk declares " + std::to_string(len) + " bytes, the file has " + std::to_string(bytes.size() - data) + " after its header.");
+      out.add_at_offset("GLB_UNEXPECTED_END_OF_CHUNK_DATA", static_cast<int64_t>(at),
+                        "Unexpected end of chunk data: the " + chunk_name(type) + " chunk declares " + std::to_string(len) +
+                            " bytes, the file has " + std::to_string(bytes.size() - data) + " after its header.");
       break;
     }
     if (data + static_cast<size_t>(len) > end) {
-      out.add_at_offset("GLB_CHUNK_TOO_BIG", static_cast<int64_t>(at), "Chunk (" + chunk_name(type) + ") length (" + std::to_string(len) + ") does not fit total GLB length.");
+      out.add_at_offset("GLB_CHUNK_TOO_BIG", static_cast<int64_t>(at),
+                        "Chunk (" + chunk_name(type) + ") length (" + std::to_string(len) + ") does not fit total GLB length.");
       break;
     }
     const std::string_view payload(bytes.data() + data, len);
-    if (index == 0 && type != kJson) out.add_at_offset("GLB_UNEXPECTED_FIRST_CHUNK", static_cast<int64_t>(at), "First chunk must be of JSON type. Found " + chunk_name(type) + " instead.");
+    if (index == 0 && type != kJson)
+      out.add_at_offset("GLB_UNEXPECTED_FIRST_CHUNK", static_cast<int64_t>(at),
+                        "First chunk must be of JSON type. Found " + chunk_name(type) + " instead.");
     if (type == kJson) {
       if (seen_json) {
         out.add_at_offset("GLB_DUPLICATE_CHUNK", static_cast<int64_t>(at), "Chunk of type JSON has already been used.");
@@ -110,7 +124,8 @@ Container read_container(const std::string& bytes, bool named_glb, Collector& ou
     ++index;
   }
   if (!seen_json && at >= end && index == 0)
-    out.add_at_offset("GLB_UNEXPECTED_END_OF_CHUNK_HEADER", static_cast<int64_t>(at), "Unexpected end of chunk header: the GLB has no JSON chunk.");
+    out.add_at_offset("GLB_UNEXPECTED_END_OF_CHUNK_HEADER", static_cast<int64_t>(at),
+                      "Unexpected end of chunk header: the GLB has no JSON chunk.");
   return c;
 }
 

@@ -12,11 +12,11 @@ namespace tsk::lint {
 
 struct Container {
   bool is_glb = false;
-  bool ok = false;             // a JSON text was found (the GLB structure may still have errors)
-  std::string_view json;       // the JSON text (a view into the file's bytes)
-  int64_t json_offset = 0;     // where it starts in the file
+  bool ok = false;          // a JSON text was found (the GLB structure may still have errors)
+  std::string_view json;    // the JSON text (a view into the file's bytes)
+  int64_t json_offset = 0;  // where it starts in the file
   bool has_bin = false;
-  std::string_view bin;        // the BIN chunk's data
+  std::string_view bin;  // the BIN chunk's data
   int64_t bin_offset = 0;
 };
 

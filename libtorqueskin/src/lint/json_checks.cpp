@@ -28,12 +28,16 @@ int nesting_depth(std::string_view text, size_t& deepest_at) {
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
+    if (c == '"')
+      in_string = true;
     else if (c == '[' || c == '{') {
       if (++depth > max_depth) {
         max_depth = depth;
@@ -66,8 +70,9 @@ bool parse_document(std::string_view text, int64_t file_offset, json& out, Colle
     size_t line, column;
     line_column(text, deepest_at, line, column);
     report.add_at_offset("INVALID_JSON", file_offset + static_cast<int64_t>(deepest_at),
-                         "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) + ": nesting deeper than " +
-                             std::to_string(kMaxJsonDepth) + " levels (no glTF needs that many; loaders recurse into it).");
+                         "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) +
+                             ": nesting deeper than " + std::to_string(kMaxJsonDepth) +
+                             " levels (no glTF needs that many; loaders recurse into it).");
     return false;
   }
   try {
@@ -79,8 +84,9 @@ bool parse_document(std::string_view text, int64_t file_offset, json& out, Colle
     std::string what = e.what();
     const size_t colon = what.find(": ", what.find("parse error"));
     if (colon != std::string::npos) what = what.substr(colon + 2);
-    report.add_at_offset("INVALID_JSON", file_offset + static_cast<int64_t>(at),
-                         "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) + ". Parser output: " + what);
+    report.add_at_offset(
+        "INVALID_JSON", file_offset + static_cast<int64_t>(at),
+        "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) + ". Parser output: " + what);
     return false;
   } catch (const json::exception& e) {
     // Number overflow (1e400) and the like: nlohmann reports no position, so find the token.
@@ -93,8 +99,9 @@ bool parse_document(std::string_view text, int64_t file_offset, json& out, Colle
     }
     size_t line, column;
     line_column(text, at, line, column);
-    report.add_at_offset("INVALID_JSON", file_offset + static_cast<int64_t>(at),
-                         "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) + ". Parser output: " + what);
+    report.add_at_offset(
+        "INVALID_JSON", file_offset + static_cast<int64_t>(at),
+        "Invalid JSON data at line " + std::to_string(line) + ", column " + std::to_string(column) + ". Parser output: " + what);
     return false;
   }
   if (!out.is_object()) {

@@ -67,7 +67,8 @@ ojson core_info(const json& doc, const CoreFacts& facts, const GltfData& data) {
   return info;
 }
 
-ojson model_info(const json& doc, const ExtensionFinding& f, const CoreFacts& facts, const NumericFindings& numbers, const SmokeResult& smoke) {
+ojson model_info(const json& doc, const ExtensionFinding& f, const CoreFacts& facts, const NumericFindings& numbers,
+                 const SmokeResult& smoke) {
   const TorqueModel& m = f.model;
   ojson t = ojson::object();
   t["node"] = f.node;
@@ -82,12 +83,16 @@ ojson model_info(const json& doc, const ExtensionFinding& f, const CoreFacts& fa
   t["featureJoints"] = m.feature_nodes.size();
   std::string joint_name;
   if (m.torque_node >= 0 && static_cast<size_t>(m.torque_node) < facts.node_count)
-    if (const json* n = find(doc["nodes"][static_cast<size_t>(m.torque_node)], "name"); n && n->is_string()) joint_name = n->get<std::string>();
-  t["torque"] = {{"joint", m.torque_node}, {"jointName", joint_name}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
+    if (const json* n = find(doc["nodes"][static_cast<size_t>(m.torque_node)], "name"); n && n->is_string())
+      joint_name = n->get<std::string>();
+  t["torque"] = {
+      {"joint", m.torque_node}, {"jointName", joint_name}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
   t["factor"] = {{"size", m.factor_n}, {"nonZeros", m.factor_values.size()}};
   if (numbers.factor_checked) t["factor"]["relativeResidual"] = numbers.factor_residual;
   if (smoke.ran)
-    t["restShape"] = {{"deviation", smoke.rest_shape_deviation}, {"tolerance", kRestShapeTolerance}, {"restPositionsDeviation", smoke.rest_positions_deviation},
+    t["restShape"] = {{"deviation", smoke.rest_shape_deviation},
+                      {"tolerance", kRestShapeTolerance},
+                      {"restPositionsDeviation", smoke.rest_positions_deviation},
                       {"bboxDiagonal", smoke.diagonal}};
   return t;
 }
@@ -112,9 +117,11 @@ LintOutcome lint_bytes(const std::string& bytes, const std::string& name, const 
   std::vector<SmokeResult> smoke(findings.size());
   if (!findings.empty()) {
     if (report.errors() == 0) {
-      for (size_t i = 0; i < findings.size(); ++i) smoke[i] = smoke_evaluate(bytes, container.is_glb, name, base_dir, options.allow_external, findings[i], report);
+      for (size_t i = 0; i < findings.size(); ++i)
+        smoke[i] = smoke_evaluate(bytes, container.is_glb, name, base_dir, options.allow_external, findings[i], report);
     } else {
-      report.add("TSK_CHECKS_SKIPPED", findings[0].pointer, "torqueskin's loaders and the smoke evaluation did not run because of the errors above.");
+      report.add("TSK_CHECKS_SKIPPED", findings[0].pointer,
+                 "torqueskin's loaders and the smoke evaluation did not run because of the errors above.");
     }
   }
   ojson info = core_info(doc, facts, data);

@@ -81,8 +81,9 @@ NumericFindings check_model_numbers(const ExtensionFinding& f, Collector& report
     const size_t row = r1 >= r2 ? row1 : row2;
     const uint32_t fv = m.factor_perm[row];
     report.add("TSK_FACTOR_MISMATCH", pointer_join(pp, "factor"),
-               "L*L^T does not equal P*L_ff*P^T rebuilt from restPositions, areas, triangles and freeVertices: row " + std::to_string(row) + " (free vertex " + std::to_string(fv) +
-                   ", welded " + std::to_string(m.free_vertices[fv]) + ") is off by " + std::to_string(out.factor_residual) + " of its magnitude (float32 rounding gives ~1e-7; tolerance 1e-5).");
+               "L*L^T does not equal P*L_ff*P^T rebuilt from restPositions, areas, triangles and freeVertices: row " + std::to_string(row) +
+                   " (free vertex " + std::to_string(fv) + ", welded " + std::to_string(m.free_vertices[fv]) + ") is off by " +
+                   std::to_string(out.factor_residual) + " of its magnitude (float32 rounding gives ~1e-7; tolerance 1e-5).");
   }
   return out;
 }

@@ -69,8 +69,10 @@ ojson to_khronos_json(const FileReport& r, const std::string& validator_version)
     j["code"] = m.code;
     j["message"] = m.message;
     j["severity"] = static_cast<int>(m.severity);
-    if (m.offset >= 0) j["offset"] = m.offset;
-    else j["pointer"] = m.pointer;
+    if (m.offset >= 0)
+      j["offset"] = m.offset;
+    else
+      j["pointer"] = m.pointer;
     messages.push_back(std::move(j));
   }
   ojson out;
@@ -78,7 +80,7 @@ ojson to_khronos_json(const FileReport& r, const std::string& validator_version)
   out["mimeType"] = r.mime_type;
   out["validatorVersion"] = validator_version;
   out["issues"] = {{"numErrors", r.counts[0]}, {"numWarnings", r.counts[1]}, {"numInfos", r.counts[2]},
-                   {"numHints", r.counts[3]},  {"messages", messages},      {"truncated", r.truncated}};
+                   {"numHints", r.counts[3]},  {"messages", messages},       {"truncated", r.truncated}};
   out["info"] = r.info;
   return out;
 }
@@ -92,6 +94,5 @@ std::string to_text_lines(const FileReport& r) {
   }
   return out;
 }
-
 
 }  // namespace tsk::lint

@@ -58,9 +58,9 @@ struct ReportOptions {
 
 struct FileReport {
   std::string uri, mime_type;
-  std::vector<Message> messages;  // after the options, at most max_issues
-  bool truncated = false;         // messages were dropped (max_issues or the per-code bound)
-  size_t counts[4] = {0, 0, 0, 0};  // of the kept messages, per severity (the validator's numErrors...)
+  std::vector<Message> messages;        // after the options, at most max_issues
+  bool truncated = false;               // messages were dropped (max_issues or the per-code bound)
+  size_t counts[4] = {0, 0, 0, 0};      // of the kept messages, per severity (the validator's numErrors...)
   size_t all_counts[4] = {0, 0, 0, 0};  // every message after the options, the bounded-out ones too: what the exit status is decided on
   ojson info = ojson::object();
 };

@@ -16,7 +16,9 @@ namespace tsk::lint {
 
 namespace {
 
-bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) { return true; }
+bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
 bool no_file(const std::string&, void*) { return false; }
 std::string same_path(const std::string& p, void*) { return p; }
 bool no_read(std::vector<unsigned char>*, std::string* err, const std::string& p, void*) {
@@ -36,9 +38,10 @@ void load_tinygltf(const std::string& bytes, bool is_glb, const std::string& nam
   const std::string dir = base_dir.empty() ? std::string(".") : base_dir;
   const std::string abs_dir = std::filesystem::absolute(dir, ec).string();
   std::string err, warn;
-  const bool ok = is_glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                                        static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir)
-                         : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir);
+  const bool ok =
+      is_glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                           static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir)
+             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
     throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
@@ -75,7 +78,8 @@ SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::str
     model = read_tsk_extension(gltf, name, static_cast<int>(finding.node));
     geometry = read_mesh_geometry(gltf, static_cast<int>(finding.node), name);
     if (geometry.vertex_count() != model.gltf_vertex_count)
-      throw Error(name + ": TSK_torque_skinning describes " + std::to_string(model.gltf_vertex_count) + " vertices but the mesh has " + std::to_string(geometry.vertex_count()));
+      throw Error(name + ": TSK_torque_skinning describes " + std::to_string(model.gltf_vertex_count) + " vertices but the mesh has " +
+                  std::to_string(geometry.vertex_count()));
   } catch (const std::exception& e) {
     report.add("TSK_LOAD_FAILED", ptr, std::string("torqueskin's loader rejects the asset: ") + e.what());
     return r;
@@ -102,7 +106,8 @@ SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::str
     r.rest_positions_deviation = max_deviation(lbs, model.rest_positions, worst) / diag;
     if (!(r.rest_positions_deviation <= kRestPositionsTolerance))
       report.add("TSK_REST_POSITIONS_MISMATCH", pointer_join(pointer_join(ptr, "surface"), "restPositions"),
-                 "Welded vertex " + std::to_string(worst) + " lies " + std::to_string(r.rest_positions_deviation) + " of the bounding-box diagonal from the mesh skinned at the rest pose (tolerance " +
+                 "Welded vertex " + std::to_string(worst) + " lies " + std::to_string(r.rest_positions_deviation) +
+                     " of the bounding-box diagonal from the mesh skinned at the rest pose (tolerance " +
                      std::to_string(kRestPositionsTolerance) + "); the rig or its rest pose changed after fitting.");
 
     Evaluator evaluator(model, geometry, skeleton);
@@ -111,19 +116,24 @@ SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::str
     r.ran = true;
     r.rest_shape_deviation = max_deviation(evaluator.welded_positions(), model.rest_positions, worst) / diag;
     if (!std::isfinite(r.rest_shape_deviation)) {
-      report.add("TSK_EVALUATION_FAILED", ptr, "Evaluating at the rest pose and the minimum torque gives non-finite positions (welded vertex " + std::to_string(worst) + ").");
+      report.add(
+          "TSK_EVALUATION_FAILED", ptr,
+          "Evaluating at the rest pose and the minimum torque gives non-finite positions (welded vertex " + std::to_string(worst) + ").");
     } else if (r.rest_shape_deviation > kRestShapeTolerance) {
       report.add("TSK_REST_SHAPE_NOT_REPRODUCED", ptr,
-                 "At the rest pose and the minimum torque welded vertex " + std::to_string(worst) + " lies " + std::to_string(r.rest_shape_deviation) +
-                     " of the bounding-box diagonal from restPositions (tolerance " + std::to_string(kRestShapeTolerance) + ").");
+                 "At the rest pose and the minimum torque welded vertex " + std::to_string(worst) + " lies " +
+                     std::to_string(r.rest_shape_deviation) + " of the bounding-box diagonal from restPositions (tolerance " +
+                     std::to_string(kRestShapeTolerance) + ").");
     }
     // A bent pose at the maximum torque must stay finite.
     std::vector<Mat4> local = skeleton.rest_local;
-    for (int n : model.feature_nodes) local[n].block<3, 3>(0, 0) = rotation_exp(Vec3(0.2, 0.3, 0.9).normalized() * 0.6) * local[n].block<3, 3>(0, 0);
+    for (int n : model.feature_nodes)
+      local[n].block<3, 3>(0, 0) = rotation_exp(Vec3(0.2, 0.3, 0.9).normalized() * 0.6) * local[n].block<3, 3>(0, 0);
     evaluator.evaluate(local.data(), model.torque_max, positions.data(), nullptr);
     for (size_t k = 0; k < positions.size(); ++k)
       if (!std::isfinite(positions[k])) {
-        report.add("TSK_EVALUATION_FAILED", ptr, "Evaluating a bent pose at the maximum torque gives a non-finite position (glTF vertex " + std::to_string(k / 3) + ").");
+        report.add("TSK_EVALUATION_FAILED", ptr,
+                   "Evaluating a bent pose at the maximum torque gives a non-finite position (glTF vertex " + std::to_string(k / 3) + ").");
         break;
       }
   } catch (const std::exception& e) {

@@ -18,8 +18,8 @@ void solve_with_factor(const CholeskyFactor<Real>& factor, double* b, double* sc
       factor.values.size() != factor.col_ptr[n]) {
     throw Error("Poisson solve: the factor's arrays are inconsistent (n = " + std::to_string(n) + ", " +
                 std::to_string(factor.perm.size()) + " permutation entries, " + std::to_string(factor.col_ptr.size()) +
-                " column pointers, " + std::to_string(factor.row_index.size()) + " row indices, " +
-                std::to_string(factor.values.size()) + " values); the factor is corrupt, rebuild it.");
+                " column pointers, " + std::to_string(factor.row_index.size()) + " row indices, " + std::to_string(factor.values.size()) +
+                " values); the factor is corrupt, rebuild it.");
   }
   const uint32_t* cp = factor.col_ptr.data();
   const uint32_t* ri = factor.row_index.data();

@@ -10,9 +10,7 @@ Vec3 relative_rotation(const Mat4& local, const Quat& rest_rotation) {
   return rotation_log(rotation_part(local) * rest_rotation.toRotationMatrix().transpose());
 }
 
-Mat3 frame_rotation(const Mat4& world, const Mat3& rest_world_rotation) {
-  return rotation_part(world) * rest_world_rotation.transpose();
-}
+Mat3 frame_rotation(const Mat4& world, const Mat3& rest_world_rotation) { return rotation_part(world) * rest_world_rotation.transpose(); }
 
 void pose_features(const std::vector<int>& nodes, const std::vector<Quat>& rest_rotation, const Mat4* local, double* x) {
   for (size_t j = 0; j < nodes.size(); ++j) {

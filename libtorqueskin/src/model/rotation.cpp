@@ -14,9 +14,7 @@ Vec6 pack_symmetric(const Mat3& S) {
 
 Mat3 unpack_symmetric(const Vec6& s) {
   Mat3 S;
-  S << s(0), s(3), s(4),
-       s(3), s(1), s(5),
-       s(4), s(5), s(2);
+  S << s(0), s(3), s(4), s(3), s(1), s(5), s(4), s(5), s(2);
   return S;
 }
 

@@ -63,7 +63,8 @@ struct Evaluator::Impl {
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
-      throw Error("the model was fitted on a mesh of " + std::to_string(m.gltf_vertex_count) + " vertices, this mesh has " + std::to_string(g.vertex_count()));
+      throw Error("the model was fitted on a mesh of " + std::to_string(m.gltf_vertex_count) + " vertices, this mesh has " +
+                  std::to_string(g.vertex_count()));
     const size_t nw = m.welded_count();
     rest.resize(nw);
     for (size_t v = 0; v < nw; ++v) rest[v] = Vec3(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
@@ -235,8 +236,8 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
       store_row(&s.packed[4 * i], acc);
     }
     stage(s.times.right_hand_side);
-    s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(),
-                  s.normal_correction->lbs_face_slots(), NormalCorrection::kFaceStride);
+    s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.normal_correction->lbs_face_slots(),
+                  NormalCorrection::kFaceStride);
     stage(s.times.triangles);
     s.solver->solve(s.packed.data());
     stage(s.times.solve);
@@ -247,11 +248,11 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
       std::memcpy(positions + 3 * static_cast<size_t>(s.row_copy[i]), r, 3 * sizeof(float));
     }
     for (size_t e = 0; e < s.extra_copy.size(); ++e)
-      std::memcpy(positions + 3 * static_cast<size_t>(s.extra_copy[e]), &s.packed[4 * static_cast<size_t>(s.extra_copy_row[e])], 3 * sizeof(float));
+      std::memcpy(positions + 3 * static_cast<size_t>(s.extra_copy[e]), &s.packed[4 * static_cast<size_t>(s.extra_copy_row[e])],
+                  3 * sizeof(float));
     stage(s.times.scatter);
   }
-  if (normals)
-    s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
+  if (normals) s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
   stage(s.times.normals);
 }
 

@@ -26,10 +26,13 @@ int choose_node(const tinygltf::Model& gltf, const Skeleton& skeleton, const std
     return -1;
   }
   const int node = skeleton.find(wanted, true);
-  if (node < 0) throw Error(file + ": no node is named '" + wanted + "' (nodes carrying TSK_torque_skinning: " + (nodes.empty() ? "none" : list()) + ")");
+  if (node < 0)
+    throw Error(file + ": no node is named '" + wanted + "' (nodes carrying TSK_torque_skinning: " + (nodes.empty() ? "none" : list()) +
+                ")");
   for (int n : nodes)
     if (n == node) return node;
-  throw Error(file + ": node " + skeleton.label(node) + " does not carry TSK_torque_skinning (nodes carrying it: " + (nodes.empty() ? "none" : list()) + ")");
+  throw Error(file + ": node " + skeleton.label(node) +
+              " does not carry TSK_torque_skinning (nodes carrying it: " + (nodes.empty() ? "none" : list()) + ")");
 }
 
 void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAssetOptions& options) {
@@ -39,7 +42,8 @@ void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAsse
   a.geometry = read_mesh_geometry(gltf, a.model.mesh_node, path);
   if (a.geometry.vertex_count() != a.model.gltf_vertex_count)
     throw Error(path + ": TSK_torque_skinning describes " + std::to_string(a.model.gltf_vertex_count) + " vertices but mesh node " +
-                std::to_string(a.model.mesh_node) + " has " + std::to_string(a.geometry.vertex_count()) + "; was the mesh edited after fitting? Fit again");
+                std::to_string(a.model.mesh_node) + " has " + std::to_string(a.geometry.vertex_count()) +
+                "; was the mesh edited after fitting? Fit again");
 }
 
 }  // namespace

@@ -65,14 +65,16 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
   const uint32_t nj = static_cast<uint32_t>(g.joints.size());
   auto fail = [](const std::string& what) { throw Error("GPU blob: " + what); };
   if (g.vertex_count() != nv)
-    fail("the model was fitted on a mesh of " + std::to_string(nv) + " vertices, this mesh has " + std::to_string(g.vertex_count()) + "; pass the model's own rig");
-  if (g.influence_offset.size() != g.vertex_count() + 1) fail("the mesh has no skin; the GLSL runtime needs the skinned mesh the model was fitted on");
-  if (m.weld_map.size() != nv || m.rest_positions.size() != 3ull * nw || m.area.size() != na ||
-      m.rest_frame_inverse.size() != 9ull * na || m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != 9ull * F * na ||
-      m.incidence_offset.size() != nf + 1ull || m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull ||
-      m.feature_rest_rotation.size() != nfeat || (paper && m.triangle_frame.size() != na))
-    fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " + std::to_string(nf) +
-         "); read it with read_tsk_extension, which validates them");
+    fail("the model was fitted on a mesh of " + std::to_string(nv) + " vertices, this mesh has " + std::to_string(g.vertex_count()) +
+         "; pass the model's own rig");
+  if (g.influence_offset.size() != g.vertex_count() + 1)
+    fail("the mesh has no skin; the GLSL runtime needs the skinned mesh the model was fitted on");
+  if (m.weld_map.size() != nv || m.rest_positions.size() != 3ull * nw || m.area.size() != na || m.rest_frame_inverse.size() != 9ull * na ||
+      m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != 9ull * F * na || m.incidence_offset.size() != nf + 1ull ||
+      m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull || m.feature_rest_rotation.size() != nfeat ||
+      (paper && m.triangle_frame.size() != na))
+    fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " +
+         std::to_string(nf) + "); read it with read_tsk_extension, which validates them");
   if (m.rotation_blend.size() > kMaxBlendCoefficients || m.scale_blend.size() > kMaxBlendCoefficients)
     fail("blend polynomials above degree 3 do not fit the header");
   for (uint32_t r : m.representative)

@@ -46,11 +46,11 @@ class NormalCorrection {
   size_t active_slots_ = 0;
   std::vector<uint32_t> face_corner_;
   std::vector<uint32_t> ring_offset_, ring_face_;  // per near vertex, its faces' slots, ascending (CSR)
-  std::vector<uint32_t> near_vertex_;     // ascending
-  std::vector<uint32_t> near_slot_;      // per welded vertex: its index in near_vertex_ (near ones)
-  std::vector<uint32_t> copy_vertex_;    // glTF copies of the near vertices, padded to whole lanes
-  std::vector<uint32_t> copy_near_;      // their near vertex index
-  size_t copies_ = 0;                    // real entries of copy_vertex_
+  std::vector<uint32_t> near_vertex_;              // ascending
+  std::vector<uint32_t> near_slot_;                // per welded vertex: its index in near_vertex_ (near ones)
+  std::vector<uint32_t> copy_vertex_;              // glTF copies of the near vertices, padded to whole lanes
+  std::vector<uint32_t> copy_near_;                // their near vertex index
+  size_t copies_ = 0;                              // real entries of copy_vertex_
   // Scratch: per face slot its final and LBS normal, per near vertex its sums B, A, as packed rows.
   std::vector<float> faces_;  // [slot][kFaceStride]: final x y z 0, LBS x y z 0
   std::vector<float> sums_;   // [near][8]: B x y z 0, A x y z 0

@@ -28,7 +28,9 @@ PredictorBasis make_basis(const Eigen::MatrixXd& V, const RowMat& C, size_t tria
 }
 
 // The matrices as they are: V = I, C = A.
-PredictorBasis identity_basis(const RowMat& A, size_t triangles, int F) { return make_basis(Eigen::MatrixXd::Identity(F, F), A, triangles, 0.0); }
+PredictorBasis identity_basis(const RowMat& A, size_t triangles, int F) {
+  return make_basis(Eigen::MatrixXd::Identity(F, F), A, triangles, 0.0);
+}
 
 }  // namespace
 

@@ -16,7 +16,8 @@ namespace rotation_blend_detail {
 // sin(x)/x for x² <= kSmall: the series through x¹²/13!, remainder below 3e-18.
 constexpr double kSmall = 0.16;
 inline double sinc_series(double x2) {
-  return 1.0 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800))))));
+  return 1.0 +
+         x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800))))));
 }
 // cos(x) for x² <= 0.0625: the series through x¹²/12!, remainder below 3e-18.
 inline double cos_series(double x2) {

@@ -30,7 +30,8 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
 namespace {
 
 template <bool kUnitNormals, bool kPositions>
-void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows, size_t begin, size_t end) {
+void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows, size_t begin,
+                size_t end) {
   for (size_t i = begin; i < end; ++i) {
     Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
     for (uint32_t k = s.influence_offset[i]; k < s.influence_offset[i + 1]; ++k)

@@ -18,12 +18,12 @@ namespace tsk {
 struct SkinStream {
   std::vector<uint32_t> influence_offset, influence_joint;  // per source vertex (CSR)
   std::vector<double> influence_weight;
-  std::vector<Vec3> bind;                              // per source vertex (bind space)
-  std::vector<uint32_t> copy_offset, copy_vertex;      // per source vertex: its output vertices
-  std::vector<Vec3> normal;                            // per copy: the bind-space normal N_v
-  std::vector<uint32_t> row;                           // per source: its row in `rows` (empty: i)
-  size_t unit_normals = 0;   // sources [0, unit_normals) get unit normals, the later ones M·N_v as is
-  size_t positions_end = 0;  // sources from here on (≥ unit_normals) write no positions: the caller does
+  std::vector<Vec3> bind;                          // per source vertex (bind space)
+  std::vector<uint32_t> copy_offset, copy_vertex;  // per source vertex: its output vertices
+  std::vector<Vec3> normal;                        // per copy: the bind-space normal N_v
+  std::vector<uint32_t> row;                       // per source: its row in `rows` (empty: i)
+  size_t unit_normals = 0;                         // sources [0, unit_normals) get unit normals, the later ones M·N_v as is
+  size_t positions_end = 0;                        // sources from here on (≥ unit_normals) write no positions: the caller does
 };
 
 // sources[i] is the glTF vertex whose position and influences source i uses; its output vertices are
@@ -33,8 +33,8 @@ struct SkinStream {
 // (the evaluator's normals step, whose result does not depend on their length). positions_end: the
 // sources from there on write no positions (the evaluator's free vertices: the solve writes them).
 SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>& sources, const std::vector<uint32_t>& copy_offset,
-                            const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals,
-                            std::vector<uint32_t> rows = {}, size_t unit_normals = SIZE_MAX, size_t positions_end = SIZE_MAX);
+                            const std::vector<uint32_t>& copy_vertex, const std::vector<Vec3>& normals, std::vector<uint32_t> rows = {},
+                            size_t unit_normals = SIZE_MAX, size_t positions_end = SIZE_MAX);
 
 // joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
 // (normals may be null). rows: the source vertices' positions as packed rows, 4 floats each, the

@@ -53,8 +53,8 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
       const size_t k = b * L + l < count_ ? b * L + l : b * L;
       for (int e = 0; e < RT; ++e)
         for (int r = 0; r < 9; ++r) {
-          const double c = e < rank_min_ ? min.coefficients[(k * rank_min_ + e) * 9 + r]
-                                         : max.coefficients[(k * rank_max_ + e - rank_min_) * 9 + r];
+          const double c =
+              e < rank_min_ ? min.coefficients[(k * rank_min_ + e) * 9 + r] : max.coefficients[(k * rank_max_ + e - rank_min_) * 9 + r];
           coef_[((b * RT + e) * 9 + r) * L + l] = static_cast<float>(c);
         }
       for (int i = 0; i < 9; ++i)  // the paper formulation's base is the frame itself: V̂⁻¹ = I there
@@ -146,7 +146,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       }
     }
     // The base gradient as P · Q per lane: P = V, Q = V̂⁻¹ (default), or P = the frame, Q = I (paper).
-    alignas(32) float B[9][L];  // P, row-major
+    alignas(32) float B[9][L];   // P, row-major
     alignas(32) float fn[3][L];  // the LBS face normals (cross of the edges), for the normals step
     if (lbs_relative_) {
       alignas(32) float e1[3][L], e2[3][L];

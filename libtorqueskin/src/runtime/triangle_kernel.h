@@ -36,8 +36,8 @@ class TriangleKernel {
   // lbs_face_normal + lbs_face_stride · k, for k < lbs_face_rows() (the count, padded to whole
   // blocks), a by-product of the default formulation's base gradient (untouched by the paper
   // formulation). Allocation-free.
-  void run(const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames,
-           float* rhs, float* lbs_face_normal, size_t lbs_face_stride) const;
+  void run(const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames, float* rhs,
+           float* lbs_face_normal, size_t lbs_face_stride) const;
 
   size_t lbs_face_rows() const { return blocks_ * kLanes; }
   size_t rhs_rows() const { return rhs_rows_; }
@@ -55,9 +55,9 @@ class TriangleKernel {
   bool lbs_relative_ = true;
   // Per block of kLanes triangles, lane-minor: [block][...][lane]. The last block's unused lanes
   // repeat its first triangle and are never written back.
-  std::vector<float> coef_;   // [block][e < rank_min + rank_max][9][lane]
-  std::vector<float> vinv_;   // [block][9 (column-major)][lane]
-  std::vector<float> edge_;   // [block][corners 0, 1 × 3][lane] (corner 2's is minus their sum)
+  std::vector<float> coef_;       // [block][e < rank_min + rank_max][9][lane]
+  std::vector<float> vinv_;       // [block][9 (column-major)][lane]
+  std::vector<float> edge_;       // [block][corners 0, 1 × 3][lane] (corner 2's is minus their sum)
   std::vector<uint32_t> corner_;  // [block][3][lane] welded vertex indices
   std::vector<int32_t> rhs_row_;  // [block][3][lane] the corner's right-hand-side row (the scratch row: anchor or padding)
   std::vector<uint16_t> frame_;   // [block][lane]

@@ -79,8 +79,8 @@ void inspect_mesh(const tinygltf::Model& model, const Skeleton& sk, int node, co
     m.weld_tolerance = g.positions.empty() ? 0.0 : 1e-6 * (hi - lo).norm();  // weld_vertices' default
   }
   if (m.non_indexed_primitives && m.welded_vertices < m.vertices)
-    warnings.push_back(file + ": mesh node " + m.label + ": non-indexed geometry, " + std::to_string(m.vertices) + " vertices welded by position into " +
-                       std::to_string(m.welded_vertices));
+    warnings.push_back(file + ": mesh node " + m.label + ": non-indexed geometry, " + std::to_string(m.vertices) +
+                       " vertices welded by position into " + std::to_string(m.welded_vertices));
   if (g.skin < 0) return;
   m.influence_histogram.assign(1, 0);
   size_t total = 0;
@@ -138,7 +138,9 @@ AssetInspection inspect_asset(const std::string& path, const std::string& wanted
       list += (list.empty() ? "" : ", ") + sk.label(n);
       if (model.nodes[n].name == wanted || "#" + std::to_string(n) == wanted || std::to_string(n) == wanted) found = n;
     }
-    if (found < 0) throw Error(path + ": no skinned mesh node is named '" + wanted + "'" + (list.empty() ? " (the asset has no skinned mesh)" : "; candidates: " + list));
+    if (found < 0)
+      throw Error(path + ": no skinned mesh node is named '" + wanted + "'" +
+                  (list.empty() ? " (the asset has no skinned mesh)" : "; candidates: " + list));
     nodes = {found};
   } else if (nodes.empty()) {
     for (size_t i = 0; i < model.nodes.size(); ++i)
@@ -198,7 +200,8 @@ nlohmann::ordered_json inspection_json(const AssetInspection& a) {
       o["renormalized_vertices"] = m.renormalized_vertices;
       oj js = oj::array();
       for (const auto& jt : m.joints)
-        js.push_back({{"node", jt.node}, {"label", jt.label}, {"parent_joint", jt.parent_joint}, {"dominant_vertices", jt.dominant_vertices}});
+        js.push_back(
+            {{"node", jt.node}, {"label", jt.label}, {"parent_joint", jt.parent_joint}, {"dominant_vertices", jt.dominant_vertices}});
       o["joints"] = js;
     }
     j["meshes"].push_back(o);

@@ -18,13 +18,16 @@ std::string ptr_prim(int mesh, size_t p) { return "/meshes/" + std::to_string(me
 void append_triangles(const std::vector<uint32_t>& idx, int mode, uint32_t base, uint32_t nverts, const std::string& where,
                       std::vector<Triangle>& out) {
   for (uint32_t i : idx)
-    if (i >= nverts) throw Error(where + ": index " + std::to_string(i) + " is out of range (the primitive has " + std::to_string(nverts) + " vertices)");
+    if (i >= nverts)
+      throw Error(where + ": index " + std::to_string(i) + " is out of range (the primitive has " + std::to_string(nverts) + " vertices)");
   if (mode == TINYGLTF_MODE_TRIANGLES) {
     for (size_t i = 0; i + 2 < idx.size(); i += 3) out.push_back({base + idx[i], base + idx[i + 1], base + idx[i + 2]});
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (size_t i = 2; i < idx.size(); ++i) {
-      if (i % 2 == 0) out.push_back({base + idx[i - 2], base + idx[i - 1], base + idx[i]});
-      else out.push_back({base + idx[i - 1], base + idx[i - 2], base + idx[i]});
+      if (i % 2 == 0)
+        out.push_back({base + idx[i - 2], base + idx[i - 1], base + idx[i]});
+      else
+        out.push_back({base + idx[i - 1], base + idx[i - 2], base + idx[i]});
     }
   } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (size_t i = 2; i < idx.size(); ++i) out.push_back({base + idx[0], base + idx[i - 1], base + idx[i]});
@@ -53,7 +56,8 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
   std::vector<double> morph = n.weights.empty() ? mesh.weights : n.weights;
   const bool skinned = g.skin >= 0;
   if (skinned) {
-    if (g.skin >= static_cast<int>(model.skins.size())) throw Error(file + ": /nodes/" + std::to_string(node) + "/skin names a skin that does not exist");
+    if (g.skin >= static_cast<int>(model.skins.size()))
+      throw Error(file + ": /nodes/" + std::to_string(node) + "/skin names a skin that does not exist");
     const auto& skin = model.skins[g.skin];
     g.joints = skin.joints;
     for (size_t j = 0; j < g.joints.size(); ++j)
@@ -75,8 +79,10 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
   for (size_t p = 0; p < mesh.primitives.size(); ++p) {
     const auto& prim = mesh.primitives[p];
     const std::string where = file + ": " + ptr_prim(g.mesh, p);
-    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP && prim.mode != TINYGLTF_MODE_TRIANGLE_FAN && prim.mode != -1)
-      throw Error(where + ": mode " + std::to_string(prim.mode) + " is not a triangle mode; only triangle meshes can be skinned by this tool");
+    if (prim.mode != TINYGLTF_MODE_TRIANGLES && prim.mode != TINYGLTF_MODE_TRIANGLE_STRIP && prim.mode != TINYGLTF_MODE_TRIANGLE_FAN &&
+        prim.mode != -1)
+      throw Error(where + ": mode " + std::to_string(prim.mode) +
+                  " is not a triangle mode; only triangle meshes can be skinned by this tool");
     auto pos_it = prim.attributes.find("POSITION");
     if (pos_it == prim.attributes.end()) throw Error(where + "/attributes: has no POSITION");
     const std::vector<double> pos = read_accessor_as_double(model, pos_it->second, where + "/attributes/POSITION");
@@ -95,7 +101,8 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
       for (uint32_t i = 0; i < nv; ++i) local[i] += morph[t] * Vec3(d[3 * i], d[3 * i + 1], d[3 * i + 2]);
     }
     for (uint32_t i = 0; i < nv; ++i)
-      if (!local[i].allFinite()) throw Error(where + "/attributes/POSITION: vertex " + std::to_string(i) + " is not finite (NaN or Inf); fix the asset");
+      if (!local[i].allFinite())
+        throw Error(where + "/attributes/POSITION: vertex " + std::to_string(i) + " is not finite (NaN or Inf); fix the asset");
     g.positions.insert(g.positions.end(), local.begin(), local.end());
     auto nrm_it = prim.attributes.find("NORMAL");
     if (nrm_it != prim.attributes.end() && (p == 0 || !g.normals.empty())) {
@@ -106,8 +113,8 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
       g.normals.clear();
     }
     if (prim.indices >= 0) {
-      append_triangles(read_accessor_as_uint(model, prim.indices, where + "/indices"), prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode, base, nv,
-                       where + "/indices", g.triangles);
+      append_triangles(read_accessor_as_uint(model, prim.indices, where + "/indices"), prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode,
+                       base, nv, where + "/indices", g.triangles);
     } else {
       std::vector<uint32_t> seq(nv);
       for (uint32_t i = 0; i < nv; ++i) seq[i] = i;
@@ -137,11 +144,12 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
           const double w = ws[s][4 * i + c];
           const uint32_t j = js[s][4 * i + c];
           if (!(w >= 0.0) || !std::isfinite(w))
-            throw Error(where + "/attributes/WEIGHTS_" + std::to_string(s) + ": vertex " + std::to_string(i) + " has a negative or non-finite weight");
+            throw Error(where + "/attributes/WEIGHTS_" + std::to_string(s) + ": vertex " + std::to_string(i) +
+                        " has a negative or non-finite weight");
           if (w == 0.0) continue;
           if (j >= g.joints.size())
-            throw Error(where + "/attributes/JOINTS_" + std::to_string(s) + ": vertex " + std::to_string(i) + " names joint " + std::to_string(j) +
-                        " but the skin has " + std::to_string(g.joints.size()));
+            throw Error(where + "/attributes/JOINTS_" + std::to_string(s) + ": vertex " + std::to_string(i) + " names joint " +
+                        std::to_string(j) + " but the skin has " + std::to_string(g.joints.size()));
           g.influence_joint.push_back(static_cast<uint16_t>(j));
           g.influence_weight.push_back(w);
           sum += w;
@@ -166,7 +174,8 @@ void linear_blend_skin(const MeshGeometry& g, const Mat4* jm, const Vec3* rest, 
   for (size_t k = 0; k < count; ++k) {
     const uint32_t v = ids ? ids[k] : static_cast<uint32_t>(k);
     Eigen::Matrix<double, 3, 4> m = Eigen::Matrix<double, 3, 4>::Zero();
-    for (uint32_t i = g.influence_offset[v]; i < g.influence_offset[v + 1]; ++i) m += g.influence_weight[i] * jm[g.influence_joint[i]].topRows<3>();
+    for (uint32_t i = g.influence_offset[v]; i < g.influence_offset[v + 1]; ++i)
+      m += g.influence_weight[i] * jm[g.influence_joint[i]].topRows<3>();
     out[k] = m.leftCols<3>() * rest[k] + m.col(3);
   }
 }

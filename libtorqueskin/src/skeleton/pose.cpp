@@ -6,7 +6,8 @@
 
 namespace tsk {
 
-std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string& file, const Skeleton& rig, std::vector<std::string>* warnings) {
+std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string& file, const Skeleton& rig,
+                                  std::vector<std::string>* warnings) {
   std::vector<Mat4> local = rig.rest_local;
   bool any_named = false;
   for (const auto& n : rig.name) any_named |= !n.empty();
@@ -28,7 +29,8 @@ std::vector<Mat4> pose_from_asset(const tinygltf::Model& pose, const std::string
   if (!unknown.empty() && warnings) {
     std::string list;
     for (size_t i = 0; i < unknown.size() && i < 5; ++i) list += (i ? ", " : "") + unknown[i];
-    warnings->push_back(file + ": " + std::to_string(unknown.size()) + " node name(s) not in the rig were ignored: " + list + (unknown.size() > 5 ? ", ..." : ""));
+    warnings->push_back(file + ": " + std::to_string(unknown.size()) + " node name(s) not in the rig were ignored: " + list +
+                        (unknown.size() > 5 ? ", ..." : ""));
   }
   return local;
 }

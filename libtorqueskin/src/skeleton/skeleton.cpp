@@ -51,8 +51,11 @@ Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file) {
     sk.name[i] = model.nodes[i].name;
     sk.rest_local[i] = node_local_matrix(model, i);
     for (int c : model.nodes[i].children) {
-      if (c < 0 || c >= n) throw Error(file + ": /nodes/" + std::to_string(i) + "/children names node " + std::to_string(c) + ", which does not exist");
-      if (sk.parent[c] != -1) throw Error(file + ": node " + std::to_string(c) + " has two parents (" + std::to_string(sk.parent[c]) + " and " + std::to_string(i) + "); glTF requires a tree");
+      if (c < 0 || c >= n)
+        throw Error(file + ": /nodes/" + std::to_string(i) + "/children names node " + std::to_string(c) + ", which does not exist");
+      if (sk.parent[c] != -1)
+        throw Error(file + ": node " + std::to_string(c) + " has two parents (" + std::to_string(sk.parent[c]) + " and " +
+                    std::to_string(i) + "); glTF requires a tree");
       sk.parent[c] = i;
     }
   }

@@ -219,16 +219,18 @@ AnovaTable two_way_anova(const CellGrid& g) {
 
   const double df_residual = double(t.n) - double(na * nb);
   if (df_residual < 1.0)
-    throw Error("every cell has a single sample, so no residual degrees of freedom remain; the ANOVA with "
-                "interaction needs at least one cell with 2 or more samples");
+    throw Error(
+        "every cell has a single sample, so no residual degrees of freedom remain; the ANOVA with "
+        "interaction needs at least one cell with 2 or more samples");
   t.residual.ss = ss_within;
   t.residual.df = df_residual;
   t.residual.ms = ss_within / df_residual;
   t.residual.F = kNaN;
   t.residual.p = kNaN;
   if (!(t.residual.ms > 0.0))
-    throw Error("the residual variance is zero (all samples within each cell are equal), so the F tests are "
-                "undefined");
+    throw Error(
+        "the residual variance is zero (all samples within each cell are equal), so the F tests are "
+        "undefined");
 
   const double ss_a = type3_main_ss(na, nb, [&](std::size_t i, std::size_t j) -> const Summary& { return g.cell(i, j); });
   const double ss_b = type3_main_ss(nb, na, [&](std::size_t j, std::size_t i) -> const Summary& { return g.cell(i, j); });

@@ -42,8 +42,8 @@ double beta_continued_fraction(double a, double b, double x) {
     f *= delta;
     if (std::fabs(delta - 1.0) < kEps) return 1.0 / f;
   }
-  throw Error("incomplete beta: the continued fraction did not converge for a=" + std::to_string(a) +
-              ", b=" + std::to_string(b) + ", x=" + std::to_string(x));
+  throw Error("incomplete beta: the continued fraction did not converge for a=" + std::to_string(a) + ", b=" + std::to_string(b) +
+              ", x=" + std::to_string(x));
 }
 
 void check_shape(double a, double b) {
@@ -72,10 +72,9 @@ double log_beta(double a, double b) {
   // (big - 1/2) log(big / sum) via log1p, the accurate form for the larger share.
   const double big_part = (big - 0.5) * std::log1p(-small / sum);
   if (small < 10.0)
-    return std::lgamma(small) + big_part - small * std::log(sum) + small + stirling_correction(big) -
-           stirling_correction(sum);
-  return kHalfLog2Pi - 0.5 * std::log(sum) + big_part + (small - 0.5) * std::log(small / sum) +
-         stirling_correction(a) + stirling_correction(b) - stirling_correction(sum);
+    return std::lgamma(small) + big_part - small * std::log(sum) + small + stirling_correction(big) - stirling_correction(sum);
+  return kHalfLog2Pi - 0.5 * std::log(sum) + big_part + (small - 0.5) * std::log(small / sum) + stirling_correction(a) +
+         stirling_correction(b) - stirling_correction(sum);
 }
 
 BetaTails beta_inc_tails(double a, double b, double x, double y) {
@@ -114,8 +113,7 @@ namespace {
 // ratios so neither tail suffers cancellation.
 BetaTails f_tails(double f, double d1, double d2) {
   if (!(d1 > 0.0) || !(d2 > 0.0))
-    throw Error("F distribution: the degrees of freedom must be positive (got " + std::to_string(d1) + ", " +
-                std::to_string(d2) + ")");
+    throw Error("F distribution: the degrees of freedom must be positive (got " + std::to_string(d1) + ", " + std::to_string(d2) + ")");
   if (std::isnan(f)) throw Error("F distribution: the statistic is not a number");
   if (f <= 0.0) return {1.0, 0.0};  // {sf, cdf}
   const double r = d1 * f / d2;

@@ -63,8 +63,7 @@ class RecordReader {
           const std::size_t start = ++p;
           bool doubled = false;
           for (;;) {
-            if (p >= n)
-              throw Error(path_ + ": line " + std::to_string(record_line_) + ": a quoted field is never closed");
+            if (p >= n) throw Error(path_ + ": line " + std::to_string(record_line_) + ": a quoted field is never closed");
             if (t_[p] == '"') {
               if (p + 1 < n && t_[p + 1] == '"') {
                 doubled = true;
@@ -162,8 +161,7 @@ std::string column_list(const std::vector<std::string>& header) {
 
 std::size_t find_column(const std::string& path, const std::vector<std::string>& header, const std::string& name) {
   const auto n = std::count(header.begin(), header.end(), name);
-  if (n == 0)
-    throw Error(path + ": line 1: no column named '" + name + "' in the header (columns: " + column_list(header) + ")");
+  if (n == 0) throw Error(path + ": line 1: no column named '" + name + "' in the header (columns: " + column_list(header) + ")");
   if (n > 1) throw Error(path + ": line 1: the header has " + std::to_string(n) + " columns named '" + name + "'");
   return std::size_t(std::find(header.begin(), header.end(), name) - header.begin());
 }
@@ -198,9 +196,8 @@ std::vector<std::size_t> natural_order(const std::vector<std::string>& levels) {
   bool numeric = true;
   for (std::size_t k = 0; k < levels.size() && numeric; ++k) numeric = parse_number(levels[k], num[k]);
   if (numeric) {
-    std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
-      return num[x] != num[y] ? num[x] < num[y] : levels[x] < levels[y];
-    });
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t x, std::size_t y) { return num[x] != num[y] ? num[x] < num[y] : levels[x] < levels[y]; });
   } else {
     std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return levels[x] < levels[y]; });
   }
@@ -212,19 +209,17 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
   std::string_view body = text;
   if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);  // UTF-8 byte-order mark
   RecordReader reader(body, path);
-  if (!reader.next())
-    throw Error(path + ": the file is empty; expected a header row naming the columns, then one row per sample");
-  if (reader.line() != 1)
-    throw Error(path + ": line 1 is blank; the first line must be the header row naming the columns");
+  if (!reader.next()) throw Error(path + ": the file is empty; expected a header row naming the columns, then one row per sample");
+  if (reader.line() != 1) throw Error(path + ": line 1 is blank; the first line must be the header row naming the columns");
   const std::vector<std::string> header(reader.fields().begin(), reader.fields().end());
   double unused;
   if (std::all_of(header.begin(), header.end(), [&](const std::string& h) { return parse_number(h, unused); }))
-    throw Error(path + ": line 1 looks like data, not a header (every field is a number); add a header row "
-                       "naming the columns");
+    throw Error(path +
+                ": line 1 looks like data, not a header (every field is a number); add a header row "
+                "naming the columns");
 
   const bool default_factors = choice.factor_a.empty() && choice.factor_b.empty();
-  if (!default_factors && (choice.factor_a.empty() || choice.factor_b.empty()))
-    throw Error(path + ": name both factor columns or neither");
+  if (!default_factors && (choice.factor_a.empty() || choice.factor_b.empty())) throw Error(path + ": name both factor columns or neither");
   if (header.size() < 3 && (default_factors || choice.value.empty()))
     throw Error(path + ": line 1: the header has " + std::to_string(header.size()) +
                 " column(s); expected two factor columns and a value column");
@@ -232,10 +227,9 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
   const std::size_t cb = default_factors ? 1 : find_column(path, header, choice.factor_b);
   const std::size_t cv = choice.value.empty() ? header.size() - 1 : find_column(path, header, choice.value);
   if (ca == cb || ca == cv || cb == cv)
-    throw Error(path + ": the two factor columns and the value column must be three different columns (got '" +
-                header[ca] + "', '" + header[cb] + "', '" + header[cv] + "')");
-  if (header[ca] == header[cb])
-    throw Error(path + ": line 1: both factor columns are named '" + header[ca] + "'; rename one");
+    throw Error(path + ": the two factor columns and the value column must be three different columns (got '" + header[ca] + "', '" +
+                header[cb] + "', '" + header[cv] + "')");
+  if (header[ca] == header[cb]) throw Error(path + ": line 1: both factor columns are named '" + header[ca] + "'; rename one");
   if (header[cv].empty() || header[ca].empty() || header[cb].empty())
     throw Error(path + ": line 1: the factor and value columns need non-empty names");
   double as_number;
@@ -255,12 +249,11 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
   while (reader.next()) {
     const std::vector<std::string_view>& f = reader.fields();
     if (f.size() != header.size())
-      throw Error(path + ": line " + std::to_string(reader.line()) + ": " + std::to_string(f.size()) +
-                  " fields, but the header has " + std::to_string(header.size()));
+      throw Error(path + ": line " + std::to_string(reader.line()) + ": " + std::to_string(f.size()) + " fields, but the header has " +
+                  std::to_string(header.size()));
     for (const std::size_t c : {ca, cb})
       if (f[c].empty())
-        throw Error(path + ": line " + std::to_string(reader.line()) + ", column '" + header[c] +
-                    "': the factor level is empty");
+        throw Error(path + ": line " + std::to_string(reader.line()) + ", column '" + header[c] + "': the factor level is empty");
     double v;
     if (!parse_number(f[cv], v))
       throw Error(path + ": line " + std::to_string(reader.line()) + ", column '" + header[cv] + "': " +

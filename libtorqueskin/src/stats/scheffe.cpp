@@ -6,8 +6,7 @@
 
 namespace tsk::stats {
 
-std::vector<PairwiseComparison> scheffe_pairwise(const std::vector<Summary>& groups, double ms_error,
-                                                 double df_error, double alpha) {
+std::vector<PairwiseComparison> scheffe_pairwise(const std::vector<Summary>& groups, double ms_error, double df_error, double alpha) {
   const std::size_t k = groups.size();
   if (k < 2) throw Error("Scheffe test: needs at least 2 groups");
   if (!(ms_error > 0.0) || !(df_error > 0.0)) throw Error("Scheffe test: the error mean square and df must be positive");

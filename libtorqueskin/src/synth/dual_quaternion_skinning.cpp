@@ -40,8 +40,7 @@ Vec3 dual_quat_blend_apply(const DualQuat* dq, const double* w, int n, const Vec
 namespace {
 void check_inputs(const std::vector<Vec3>& rest, const std::vector<std::array<uint8_t, 4>>& joints,
                   const std::vector<std::array<float, 4>>& weights, const std::vector<Mat4>& skin) {
-  if (joints.size() != rest.size() || weights.size() != rest.size())
-    throw Error("internal: skinning inputs have different vertex counts");
+  if (joints.size() != rest.size() || weights.size() != rest.size()) throw Error("internal: skinning inputs have different vertex counts");
   for (const auto& j : joints)
     for (uint8_t k : j)
       if (k >= skin.size()) throw Error("internal: skin joint index " + std::to_string(int(k)) + " out of range");

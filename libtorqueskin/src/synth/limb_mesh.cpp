@@ -47,9 +47,8 @@ void check_spec(const TubeSpec& tube, const std::vector<JointBlend>& blends, int
   if (segments < 6) throw Error("limb mesh: --segments must be at least 6 (got " + std::to_string(segments) + ")");
   const int64_t nv = int64_t(rings) * (segments + 1) + 2;
   if (nv > kMaxVertices)
-    throw Error("limb mesh: " + std::to_string(rings) + " rings x " + std::to_string(segments) + " segments make " +
-                std::to_string(nv) + " vertices, more than the " + std::to_string(kMaxVertices) +
-                " allowed; use fewer rings or segments");
+    throw Error("limb mesh: " + std::to_string(rings) + " rings x " + std::to_string(segments) + " segments make " + std::to_string(nv) +
+                " vertices, more than the " + std::to_string(kMaxVertices) + " allowed; use fewer rings or segments");
   const auto& k = tube.radius_knots;
   if (k.size() < 2 || k.front()[0] != 0.0 || k.back()[0] != tube.length)
     throw Error("internal: limb tube radius knots must span [0, length]");
@@ -82,9 +81,7 @@ double tube_radius(const TubeSpec& tube, double u) {
   return pchip(tube.radius_knots, u) * cap;
 }
 
-double section_factor(const TubeSpec& tube, double psi) {
-  return 1.0 + tube.oval * std::cos(2.0 * psi) + tube.lobe * std::cos(3.0 * psi);
-}
+double section_factor(const TubeSpec& tube, double psi) { return 1.0 + tube.oval * std::cos(2.0 * psi) + tube.lobe * std::cos(3.0 * psi); }
 
 std::vector<double> joint_weights(const std::vector<JointBlend>& blends, double u) {
   std::vector<double> w(blends.size() + 1, 0.0);
@@ -145,8 +142,7 @@ LimbMesh build_limb_mesh(const TubeSpec& tube, const std::vector<JointBlend>& bl
     for (int j = 0; j < segments; ++j) {
       const double psi = 2.0 * kPi * j / segments;
       const double rr = r * section_factor(tube, psi);
-      add_vertex(Vec3(rr * std::sin(psi), u, rr * std::cos(psi)), float(j) / float(segments), float(s / total), u, psi,
-                 first + j);
+      add_vertex(Vec3(rr * std::sin(psi), u, rr * std::cos(psi)), float(j) / float(segments), float(s / total), u, psi, first + j);
     }
     // The seam: same position as j = 0, texcoord u = 1, welded onto j = 0.
     add_vertex(m.positions[first], 1.0f, float(s / total), u, 0.0, first);

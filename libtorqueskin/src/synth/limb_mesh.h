@@ -31,14 +31,14 @@ struct JointBlend {
 
 struct LimbMesh {
   int rings = 0, segments = 0;
-  std::vector<Vec3> positions;                  // limb frame, m
-  std::vector<std::array<float, 2>> uvs;        // TEXCOORD_0: u around (0 → 1 with the seam), v along
-  std::vector<std::array<uint8_t, 4>> joints;   // JOINTS_0: skin joint indices; unused slots are 0
-  std::vector<std::array<float, 4>> weights;    // WEIGHTS_0: sum to 1 in float (unused slots 0)
-  std::vector<uint32_t> indices;                // triangles
-  std::vector<uint32_t> weld;                   // welded id per vertex: the seam copy maps to j = 0's index
-  std::vector<double> axial;                    // u of each vertex (m)
-  std::vector<double> around;                   // ψ of each vertex (rad, in [0, 2π))
+  std::vector<Vec3> positions;                 // limb frame, m
+  std::vector<std::array<float, 2>> uvs;       // TEXCOORD_0: u around (0 → 1 with the seam), v along
+  std::vector<std::array<uint8_t, 4>> joints;  // JOINTS_0: skin joint indices; unused slots are 0
+  std::vector<std::array<float, 4>> weights;   // WEIGHTS_0: sum to 1 in float (unused slots 0)
+  std::vector<uint32_t> indices;               // triangles
+  std::vector<uint32_t> weld;                  // welded id per vertex: the seam copy maps to j = 0's index
+  std::vector<double> axial;                   // u of each vertex (m)
+  std::vector<double> around;                  // ψ of each vertex (rad, in [0, 2π))
 };
 
 // Mean radius of the tube at axial position u (caps included: 0 at both poles).

@@ -118,15 +118,13 @@ void write_rig(const std::string& path, const LimbRig& rig) {
   }
   const int ibm_acc = b.add_floats(ibm, "MAT4");
   b.finish();
-  doc["meshes"].push_back({{"name", d.mesh_name},
-                           {"primitives", ojson::array({ojson{{"attributes",
-                                                               {{"POSITION", pos},
-                                                                {"NORMAL", nrm},
-                                                                {"TEXCOORD_0", tex},
-                                                                {"JOINTS_0", joints},
-                                                                {"WEIGHTS_0", weights}}},
-                                                              {"indices", idx},
-                                                              {"mode", 4}}})}});
+  doc["meshes"].push_back(
+      {{"name", d.mesh_name},
+       {"primitives",
+        ojson::array(
+            {ojson{{"attributes", {{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", tex}, {"JOINTS_0", joints}, {"WEIGHTS_0", weights}}},
+                   {"indices", idx},
+                   {"mode", 4}}})}});
   doc["skins"].push_back(
       {{"name", d.limb + "_skin"}, {"inverseBindMatrices", ibm_acc}, {"joints", ojson::array({1, 2, 3})}, {"skeleton", 1}});
   write_glb_atomic(path, doc, bin);
@@ -171,39 +169,77 @@ struct LimbNumbers {
   const char* mesh_name;
   std::array<const char*, 3> joint_names;  // root, torque joint, end
   Vec3 root_translation;
-  double root_turn_deg;                    // the root's rest rotation is Rz(root_turn) · Ry(twist[0])
-  std::array<double, 3> twist_deg;         // rest twist of each joint about its bone (+Y)
-  std::array<double, 2> bone_length;       // the torque and end joints sit at (0, ℓ, 0) in their parent
+  double root_turn_deg;               // the root's rest rotation is Rz(root_turn) · Ry(twist[0])
+  std::array<double, 3> twist_deg;    // rest twist of each joint about its bone (+Y)
+  std::array<double, 2> bone_length;  // the torque and end joints sit at (0, ℓ, 0) in their parent
   TubeSpec tube;
   std::array<double, 2> blend_half_width;
-  MuscleParams muscle;                     // side_angle follows from the rig (limb_def)
+  MuscleParams muscle;  // side_angle follows from the rig (limb_def)
   double torque_max;
   int rings, segments;
 };
 
 // A-pose: the arm points out along +X and 35° down, twisted 40° about itself; elbow and wrist twist too.
 const LimbNumbers kArm{
-    "arm", "arm_mesh", {"shoulder", "elbow", "wrist"}, Vec3(0.18, 1.40, 0.0), -125.0, {40.0, 25.0, -30.0}, {0.33, 0.27},
+    "arm",
+    "arm_mesh",
+    {"shoulder", "elbow", "wrist"},
+    Vec3(0.18, 1.40, 0.0),
+    -125.0,
+    {40.0, 25.0, -30.0},
+    {0.33, 0.27},
     TubeSpec{0.794,
-             {{0.0, 0.052}, {0.08, 0.050}, {0.18, 0.046}, {0.30, 0.040}, {0.33, 0.039},
-              {0.40, 0.042}, {0.50, 0.035}, {0.60, 0.028}, {0.68, 0.032}, {0.794, 0.026}},
-             0.05, 0.025, 0.06, 0.025},
+             {{0.0, 0.052},
+              {0.08, 0.050},
+              {0.18, 0.046},
+              {0.30, 0.040},
+              {0.33, 0.039},
+              {0.40, 0.042},
+              {0.50, 0.035},
+              {0.60, 0.028},
+              {0.68, 0.032},
+              {0.794, 0.026}},
+             0.05,
+             0.025,
+             0.06,
+             0.025},
     {0.09, 0.04},
     // Elbow flexor moment arm: ~2 cm extended, ~4.5 cm at 90°.
     MuscleParams{"biceps brachii", 0.020, 0.025, 90.0 * kDeg, 2100.0, 0.30, 0.5, 0.7, 0.22, 0.024, 0.18, 0.0, 65.0 * kDeg},
-    40.0, 40, 24};
+    40.0,
+    40,
+    24};
 
 // Hanging down (−Y) with 4° of abduction, twisted −15° about itself; knee and ankle twist too.
-const LimbNumbers kLeg{
-    "leg", "leg_mesh", {"hip", "knee", "ankle"}, Vec3(0.09, 1.05, 0.0), 176.0, {-15.0, -20.0, 12.0}, {0.46, 0.45},
-    TubeSpec{1.015,
-             {{0.0, 0.080}, {0.12, 0.076}, {0.26, 0.066}, {0.40, 0.054}, {0.46, 0.050}, {0.54, 0.052},
-              {0.62, 0.051}, {0.78, 0.038}, {0.91, 0.030}, {0.96, 0.036}, {1.015, 0.034}},
-             0.07, 0.03, 0.07, 0.02},
-    {0.10, 0.05},
-    // Knee flexor moment arm: ~3 cm extended, ~5 cm near 65°.
-    MuscleParams{"hamstrings", 0.028, 0.022, 65.0 * kDeg, 4500.0, 0.25, 0.5, 0.6, 0.30, 0.032, 0.25, 0.0, 60.0 * kDeg},
-    120.0, 48, 28};
+const LimbNumbers kLeg{"leg",
+                       "leg_mesh",
+                       {"hip", "knee", "ankle"},
+                       Vec3(0.09, 1.05, 0.0),
+                       176.0,
+                       {-15.0, -20.0, 12.0},
+                       {0.46, 0.45},
+                       TubeSpec{1.015,
+                                {{0.0, 0.080},
+                                 {0.12, 0.076},
+                                 {0.26, 0.066},
+                                 {0.40, 0.054},
+                                 {0.46, 0.050},
+                                 {0.54, 0.052},
+                                 {0.62, 0.051},
+                                 {0.78, 0.038},
+                                 {0.91, 0.030},
+                                 {0.96, 0.036},
+                                 {1.015, 0.034}},
+                                0.07,
+                                0.03,
+                                0.07,
+                                0.02},
+                       {0.10, 0.05},
+                       // Knee flexor moment arm: ~3 cm extended, ~5 cm near 65°.
+                       MuscleParams{"hamstrings", 0.028, 0.022, 65.0 * kDeg, 4500.0, 0.25, 0.5, 0.6, 0.30, 0.032, 0.25, 0.0, 60.0 * kDeg},
+                       120.0,
+                       48,
+                       28};
 
 }  // namespace
 
@@ -253,13 +289,12 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments) {
   check_straight_chain(def);
   const double u_mid = def.joints[1].translation.y();
   const double u_end = u_mid + def.joints[2].translation.y();
-  rig.mesh = build_limb_mesh(def.tube, {JointBlend{u_mid, def.blend_half_width[0]}, JointBlend{u_end, def.blend_half_width[1]}},
-                             rings, segments);
+  rig.mesh =
+      build_limb_mesh(def.tube, {JointBlend{u_mid, def.blend_half_width[0]}, JointBlend{u_end, def.blend_half_width[1]}}, rings, segments);
   rig.rest_world = joint_world(def, 0.0);
   const Mat4& root = rig.rest_world[0];
   std::vector<Vec3> world(rig.mesh.positions.size());
-  for (size_t v = 0; v < world.size(); ++v)
-    world[v] = root.block<3, 3>(0, 0) * rig.mesh.positions[v] + root.block<3, 1>(0, 3);
+  for (size_t v = 0; v < world.size(); ++v) world[v] = root.block<3, 3>(0, 0) * rig.mesh.positions[v] + root.block<3, 1>(0, 3);
   rig.rest = round_to_float(world);
   rig.rest_normals = area_weighted_normals(rig.rest, rig.mesh.indices, rig.mesh.weld);
   return rig;
@@ -329,10 +364,13 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   make_sample_dir(root / "heldout");
   write_rig((root / "rig.glb").string(), rig);
   for (const auto* specs : {&plan.examples, &plan.heldout})
-    for (const ExampleSpec& e : *specs) write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
+    for (const ExampleSpec& e : *specs)
+      write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
   // Manifests last: a manifest on disk means every file it lists is complete.
-  write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.examples);
-  write_sample_manifest((root / "heldout.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, plan.heldout);
+  write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max,
+                        plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max,
+                        plan.heldout);
   remove_stale_examples(root / "examples", plan.examples);
   remove_stale_examples(root / "heldout", plan.heldout);
 

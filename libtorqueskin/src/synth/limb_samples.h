@@ -22,7 +22,6 @@
 
 namespace tsk::synth {
 
-
 struct JointDef {
   std::string name;
   Vec3 translation = Vec3::Zero();   // local, m
@@ -30,14 +29,14 @@ struct JointDef {
 };
 
 struct LimbDef {
-  std::string limb;       // "arm" / "leg"
-  std::string mesh_name;  // "arm_mesh" / "leg_mesh"
+  std::string limb;                        // "arm" / "leg"
+  std::string mesh_name;                   // "arm_mesh" / "leg_mesh"
   std::array<JointDef, 3> joints;          // root, torque joint, end
   TubeSpec tube;                           // in the limb frame = the root joint's rest frame
   std::array<double, 2> blend_half_width;  // skin-weight blend at the torque joint and at the end joint, m
   MuscleParams muscle;
-  double flex_min_deg = 0, flex_max_deg = 0;  // sampled flexion range of the torque joint
-  double torque_min = 0, torque_max = 0;      // N*m
+  double flex_min_deg = 0, flex_max_deg = 0;             // sampled flexion range of the torque joint
+  double torque_min = 0, torque_max = 0;                 // N*m
   int rings = 0, segments = 0, angles = 0, torques = 0;  // defaults (the shipped samples)
 };
 
@@ -50,10 +49,10 @@ std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion);
 
 struct LimbRig {
   LimbDef def;
-  LimbMesh mesh;                     // limb frame
-  std::vector<Vec3> rest;            // world-space rest positions, rounded to float as rig.glb stores them
-  std::vector<Vec3> rest_normals;    // area-weighted, welded across the seam
-  std::array<Mat4, 3> rest_world;    // joints' world transforms at rest (inverse bind = their inverses)
+  LimbMesh mesh;                   // limb frame
+  std::vector<Vec3> rest;          // world-space rest positions, rounded to float as rig.glb stores them
+  std::vector<Vec3> rest_normals;  // area-weighted, welded across the seam
+  std::array<Mat4, 3> rest_world;  // joints' world transforms at rest (inverse bind = their inverses)
 };
 
 LimbRig build_limb_rig(const LimbDef& def, int rings, int segments);
@@ -63,9 +62,9 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments);
 std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque);
 
 struct ExampleSpec {
-  std::string file;    // relative to the output folder, e.g. "examples/007.glb"
+  std::string file;  // relative to the output folder, e.g. "examples/007.glb"
   double flexion_deg = 0;
-  double torque = 0;   // N*m
+  double torque = 0;  // N*m
 };
 
 struct SamplePlan {
@@ -75,6 +74,5 @@ struct SamplePlan {
 
 // Throws tsk::Error unless angles ≥ 2, torques ≥ 2 and angles × torques ≤ 10000.
 SamplePlan plan_samples(const LimbDef& def, int angles, int torques);
-
 
 }  // namespace tsk::synth

@@ -39,8 +39,8 @@ namespace tsk::synth {
 namespace fs = std::filesystem;
 
 namespace {
-constexpr double kUnit = 0.1;        // MakeHuman's decimetres → metres
-constexpr int kMaxInfluences = 8;    // JOINTS_0 + JOINTS_1; the game-engine weights have at most 7
+constexpr double kUnit = 0.1;      // MakeHuman's decimetres → metres
+constexpr int kMaxInfluences = 8;  // JOINTS_0 + JOINTS_1; the game-engine weights have at most 7
 constexpr const char* kMeshName = "body";
 constexpr const char* kTorqueJoint = "lowerarm_r";
 constexpr const char* kParentJoint = "upperarm_r";
@@ -75,7 +75,7 @@ std::string gunzip(const fs::path& p) {
   const unsigned flags = b[3];
   size_t off = 10;
   if (flags & 4) off += 2 + (b[off] | (b[off + 1] << 8));  // FEXTRA
-  for (unsigned f : {8u, 16u})                                // FNAME, FCOMMENT: zero-terminated
+  for (unsigned f : {8u, 16u})                             // FNAME, FCOMMENT: zero-terminated
     if (flags & f) {
       while (off < z.size() && b[off]) ++off;
       ++off;
@@ -84,7 +84,8 @@ std::string gunzip(const fs::path& p) {
   if (off + 8 > z.size()) throw Error(p.string() + ": truncated gzip header");
   const size_t isize = b[z.size() - 4] | (b[z.size() - 3] << 8) | (b[z.size() - 2] << 16) | (size_t(b[z.size() - 1]) << 24);
   int len = 0;
-  char* out = stbi_zlib_decode_malloc_guesssize_headerflag(z.data() + off, int(z.size() - off - 8), int(std::max<size_t>(isize, 64)), &len, 0);
+  char* out =
+      stbi_zlib_decode_malloc_guesssize_headerflag(z.data() + off, int(z.size() - off - 8), int(std::max<size_t>(isize, 64)), &len, 0);
   if (!out) throw Error(p.string() + ": cannot inflate (corrupt gzip data)");
   std::string s(out, size_t(len));
   std::free(out);
@@ -92,8 +93,8 @@ std::string gunzip(const fs::path& p) {
 }
 
 struct Obj {
-  std::vector<Vec3> v;                       // all vertices, file units
-  std::vector<std::vector<uint32_t>> body;   // faces of group `body`
+  std::vector<Vec3> v;                      // all vertices, file units
+  std::vector<std::vector<uint32_t>> body;  // faces of group `body`
 };
 
 Obj read_obj(const fs::path& p) {
@@ -106,7 +107,8 @@ Obj read_obj(const fs::path& p) {
     if (line.size() < 2) continue;
     if (line[0] == 'v' && line[1] == ' ') {
       double x = 0, y = 0, z = 0;
-      if (std::sscanf(line.c_str() + 2, "%lf %lf %lf", &x, &y, &z) != 3) throw Error(p.string() + ":" + std::to_string(line_no) + ": bad vertex");
+      if (std::sscanf(line.c_str() + 2, "%lf %lf %lf", &x, &y, &z) != 3)
+        throw Error(p.string() + ":" + std::to_string(line_no) + ": bad vertex");
       o.v.emplace_back(x, y, z);
     } else if (line[0] == 'g' && line[1] == ' ') {
       std::istringstream g(line.substr(2));
@@ -175,9 +177,9 @@ struct Bone {
   std::string name;
   int parent = -1;
   std::vector<int> children;
-  Vec3 head, tail;    // glTF frame, m
+  Vec3 head, tail;  // glTF frame, m
   double roll = 0;
-  Vec3 translation;   // local rest TRS as written
+  Vec3 translation;  // local rest TRS as written
   Quat rotation;
 };
 
@@ -200,13 +202,16 @@ struct Rig {
   }
 };
 
-Vec3 joint_position(const ojson& spec, const std::vector<Vec3>& v, const ojson& groups, const fs::path& rig_file, const fs::path& groups_file,
-                    const std::string& where) {
+Vec3 joint_position(const ojson& spec, const std::vector<Vec3>& v, const ojson& groups, const fs::path& rig_file,
+                    const fs::path& groups_file, const std::string& where) {
   const std::string strategy = spec.value("strategy", "");
   std::vector<uint32_t> ids;
-  if (strategy == "CUBE") ids = group_vertices(groups, spec.at("cube_name").get<std::string>(), groups_file);
-  else if (strategy == "MEAN") ids = spec.at("vertex_indices").get<std::vector<uint32_t>>();
-  else if (strategy == "VERTEX") ids = {spec.at("vertex_index").get<uint32_t>()};
+  if (strategy == "CUBE")
+    ids = group_vertices(groups, spec.at("cube_name").get<std::string>(), groups_file);
+  else if (strategy == "MEAN")
+    ids = spec.at("vertex_indices").get<std::vector<uint32_t>>();
+  else if (strategy == "VERTEX")
+    ids = {spec.at("vertex_index").get<uint32_t>()};
   if (ids.empty()) {
     // No vertices to follow: the rig's default, in Blender's frame and metres.
     if (!spec.contains("default_position")) throw Error(rig_file.string() + ": " + where + ": no strategy and no default_position");
@@ -321,7 +326,7 @@ namespace {
 struct BodyMesh {
   std::vector<uint32_t> indices;
   std::vector<Triangle> tris;
-  std::vector<Vec3> rest;     // metres, float-rounded as rig.glb stores them
+  std::vector<Vec3> rest;  // metres, float-rounded as rig.glb stores them
   std::vector<Vec3> normals;
   size_t nv = 0;
 };
@@ -338,7 +343,8 @@ BodyMesh read_body_mesh(const Obj& obj, const ojson& groups, const fs::path& obj
   std::vector<uint32_t>& indices = m.indices;
   for (const auto& f : obj.body) {
     for (uint32_t k : f)
-      if (k >= nv) throw Error(obj_file.string() + ": a face of group 'body' uses vertex " + std::to_string(k) + ", outside the body range");
+      if (k >= nv)
+        throw Error(obj_file.string() + ": a face of group 'body' uses vertex " + std::to_string(k) + ", outside the body range");
     for (size_t k = 1; k + 1 < f.size(); ++k) indices.insert(indices.end(), {f[0], f[k], f[k + 1]});  // fan: quads split 0-2
   }
   m.tris.resize(indices.size() / 3);
@@ -379,7 +385,8 @@ SkinWeights read_skin_weights(const fs::path& weights_file, const Rig& rig, size
   for (size_t i = 0; i < nv; ++i) {
     auto& l = inf[i];
     if (l.empty()) throw Error(weights_file.string() + ": body vertex " + std::to_string(i) + " has no weight");
-    std::sort(l.begin(), l.end(), [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
+    std::sort(l.begin(), l.end(),
+              [](const auto& a, const auto& b) { return a.second != b.second ? a.second > b.second : a.first < b.first; });
     r.max_influences = std::max(r.max_influences, int(l.size()));
     const int n = std::min<int>(int(l.size()), kMaxInfluences);
     kept_max = std::max(kept_max, n);
@@ -409,7 +416,8 @@ std::vector<Vec3> read_muscle_target(const fs::path& data, size_t nv, MakehumanR
     if (line.empty() || line[0] == '#') continue;
     long vi = -1;
     double x = 0, y = 0, z = 0;
-    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf", &vi, &x, &y, &z) != 4 || vi < 0) throw Error((data / kTarget).string() + ": bad line '" + line + "'");
+    if (std::sscanf(line.c_str(), "%ld %lf %lf %lf", &vi, &x, &y, &z) != 4 || vi < 0)
+      throw Error((data / kTarget).string() + ": bad line '" + line + "'");
     if (size_t(vi) >= nv) continue;  // helper geometry (tights, hair, ...) is not part of the body
     target[vi] = Vec3(x, y, z) * kUnit;
     ++r.target_vertices;
@@ -425,7 +433,8 @@ void write_rig_glb(const fs::path& root, const Rig& rig, const BodyMesh& body, c
   ojson doc = base_document(rig, true, -1, Quat::Identity(), ojson());
   std::vector<uint8_t> bin;
   GltfBuilder b(doc, bin);
-  ojson attr = {{"POSITION", b.add_floats(flatten(body.rest), "VEC3", 34962, true)}, {"NORMAL", b.add_floats(flatten(body.normals), "VEC3", 34962)}};
+  ojson attr = {{"POSITION", b.add_floats(flatten(body.rest), "VEC3", 34962, true)},
+                {"NORMAL", b.add_floats(flatten(body.normals), "VEC3", 34962)}};
   for (int s = 0; s < sw.sets; ++s) {
     std::vector<uint8_t> jt;
     std::vector<float> wt;
@@ -446,7 +455,8 @@ void write_rig_glb(const fs::path& root, const Rig& rig, const BodyMesh& body, c
   }
   const int ibm_acc = b.add_floats(ibm, "MAT4");
   b.finish();
-  doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", attr}, {"indices", idx}, {"mode", 4}}})}});
+  doc["meshes"].push_back(
+      {{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", attr}, {"indices", idx}, {"mode", 4}}})}});
   ojson skin_joints = ojson::array();
   for (int i = 0; i < nb; ++i) skin_joints.push_back(1 + i);
   ojson skin = {{"name", "game_engine"}, {"inverseBindMatrices", ibm_acc}, {"joints", skin_joints}};
@@ -458,7 +468,8 @@ void write_rig_glb(const fs::path& root, const Rig& rig, const BodyMesh& body, c
 // Ground truth at (φ, τ): the rest body plus the bulge-scaled muscle target, dual-quaternion skinned
 // with the lower arm turned to q.
 std::vector<Vec3> makehuman_ground_truth(const Rig& rig, const BodyMesh& body, const SkinWeights& sw, const std::vector<Vec3>& target,
-                                         const std::vector<Mat4>& rest_world, const std::vector<bool>& moves, int J, double a, const Quat& q) {
+                                         const std::vector<Mat4>& rest_world, const std::vector<bool>& moves, int J, double a,
+                                         const Quat& q) {
   const size_t nv = body.nv;
   const int nb = int(rig.bones.size());
   const std::vector<Mat4> world = rig.world(J, q);
@@ -504,7 +515,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   const int nb = int(rig.bones.size());
   if (nb > 256) throw Error(rig_file.string() + ": more than 256 bones do not fit UNSIGNED_BYTE joints");
   const int J = rig.find(kTorqueJoint), P = rig.find(kParentJoint);
-  if (J < 0 || P < 0 || rig.bones[J].parent != P) throw Error(rig_file.string() + ": expected bone '" + kTorqueJoint + "' with parent '" + kParentJoint + "'");
+  if (J < 0 || P < 0 || rig.bones[J].parent != P)
+    throw Error(rig_file.string() + ": expected bone '" + kTorqueJoint + "' with parent '" + kParentJoint + "'");
   const std::vector<Mat4> rest_world = rig.world();
 
   const SkinWeights sw = read_skin_weights(data / "rigs" / "standard" / "weights.game_engine.json", rig, nv, r);
@@ -516,7 +528,9 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   const Vec3 hinge = yu.cross(yl).normalized();
   r.rest_flexion_deg = std::atan2(yu.cross(yl).norm(), yu.dot(yl)) / kDeg;
   const Vec3 axis_parent = (rest_world[P].block<3, 3>(0, 0).transpose() * hinge).normalized();
-  auto flexed = [&](double flexion_deg) { return canonical(Quat(Eigen::AngleAxisd((flexion_deg - r.rest_flexion_deg) * kDeg, axis_parent)) * rig.bones[J].rotation); };
+  auto flexed = [&](double flexion_deg) {
+    return canonical(Quat(Eigen::AngleAxisd((flexion_deg - r.rest_flexion_deg) * kDeg, axis_parent)) * rig.bones[J].rotation);
+  };
   std::vector<bool> moves(nb, false);
   for (int b = 0; b < nb; ++b)
     for (int a = b; a >= 0; a = rig.bones[a].parent)
@@ -544,7 +558,9 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     const Quat q = flexed(e.flexion_deg);
     const std::vector<Vec3> y = makehuman_ground_truth(rig, body, sw, target, rest_world, moves, J, bulge(e.flexion_deg, e.torque), q);
     for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - body.rest[i]).norm());
-    const ojson extras = {{"torque_joint", kTorqueJoint}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)},
+    const ojson extras = {{"torque_joint", kTorqueJoint},
+                          {"flexion_deg", json_number(e.flexion_deg)},
+                          {"torque", json_number(e.torque)},
                           {"bulge", bulge(e.flexion_deg, e.torque)}};
     ojson doc = base_document(rig, false, J, q, extras);
     std::vector<uint8_t> bin;
@@ -552,7 +568,8 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
     const int pos = b.add_floats(flatten(y), "VEC3", 34962, true);
     const int idx = add_indices(b, body.indices, nv);
     b.finish();
-    doc["meshes"].push_back({{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"mode", 4}}})}});
+    doc["meshes"].push_back(
+        {{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"mode", 4}}})}});
     write_glb_atomic((root / e.file).string(), doc, bin);
   };
   for (const auto* specs : {&plan.examples, &plan.heldout})

@@ -14,8 +14,8 @@ namespace {
 void check_angle(const MuscleParams& m, double phi) {
   // The sine moment-arm curve turns negative past 2 φp; a muscle's moment arm never does.
   if (!(phi >= 0.0 && phi <= 2.0 * m.phi_peak + 1e-12))
-    throw Error("muscle model '" + m.name + "': flexion " + std::to_string(phi * 180.0 / kPi) +
-                " deg is outside the model's range [0, " + std::to_string(2.0 * m.phi_peak * 180.0 / kPi) + "] deg");
+    throw Error("muscle model '" + m.name + "': flexion " + std::to_string(phi * 180.0 / kPi) + " deg is outside the model's range [0, " +
+                std::to_string(2.0 * m.phi_peak * 180.0 / kPi) + "] deg");
 }
 }  // namespace
 

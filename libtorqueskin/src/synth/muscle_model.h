@@ -25,17 +25,17 @@ namespace tsk::synth {
 
 struct MuscleParams {
   std::string name;
-  double r0 = 0, r1 = 0;         // moment arm at full extension and its rise to the peak, m
-  double phi_peak = 0;           // φp: flexion (rad) where the moment arm peaks
-  double max_force = 0;          // Fmax, N
-  double max_strain = 0;         // εmax: belly shortening at full activation (isometric, tendon stretches)
-  double toe = 0;                // a0: activation scale of the tendon's compliant toe region
-  double excursion_share = 0;    // κ: share of the muscle–tendon excursion that the belly takes
-  double belly_length = 0;       // ℓ0, m, at φ = 0 and a = 0
-  double belly_radius = 0;       // ρ0, m
-  double belly_center = 0;       // uc, m along the limb axis (the belly bunches towards its middle)
-  double side_angle = 0;         // ψc, rad: direction of the belly's crest around the limb
-  double half_width = 0;         // ψw, rad: angular half-width of the skin the belly lifts
+  double r0 = 0, r1 = 0;       // moment arm at full extension and its rise to the peak, m
+  double phi_peak = 0;         // φp: flexion (rad) where the moment arm peaks
+  double max_force = 0;        // Fmax, N
+  double max_strain = 0;       // εmax: belly shortening at full activation (isometric, tendon stretches)
+  double toe = 0;              // a0: activation scale of the tendon's compliant toe region
+  double excursion_share = 0;  // κ: share of the muscle–tendon excursion that the belly takes
+  double belly_length = 0;     // ℓ0, m, at φ = 0 and a = 0
+  double belly_radius = 0;     // ρ0, m
+  double belly_center = 0;     // uc, m along the limb axis (the belly bunches towards its middle)
+  double side_angle = 0;       // ψc, rad: direction of the belly's crest around the limb
+  double half_width = 0;       // ψw, rad: angular half-width of the skin the belly lifts
 };
 
 // The belly at one (φ, τ): activation a, length ℓ (m), peak radius ρ (m).

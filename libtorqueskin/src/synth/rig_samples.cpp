@@ -34,7 +34,8 @@ Vec3 origin(const Mat4& m) { return m.block<3, 1>(0, 3); }
 int choose_mesh_node(const tinygltf::Model& model, const std::string& file, const std::string& wanted) {
   const std::vector<int> skinned = skinned_mesh_nodes(model);
   std::string list;
-  for (int n : skinned) list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
+  for (int n : skinned)
+    list += (list.empty() ? "" : ", ") + (model.nodes[n].name.empty() ? "#" + std::to_string(n) : "'" + model.nodes[n].name + "'");
   if (skinned.empty()) throw Error(file + ": has no node with both a mesh and a skin; synth --from needs a skinned mesh");
   if (wanted.empty()) {
     if (skinned.size() > 1) throw Error(file + ": has several skinned mesh nodes (" + list + "); choose one with --mesh");
@@ -102,8 +103,8 @@ struct SideChoice {
 
 // The muscle side: the way the rest pose already bends at J (flexion continues the bend), else the
 // character's front (+Z, glTF's forward), else down, else +X — whichever is well away from the bone.
-SideChoice choose_side(const Skeleton& sk, const MeshGeometry& g, const std::vector<size_t>& dominant, const std::vector<Mat4>& world, int j,
-                       const Vec3& bone) {
+SideChoice choose_side(const Skeleton& sk, const MeshGeometry& g, const std::vector<size_t>& dominant, const std::vector<Mat4>& world,
+                       int j, const Vec3& bone) {
   int child = -1;
   size_t child_count = 0;
   for (size_t k = 0; k < g.joints.size(); ++k) {
@@ -122,7 +123,8 @@ SideChoice choose_side(const Skeleton& sk, const MeshGeometry& g, const std::vec
     if (d.norm() > 0) {
       const Vec3 dn = d.normalized();
       const Vec3 perp = dn - dn.dot(bone) * bone;
-      if (perp.norm() > std::sin(15.0 * kDeg)) return {perp.normalized(), "the rest pose bends there (towards the child " + sk.label(child) + ")"};
+      if (perp.norm() > std::sin(15.0 * kDeg))
+        return {perp.normalized(), "the rest pose bends there (towards the child " + sk.label(child) + ")"};
     }
   }
   const std::pair<Vec3, const char*> prefs[] = {{Vec3::UnitZ(), "the front (+Z)"}, {-Vec3::UnitY(), "down (-Y)"}, {Vec3::UnitX(), "+X"}};
@@ -202,7 +204,8 @@ RigScene load_rig_scene(const std::string& file, const RigSynthOptions& o, RigSy
   scene.g = read_mesh_geometry(rig, r.mesh_node, file);
   const MeshGeometry& g = scene.g;
   if (g.renormalized_vertices)
-    r.warnings.push_back(file + ": " + std::to_string(g.renormalized_vertices) + " vertices had skin weights not summing to 1; renormalized");
+    r.warnings.push_back(file + ": " + std::to_string(g.renormalized_vertices) +
+                         " vertices had skin weights not summing to 1; renormalized");
   scene.weld = weld_vertices(g.positions, g.triangles);
   const WeldedMesh& weld = scene.weld;
   std::vector<Mat4> jm;
@@ -251,7 +254,8 @@ JointChoice resolve_joint(const RigScene& scene, const std::vector<size_t>& domi
     if (std::find(g.joints.begin(), g.joints.end(), choice.joint) == g.joints.end())
       throw Error(file + ": --joint " + sk.label(choice.joint) + " is not a joint of the skin of mesh node " + r.mesh_label);
     choice.parent = sk.parent[choice.joint];
-    if (choice.parent < 0) throw Error(file + ": --joint " + sk.label(choice.joint) + " has no parent bone for the muscle to lie on; choose a child joint");
+    if (choice.parent < 0)
+      throw Error(file + ": --joint " + sk.label(choice.joint) + " has no parent bone for the muscle to lie on; choose a child joint");
   }
   const int J = choice.joint, P = choice.parent;
   r.joint_node = J;
@@ -261,7 +265,8 @@ JointChoice resolve_joint(const RigScene& scene, const std::vector<size_t>& domi
   bool any_named = false;
   for (const auto& n : sk.name) any_named |= !n.empty();
   if (any_named && sk.name[J].empty())
-    throw Error(file + ": joint " + sk.label(J) + " has no name but other nodes do, so its pose could not be matched in the examples; name it");
+    throw Error(file + ": joint " + sk.label(J) +
+                " has no name but other nodes do, so its pose could not be matched in the examples; name it");
   if (any_named && sk.find(sk.name[J], false) != J)
     throw Error(file + ": joint name '" + sk.name[J] + "' is used by several nodes; example poses are matched by name, so make it unique");
   return choice;
@@ -317,7 +322,9 @@ Vec3 bone_and_side(const RigScene& scene, const std::vector<size_t>& dominant, i
                    const RigSynthOptions& o, RigSynthResult& r) {
   const Vec3 cJ = origin(scene.rest_world[J]);
   r.bone_length = (cJ - cP).norm();
-  if (!(r.bone_length > 1e-6 * scene.diag)) throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label + " (no bone to lie on); choose another --joint");
+  if (!(r.bone_length > 1e-6 * scene.diag))
+    throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label +
+                " (no bone to lie on); choose another --joint");
   const Vec3 bone = (cJ - cP) / r.bone_length;
   const SideChoice side = choose_side(scene.sk, scene.g, dominant, scene.rest_world, J, bone);
   r.side = side.side;
@@ -337,7 +344,8 @@ MuscleLayout lay_out_muscle(const RigScene& scene, int J, int P, const Vec3& cP,
   MuscleParams& muscle = m.muscle;
   muscle = limb_def(Limb::Arm).muscle;
   muscle.side_angle = 0.0;
-  if (r.flex_max_deg * kDeg > 2.0 * muscle.phi_peak) throw Error("synth: --max-angle must be at most " + std::to_string(2.0 * muscle.phi_peak / kDeg) + " degrees");
+  if (r.flex_max_deg * kDeg > 2.0 * muscle.phi_peak)
+    throw Error("synth: --max-angle must be at most " + std::to_string(2.0 * muscle.phi_peak / kDeg) + " degrees");
   m.scale = r.bone_length / kArmBone;
   const Vec3 e2 = bone.cross(r.side);
   m.normal.resize(weld.size());
@@ -360,7 +368,8 @@ MuscleLayout lay_out_muscle(const RigScene& scene, int J, int P, const Vec3& cP,
     m.psi[v] = std::atan2(radial.dot(e2), radial.dot(r.side));
     const uint32_t i = weld.representative[v];
     for (uint32_t k = g.influence_offset[i]; k < g.influence_offset[i + 1]; ++k)
-      if (static_cast<int>(g.influence_joint[k]) == p_index || static_cast<int>(g.influence_joint[k]) == j_index) m.share[v] += g.influence_weight[k];
+      if (static_cast<int>(g.influence_joint[k]) == p_index || static_cast<int>(g.influence_joint[k]) == j_index)
+        m.share[v] += g.influence_weight[k];
   }
   m.belly_rest = belly_state(muscle, 0.0, 0.0);
   m.foot_center = muscle.belly_center;
@@ -407,7 +416,8 @@ struct GroundTruth {
   std::vector<DualQuat> q;
   std::vector<double> w;
 
-  GroundTruth(const RigScene& scene_, const MuscleLayout& m_, int J_, int P, RigSynthResult& r_) : scene(scene_), m(m_), J(J_), r(r_), dq(scene_.g.joints.size()) {
+  GroundTruth(const RigScene& scene_, const MuscleLayout& m_, int J_, int P, RigSynthResult& r_)
+      : scene(scene_), m(m_), J(J_), r(r_), dq(scene_.g.joints.size()) {
     // J's local transform at flexion φ: the world rotation about J's origin, expressed in P's frame.
     const Mat3 RP = rotation_part(scene.rest_world[P]);
     axis_local = (RP.transpose() * r.axis).normalized();
@@ -465,7 +475,8 @@ struct GroundTruth {
 // Welded triangles that fold over at flexion φ (full torque): their normal points away from both the
 // parent's (unmoved) and the child's (turned) rest normal, or they collapse — the skin has passed
 // through itself. Returns their count; `fraction` their share of the rest area over P and J.
-size_t folded_triangles(const RigScene& scene, const MuscleLayout& m, GroundTruth& ground_truth, const Vec3& axis, double phi, double& fraction) {
+size_t folded_triangles(const RigScene& scene, const MuscleLayout& m, GroundTruth& ground_truth, const Vec3& axis, double phi,
+                        double& fraction) {
   const WeldedMesh& weld = scene.weld;
   const std::vector<Vec3>& rest_welded = scene.rest_welded;
   Mat4 jl;
@@ -508,13 +519,14 @@ void choose_flexion_range(const RigScene& scene, const MuscleLayout& m, GroundTr
     }
   }
   if (fraction > 0.01)
-    r.warnings.push_back(file + ": at " + std::to_string(int(std::lround(r.flex_max_deg))) + " degrees of flexion " + std::to_string(r.folded_triangles) +
-                         " triangles fold over (self-intersection); the examples may be hard to fit: try a smaller --max-angle or another --joint");
+    r.warnings.push_back(
+        file + ": at " + std::to_string(int(std::lround(r.flex_max_deg))) + " degrees of flexion " + std::to_string(r.folded_triangles) +
+        " triangles fold over (self-intersection); the examples may be hard to fit: try a smaller --max-angle or another --joint");
 }
 
 // One example file: the ground truth at its (φ, τ) in the mesh node's frame, on the rig's hierarchy.
-void write_example(const fs::path& root, const ExampleSpec& e, const RigScene& scene, GroundTruth& ground_truth, const std::vector<uint32_t>& indices,
-                   int J, const RigSynthResult& r) {
+void write_example(const fs::path& root, const ExampleSpec& e, const RigScene& scene, GroundTruth& ground_truth,
+                   const std::vector<uint32_t>& indices, int J, const RigSynthResult& r) {
   const MeshGeometry& g = scene.g;
   Mat4 jl;
   Quat q_new;
@@ -533,16 +545,18 @@ void write_example(const fs::path& root, const ExampleSpec& e, const RigScene& s
   GltfBuilder b(doc, bin);
   const int pa = b.add_floats(pos, "VEC3", 34962, true);
   int ia;
-  if (g.vertex_count() < 65536) ia = b.add_uint16(std::vector<uint16_t>(indices.begin(), indices.end()), "SCALAR", 34963);
-  else ia = b.add_uint32(indices, "SCALAR", 34963);
+  if (g.vertex_count() < 65536)
+    ia = b.add_uint16(std::vector<uint16_t>(indices.begin(), indices.end()), "SCALAR", 34963);
+  else
+    ia = b.add_uint32(indices, "SCALAR", 34963);
   b.finish();
   doc["meshes"].push_back({{"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pa}}}, {"indices", ia}, {"mode", 4}}})}});
   write_glb_atomic((root / e.file).string(), doc, bin);
 }
 
 // The manifests name the rig where it is: relative to DIR; examples of an earlier plan are removed.
-void write_manifests(const fs::path& root, const RigScene& scene, const std::string& file, int J, const LimbDef& plan_def, const SamplePlan& plan,
-                     RigSynthResult& r) {
+void write_manifests(const fs::path& root, const RigScene& scene, const std::string& file, int J, const LimbDef& plan_def,
+                     const SamplePlan& plan, RigSynthResult& r) {
   std::error_code ec;
   const fs::path rig_abs = fs::absolute(file, ec).lexically_normal();
   const fs::path dir_abs = fs::absolute(root, ec).lexically_normal();
@@ -550,10 +564,13 @@ void write_manifests(const fs::path& root, const RigScene& scene, const std::str
   if (r.rig_reference.empty()) r.rig_reference = rig_abs.generic_string();
   const std::string mesh_name = scene.rig.nodes[r.mesh_node].name;
   if (mesh_name.empty() && skinned_mesh_nodes(scene.rig).size() > 1)
-    throw Error(file + ": mesh node " + r.mesh_label + " has no name, and a manifest can select one of several skinned meshes only by name; name it");
+    throw Error(file + ": mesh node " + r.mesh_label +
+                " has no name, and a manifest can select one of several skinned meshes only by name; name it");
   const ojson joint = scene.sk.name[J].empty() ? ojson(J) : ojson(scene.sk.name[J]);
-  write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.examples);
-  write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max, plan.heldout);
+  write_sample_manifest((root / "manifest.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max,
+                        plan.examples);
+  write_sample_manifest((root / "heldout.json").string(), r.rig_reference, mesh_name, joint, plan_def.torque_min, plan_def.torque_max,
+                        plan.heldout);
   remove_stale_examples(root / "examples", plan.examples);
   remove_stale_examples(root / "heldout", plan.heldout);
 }

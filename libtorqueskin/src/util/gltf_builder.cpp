@@ -28,16 +28,15 @@ int accessor_type_components(const std::string& type) {
   return components;
 }
 
-GltfBuilder::GltfBuilder(ojson& doc, std::vector<uint8_t>& bin, int buffer_index)
-    : doc_(doc), bin_(bin), buffer_index_(buffer_index) {
+GltfBuilder::GltfBuilder(ojson& doc, std::vector<uint8_t>& bin, int buffer_index) : doc_(doc), bin_(bin), buffer_index_(buffer_index) {
   if (!doc_.contains("buffers")) doc_["buffers"] = ojson::array();
   while (static_cast<int>(doc_["buffers"].size()) <= buffer_index_) doc_["buffers"].push_back(ojson{{"byteLength", 0}});
   if (!doc_.contains("bufferViews")) doc_["bufferViews"] = ojson::array();
   if (!doc_.contains("accessors")) doc_["accessors"] = ojson::array();
 }
 
-int GltfBuilder::add_raw(const void* data, size_t bytes, size_t component_size, ComponentType ct, size_t count,
-                         const std::string& type, int target, bool normalized, const ojson* min, const ojson* max) {
+int GltfBuilder::add_raw(const void* data, size_t bytes, size_t component_size, ComponentType ct, size_t count, const std::string& type,
+                         int target, bool normalized, const ojson* min, const ojson* max) {
   // Align every view to 4 bytes (covers all component sizes and vertex-attribute rules).
   (void)component_size;
   while (bin_.size() % 4 != 0) bin_.push_back(0);
@@ -47,10 +46,7 @@ int GltfBuilder::add_raw(const void* data, size_t bytes, size_t component_size, 
   ojson view = {{"buffer", buffer_index_}, {"byteOffset", offset}, {"byteLength", bytes}};
   if (target) view["target"] = target;
   doc_["bufferViews"].push_back(view);
-  ojson acc = {{"bufferView", doc_["bufferViews"].size() - 1},
-               {"componentType", static_cast<int>(ct)},
-               {"count", count},
-               {"type", type}};
+  ojson acc = {{"bufferView", doc_["bufferViews"].size() - 1}, {"componentType", static_cast<int>(ct)}, {"count", count}, {"type", type}};
   if (normalized) acc["normalized"] = true;
   if (min) acc["min"] = *min;
   if (max) acc["max"] = *max;
@@ -62,7 +58,8 @@ int GltfBuilder::add_floats(const std::vector<float>& values, const std::string&
   const int nc = accessor_type_components(type);
   if (values.size() % nc != 0) throw Error("internal: float accessor size is not a multiple of its type");
   const size_t count = values.size() / nc;
-  if (!with_min_max) return add_raw(values.data(), values.size() * 4, 4, ComponentType::Float, count, type, target, false, nullptr, nullptr);
+  if (!with_min_max)
+    return add_raw(values.data(), values.size() * 4, 4, ComponentType::Float, count, type, target, false, nullptr, nullptr);
   ojson mn = ojson::array(), mx = ojson::array();
   for (int c = 0; c < nc; ++c) {
     float lo = std::numeric_limits<float>::infinity(), hi = -lo;

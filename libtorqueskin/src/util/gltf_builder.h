@@ -34,8 +34,8 @@ class GltfBuilder {
   void finish();
 
  private:
-  int add_raw(const void* data, size_t bytes, size_t component_size, ComponentType ct, size_t count,
-              const std::string& type, int target, bool normalized, const ojson* min, const ojson* max);
+  int add_raw(const void* data, size_t bytes, size_t component_size, ComponentType ct, size_t count, const std::string& type, int target,
+              bool normalized, const ojson* min, const ojson* max);
   ojson& doc_;
   std::vector<uint8_t>& bin_;
   int buffer_index_;
