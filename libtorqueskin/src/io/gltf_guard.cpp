@@ -133,7 +133,7 @@ constexpr const char* kAllowHint =
 std::string resolve_external_uri(const std::string& uri, const std::string& base_dir, const std::string& where, bool on_disk) {
   const std::string decoded = percent_decode(uri);
   const fs::path base = base_dir.empty() ? fs::path(".") : fs::path(base_dir);
-  const std::string joined = (base / decoded).generic_string();
+  std::string joined = (base / decoded).generic_string();
   if (allow_external_uris()) return joined;
   const std::string quoted = "'" + uri + "'";
   if (has_scheme(decoded) || has_scheme(uri))

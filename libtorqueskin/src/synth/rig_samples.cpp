@@ -325,7 +325,7 @@ Vec3 bone_and_side(const RigScene& scene, const std::vector<size_t>& dominant, i
   if (!(r.bone_length > 1e-6 * scene.diag))
     throw Error(file + ": joint " + r.joint_label + " sits on its parent " + r.parent_label +
                 " (no bone to lie on); choose another --joint");
-  const Vec3 bone = (cJ - cP) / r.bone_length;
+  Vec3 bone = (cJ - cP) / r.bone_length;
   const SideChoice side = choose_side(scene.sk, scene.g, dominant, scene.rest_world, J, bone);
   r.side = side.side;
   r.side_reason = side.reason;
@@ -490,7 +490,7 @@ size_t folded_triangles(const RigScene& scene, const MuscleLayout& m, GroundTrut
     const Vec3 n0 = (rest_welded[t[1]] - rest_welded[t[0]]).cross(rest_welded[t[2]] - rest_welded[t[0]]);
     if (!(n0.norm() > 0)) continue;
     if (m.share[t[0]] > 0 || m.share[t[1]] > 0 || m.share[t[2]] > 0) region_area += n0.norm();
-    const Vec3 a = y[weld.representative[t[0]]], b = y[weld.representative[t[1]]], c = y[weld.representative[t[2]]];
+    const Vec3 &a = y[weld.representative[t[0]]], &b = y[weld.representative[t[1]]], &c = y[weld.representative[t[2]]];
     const Vec3 n1 = (b - a).cross(c - a);
     if ((n1.dot(n0) < 0 && n1.dot(turn * n0) < 0) || n1.norm() < 1e-3 * n0.norm()) {
       ++n;
