@@ -35,6 +35,13 @@ json.dump({"asset": {"version": "2.0"}, "nodes": nodes, "scenes": [{"nodes": [0]
 PY
 "$tsk" -q pose "$work/a.glb" --pose "$work/nodes_only.gltf" --torque 40 -o "$work/posed_nodes_only.glb" || fail "pose from a nodes-only file"
 cmp -s "$work/posed_40.glb" "$work/posed_nodes_only.glb" || fail "a nodes-only pose file gives a different result"
+# --node picks the node carrying the extension: by name or by index, the same result; an unknown one
+# is an error listing the nodes that carry it.
+mesh_node=$(python3 -c 'import json, sys; m = json.load(open(sys.argv[1])); print(m.get("mesh", ""))' "$work/arm/manifest.json")
+[ -n "$mesh_node" ] || fail "the arm manifest names no mesh node"
+"$tsk" -q pose "$work/a.glb" --pose "$work/nodes_only.gltf" --torque 40 -o "$work/posed_by_node.glb" --node "$mesh_node" || fail "pose --node $mesh_node"
+cmp -s "$work/posed_40.glb" "$work/posed_by_node.glb" || fail "pose --node $mesh_node gives a different result"
+expect_error 1 "nodes carrying TSK_torque_skinning: '$mesh_node'" -- "$tsk" pose "$work/a.glb" --pose "$work/nodes_only.gltf" --torque 40 -o "$work/x.glb" --node no_such_node
 
 # Bad input: clear errors, non-zero exits.
 expect_error 2 "does not exist\|not found" -- "$tsk" fit "$work/nope.json" -o "$work/x.glb"

@@ -63,7 +63,7 @@ EvaluatorStageTimes best_stage_times(Evaluator& ev, int frames, int reps, A a) {
 
 int run_bench(const GlobalArgs& global, const BenchArgs& args) {
   try {
-    FittedAsset a = load_fitted_asset(args.model);
+    FittedAsset a = load_fitted_asset(args.model, {args.node});
     Evaluator ev(a.model, a.geometry, a.skeleton);
     const int distinct = 64;
     const auto poses = benchmark_poses(a, distinct);

@@ -18,7 +18,7 @@ namespace tsk::cli {
 int run_pose(const GlobalArgs& global, const PoseArgs& args) {
   try {
     if (!std::isfinite(args.torque)) return report_error("--torque must be a finite number", 2);
-    FittedAsset asset = load_fitted_asset(args.model);
+    FittedAsset asset = load_fitted_asset(args.model, {args.node});
     for (const auto& w : asset.warnings) warn(w);
     std::vector<std::string> warnings;
     const std::vector<Mat4> local = load_pose(args.pose, asset.skeleton, &warnings);

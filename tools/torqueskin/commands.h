@@ -31,6 +31,7 @@ struct PoseArgs {
   double torque = 0.0;
   std::string output;
   std::string backend = "cpu";
+  std::string node;  // the node carrying TSK_torque_skinning (name or index); empty: the only one
 };
 
 struct BenchArgs {
@@ -39,6 +40,7 @@ struct BenchArgs {
   int repetitions = 9;
   bool stages = false;  // also time each step of the evaluation
   std::string format = "text";
+  std::string node;  // as PoseArgs::node
 };
 
 struct SynthArgs {

@@ -103,6 +103,7 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
       ->check(CLI::ExistingFile);
   pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required();
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")->required();
+  pose_cmd->add_option("--node", pose.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
   pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")
       ->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
@@ -119,6 +120,7 @@ void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
   bench_cmd->add_flag("--stages", bench.stages,
                       "Also time each step of the evaluation (best repetition per step), in ms and in LBS frames");
   bench_cmd->add_option("--format", bench.format, "text or json")->check(CLI::IsMember({"text", "json"}));
+  bench_cmd->add_option("--node", bench.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
   bench_cmd->callback([&] { rc = run_bench(global, bench); });
 }
 

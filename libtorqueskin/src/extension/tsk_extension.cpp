@@ -184,7 +184,7 @@ TorqueModel read_tsk_extension(const tinygltf::Model& asset, const std::string& 
   const std::vector<int> nodes = nodes_with_tsk_extension(asset);
   if (node < 0) {
     if (nodes.empty()) throw Error(file + ": no node carries TSK_torque_skinning; run `torqueskin fit` to make one");
-    if (nodes.size() > 1) throw Error(file + ": several nodes carry TSK_torque_skinning; choose one with --mesh");
+    if (nodes.size() > 1) throw Error(file + ": several nodes carry TSK_torque_skinning; pass the name or index of the node to read");
     node = nodes[0];
   }
   if (node >= static_cast<int>(asset.nodes.size()) || !asset.nodes[node].extensions.count(kExtensionName))
