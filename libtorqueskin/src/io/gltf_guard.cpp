@@ -46,6 +46,35 @@ std::string not_regular(const std::string& path, mode_t mode) {
 
 }  // namespace
 
+int json_nesting_depth(const char* text, size_t size, size_t& deepest_at) {
+  int depth = 0, max_depth = 0;
+  bool in_string = false, escaped = false;
+  deepest_at = 0;
+  for (size_t i = 0; i < size; ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+      continue;
+    }
+    if (c == '"')
+      in_string = true;
+    else if (c == '[' || c == '{') {
+      if (++depth > max_depth) {
+        max_depth = depth;
+        if (depth == kMaxGltfJsonDepth + 1) deepest_at = i;
+      }
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return max_depth;
+}
+
 std::string read_regular_file(const std::string& path, const std::string& missing_message) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw Error(missing_message.empty() ? path + ": file not found" : missing_message);
@@ -163,36 +192,6 @@ uint32_t get32(const std::string& s, size_t at) {
   return v;
 }
 
-// Maximum nesting of arrays/objects outside strings, and where kMaxGltfJsonDepth is first exceeded.
-int nesting_depth(const char* text, size_t size, size_t& deepest_at) {
-  int depth = 0, max_depth = 0;
-  bool in_string = false, escaped = false;
-  deepest_at = 0;
-  for (size_t i = 0; i < size; ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        in_string = false;
-      continue;
-    }
-    if (c == '"')
-      in_string = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > max_depth) {
-        max_depth = depth;
-        if (depth == kMaxGltfJsonDepth + 1) deepest_at = i;
-      }
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return max_depth;
-}
-
 using u128 = unsigned __int128;
 constexpr uint64_t kHuge = uint64_t(1) << 62;  // "more than any file can hold"
 
@@ -307,7 +306,7 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
     }
   }
   size_t deepest_at = 0;
-  const int depth = nesting_depth(json_begin, json_size, deepest_at);
+  const int depth = json_nesting_depth(json_begin, json_size, deepest_at);
   if (depth > kMaxGltfJsonDepth)
     throw Error(name + ": the JSON nests " + std::to_string(depth) + " levels deep (at most " + std::to_string(kMaxGltfJsonDepth) +
                 "; level " + std::to_string(kMaxGltfJsonDepth + 1) + " opens at byte " +

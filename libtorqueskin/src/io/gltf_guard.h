@@ -12,7 +12,11 @@
 
 namespace tsk {
 
-inline constexpr int kMaxGltfJsonDepth = 64;  // as lint's kMaxJsonDepth
+inline constexpr int kMaxGltfJsonDepth = 64;  // lint's kMaxJsonDepth too
+
+// Maximum nesting of arrays/objects outside strings in JSON text, and in `deepest_at` the offset
+// where kMaxGltfJsonDepth is first exceeded (0 when it is not). No recursion: safe on any text.
+int json_nesting_depth(const char* text, size_t size, size_t& deepest_at);
 
 // The whole of a local file. Only regular files are opened (a FIFO, device or directory is an error
 // naming `path`, never a blocking open); the size is known before reading. A missing file throws

@@ -20,36 +20,6 @@ void line_column(std::string_view text, size_t offset, size_t& line, size_t& col
   }
 }
 
-// Maximum nesting of arrays/objects outside strings, and where it is first exceeded.
-int nesting_depth(std::string_view text, size_t& deepest_at) {
-  int depth = 0, max_depth = 0;
-  bool in_string = false, escaped = false;
-  deepest_at = 0;
-  for (size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (escaped)
-        escaped = false;
-      else if (c == '\\')
-        escaped = true;
-      else if (c == '"')
-        in_string = false;
-      continue;
-    }
-    if (c == '"')
-      in_string = true;
-    else if (c == '[' || c == '{') {
-      if (++depth > max_depth) {
-        max_depth = depth;
-        if (depth == kMaxJsonDepth + 1) deepest_at = i;
-      }
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return max_depth;
-}
-
 void walk_numbers(const json& v, const std::string& ptr, Collector& report) {
   if (v.is_object()) {
     for (auto it = v.begin(); it != v.end(); ++it) walk_numbers(it.value(), pointer_join(ptr, it.key()), report);
@@ -66,7 +36,7 @@ void walk_numbers(const json& v, const std::string& ptr, Collector& report) {
 
 bool parse_document(std::string_view text, int64_t file_offset, json& out, Collector& report) {
   size_t deepest_at = 0;
-  if (nesting_depth(text, deepest_at) > kMaxJsonDepth) {
+  if (json_nesting_depth(text.data(), text.size(), deepest_at) > kMaxJsonDepth) {
     size_t line, column;
     line_column(text, deepest_at, line, column);
     report.add_at_offset("INVALID_JSON", file_offset + static_cast<int64_t>(deepest_at),

@@ -9,13 +9,14 @@
 #include <string>
 #include <string_view>
 
+#include "io/gltf_guard.h"
 #include "issues/json_props.h"
 #include "lint/report.h"
 
 namespace tsk::lint {
 
 // Deeper JSON than this is refused: loaders walk extensions and extras recursively.
-inline constexpr int kMaxJsonDepth = 64;
+inline constexpr int kMaxJsonDepth = kMaxGltfJsonDepth;  // one cap for lint and the loaders
 
 // Parses `text` (found at `file_offset` in the file). Reports INVALID_JSON at the byte offset, with
 // line and column, or TYPE_MISMATCH when the root is not an object; returns false then.
