@@ -177,12 +177,7 @@ TEST(Pipeline, Float32FactorMatchesDoublePrecisionSolve) {
   FitReport report;
   FitDiagnostics diagnostics;
   const TorqueModel model = fit_model(set, FitOptions{}, FitVariant{}, &report, &diagnostics);
-  CholeskyFactor<double> f64;
-  f64.n = model.factor_n;
-  f64.perm = model.factor_perm;
-  f64.col_ptr = diagnostics.factor64_col_ptr;
-  f64.row_index = diagnostics.factor64_row_index;
-  f64.values = diagnostics.factor64_values;
+  const CholeskyFactor<double>& f64 = diagnostics.factor64;
   const CholeskyFactor<float> f32 = stored_factor(model);
   // Right-hand sides from the example shapes themselves: the solve must land on real positions.
   const size_t n = model.free_count();

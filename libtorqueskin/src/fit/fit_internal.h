@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/cholesky_factor.h"
+
 namespace tsk {
 
 struct FitVariant {
@@ -15,8 +17,7 @@ struct FitVariant {
 
 struct FitDiagnostics {
   // The double-precision factor (the asset stores float32), for measuring the float32 accuracy.
-  std::vector<uint32_t> factor64_col_ptr, factor64_row_index;
-  std::vector<double> factor64_values;
+  CholeskyFactor<double> factor64;
 };
 
 // fit_model with a variant; `diagnostics` (may be null) receives what only tests measure.

@@ -144,11 +144,7 @@ void store_poisson_system(const PoissonSystem& sys, size_t nv, TorqueModel& mode
     report->free = sys.free_vertices.size();
     report->active_triangles = sys.active_triangles.size();
   }
-  if (diagnostics) {
-    diagnostics->factor64_col_ptr = sys.factor.col_ptr;
-    diagnostics->factor64_row_index = sys.factor.row_index;
-    diagnostics->factor64_values = sys.factor.values;
-  }
+  if (diagnostics) diagnostics->factor64 = sys.factor;
 }
 
 // The joints whose pose drives the predictors, with their rest rotations rounded as the asset stores them.
