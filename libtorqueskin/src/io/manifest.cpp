@@ -2,22 +2,19 @@
 
 #include <torqueskin/types.h>
 
+#include "io/gltf_guard.h"
+
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 namespace tsk {
 
 namespace fs = std::filesystem;
 
+// Through the loaders' reader: regular files only (a FIFO is refused, never a blocking open).
 Manifest read_manifest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot open the manifest");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_manifest(ss.str(), path);
+  return parse_manifest(read_regular_file(path, path + ": cannot open the manifest"), path);
 }
 
 Manifest parse_manifest(const std::string& text, const std::string& path) {
