@@ -19,6 +19,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${TSK_GENERATED_INCLUDE}
 
 set(TSK_RUNTIME_SOURCES
   model/blend_polynomial.cpp model/cholesky_factor.cpp model/model.cpp model/pose_features.cpp model/rotation.cpp
+  model/vertex_skinning.cpp
   mesh/normals.cpp mesh/weld.cpp
   skeleton/mesh_geometry.cpp skeleton/pose.cpp skeleton/pose_file.cpp skeleton/skeleton.cpp
   io/accessor.cpp io/asset_document.cpp io/gltf_guard.cpp io/gltf_load.cpp io/posed_mesh_writer.cpp io/tinygltf_impl.cpp
@@ -32,7 +33,7 @@ set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
   fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
   fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp
-  fit/write_fitted_asset.cpp)
+  fit/unskinned_shape.cpp fit/write_fitted_asset.cpp)
 set(TSK_LINT_SOURCES
   lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp

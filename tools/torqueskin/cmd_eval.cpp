@@ -66,7 +66,7 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     const ExampleSet set = load_example_set(args.manifest);
     for (const auto& w : set.warnings) warn(w);
     FitOptions opt;
-    opt.formulation = args.fit.formulation == "paper" ? Formulation::Paper : Formulation::LbsRelative;
+    opt.formulation = formulation_named(args.fit.formulation);
     opt.fr_degree = args.fit.fr_degree == "auto" ? 2 : std::stoi(args.fit.fr_degree);
     opt.fs_degree = args.fit.fs_degree == "auto" ? 2 : std::stoi(args.fit.fs_degree);
     opt.anchor_threshold = args.fit.anchor_threshold;

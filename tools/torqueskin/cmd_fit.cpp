@@ -35,7 +35,7 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     FitOptions opt;
-    opt.formulation = args.formulation == "paper" ? Formulation::Paper : Formulation::LbsRelative;
+    opt.formulation = formulation_named(args.formulation);
     // "auto": fit once at degree 2, then pick the degrees by eval's rule (in-sample) without refitting.
     const bool auto_fr = args.fr_degree == "auto", auto_fs = args.fs_degree == "auto";
     opt.fr_degree = auto_fr ? 2 : std::stoi(args.fr_degree);

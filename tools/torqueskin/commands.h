@@ -2,10 +2,19 @@
 // translation unit); each cmd_*.cpp implements one run_* function as a thin shell over the library.
 // Each returns the process exit code: 0 success, 1 problems found / bad input, 2 could not run.
 #pragma once
+#include <torqueskin/model.h>
+
 #include <string>
 #include <vector>
 
 namespace tsk::cli {
+
+// The formulation a --formulation value names (main.cpp has already checked it is one).
+inline Formulation formulation_named(const std::string& name) {
+  Formulation f = Formulation::LbsRelative;
+  formulation_from_name(name, f);
+  return f;
+}
 
 struct GlobalArgs {
   bool quiet = false;    // no progress on stderr
@@ -17,7 +26,7 @@ struct FitArgs {
   std::string output;
   std::string fr_degree = "2";  // 1..3 or "auto"
   std::string fs_degree = "2";
-  std::string formulation = "lbs-relative";  // or "paper"
+  std::string formulation = "lbs-relative";  // or "rest", "paper"
   double anchor_threshold = 0.01;
   int free_rings = 1;
   double ridge = 1e-2;

@@ -20,8 +20,15 @@ enum class Formulation {
   // The paper as written: absolute gradients D = Q_parent(b)(q) · exp(ρ̃) · S, rotational regression
   // on the triangle's joint b, scale/shear on b and its parent.
   Paper,
+  // Rest space (docs/method.md §9): each triangle's gradient of the un-skinned example shape
+  // u_v = x̂_v + K_v(q)⁻¹ (y_v − LBS_v(q)) relative to the rest shape x̂, D = R · S; at run time the
+  // solve runs in rest space with the anchors at rest and the solved offsets are skinned,
+  // y_v = LBS_v(q) + K_v(q) (p_v − x̂_v), K_v(q) = L_v(q) · L_v(rest)⁻¹ (model/vertex_skinning.h).
+  Rest,
 };
 const char* formulation_name(Formulation f);
+// The formulation named `name` (as formulation_name spells it); false for any other name.
+bool formulation_from_name(const std::string& name, Formulation& out);
 
 struct TorqueModel {
   static constexpr int kVersion = 1;

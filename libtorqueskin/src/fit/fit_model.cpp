@@ -19,6 +19,7 @@
 #include "model/pose_features.h"
 #include "fit/ridge_regression.h"
 #include "fit/rotational_regression.h"
+#include "fit/unskinned_shape.h"
 #include "model/predictor.h"
 #include "util/parallel.h"
 
@@ -203,6 +204,7 @@ struct TriangleFit {
   const MatX& X;
   const std::vector<Vec3>& rest;
   const std::vector<std::vector<Mat3>>& frame_rotation;
+  const std::vector<std::vector<Vec3>>& unskinned;  // rest formulation: per training example, its un-skinned shape
   TorqueModel& model;
   std::vector<GradientSample>& samples;
   int F;
@@ -222,12 +224,14 @@ Mat3 store_rest_frame_inverse(const TriangleFit& c, size_t k, const Triangle& tr
 }
 
 // Per training example: the polar rotation of the triangle's deformation gradient (relative to LBS's in
-// the lbs-relative formulation) and, as the sample's scale/shear target, its stretch.
+// the lbs-relative formulation, of the un-skinned shape in the rest formulation) and, as the sample's
+// scale/shear target, its stretch.
 std::vector<Mat3> triangle_targets(const TriangleFit& c, size_t k, const Triangle& tri, const Mat3& vinv_f) {
   std::vector<Mat3> R(c.nt), S(c.nt);
   for (size_t t = 0; t < c.nt; ++t) {
     const Example& e = c.set.examples[c.split.train[t]];
-    Mat3 D = deformation_gradient(vinv_f, e.shape[tri[0]], e.shape[tri[1]], e.shape[tri[2]]);
+    const std::vector<Vec3>& y = c.opt.formulation == Formulation::Rest ? c.unskinned[t] : e.shape;
+    Mat3 D = deformation_gradient(vinv_f, y[tri[0]], y[tri[1]], y[tri[2]]);
     if (c.opt.formulation == Formulation::LbsRelative) {
       const Mat3 Dl = deformation_gradient(vinv_f, e.lbs[tri[0]], e.lbs[tri[1]], e.lbs[tri[2]]);
       D = Dl.inverse() * D;  // E = D_lbs⁻¹ D: near identity, almost pose-independent
@@ -335,7 +339,7 @@ int fit_triangle(const TriangleFit& c, size_t k) {
   const std::vector<Mat3> R = triangle_targets(c, k, tri, vinv_f);
   float* pmin = &c.model.predictor_min[9 * c.F * k];
   float* pmax = &c.model.predictor_max[9 * c.F * k];
-  if (c.opt.formulation == Formulation::LbsRelative) {
+  if (c.opt.formulation != Formulation::Paper) {
     fit_lbs_relative_predictors(c, k, R, pmin, pmax);
     return -1;
   }
@@ -445,10 +449,15 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   const MatX X = training_features(set, train, model);
   std::vector<std::vector<Mat3>> frame_rotation;
   if (opt.formulation == Formulation::Paper) frame_rotation = frame_rotations(set, train);
+  std::vector<std::vector<Vec3>> unskinned;
+  if (opt.formulation == Formulation::Rest) {
+    const std::vector<Mat3> rest_inverse = rest_skinning_inverse(set);
+    for (size_t t : train) unskinned.push_back(unskinned_shape(set, set.examples[t], rest_inverse));
+  }
 
   // 4. Per active triangle: gradient samples and the two predictors.
   std::vector<GradientSample> samples;
-  const TriangleFit per_triangle{set, opt, split, X, rest, frame_rotation, model, samples, model.feature_count(), nt};
+  const TriangleFit per_triangle{set, opt, split, X, rest, frame_rotation, unskinned, model, samples, model.feature_count(), nt};
   fit_predictors(per_triangle, threads);
   timer.done("predictors");
 
