@@ -39,7 +39,7 @@ set(TSK_LINT_SOURCES
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp
   facade/lint_facade.cpp)
 set(TSK_TOOLS_SOURCES
-  eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/method_comparison.cpp
+  eval/angle_groups.cpp eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/method_comparison.cpp
   stats/anova.cpp stats/f_distribution.cpp stats/samples_csv.cpp stats/scheffe.cpp
   synth/dual_quaternion_skinning.cpp synth/limb_mesh.cpp synth/limb_samples.cpp synth/makehuman_sample.cpp
   synth/muscle_model.cpp synth/rig_samples.cpp synth/sample_files.cpp

@@ -40,6 +40,24 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
 std::vector<MethodErrors> compare_methods(const ExampleSet& fit_set, const std::vector<size_t>& training, const ExampleSet& test_set,
                                           const std::vector<size_t>& test, const FitOptions& options);
 
+// ---- Examples by the torque joint's angle (eval/angle_groups.cpp): the folds of leave-one-angle-out
+// cross-validation and of the extrapolation protocol.
+
+// |θ̃| of the torque joint in example `example`: the angle (radians) of its rotation relative to rest.
+double torque_joint_angle(const ExampleSet& set, size_t example);
+
+struct AngleGroup {
+  double angle = 0.0;            // the group's smallest angle
+  std::vector<size_t> examples;  // ascending
+};
+
+// `examples` grouped by torque-joint angle, ascending: a group starts at an angle more than
+// `tolerance` (radians) above the current group's first.
+std::vector<AngleGroup> torque_joint_angle_groups(const ExampleSet& set, const std::vector<size_t>& examples, double tolerance = 1e-3);
+
+// At most `max_groups` groups (0 = no limit): contiguous runs of neighbouring angles merged.
+std::vector<AngleGroup> merge_angle_groups(const std::vector<AngleGroup>& groups, size_t max_groups);
+
 // ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
 
 enum class StudyProtocol {
