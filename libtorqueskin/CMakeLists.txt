@@ -31,15 +31,15 @@ set(TSK_RUNTIME_SOURCES
   runtime/triangle_kernel.cpp)
 set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
-  fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
-  fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp
+  fit/alternating_fit.cpp fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
+  fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/predictor_pair.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp
   fit/unskinned_shape.cpp fit/write_fitted_asset.cpp)
 set(TSK_LINT_SOURCES
   lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp
   facade/lint_facade.cpp)
 set(TSK_TOOLS_SOURCES
-  eval/angle_groups.cpp eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/method_comparison.cpp
+  eval/angle_groups.cpp eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp eval/formulation_choice.cpp eval/method_comparison.cpp
   stats/anova.cpp stats/f_distribution.cpp stats/samples_csv.cpp stats/scheffe.cpp
   synth/dual_quaternion_skinning.cpp synth/limb_mesh.cpp synth/limb_samples.cpp synth/makehuman_sample.cpp
   synth/muscle_model.cpp synth/rig_samples.cpp synth/sample_files.cpp

@@ -11,6 +11,7 @@
 
 #include "commands.h"
 #include "eval_summary.h"
+#include "formulation_option.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -66,13 +67,13 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     const ExampleSet set = load_example_set(args.manifest);
     for (const auto& w : set.warnings) warn(w);
     FitOptions opt;
-    opt.formulation = formulation_named(args.fit.formulation);
     opt.fr_degree = args.fit.fr_degree == "auto" ? 2 : std::stoi(args.fit.fr_degree);
     opt.fs_degree = args.fit.fs_degree == "auto" ? 2 : std::stoi(args.fit.fs_degree);
     opt.anchor_threshold = args.fit.anchor_threshold;
     opt.free_rings = args.fit.free_rings;
     opt.ridge = args.fit.ridge;
     opt.threads = args.fit.threads;
+    opt.formulation = resolve_formulation(global, set, opt, args.fit.formulation);
 
     StudyProtocol protocol = StudyProtocol::InSample;
     size_t folds = 0;

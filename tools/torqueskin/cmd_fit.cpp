@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "commands.h"
+#include "formulation_option.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -35,7 +36,6 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     FitOptions opt;
-    opt.formulation = formulation_named(args.formulation);
     // "auto": fit once at degree 2, then pick the degrees by eval's rule (in-sample) without refitting.
     const bool auto_fr = args.fr_degree == "auto", auto_fs = args.fs_degree == "auto";
     opt.fr_degree = auto_fr ? 2 : std::stoi(args.fr_degree);
@@ -50,8 +50,10 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
         std::fprintf(stderr, "\r%-14s %3.0f%%  %6.2f s", stage, 100.0 * fraction,
                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     };
+    opt.formulation = resolve_formulation(global, set, opt, args.formulation);
     FitReport report;
     TorqueModel model = fit_model(set, opt, &report);
+    for (const std::string& w : report.warnings) warn(w);
     if (show_progress) std::fprintf(stderr, "\n");
     if (auto_fr || auto_fs) {
       const DegreeRecommendation r =

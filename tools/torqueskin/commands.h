@@ -9,7 +9,8 @@
 
 namespace tsk::cli {
 
-// The formulation a --formulation value names (main.cpp has already checked it is one).
+// The formulation a --formulation value names (main.cpp has already checked it is one; "auto" is
+// resolved by choose_formulation before this is asked).
 inline Formulation formulation_named(const std::string& name) {
   Formulation f = Formulation::LbsRelative;
   formulation_from_name(name, f);
@@ -26,7 +27,7 @@ struct FitArgs {
   std::string output;
   std::string fr_degree = "2";  // 1..3 or "auto"
   std::string fs_degree = "2";
-  std::string formulation = "lbs-relative";  // or "rest", "paper"
+  std::string formulation = "auto";  // or "lbs-relative", "rest", "paper"
   double anchor_threshold = 0.01;
   int free_rings = 1;
   double ridge = 1e-2;

@@ -58,6 +58,27 @@ std::vector<AngleGroup> torque_joint_angle_groups(const ExampleSet& set, const s
 // At most `max_groups` groups (0 = no limit): contiguous runs of neighbouring angles merged.
 std::vector<AngleGroup> merge_angle_groups(const std::vector<AngleGroup>& groups, size_t max_groups);
 
+// ---- `--formulation auto` (eval/formulation_choice.cpp): the formulation chosen by
+// leave-one-angle-out cross-validation on the set's (training) examples.
+
+// At most this many folds (neighbouring angles merged), which bounds the fit time.
+constexpr size_t kFormulationChoiceMaxFolds = 6;
+
+struct FormulationChoice {
+  Formulation chosen = Formulation::LbsRelative;
+  std::vector<Formulation> candidates;  // as compared (empty when no comparison ran)
+  std::vector<double> cv_error;         // per candidate: held-out MSE / LBS's over the folds
+  size_t folds = 0;                     // folds measured
+  std::vector<std::string> notes;       // skipped folds, or why the first candidate was taken without comparison
+};
+
+// Fits each candidate on every fold (all examples but one angle group) and measures it on the group
+// left out; the lowest total error wins (ties: the earlier candidate). With fewer than two angle
+// groups, or no fold whose training examples reach both torque ends, the first candidate is taken
+// and `notes` says why.
+FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& options,
+                                     const std::vector<Formulation>& candidates = {Formulation::LbsRelative, Formulation::Rest});
+
 // ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
 
 enum class StudyProtocol {

@@ -10,7 +10,9 @@
 
 namespace tsk {
 
-std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree) {
+namespace {
+
+void check_blend_inputs(const std::vector<double>& t, const std::vector<double>& w, int degree) {
   if (degree < 0) {
     throw Error("fit_blend_polynomial: the degree must be >= 0 (got " + std::to_string(degree) + "); the paper uses 1, 2 or 3.");
   }
@@ -33,6 +35,13 @@ std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std
                 " distinct torques, but the examples have " + std::to_string(distinct) +
                 "; add examples at more torque levels or lower the degree.");
   }
+}
+
+}  // namespace
+
+std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree) {
+  check_blend_inputs(t, w, degree);
+  const size_t needed = static_cast<size_t>(degree) + 1;
   // Vandermonde least squares, solved by QR (τ̂ lies in about [0, 1], so the system is well scaled).
   MatX A(t.size(), needed);
   VecX b(t.size());
@@ -46,6 +55,32 @@ std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std
   }
   const VecX c = A.colPivHouseholderQr().solve(b);
   return std::vector<double>(c.data(), c.data() + c.size());
+}
+
+std::vector<double> fit_pinned_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree) {
+  check_blend_inputs(t, w, degree);
+  std::vector<double> f(static_cast<size_t>(degree) + 1, 0.0);
+  if (degree == 0) return f;  // f(1) = 1 cannot hold: the constant 0 (no torque effect)
+  f[1] = 1.0;
+  if (degree == 1) return f;
+  // g(t) = Σ_j g_j t^j (j < degree − 1): basis t^(j+1)(1 − t), fitted to w − t.
+  const int free = degree - 1;
+  MatX A(t.size(), free);
+  VecX b(t.size());
+  for (size_t i = 0; i < t.size(); ++i) {
+    double power = t[i];
+    for (int j = 0; j < free; ++j) {
+      A(i, j) = power * (1.0 - t[i]);
+      power *= t[i];
+    }
+    b(i) = w[i] - t[i];
+  }
+  const VecX g = A.colPivHouseholderQr().solve(b);
+  for (int j = 0; j < free; ++j) {  // t^(j+1) − t^(j+2)
+    f[j + 1] += g(j);
+    f[j + 2] -= g(j);
+  }
+  return f;
 }
 
 }  // namespace tsk

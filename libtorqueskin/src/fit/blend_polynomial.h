@@ -16,4 +16,9 @@ namespace tsk {
 // lengths, or non-finite values.
 std::vector<double> fit_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
 
+// The same fit with the ends pinned, f(0) = 0 and f(1) = 1 (the all-examples fit's normalisation,
+// fit/alternating_fit.h): f(t) = t + t(1 − t) g(t), g of degree − 2 fitted by least squares; degree 1
+// is f(t) = t whatever the weights. Coefficients as fit_blend_polynomial's. Throws as it does.
+std::vector<double> fit_pinned_blend_polynomial(const std::vector<double>& t, const std::vector<double>& w, int degree);
+
 }  // namespace tsk

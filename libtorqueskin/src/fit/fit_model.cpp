@@ -9,7 +9,8 @@
 
 #include "fit/anchors.h"
 #include "fit/blend_polynomial.h"
-#include "fit/blend_weights.h"
+#include "fit/alternating_fit.h"
+#include "fit/example_blend_weights.h"
 #include "model/deformation_gradient.h"
 #include "fit/example_set.h"
 #include "fit/fit_internal.h"
@@ -42,14 +43,6 @@ struct StageTimer {
 };
 
 float to_float(double v) { return static_cast<float>(v); }
-
-constexpr double kWeightLow = -1.0, kWeightHigh = 2.0;
-
-// Per active triangle and training example: the regression target (axis-angle rotation, scale/shear).
-struct GradientSample {
-  Vec3 r;
-  Vec6 s;
-};
 
 // The training examples (indices into the set) and, as positions in `train`, those at either torque end.
 struct TrainingSplit {
@@ -209,6 +202,9 @@ struct TriangleFit {
   std::vector<GradientSample>& samples;
   int F;
   size_t nt;
+  // The lbs-relative and rest formulations fit both predictor sets on every example afterwards
+  // (fit/alternating_fit.h); the per-triangle step then only computes the samples.
+  bool all_examples;
 };
 
 // The triangle's inverse rest frame, stored as float32 and used rounded so fit and run time agree.
@@ -257,9 +253,11 @@ void fit_rows(const TriangleFit& c, size_t k, const std::vector<size_t>& subset,
     for (size_t col = 0; col < cols.size(); ++col) P[(row0 + r) * F + cols[col]] = to_float(H(r, col));
 }
 
-// Lbs-relative: rotation log targets, every row ridge-regressed on every feature, per torque end.
+// Lbs-relative and rest: rotation log targets; for the torque-blind variant every row ridge-regressed
+// on every feature, per torque end (both ends: all examples).
 void fit_lbs_relative_predictors(const TriangleFit& c, size_t k, const std::vector<Mat3>& R, float* pmin, float* pmax) {
   for (size_t t = 0; t < c.nt; ++t) c.samples[k * c.nt + t].r = rotation_log(R[t]);
+  if (c.all_examples) return;
   std::vector<int> all(c.F);
   for (int f = 0; f < c.F; ++f) all[f] = f;
   fit_rows(c, k, c.split.at_min, all, 0, 9, pmin);
@@ -369,41 +367,6 @@ void fit_predictors(const TriangleFit& c, int threads) {
   }
 }
 
-// Per-example blend weights w_r, w_s (the paper Fig. 2): where between the min and max predictions each example lies.
-void fit_example_blend_weights(const TorqueModel& model, const MatX& X, const std::vector<GradientSample>& samples, size_t nt, int threads,
-                               const FitOptions& opt, std::vector<double>& w_r, std::vector<double>& w_s) {
-  const size_t na = model.active_triangles.size();
-  const int F = model.feature_count();
-  std::vector<double> area(na);
-  for (size_t k = 0; k < na; ++k) area[k] = model.area[k];
-  parallel_for(
-      nt, threads,
-      [&](size_t t) {
-        std::vector<Quat> qmin(na), qmax(na), qi(na);
-        std::vector<Vec6> smin(na), smax(na), si(na);
-        const VecX x = X.row(t).transpose();
-        for (size_t k = 0; k < na; ++k) {
-          Eigen::Matrix<double, 9, 1> ymin, ymax;
-          apply_predictor(&model.predictor_min[9 * F * k], x.data(), F, ymin.data());
-          apply_predictor(&model.predictor_max[9 * F * k], x.data(), F, ymax.data());
-          qmin[k] = quat_exp(ymin.head<3>());
-          qmax[k] = quat_exp(ymax.head<3>());
-          smin[k] = ymin.tail<6>();
-          smax[k] = ymax.tail<6>();
-          qi[k] = quat_exp(samples[k * nt + t].r);
-          si[k] = samples[k * nt + t].s;
-        }
-        // Where the min and max predictions nearly agree a weight is barely determined and can run off to
-        // huge values that would wreck the polynomial fit; the run-time blend clamps to [0, 1] anyway,
-        // so weights are kept within [kWeightLow, kWeightHigh].
-        w_r[t] = std::clamp(fit_rotation_blend_weight(qmin, qmax, qi, area), kWeightLow, kWeightHigh);
-        w_s[t] = std::clamp(fit_scale_blend_weight(smin, smax, si, area), kWeightLow, kWeightHigh);
-      },
-      [&](double f) {
-        if (opt.progress) opt.progress("weights", std::min(f, 1.0));
-      });
-}
-
 // The blend polynomials through the weights over normalised torque; errors name the manifest.
 void fit_blend_polynomials(const ExampleSet& set, const FitOptions& opt, const std::vector<double>& tau_hat, const std::vector<double>& w_r,
                            const std::vector<double>& w_s, TorqueModel& model) {
@@ -457,14 +420,29 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
 
   // 4. Per active triangle: gradient samples and the two predictors.
   std::vector<GradientSample> samples;
-  const TriangleFit per_triangle{set, opt, split, X, rest, frame_rotation, unskinned, model, samples, model.feature_count(), nt};
+  const bool all_examples = opt.formulation != Formulation::Paper && !variant.torque_blind;
+  const TriangleFit per_triangle{set, opt,         split, X, rest, frame_rotation, unskinned, model, samples, model.feature_count(),
+                                 nt,  all_examples};
   fit_predictors(per_triangle, threads);
   timer.done("predictors");
 
   // 5. Per-example blend weights w_r, w_s (the paper Fig. 2), then the blend polynomials.
   std::vector<double> tau_hat(nt), w_r(nt, 0.0), w_s(nt, 0.0);
   for (size_t t = 0; t < nt; ++t) tau_hat[t] = set.tau_hat(train[t]);
-  if (!variant.torque_blind) {
+  if (all_examples) {
+    const AlternatingFitResult alt = fit_predictors_alternating({X, samples, nt, tau_hat, split.at_min, split.at_max}, opt, threads, model);
+    w_r = alt.w_r;
+    w_s = alt.w_s;
+    if (report) {
+      report->objective = alt.objective;
+      if (!alt.converged)
+        report->warnings.push_back(set.manifest.path + ": the alternating fit of predictors and weights stopped after " +
+                                   std::to_string(alt.objective.size()) + " iterations still improving by more than " +
+                                   std::to_string(kAlternatingTolerance * 100) + "% per iteration; the result is the best iterate");
+    }
+    timer.done("alternating fit");
+    fit_blend_polynomials(set, opt, tau_hat, w_r, w_s, model);
+  } else if (!variant.torque_blind) {
     fit_example_blend_weights(model, X, samples, nt, threads, opt, w_r, w_s);
     timer.done("weights");
     fit_blend_polynomials(set, opt, tau_hat, w_r, w_s, model);
