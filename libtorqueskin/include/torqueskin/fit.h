@@ -21,7 +21,7 @@ namespace tsk {
 struct FitOptions {
   Formulation formulation = Formulation::LbsRelative;
   int fr_degree = 2, fs_degree = 2;  // blend polynomial degrees, 1..3
-  double anchor_threshold = 0.01;    // anchors: LBS error ≤ this × the largest (docs/method.md §8)
+  double anchor_threshold = 0.003;   // anchors: LBS error ≤ this × the largest (docs/method.md §8, §10)
   int free_rings = 1;                // rings of neighbours added around the free region
   double ridge = 1e-2;               // relative ridge of the predictors
   int threads = 0;                   // 0 = all cores
