@@ -1,5 +1,5 @@
-// `torqueskin eval MANIFEST [--protocol in-sample|loo|kfold=K] [--heldout H] [--unit ...] [--csv F]
-// [--format text|json] [--report DIR]`: the paper's experiment — nine (deg f_r, deg f_s) cells, two-way
+// `torqueskin eval MANIFEST [--protocol in-sample|loo|kfold=K|extrapolate-angle=K|leave-one-angle-out]
+// [--heldout H] [--unit ...] [--csv F] [--format text|json] [--report DIR] [--paired]`: the paper's experiment — nine (deg f_r, deg f_s) cells, two-way
 // ANOVA with Scheffé tests — beside the baselines on the same examples, and a choice of degrees.
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
@@ -24,7 +25,78 @@ double gltf_mean(const std::vector<std::vector<double>>& squared, const std::vec
   return v.empty() ? 0.0 : s / static_cast<double>(v.size());
 }
 
-std::string json_output(const EvalSummary& s, const DegreeStudy& study, const std::string& csv) {
+std::string degree_list(const std::vector<double>& radians) {
+  std::string out;
+  for (double a : radians) out += (out.empty() ? "" : ", ") + format("%.4g", a * 180.0 / 3.14159265358979323846);
+  return out + " deg";
+}
+
+// What the angle protocols held out, for the protocol line.
+std::string angle_plan_text(StudyProtocol protocol, const DegreeStudy& study) {
+  if (protocol == StudyProtocol::ExtrapolateAngle) {
+    const StudyFold& f = study.plan.front();
+    return " (trained on " + std::to_string(f.train.size()) + " examples at torque-joint angles " + degree_list(f.train_angles) +
+           "; measured on " + std::to_string(f.test.size()) + " at " + degree_list(f.test_angles) + ")";
+  }
+  std::vector<double> angles;
+  for (const StudyFold& f : study.plan) angles.insert(angles.end(), f.test_angles.begin(), f.test_angles.end());
+  return " (" + std::to_string(study.plan.size()) + " folds, each holding out one torque-joint angle: " + degree_list(angles) + ")";
+}
+
+nlohmann::ordered_json fold_plan_json(const DegreeStudy& study) {
+  nlohmann::ordered_json folds = nlohmann::ordered_json::array();
+  auto degrees = [](const std::vector<double>& radians) {
+    std::vector<double> out;
+    for (double a : radians) out.push_back(a * 180.0 / 3.14159265358979323846);
+    return out;
+  };
+  for (size_t f = 0; f < study.plan.size(); ++f) {
+    const StudyFold& fold = study.plan[f];
+    bool skipped = false;
+    for (const auto& k : study.skipped) skipped = skipped || k.fold == f;
+    nlohmann::ordered_json j{{"fold", f}, {"train_examples", fold.train.size()}, {"test_examples", fold.test.size()}};
+    if (!fold.test_angles.empty()) j["train_angles_deg"] = degrees(fold.train_angles), j["test_angles_deg"] = degrees(fold.test_angles);
+    j["skipped"] = skipped;
+    folds.push_back(j);
+  }
+  return folds;
+}
+
+nlohmann::ordered_json paired_json(const PairedComparisons& paired) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const PairedMethodTest& r : paired.rows) {
+    nlohmann::ordered_json row{{"method", r.method}};
+    if (r.fr) row["fr_degree"] = r.fr, row["fs_degree"] = r.fs;
+    row["n"] = r.test.n;
+    row["mean_diff"] = r.test.mean_diff;
+    row["sd_diff"] = r.test.sd_diff;
+    row["t"] = r.test.t;
+    row["df"] = r.test.df;
+    row["p"] = r.test.p;
+    row["p_holm"] = r.p_holm;
+    rows.push_back(row);
+  }
+  return {{"reference", {{"fr_degree", paired.best_fr}, {"fs_degree", paired.best_fs}}},
+          {"test", "paired t-test of method - reference per ANOVA unit, two-sided; p_holm: Holm-adjusted over the rows"},
+          {"comparisons", rows}};
+}
+
+std::string paired_text(const PairedComparisons& paired, const std::string& unit) {
+  std::string out = "Paired t-tests against the best cell (f_r " + std::to_string(paired.best_fr) + ", f_s " +
+                    std::to_string(paired.best_fs) + "), per " + (unit == "vertex" ? "glTF vertex" : "(example, glTF vertex)") +
+                    "; difference = method - best; two-sided p, Holm-adjusted over the rows:\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-24s %14s %12s %10s %12s %12s\n", "method", "mean diff", "t", "df", "p", "p (Holm)");
+  out += line;
+  for (const PairedMethodTest& r : paired.rows) {
+    std::snprintf(line, sizeof line, "%-24s %14.6e %12.5g %10.0f %12.4g %12.4g\n", r.method.c_str(), r.test.mean_diff, r.test.t, r.test.df,
+                  r.test.p, r.p_holm);
+    out += line;
+  }
+  return out;
+}
+
+std::string json_output(const EvalSummary& s, const DegreeStudy& study, const std::string& csv, const PairedComparisons* paired) {
   nlohmann::ordered_json j;
   j["manifest"] = s.manifest;
   j["protocol"] = s.protocol;
@@ -34,6 +106,7 @@ std::string json_output(const EvalSummary& s, const DegreeStudy& study, const st
   nlohmann::ordered_json skipped = nlohmann::ordered_json::array();
   for (const auto& k : study.skipped) skipped.push_back({{"fold", k.fold}, {"reason", k.reason}});
   j["skipped_folds"] = skipped;
+  j["fold_plan"] = fold_plan_json(study);
   j["length"] = s.length;
   j["anova"] = nlohmann::ordered_json::parse(json_report(s.anova));
   j["methods"] = nlohmann::ordered_json::array();
@@ -55,6 +128,7 @@ std::string json_output(const EvalSummary& s, const DegreeStudy& study, const st
                          {"alpha", r.alpha},
                          {"rule", recommendation_rule(r.alpha)},
                          {"scheffe", p}};
+  if (paired) j["paired"] = paired_json(*paired);
   if (!csv.empty()) j["csv"] = csv;
   return j.dump(2) + "\n";
 }
@@ -78,6 +152,16 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     size_t folds = 0;
     ExampleSet held;
     std::string protocol_text = "in-sample";
+    // K of kfold=K / extrapolate-angle=K.
+    auto protocol_k = [&](const std::string& prefix) -> std::optional<size_t> {
+      const std::string digits = args.protocol.substr(prefix.size());
+      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return std::nullopt;
+      return static_cast<size_t>(std::stoul(digits));
+    };
+    if (!args.heldout.empty() && args.protocol != "in-sample")
+      return report_error("--heldout fits on every example and measures on " + args.heldout + "; it does not combine with --protocol " +
+                              args.protocol + " (drop one of the two)",
+                          2);
     if (!args.heldout.empty()) {
       held = load_example_set(args.heldout, false);
       for (const auto& w : held.warnings) warn(w);
@@ -89,18 +173,29 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
       protocol_text = "leave-one-out";
     } else if (args.protocol.rfind("kfold=", 0) == 0) {
       protocol = StudyProtocol::Folds;
-      try {
-        folds = std::stoul(args.protocol.substr(6));
-      } catch (const std::exception&) {
-        return report_error("--protocol kfold=K needs a whole number K (got '" + args.protocol + "')", 2);
-      }
+      const std::optional<size_t> k = protocol_k("kfold=");
+      if (!k) return report_error("--protocol kfold=K needs a whole number K (got '" + args.protocol + "')", 2);
+      folds = *k;
+      protocol_text = args.protocol;
+    } else if (args.protocol.rfind("extrapolate-angle=", 0) == 0) {
+      protocol = StudyProtocol::ExtrapolateAngle;
+      const std::optional<size_t> k = protocol_k("extrapolate-angle=");
+      if (!k)
+        return report_error("--protocol extrapolate-angle=K needs a whole number K of angles to hold out (got '" + args.protocol + "')", 2);
+      folds = *k;
+      protocol_text = args.protocol;
+    } else if (args.protocol == "leave-one-angle-out") {
+      protocol = StudyProtocol::LeaveOneAngleOut;
       protocol_text = args.protocol;
     } else if (args.protocol != "in-sample") {
-      return report_error("--protocol must be in-sample, loo or kfold=K (got '" + args.protocol + "')", 2);
+      return report_error(
+          "--protocol must be in-sample, loo, kfold=K, extrapolate-angle=K or leave-one-angle-out (got '" + args.protocol + "')", 2);
     }
 
     const DegreeStudy study = run_degree_study(set, protocol == StudyProtocol::HeldOut ? &held : nullptr, protocol, folds, opt);
     const ExampleSet& measured_set = protocol == StudyProtocol::HeldOut ? held : set;
+    if (protocol == StudyProtocol::ExtrapolateAngle || protocol == StudyProtocol::LeaveOneAngleOut)
+      protocol_text += angle_plan_text(protocol, study);
     if (!study.skipped.empty()) {
       protocol_text += " (" + std::to_string(study.skipped.size()) + " of " + std::to_string(study.folds) + " folds skipped:";
       for (const auto& k : study.skipped) protocol_text += " fold " + std::to_string(k.fold) + ": " + k.reason + ";";
@@ -123,6 +218,8 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
           {"f_r deg " + std::to_string(c.fr) + ", f_s deg " + std::to_string(c.fs), c.fr, c.fs, gltf_mean(c.squared, weld)});
     for (const MethodErrors& m : study.baselines) s.methods.push_back({m.method, 0, 0, gltf_mean(m.squared, weld)});
 
+    std::optional<PairedComparisons> paired;
+    if (args.paired) paired = paired_against_best(study, weld, per_vertex);
     if (!args.csv.empty()) write_degree_csv(args.csv, study, weld);
     if (!args.report_dir.empty()) {
       std::string cmd = "torqueskin eval " + args.manifest;
@@ -130,18 +227,20 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
         cmd += " --heldout " + args.heldout;
       else
         cmd += " --protocol " + args.protocol;
-      cmd += " --unit " + args.unit + " --report " + args.report_dir;
-      for (const auto& w : write_eval_report(args.report_dir, s, study, set, measured_set, cmd)) warn(w);
+      cmd += " --unit " + args.unit + (args.paired ? " --paired" : "") + " --report " + args.report_dir;
+      const std::string paired_section = paired ? paired_text(*paired, args.unit) : "";
+      for (const auto& w : write_eval_report(args.report_dir, s, study, set, measured_set, cmd, paired_section)) warn(w);
     }
 
     std::string out;
     if (args.format == "json") {
-      out = json_output(s, study, args.csv);
+      out = json_output(s, study, args.csv, paired ? &*paired : nullptr);
     } else {
       out = args.manifest + ": protocol " + protocol_text + "; " + std::to_string(s.measured) + " examples measured; unit " + args.unit +
             (per_vertex ? " (each glTF vertex's squared error averaged over the measured examples)"
                         : " (every glTF vertex of every measured example)") +
-            "\n\n" + text_report(s.anova) + "\n" + method_table_text(s) + "\n" + recommendation_text(s);
+            "\n\n" + text_report(s.anova) + "\n" + method_table_text(s) + "\n" + recommendation_text(s) +
+            (paired ? "\n" + paired_text(*paired, args.unit) : "");
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
     if (global.verbose && !args.csv.empty()) log_line(global, "wrote " + args.csv);

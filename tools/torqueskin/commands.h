@@ -77,13 +77,14 @@ struct StatsArgs {
 struct EvalArgs {
   std::string manifest;
   std::string heldout;                 // a second manifest of examples kept out of the fit
-  std::string protocol = "in-sample";  // in-sample | loo | kfold=K (ignored with --heldout)
+  std::string protocol = "in-sample";  // in-sample | loo | kfold=K | extrapolate-angle=K | leave-one-angle-out (not with --heldout)
   std::string format = "text";
   std::string unit = "vertex";  // vertex (errors averaged over the examples) | vertex-example
   std::string csv;              // raw errors of the nine cells, for `stats`
   std::string report_dir;       // Markdown report with tables, heat maps and the blend plot
   double alpha = 0.05;
-  FitArgs fit;  // the torque model's options (degrees, formulation, ridge, ...)
+  bool paired = false;  // paired per-vertex t-tests of every method against the best cell
+  FitArgs fit;          // the torque model's options (degrees, formulation, ridge, ...)
 };
 
 // `torqueskin preview ...` runs the separate torqueskin-preview executable (it links Embree and

@@ -56,7 +56,8 @@ nlohmann::ordered_json blend_panel(const std::string& title, const std::string& 
 }  // namespace
 
 std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
-                                           const ExampleSet& measured_set, const std::string& command_line) {
+                                           const ExampleSet& measured_set, const std::string& command_line,
+                                           const std::string& paired_section) {
   std::vector<std::string> warnings;
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -117,6 +118,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
   md += "## Nine cells: two-way ANOVA of the squared vertex error\n\n```text\n" + text_report(s.anova) + "```\n\n";
   md += "## Against the baselines\n\n```text\n" + method_table_text(s) + "```\n\n";
   md += "## Recommendation\n\n```text\n" + recommendation_text(s) + "```\n\n";
+  if (!paired_section.empty()) md += "## Paired per-vertex tests\n\n```text\n" + paired_section + "```\n\n";
   if (images) {
     md +=
         "## Error heat maps\n\nPer-vertex squared error averaged over the measured examples, drawn on the measured example where LBS errs "

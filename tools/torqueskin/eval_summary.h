@@ -30,10 +30,12 @@ struct EvalSummary {
 std::string method_table_text(const EvalSummary& s);
 std::string recommendation_text(const EvalSummary& s);
 
-// The Markdown report with images rendered by torqueskin-preview (see eval_report.cpp). Returns
+// The Markdown report with images rendered by torqueskin-preview (see eval_report.cpp); `paired_section`
+// is the text of `--paired` (empty: none). Returns
 // warnings (e.g. images skipped because torqueskin-preview is not built). Throws tsk::Error when
 // the folder cannot be written.
 std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
-                                           const ExampleSet& measured_set, const std::string& command_line);
+                                           const ExampleSet& measured_set, const std::string& command_line,
+                                           const std::string& paired_section = "");
 
 }  // namespace tsk::cli

@@ -73,7 +73,9 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
                                       "torque-blind predictor and pose-space correctives; recommends degrees");
   eval_cmd->add_option("manifest", eval.manifest, "Manifest of the examples to fit on")->required()->check(CLI::ExistingFile);
   eval_cmd->add_option("--heldout", eval.heldout, "Manifest of held-out examples to measure on (same rig)")->check(CLI::ExistingFile);
-  eval_cmd->add_option("--protocol", eval.protocol, "in-sample, loo or kfold=K (without --heldout)");
+  eval_cmd->add_option("--protocol", eval.protocol,
+                       "in-sample, loo, kfold=K, extrapolate-angle=K (hold out the K largest torque-joint angles) or "
+                       "leave-one-angle-out (without --heldout)");
   eval_cmd->add_option("--format", eval.format, "text or json")->check(CLI::IsMember({"text", "json"}));
   eval_cmd
       ->add_option("--unit", eval.unit,
@@ -83,6 +85,8 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder");
   eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")
       ->check(CLI::Range(1e-12, 0.5));
+  eval_cmd->add_flag("--paired", eval.paired,
+                     "Also test every cell and baseline against the best cell with paired t-tests on the ANOVA's units (Holm-adjusted)");
   eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--formulation", eval.fit.formulation, "As for fit: lbs-relative, rest or paper")

@@ -61,10 +61,28 @@ std::vector<AngleGroup> merge_angle_groups(const std::vector<AngleGroup>& groups
 // ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
 
 enum class StudyProtocol {
-  InSample,  // fit on every example, measure on every example (the paper's protocol)
-  Folds,     // fold f holds out the examples i with i % K == f; K = #examples is leave-one-out
-  HeldOut,   // fit on every example, measure on a second manifest's examples
+  InSample,          // fit on every example, measure on every example (the paper's protocol)
+  Folds,             // fold f holds out the examples i with i % K == f; K = #examples is leave-one-out
+  HeldOut,           // fit on every example, measure on a second manifest's examples
+  ExtrapolateAngle,  // one fold: hold out the K angle groups of largest torque-joint angle, train on the rest
+  LeaveOneAngleOut,  // fold g holds out angle group g (torque_joint_angle_groups, ascending angles)
 };
+
+// One fold of a protocol: the examples it trains on and the ones it measures (indices in the training
+// manifest, or in the held-out one for HeldOut), both ascending.
+struct StudyFold {
+  std::vector<size_t> train, test;
+  std::vector<double> train_angles, test_angles;  // angle protocols: the groups' angles (rad), ascending
+};
+
+// The folds of `protocol` on `set`: `k` is K of Folds and ExtrapolateAngle (ignored otherwise),
+// `heldout_examples` the held-out manifest's example count (HeldOut only). Throws tsk::Error naming
+// the manifest and what to do: K out of range; for the angle protocols fewer than two distinct
+// torque-joint angles, or K not below the number of angle groups.
+std::vector<StudyFold> study_folds(const ExampleSet& set, StudyProtocol protocol, size_t k, size_t heldout_examples = 0);
+
+// The protocol's name as `eval --protocol` spells it ("extrapolate-angle=2", ...; "held-out").
+std::string protocol_name(StudyProtocol protocol, size_t k);
 
 struct DegreeCell {
   int fr = 1, fs = 1;
@@ -84,6 +102,7 @@ struct DegreeStudy {
   std::vector<DegreeCell> cells;        // 9, f_r-major: cells[3 * (fr - 1) + (fs - 1)]
   std::vector<MethodErrors> baselines;  // torque-blind, pose-space corrective, LBS (same rows)
   size_t folds = 1;
+  std::vector<StudyFold> plan;  // every fold, fitted or skipped (study_folds)
   std::vector<SkippedFold> skipped;
   // The first fitted fold's report and model (at FitOptions' degrees): the per-example weights the
   // polynomials are fitted to, for plots.
@@ -93,12 +112,37 @@ struct DegreeStudy {
   const DegreeCell& cell(int fr, int fs) const { return cells[3 * (fr - 1) + (fs - 1)]; }
 };
 
-// `heldout` is used (and must be non-null) only with StudyProtocol::HeldOut; `folds` only with
-// Folds (2 ≤ K ≤ #examples). Folds that would leave no training example at the minimum or maximum
+// `heldout` is used (and must be non-null) only with StudyProtocol::HeldOut, and must be of the same
+// rig (check_heldout_rig); `folds` is K of Folds (2 ≤ K ≤ #examples) and of ExtrapolateAngle
+// (1 ≤ K < #angle groups). Folds that would leave no training example at the minimum or maximum
 // torque, or fewer than four distinct torques (a cubic needs four), are skipped and listed.
 // Throws tsk::Error when no fold can be fitted.
 DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, StudyProtocol protocol, size_t folds,
                              const FitOptions& options, bool with_baselines = true);
+
+// A held-out manifest must be of the training manifest's rig: the same glTF vertex count, welded
+// vertex count and welded triangles, the same node count and node names, the same torque joint.
+// Throws tsk::Error naming the held-out manifest, what differs and what to do (eval/heldout_rig.cpp).
+void check_heldout_rig(const ExampleSet& training, const ExampleSet& heldout);
+
+// ---- Paired per-vertex comparisons (eval/paired_comparison.cpp), `eval --paired`
+//
+// Every cell and baseline against the best cell (the lowest mean of the nine), paired on the units of
+// the ANOVA: per glTF vertex (averaged over the rows) with `per_vertex`, else per (row, glTF vertex).
+// The differences are method − best; p is two-sided, p_holm Holm-adjusted over the listed family.
+struct PairedMethodTest {
+  std::string method;
+  int fr = 0, fs = 0;  // the cell's degrees; 0 for a baseline
+  stats::PairedComparison test;
+  double p_holm = 1.0;
+};
+
+struct PairedComparisons {
+  int best_fr = 0, best_fs = 0;
+  std::vector<PairedMethodTest> rows;  // the other eight cells (f_r-major), then the baselines
+};
+
+PairedComparisons paired_against_best(const DegreeStudy& study, const std::vector<uint32_t>& weld_map, bool per_vertex);
 
 // The nine cells of one fit (f_r-major), measured on `test` of `test_set` (rows in `test` order).
 std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const FitReport& report, const ExampleSet& fit_set,

@@ -101,6 +101,32 @@ struct PairwiseComparison {
 // a balanced design).
 std::vector<PairwiseComparison> scheffe_pairwise(const std::vector<Summary>& groups, double ms_error, double df_error, double alpha);
 
+// ---- Paired comparison (stats/paired_t_test.cpp)
+//
+// Two methods measured on the same units (the same vertices): the paired t-test of the differences
+// d_k = a_k − b_k. Far more sensitive than a Scheffé contrast of two cell means when, as for
+// per-vertex errors, the spread between units dwarfs the difference between the methods (the ANOVA's
+// MS_res carries that spread; the paired test cancels it).
+
+struct PairedComparison {
+  std::size_t n = 0;
+  double mean_a = 0.0;
+  double mean_b = 0.0;
+  double mean_diff = 0.0;  // mean of a_k − b_k
+  double sd_diff = 0.0;    // sample SD of the differences (n − 1)
+  double t = 0.0;          // mean_diff / (sd_diff / sqrt(n)), referred to t(n − 1)
+  double df = 0.0;         // n − 1
+  double p = 1.0;          // two-sided: P(|T| ≥ |t|) = P(F(1, n − 1) ≥ t²)
+};
+
+// Throws tsk::Error when the lengths differ, n < 2 or a value is not finite. Identical inputs (all
+// differences zero) give t = 0, p = 1; a constant non-zero difference gives t = ±inf, p = 0.
+PairedComparison paired_t_test(const std::vector<double>& a, const std::vector<double>& b);
+
+// Holm's step-down adjustment of a family of p-values (same order as given; each ≤ 1): controls the
+// family-wise error rate as Bonferroni does, with more power.
+std::vector<double> holm_adjusted(const std::vector<double>& p);
+
 // ---- CSV input
 
 // A factor column: its header name, its distinct level names in natural order, and per data row

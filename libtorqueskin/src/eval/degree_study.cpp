@@ -41,24 +41,17 @@ void append(std::vector<std::vector<double>>& to, std::vector<std::vector<double
 DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, StudyProtocol protocol, size_t folds,
                              const FitOptions& options, bool with_baselines) {
   if (protocol == StudyProtocol::HeldOut && !heldout) throw Error("run_degree_study: the held-out protocol needs a held-out example set");
-  const size_t n = set.examples.size();
-  if (protocol == StudyProtocol::Folds && (folds < 2 || folds > n))
-    throw Error(set.manifest.path + ": kfold=K needs 2 <= K <= " + std::to_string(n) + " (the number of examples); got " +
-                std::to_string(folds));
+  if (protocol == StudyProtocol::HeldOut) check_heldout_rig(set, *heldout);
   DegreeStudy study;
   for (int fr = 1; fr <= 3; ++fr)
     for (int fs = 1; fs <= 3; ++fs) study.cells.push_back({fr, fs, {}});
-  study.folds = protocol == StudyProtocol::Folds ? folds : 1;
   const ExampleSet& test_set = protocol == StudyProtocol::HeldOut ? *heldout : set;
+  study.plan = study_folds(set, protocol, folds, test_set.examples.size());
+  study.folds = study.plan.size();
   bool first = true;
-  for (size_t f = 0; f < study.folds; ++f) {
-    std::vector<size_t> train, test;
-    if (protocol == StudyProtocol::Folds) {
-      for (size_t i = 0; i < n; ++i) (i % folds == f ? test : train).push_back(i);
-    } else {
-      for (size_t i = 0; i < n; ++i) train.push_back(i);
-      for (size_t i = 0; i < test_set.examples.size(); ++i) test.push_back(i);
-    }
+  for (size_t f = 0; f < study.plan.size(); ++f) {
+    const std::vector<size_t>& train = study.plan[f].train;
+    const std::vector<size_t>& test = study.plan[f].test;
     if (test.empty()) continue;
     if (const std::string why = unfit_reason(set, train); !why.empty()) {
       study.skipped.push_back({f, why});
@@ -90,9 +83,12 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
     }
   }
   if (first) {
-    std::string why = set.manifest.path + ": no fold could be fitted";
+    std::string why = set.manifest.path + ": no fold of --protocol " + protocol_name(protocol, folds) + " could be fitted";
     if (!study.skipped.empty()) why += " (fold " + std::to_string(study.skipped.front().fold) + ": " + study.skipped.front().reason + ")";
-    throw Error(why + "; use fewer folds or the in-sample protocol");
+    const bool by_angle = protocol == StudyProtocol::ExtrapolateAngle || protocol == StudyProtocol::LeaveOneAngleOut;
+    throw Error(why + (by_angle ? "; every training set needs examples at the minimum and maximum torque and four distinct torques: "
+                                  "add such examples at the other angles, or use --protocol loo or in-sample"
+                                : "; use fewer folds or the in-sample protocol"));
   }
   return study;
 }
