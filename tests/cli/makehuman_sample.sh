@@ -57,5 +57,18 @@ r = rows["f_r deg 2, f_s deg 2"]["ratio_to_lbs"]
 # Measured 0.0055 (README): the 20x bound of the real-asset tests, with room to spare.
 assert r <= 0.05, f"torque model MSE / LBS = {r} > 0.05"
 PY
+# The parent-joint held-out sets exist and are measured (upperarm_r turned 30 / 60 deg beyond rest).
+for h in heldout_parent heldout_parent_30 heldout_parent_60; do
+  [ -f "$sample/$h.json" ] || fail "no $h.json in $sample"
+done
+"$tsk" -q eval "$sample/manifest.json" --heldout "$sample/heldout_parent_30.json" --format json >"$work/eval_parent.json" ||
+  fail "eval --heldout heldout_parent_30.json"
+python3 - "$work/eval_parent.json" <<'PY' || fail "heldout_parent_30 measured"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["examples_measured"] == 4, j["examples_measured"]
+r = {m["method"]: m["ratio_to_lbs"] for m in j["methods"]}
+print("  heldout_parent_30: torque model / LBS = %.4g, pose-space corrective / LBS = %.4g" % (r["f_r deg 2, f_s deg 2"], r["pose-space corrective"]))
+PY
 "$tsk" lint "$work/fit.glb" >"$work/lint.txt" 2>&1 || fail "lint: $(tail -5 "$work/lint.txt")"
 echo "PASS"

@@ -167,7 +167,7 @@ schema_args=(--schemas "$SCHEMAS")
 for o in "${OUTPUTS[@]}"; do schema_args+=(--asset "$o"); done
 for n in "${NAMES[@]}"; do
   d=$(dirname "${MANIFEST[$n]}")
-  for m in "$d"/manifest.json "$d"/heldout.json; do
+  for m in "$d"/manifest.json "$d"/heldout.json "$d"/heldout_parent.json; do
     [ -f "$m" ] && schema_args+=(--manifest "$m")
   done
 done

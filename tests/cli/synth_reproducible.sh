@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The shipped samples are exactly what `torqueskin synth` writes: regenerate arm and leg into the
-# scratch folder and compare every file, byte for byte, in both directions (nothing missing, nothing extra).
+# scratch folder and compare every file (heldout_parent* included), byte for byte, in both directions (nothing missing, nothing extra).
 # Usage: synth_reproducible.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -euo pipefail
 
@@ -20,6 +20,10 @@ for limb in arm leg; do
   mkdir -p "$scratch"
   "$bin" --quiet synth "$limb" -o "$fresh"
 
+  # The parent-joint held-out set (samples/README.md): its manifests and files are compared like the rest.
+  for f in heldout_parent.json heldout_parent_30.json heldout_parent_60.json heldout_parent/000.glb; do
+    [ -f "$fresh/$f" ] || { echo "FAIL: $limb: synth wrote no $f" >&2; status=1; }
+  done
   shipped_list="$(cd "$shipped" && find . -type f | LC_ALL=C sort)"
   fresh_list="$(cd "$fresh" && find . -type f | LC_ALL=C sort)"
   if [ "$shipped_list" != "$fresh_list" ]; then

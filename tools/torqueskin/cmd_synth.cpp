@@ -30,6 +30,13 @@ void log_manifests(const GlobalArgs& global, const std::string& d, const std::st
   log_line(global, "wrote " + d + "/heldout.json and " + std::to_string(heldout) + " held-out examples in " + d + "/heldout/");
 }
 
+// The sample limbs and MakeHuman also write the parent-joint held-out set.
+void log_parent_heldout(const GlobalArgs& global, const std::string& d, int heldout_parent) {
+  log_line(global, "wrote " + d + "/heldout_parent.json (+ heldout_parent_30.json, heldout_parent_60.json) and " +
+                       std::to_string(heldout_parent) + " examples with the parent joint turned 30/60 deg beyond rest in " + d +
+                       "/heldout_parent/");
+}
+
 int run_from_rig(const GlobalArgs& global, const SynthArgs& args) {
   if (args.rings || args.segments) return report_error("synth --from: --rings and --segments apply only to the sample limbs", 2);
   synth::RigSynthOptions o;
@@ -84,6 +91,7 @@ int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
                 r.target_vertices, 1e3 * r.target_max_offset, r.rest_flexion_deg, 1e3 * r.max_skin_change);
   log_line(global, line);
   log_manifests(global, d, "", r.examples, r.heldout);
+  log_parent_heldout(global, d, r.heldout_parent);
   return 0;
 }
 
@@ -99,6 +107,7 @@ void run_limb(const GlobalArgs& global, const SynthArgs& args) {
   const std::string& d = r.dir;
   log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) + " triangles)");
   log_manifests(global, d, "", r.examples, r.heldout);
+  log_parent_heldout(global, d, r.heldout_parent);
 }
 
 }  // namespace

@@ -57,9 +57,12 @@ struct SynthResult {
   std::string dir;
   int vertices = 0, triangles = 0;
   int examples = 0, heldout = 0;
+  int heldout_parent = 0;  // heldout_parent/NNN.glb: the torque joint's parent turned beyond its training range
 };
 
-// Writes dir/rig.glb, dir/examples/NNN.glb, dir/manifest.json, dir/heldout/NNN.glb, dir/heldout.json
+// Writes dir/rig.glb, dir/examples/NNN.glb, dir/manifest.json, dir/heldout/NNN.glb, dir/heldout.json,
+// dir/heldout_parent/NNN.glb and dir/heldout_parent.json, heldout_parent_30.json, heldout_parent_60.json
+// (the shoulder / hip turned 30° and 60° beyond rest, where every training example holds it; samples/README.md)
 // (creating the folders). Stale NNN.glb files in examples/ and heldout/ from an earlier, larger run are
 // removed. The bytes depend only on the arguments. Throws tsk::Error naming the path on I/O failure.
 SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& options);
@@ -119,11 +122,13 @@ struct MakehumanResult {
   double rest_flexion_deg = 0;   // angle between the upper- and lower-arm bones in the rest mesh
   double max_skin_change = 0;    // m, largest |example − rest| over all examples
   int examples = 0, heldout = 0;
+  int heldout_parent = 0;           // heldout_parent/NNN.glb: upperarm_r turned beyond its training range
   std::vector<std::string> copied;  // licence files copied into dir
 };
 
-// Writes dir/rig.glb, dir/examples/NNN.glb, dir/heldout/NNN.glb, dir/manifest.json, dir/heldout.json
-// and copies LICENSE.md / NOTICE.md. Deterministic: the bytes depend only on the inputs and options.
+// Writes dir/rig.glb, dir/examples/NNN.glb, dir/heldout/NNN.glb, dir/manifest.json, dir/heldout.json,
+// dir/heldout_parent/NNN.glb with heldout_parent.json, heldout_parent_30.json, heldout_parent_60.json
+// (upperarm_r turned 30° / 60° beyond rest) and copies LICENSE.md / NOTICE.md. Deterministic: the bytes depend only on the inputs and options.
 // Throws tsk::Error naming the file and what is wrong.
 MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOptions& options);
 

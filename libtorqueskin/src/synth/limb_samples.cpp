@@ -57,7 +57,7 @@ std::vector<Vec3> round_to_float(const std::vector<Vec3>& v) {
 
 // asset, scene and the node hierarchy shared by the rig and the examples: node 0 is the mesh node (a
 // root with identity transform), nodes 1..3 the joint chain.
-ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson& extras) {
+ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson& extras, double parent_angle = 0.0) {
   ojson doc;
   doc["asset"] = {{"generator", "torqueskin synth"}, {"version", "2.0"}};
   if (!extras.is_null()) doc["asset"]["extras"] = extras;
@@ -70,7 +70,10 @@ ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson&
     ojson n = {{"name", d.joints[j].name}};
     if (j < 2) n["children"] = ojson::array({j + 2});
     n["translation"] = vec_json(d.joints[j].translation);
-    n["rotation"] = quat_json(j == 1 ? flexed_rotation(d, flexion) : d.joints[j].rotation);
+    const bool turned_parent = j == 0 && parent_angle != 0.0;
+    n["rotation"] = quat_json(j == 1          ? flexed_rotation(d, flexion)
+                              : turned_parent ? parent_rotation(d, parent_angle)
+                                              : d.joints[j].rotation);
     nodes.push_back(n);
   }
   doc["nodes"] = nodes;
@@ -132,8 +135,9 @@ void write_rig(const std::string& path, const LimbRig& rig) {
 
 void write_example(const std::string& path, const LimbRig& rig, const ExampleSpec& e, const std::vector<Vec3>& world) {
   const LimbDef& d = rig.def;
-  const ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
-  ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras);
+  ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
+  if (e.parent_deg != 0.0) extras["parent_joint"] = d.joints[0].name, extras["parent_turn_deg"] = json_number(e.parent_deg);
+  ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras, e.parent_deg * kDeg);
   std::vector<uint8_t> bin;
   GltfBuilder b(doc, bin);
   const std::vector<Vec3> stored = round_to_float(world);
@@ -275,9 +279,15 @@ Quat flexed_rotation(const LimbDef& def, double flexion) {
   return def.joints[1].rotation * Quat(Eigen::AngleAxisd(flexion, Vec3::UnitX()));
 }
 
-std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion) {
+Quat parent_rotation(const LimbDef& def, double parent_angle) {
+  return def.joints[0].rotation * Quat(Eigen::AngleAxisd(parent_angle, Vec3::UnitX()));
+}
+
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle) {
   std::array<Mat4, 3> g;
-  g[0] = trs(def.joints[0].translation, def.joints[0].rotation.normalized());
+  // At ψ = 0 the root keeps its stored rest rotation exactly (the training examples' bytes).
+  const Quat root = parent_angle == 0.0 ? def.joints[0].rotation : parent_rotation(def, parent_angle);
+  g[0] = trs(def.joints[0].translation, root.normalized());
   g[1] = g[0] * trs(def.joints[1].translation, flexed_rotation(def, flexion).normalized());
   g[2] = g[1] * trs(def.joints[2].translation, def.joints[2].rotation.normalized());
   return g;
@@ -300,7 +310,7 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments) {
   return rig;
 }
 
-std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque) {
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle) {
   const LimbDef& d = rig.def;
   const BellyState rest = belly_state(d.muscle, 0.0, 0.0);
   const BellyState now = belly_state(d.muscle, flexion, torque);
@@ -312,7 +322,7 @@ std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double t
     const double psi = rig.mesh.around[v];
     displaced[v] += root * Vec3(off * std::sin(psi), 0.0, off * std::cos(psi));
   }
-  const std::array<Mat4, 3> posed = joint_world(d, flexion);
+  const std::array<Mat4, 3> posed = joint_world(d, flexion, parent_angle);
   std::vector<Mat4> skin(3);
   for (int j = 0; j < 3; ++j) skin[j] = posed[j] * rigid_inverse(rig.rest_world[j]);
   return dual_quaternion_skin(displaced, rig.mesh.joints, rig.mesh.weights, skin);
@@ -352,6 +362,18 @@ SamplePlan plan_samples(const LimbDef& def, int angles, int torques) {
   return plan;
 }
 
+std::vector<ExampleSpec> plan_parent_heldout(const LimbDef& def) {
+  const double quarter_fractions[4] = {0.25, 0.75, 0.5, 1.0};  // of the torque range, one per flexion
+  std::vector<ExampleSpec> plan;
+  for (double turn : kParentTurnsDeg)
+    for (int k = 0; k < 4; ++k) {
+      const double phi = def.flex_min_deg + (k + 0.5) * (def.flex_max_deg - def.flex_min_deg) / 4.0;
+      const double tau = std::round((def.torque_min + quarter_fractions[k] * (def.torque_max - def.torque_min)) * 100.0) / 100.0;
+      plan.push_back({numbered("heldout_parent", int(plan.size())), phi, tau, turn});
+    }
+  return plan;
+}
+
 SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& o) {
   if (dir.empty()) throw Error("synth: no output folder given");
   if (o.rings < 0 || o.segments < 0 || o.angles < 0 || o.torques < 0) throw Error("synth: sizes must not be negative");
@@ -362,15 +384,18 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   const fs::path root(dir);
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
+  make_sample_dir(root / "heldout_parent");
   write_rig((root / "rig.glb").string(), rig);
-  for (const auto* specs : {&plan.examples, &plan.heldout})
+  const std::vector<ExampleSpec> parent_plan = plan_parent_heldout(def);
+  for (const auto* specs : {&plan.examples, &plan.heldout, &parent_plan})
     for (const ExampleSpec& e : *specs)
-      write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque));
+      write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque, e.parent_deg * kDeg));
   // Manifests last: a manifest on disk means every file it lists is complete.
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max,
                         plan.examples);
   write_sample_manifest((root / "heldout.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max,
                         plan.heldout);
+  write_parent_manifests(root, "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max, parent_plan);
   remove_stale_examples(root / "examples", plan.examples);
   remove_stale_examples(root / "heldout", plan.heldout);
 
@@ -380,6 +405,7 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   r.triangles = int(rig.mesh.indices.size() / 3);
   r.examples = int(plan.examples.size());
   r.heldout = int(plan.heldout.size());
+  r.heldout_parent = int(parent_plan.size());
   return r;
 }
 

@@ -1,5 +1,6 @@
 // The sample limbs (`torqueskin synth arm|leg`): their definitions, posing, and the files the fitter
-// reads (rig.glb, examples/NNN.glb, manifest.json, heldout/NNN.glb, heldout.json). The file contract
+// reads (rig.glb, examples/NNN.glb, manifest.json, heldout/NNN.glb, heldout.json, heldout_parent/NNN.glb,
+// heldout_parent*.json). The file contract
 // and the muscle model are documented in samples/README.md.
 //
 // Rig conventions: three joints in a chain, root → torque joint → end (shoulder → elbow → wrist,
@@ -44,8 +45,12 @@ LimbDef limb_def(Limb which);
 
 // Local rotation of the torque joint at flexion φ (rad).
 Quat flexed_rotation(const LimbDef& def, double flexion);
-// World transforms of the three joints at flexion φ (rad); the other joints stay at rest.
-std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion);
+// Local rotation of the root (the torque joint's parent) turned ψ (rad) beyond rest: rest · Rx(ψ),
+// about the same local axis as the flexion, so the whole limb swings towards the root's local +Z.
+Quat parent_rotation(const LimbDef& def, double parent_angle);
+// World transforms of the three joints at flexion φ (rad) with the root turned ψ (rad, 0 = rest, as
+// in every training example); the end joint stays at rest.
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle = 0.0);
 
 struct LimbRig {
   LimbDef def;
@@ -58,13 +63,16 @@ struct LimbRig {
 LimbRig build_limb_rig(const LimbDef& def, int rings, int segments);
 
 // Ground truth of one example, world space: the rest skin offset radially by the muscle model's
-// Δ(u, ψ) at (φ, τ), then dual-quaternion skinned with the rig's weights.
-std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque);
+// Δ(u, ψ) at (φ, τ), then dual-quaternion skinned with the rig's weights, the root turned by
+// `parent_angle` (rad). The muscle crosses only the torque joint, so the root's turn moves the limb
+// rigidly about the root joint.
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle = 0.0);
 
 struct ExampleSpec {
   std::string file;  // relative to the output folder, e.g. "examples/007.glb"
   double flexion_deg = 0;
-  double torque = 0;  // N*m
+  double torque = 0;      // N*m
+  double parent_deg = 0;  // the torque joint's parent turned this far beyond rest (heldout_parent only)
 };
 
 struct SamplePlan {
@@ -74,5 +82,12 @@ struct SamplePlan {
 
 // Throws tsk::Error unless angles ≥ 2, torques ≥ 2 and angles × torques ≤ 10000.
 SamplePlan plan_samples(const LimbDef& def, int angles, int torques);
+
+// The parent-joint held-out set (heldout_parent/NNN.glb): the training examples hold the parent at
+// rest, so these turn it kParentTurnsDeg beyond (one sign: the sense of the flexion). Per turn, four
+// examples at flexions at the middle of the range's quarters, each at another torque (¼, ¾, ½ and
+// all of the range, rounded to 0.01 N·m); turn-major, so the first four are the +30° ones.
+constexpr double kParentTurnsDeg[2] = {30.0, 60.0};
+std::vector<ExampleSpec> plan_parent_heldout(const LimbDef& def);
 
 }  // namespace tsk::synth

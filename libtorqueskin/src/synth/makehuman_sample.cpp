@@ -191,11 +191,11 @@ struct Rig {
       if (bones[i].name == n) return int(i);
     return -1;
   }
-  // World transforms from local rotations (the rest ones, or `posed` for one bone).
-  std::vector<Mat4> world(int posed = -1, const Quat& q = Quat::Identity()) const {
+  // World transforms from local rotations (the rest ones, or `posed` / `posed2` for up to two bones).
+  std::vector<Mat4> world(int posed = -1, const Quat& q = Quat::Identity(), int posed2 = -1, const Quat& q2 = Quat::Identity()) const {
     std::vector<Mat4> w(bones.size());
     for (int i : order) {
-      const Mat4 local = trs(bones[i].translation, i == posed ? q : bones[i].rotation);
+      const Mat4 local = trs(bones[i].translation, i == posed ? q : i == posed2 ? q2 : bones[i].rotation);
       w[i] = bones[i].parent < 0 ? local : Mat4(w[bones[i].parent] * local);
     }
     return w;
@@ -273,7 +273,8 @@ Rig read_rig(const fs::path& file, const std::vector<Vec3>& v, const ojson& grou
 
 // The node hierarchy shared by the rig and the examples: node 0 the mesh node (a root with identity
 // transform), node 1 + i bone i.
-ojson base_document(const Rig& rig, bool skinned, int posed, const Quat& q, const ojson& extras) {
+ojson base_document(const Rig& rig, bool skinned, int posed, const Quat& q, const ojson& extras, int posed2 = -1,
+                    const Quat& q2 = Quat::Identity()) {
   ojson doc;
   doc["asset"] = {{"generator", "torqueskin synth makehuman"},
                   {"version", "2.0"},
@@ -296,7 +297,7 @@ ojson base_document(const Rig& rig, bool skinned, int posed, const Quat& q, cons
       n["children"] = ch;
     }
     n["translation"] = ojson::array({b.translation.x() + 0.0, b.translation.y() + 0.0, b.translation.z() + 0.0});
-    const Quat r = int(i) == posed ? q : b.rotation;
+    const Quat r = int(i) == posed ? q : int(i) == posed2 ? q2 : b.rotation;
     n["rotation"] = ojson::array({r.x() + 0.0, r.y() + 0.0, r.z() + 0.0, r.w() + 0.0});
     nodes.push_back(n);
   }
@@ -466,13 +467,13 @@ void write_rig_glb(const fs::path& root, const Rig& rig, const BodyMesh& body, c
 }
 
 // Ground truth at (φ, τ): the rest body plus the bulge-scaled muscle target, dual-quaternion skinned
-// with the lower arm turned to q.
+// with the bones at `world` (the lower arm turned, and for heldout_parent the upper arm too); bones
+// not in `moves` stay at rest.
 std::vector<Vec3> makehuman_ground_truth(const Rig& rig, const BodyMesh& body, const SkinWeights& sw, const std::vector<Vec3>& target,
-                                         const std::vector<Mat4>& rest_world, const std::vector<bool>& moves, int J, double a,
-                                         const Quat& q) {
+                                         const std::vector<Mat4>& rest_world, const std::vector<bool>& moves, double a,
+                                         const std::vector<Mat4>& world) {
   const size_t nv = body.nv;
   const int nb = int(rig.bones.size());
-  const std::vector<Mat4> world = rig.world(J, q);
   std::vector<DualQuat> dq(nb);
   for (int b = 0; b < nb; ++b)
     if (moves[b]) dq[b] = dual_quat_from_rigid(world[b] * rigid_inverse(rest_world[b]));
@@ -531,10 +532,20 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   auto flexed = [&](double flexion_deg) {
     return canonical(Quat(Eigen::AngleAxisd((flexion_deg - r.rest_flexion_deg) * kDeg, axis_parent)) * rig.bones[J].rotation);
   };
-  std::vector<bool> moves(nb, false);
-  for (int b = 0; b < nb; ++b)
-    for (int a = b; a >= 0; a = rig.bones[a].parent)
-      if (a == J) moves[b] = true;
+  // The bones below J (and for heldout_parent below P): the ones whose skinning matrix leaves identity.
+  auto below = [&](int top) {
+    std::vector<bool> out(nb, false);
+    for (int b = 0; b < nb; ++b)
+      for (int a = b; a >= 0; a = rig.bones[a].parent)
+        if (a == top) out[b] = true;
+    return out;
+  };
+  const std::vector<bool> moves = below(J), moves_parent = below(P);
+  // heldout_parent: upperarm_r turned about the same hinge as the flexion (in its own frame), the arm
+  // swinging forward in the plane of its two bones.
+  auto parent_turned = [&](double turn_deg) {
+    return canonical(rig.bones[P].rotation * Quat(Eigen::AngleAxisd(turn_deg * kDeg, axis_parent)));
+  };
 
   // Bulge factor: the biceps model's crest thickening ρ(φ, τ) − ρ0 (active through the activation,
   // passive through the flexion), normalised to 1 at the largest flexion and torque.
@@ -545,6 +556,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   plan_def.torque_min = 0.0;
   plan_def.torque_max = kTorqueMax;
   const SamplePlan plan = plan_samples(plan_def, o.angles ? o.angles : 6, o.torques ? o.torques : 5);
+  const std::vector<ExampleSpec> parent_plan = plan_parent_heldout(plan_def);
   const double rho0 = belly_state(muscle, 0.0, 0.0).radius;
   const double full = belly_state(muscle, kFlexMaxDeg * kDeg, kTorqueMax).radius - rho0;
   auto bulge = [&](double flexion_deg, double torque) { return (belly_state(muscle, flexion_deg * kDeg, torque).radius - rho0) / full; };
@@ -553,16 +565,24 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   const fs::path root(dir);
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
+  make_sample_dir(root / "heldout_parent");
   write_rig_glb(root, rig, body, sw, rest_world);
   auto write_example = [&](const ExampleSpec& e) {
     const Quat q = flexed(e.flexion_deg);
-    const std::vector<Vec3> y = makehuman_ground_truth(rig, body, sw, target, rest_world, moves, J, bulge(e.flexion_deg, e.torque), q);
-    for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - body.rest[i]).norm());
-    const ojson extras = {{"torque_joint", kTorqueJoint},
-                          {"flexion_deg", json_number(e.flexion_deg)},
-                          {"torque", json_number(e.torque)},
-                          {"bulge", bulge(e.flexion_deg, e.torque)}};
-    ojson doc = base_document(rig, false, J, q, extras);
+    const bool turned = e.parent_deg != 0.0;
+    const Quat qp = turned ? parent_turned(e.parent_deg) : rig.bones[P].rotation;
+    const std::vector<Mat4> world = turned ? rig.world(J, q, P, qp) : rig.world(J, q);
+    const std::vector<Vec3> y =
+        makehuman_ground_truth(rig, body, sw, target, rest_world, turned ? moves_parent : moves, bulge(e.flexion_deg, e.torque), world);
+    // The largest skin change of the training and held-out sets (the parent's turn would swamp it).
+    if (!turned)
+      for (size_t i = 0; i < nv; ++i) r.max_skin_change = std::max(r.max_skin_change, (y[i] - body.rest[i]).norm());
+    ojson extras = {{"torque_joint", kTorqueJoint},
+                    {"flexion_deg", json_number(e.flexion_deg)},
+                    {"torque", json_number(e.torque)},
+                    {"bulge", bulge(e.flexion_deg, e.torque)}};
+    if (turned) extras["parent_joint"] = kParentJoint, extras["parent_turn_deg"] = json_number(e.parent_deg);
+    ojson doc = turned ? base_document(rig, false, J, q, extras, P, qp) : base_document(rig, false, J, q, extras);
     std::vector<uint8_t> bin;
     GltfBuilder b(doc, bin);
     const int pos = b.add_floats(flatten(y), "VEC3", 34962, true);
@@ -572,7 +592,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
         {{"name", kMeshName}, {"primitives", ojson::array({ojson{{"attributes", {{"POSITION", pos}}}, {"indices", idx}, {"mode", 4}}})}});
     write_glb_atomic((root / e.file).string(), doc, bin);
   };
-  for (const auto* specs : {&plan.examples, &plan.heldout})
+  for (const auto* specs : {&plan.examples, &plan.heldout, &parent_plan})
     for (const ExampleSpec& e : *specs) write_example(e);
   for (const char* f : {"LICENSE.md", "NOTICE.md"}) {
     std::error_code ec;
@@ -584,6 +604,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.examples);
   write_sample_manifest((root / "heldout.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.heldout);
   remove_stale_examples(root / "examples", plan.examples);
+  write_parent_manifests(root, "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, parent_plan);
   remove_stale_examples(root / "heldout", plan.heldout);
 
   r.vertices = int(nv);
@@ -591,6 +612,7 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   r.joints = nb;
   r.examples = int(plan.examples.size());
   r.heldout = int(plan.heldout.size());
+  r.heldout_parent = int(parent_plan.size());
   return r;
 }
 

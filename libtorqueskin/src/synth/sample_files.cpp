@@ -51,4 +51,17 @@ void write_sample_manifest(const std::string& path, const std::string& rig, cons
   write_file_atomic(path, m.dump(2) + "\n");
 }
 
+void write_parent_manifests(const fs::path& root, const std::string& rig, const std::string& mesh, const nlohmann::ordered_json& joint,
+                            double torque_min, double torque_max, const std::vector<ExampleSpec>& examples) {
+  write_sample_manifest((root / "heldout_parent.json").string(), rig, mesh, joint, torque_min, torque_max, examples);
+  for (double turn : kParentTurnsDeg) {
+    std::vector<ExampleSpec> one_turn;
+    for (const ExampleSpec& e : examples)
+      if (e.parent_deg == turn) one_turn.push_back(e);
+    const std::string name = "heldout_parent_" + std::to_string(static_cast<int>(turn)) + ".json";
+    write_sample_manifest((root / name).string(), rig, mesh, joint, torque_min, torque_max, one_turn);
+  }
+  remove_stale_examples(root / "heldout_parent", examples);
+}
+
 }  // namespace tsk::synth

@@ -25,4 +25,11 @@ nlohmann::ordered_json json_number(double v);
 void write_sample_manifest(const std::string& path, const std::string& rig, const std::string& mesh, const nlohmann::ordered_json& joint,
                            double torque_min, double torque_max, const std::vector<ExampleSpec>& examples);
 
+// The parent-joint held-out manifests (plan_parent_heldout): heldout_parent.json with every example,
+// heldout_parent_30.json / heldout_parent_60.json with those of one turn each, so `eval --heldout`
+// reports each turn on its own.
+void write_parent_manifests(const std::filesystem::path& root, const std::string& rig, const std::string& mesh,
+                            const nlohmann::ordered_json& joint, double torque_min, double torque_max,
+                            const std::vector<ExampleSpec>& examples);
+
 }  // namespace tsk::synth
