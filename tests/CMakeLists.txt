@@ -33,7 +33,7 @@ if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
 endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
-  check_layering check_public_includes eval_cli fit_draco fit_pose_cli gpu_pose hostile_inputs install_consumer lint_corpus
+  check_layering check_public_includes eval_cli eval_paired_vs_scipy fit_draco fit_pose_cli gpu_pose hostile_inputs install_consumer lint_corpus
   lint_samples makehuman_sample preview_golden real_assets schema_and_validator stats_vs_statsmodels
   synth_reproducible)
 foreach(test_name ${TSK_CLI_TESTS})

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `torqueskin eval` on samples/leg: the nine cells' CSV has the documented columns and one row per
 # (cell, example, glTF vertex), and `torqueskin stats` on it reproduces eval's own ANOVA (unit
-# vertex-example directly; unit vertex after averaging each vertex over the examples).
+# vertex-example directly; unit vertex after averaging each vertex over the examples); the angle
+# protocols and their errors; held-out sets of another rig are refused.
 set -uo pipefail
 tsk="$1"; src="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
@@ -50,6 +51,53 @@ PY
 grep -q "held-out (10 examples" "$work/heldout.txt" || fail "held-out protocol line"
 "$tsk" -q eval "$m" --protocol kfold=5 > "$work/kfold.txt" 2> "$work/kfold.err" || fail "eval --protocol kfold=5"
 grep -q "2 of 5 folds skipped" "$work/kfold.txt" || fail "kfold=5 should skip the folds holding out the min and max torques"
+# The angle protocols: extrapolate-angle=2 measures the 10 examples at the two largest angles (CSV
+# rows for those only), leave-one-angle-out every example once in six folds, the baselines on the same rows.
+"$tsk" -q eval "$m" --protocol extrapolate-angle=2 --csv "$work/extrapolate.csv" > "$work/extrapolate.txt" || fail "eval extrapolate-angle=2"
+grep -q "protocol extrapolate-angle=2 (trained on 20 examples at torque-joint angles 0, 24, 48, 72 deg; measured on 10 at 96, 120 deg)" \
+  "$work/extrapolate.txt" || fail "extrapolate-angle=2 protocol line: $(head -1 "$work/extrapolate.txt")"
+grep -q "^pose-space corrective " "$work/extrapolate.txt" || fail "no baseline rows under extrapolate-angle=2"
+rows=$(($(wc -l < "$work/extrapolate.csv") - 1))
+[ "$rows" = $((9 * 10 * 1394)) ] || fail "extrapolate-angle=2 CSV has $rows rows, expected 9 x 10 examples x 1394 glTF vertices"
+cut -d, -f3 "$work/extrapolate.csv" | tail -n +2 | sort -un | tr '\n' ' ' | grep -qx "$(seq -s ' ' 20 29) " ||
+  fail "extrapolate-angle=2 CSV should hold examples 20..29 only"
+"$tsk" -q eval "$m" --protocol leave-one-angle-out --format json > "$work/loao.json" || fail "eval leave-one-angle-out"
+python3 - "$work/loao.json" <<'PY' || fail "leave-one-angle-out JSON"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["examples_measured"] == 30 and j["folds"] == 6, (j["examples_measured"], j["folds"])
+angles = [f["test_angles_deg"][0] for f in j["fold_plan"]]
+assert [round(a) for a in angles] == [0, 24, 48, 72, 96, 120], angles
+assert all(f["test_examples"] == 5 and f["train_examples"] == 25 and not f["skipped"] for f in j["fold_plan"])
+assert [m["method"] for m in j["methods"]][-3:] == ["torque-blind", "pose-space corrective", "LBS"]
+PY
+# Bad input: K not below the number of angles, a single angle, a held-out set of another rig or joint.
+expect_error() {  # expect_error PATTERN -- COMMAND...
+  local pattern="$1"; shift 2
+  "$@" > "$work/err.out" 2> "$work/err.txt" && fail "expected an error from: $*"
+  grep -q -- "$pattern" "$work/err.txt" || fail "error of '$*' should match '$pattern': $(cat "$work/err.txt")"
+}
+expect_error "$m: extrapolate-angle=K needs 1 <= K < 6" -- "$tsk" -q eval "$m" --protocol extrapolate-angle=6
+expect_error "whole number K" -- "$tsk" -q eval "$m" --protocol extrapolate-angle=x
+mkdir -p "$work/one_angle"
+cp -r "$src/samples/leg/rig.glb" "$src/samples/leg/examples" "$work/one_angle/"
+python3 - "$m" "$work/one_angle/manifest.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+j["examples"] = j["examples"][:5]  # angle 0 at every torque
+json.dump(j, open(sys.argv[2], "w"), indent=2)
+PY
+expect_error "one_angle/manifest.json: --protocol leave-one-angle-out holds out whole torque-joint angles, but every example" -- \
+  "$tsk" -q eval "$work/one_angle/manifest.json" --protocol leave-one-angle-out
+arm="$src/samples/arm/manifest.json"
+expect_error "samples/leg/heldout.json: not a held-out set for the rig of $arm: it has glTF vertices 1394" -- \
+  "$tsk" -q eval "$arm" --heldout "$src/samples/leg/heldout.json"
+mkdir -p "$work/other_joint"
+cp -r "$src/samples/arm/rig.glb" "$src/samples/arm/heldout" "$work/other_joint/"
+sed 's/"joint": "elbow"/"joint": "wrist"/' "$src/samples/arm/heldout.json" > "$work/other_joint/heldout.json"
+expect_error "other_joint/heldout.json: not a held-out set .*torque joint 'wrist'" -- \
+  "$tsk" -q eval "$arm" --heldout "$work/other_joint/heldout.json"
+expect_error "does not combine with --protocol loo" -- "$tsk" -q eval "$m" --heldout "$src/samples/leg/heldout.json" --protocol loo
 # fit --fr-degree auto --fs-degree auto picks eval's recommendation.
 rec=$(grep "^Recommendation" "$work/eval.txt" | sed 's/Recommendation: --fr-degree \([123]\) --fs-degree \([123]\).*/\1 \2/')
 "$tsk" fit "$m" -o "$work/auto.glb" --fr-degree auto --fs-degree auto 2> "$work/auto.err" || fail "fit auto"

@@ -14,9 +14,13 @@
 #include "eval/degree_choice.h"
 #include "eval/degree_csv.h"
 #include "eval/degree_study.h"
+#include "eval/heldout_rig.h"
 #include "eval/method_comparison.h"
+#include "eval/paired_comparison.h"
+#include "eval/study_folds.h"
 #include "fit/example_set.h"
 #include "stats/anova.h"
+#include "stats/paired_t_test.h"
 #include "stats/samples_csv.h"
 
 namespace {
@@ -67,6 +71,124 @@ TEST(EvalReuse, FoldsSkipWhenAnExtremeIsHeldOut) {
   EXPECT_EQ(s.skipped[1].fold, 4u);
   EXPECT_EQ(s.example.size(), 18u);
   for (size_t i : s.example) EXPECT_TRUE(i % 5 >= 1 && i % 5 <= 3);
+}
+
+// The message of the tsk::Error `f` throws ("" when it throws none).
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The arm's examples are angle-major: 6 angles (0, 24, ..., 120 deg) x 5 torques.
+TEST(EvalAngleProtocols, ExtrapolateHoldsOutTheLargestAngles) {
+  const ExampleSet& set = arm();
+  const std::vector<StudyFold> folds = study_folds(set, StudyProtocol::ExtrapolateAngle, 2);
+  ASSERT_EQ(folds.size(), 1u);
+  std::vector<size_t> want_train, want_test;
+  for (size_t i = 0; i < 30; ++i) (i >= 20 ? want_test : want_train).push_back(i);
+  EXPECT_EQ(folds[0].train, want_train);
+  EXPECT_EQ(folds[0].test, want_test);
+  ASSERT_EQ(folds[0].test_angles.size(), 2u);
+  EXPECT_NEAR(folds[0].test_angles[0] * 180.0 / std::acos(-1.0), 96.0, 1e-6);
+  EXPECT_NEAR(folds[0].test_angles[1] * 180.0 / std::acos(-1.0), 120.0, 1e-6);
+  // Every held-out angle lies above every training angle.
+  for (size_t i : folds[0].train)
+    for (size_t j : folds[0].test) EXPECT_LT(torque_joint_angle(set, i), torque_joint_angle(set, j));
+}
+
+TEST(EvalAngleProtocols, LeaveOneAngleOutHoldsOutEachAngleOnce) {
+  const ExampleSet& set = arm();
+  const std::vector<StudyFold> folds = study_folds(set, StudyProtocol::LeaveOneAngleOut, 0);
+  ASSERT_EQ(folds.size(), 6u);
+  std::vector<int> seen(30, 0);
+  for (size_t g = 0; g < folds.size(); ++g) {
+    ASSERT_EQ(folds[g].test.size(), 5u);
+    ASSERT_EQ(folds[g].train.size(), 25u);
+    for (size_t i : folds[g].test) {
+      ++seen[i];
+      EXPECT_EQ(i / 5, g);  // angle-major: fold g holds angle g
+    }
+  }
+  for (int n : seen) EXPECT_EQ(n, 1);
+  // The study measures every example once, the baselines on the same rows.
+  const DegreeStudy study = run_degree_study(set, nullptr, StudyProtocol::LeaveOneAngleOut, 0, FitOptions{});
+  EXPECT_EQ(study.example.size(), 30u);
+  EXPECT_TRUE(study.skipped.empty());
+  ASSERT_EQ(study.baselines.size(), 3u);
+  for (const MethodErrors& m : study.baselines) EXPECT_EQ(m.squared.size(), 30u);
+  // Measured at angles it never trained on, the torque model errs more than in-sample.
+  const DegreeStudy in_sample = run_degree_study(set, nullptr, StudyProtocol::InSample, 0, FitOptions{}, false);
+  EXPECT_GT(study.cell(2, 2).mean(), in_sample.cell(2, 2).mean());
+}
+
+TEST(EvalAngleProtocols, ClearErrors) {
+  const ExampleSet& set = arm();
+  std::string e = error_of([&] { study_folds(set, StudyProtocol::ExtrapolateAngle, 6); });
+  EXPECT_NE(e.find(set.manifest.path), std::string::npos) << e;
+  EXPECT_NE(e.find("1 <= K < 6"), std::string::npos) << e;
+  EXPECT_NE(error_of([&] { study_folds(set, StudyProtocol::ExtrapolateAngle, 0); }), "");
+  // One angle only: the first five examples (angle 0, every torque).
+  ExampleSet one_angle = set;
+  one_angle.examples.resize(5);
+  for (StudyProtocol p : {StudyProtocol::ExtrapolateAngle, StudyProtocol::LeaveOneAngleOut}) {
+    e = error_of([&] { study_folds(one_angle, p, 1); });
+    EXPECT_NE(e.find(set.manifest.path), std::string::npos) << e;
+    EXPECT_NE(e.find("one angle"), std::string::npos) << e;
+  }
+  // The maximum torque only at the largest angle: holding that angle out leaves no training example
+  // at the maximum torque (skipped under leave-one-angle-out; nothing left under extrapolate-angle=1).
+  ExampleSet max_at_one_angle = set;
+  for (size_t i = 0; i < 25; ++i)
+    if (max_at_one_angle.examples[i].torque == set.torque_max) max_at_one_angle.examples[i].torque = 0.9 * set.torque_max;
+  const DegreeStudy loao = run_degree_study(max_at_one_angle, nullptr, StudyProtocol::LeaveOneAngleOut, 0, FitOptions{}, false);
+  ASSERT_EQ(loao.skipped.size(), 1u);
+  EXPECT_EQ(loao.skipped[0].fold, 5u);
+  EXPECT_NE(loao.skipped[0].reason.find("maximum torque"), std::string::npos);
+  EXPECT_EQ(loao.example.size(), 25u);
+  e = error_of([&] { run_degree_study(max_at_one_angle, nullptr, StudyProtocol::ExtrapolateAngle, 1, FitOptions{}, false); });
+  EXPECT_NE(e.find("no fold of --protocol extrapolate-angle=1 could be fitted"), std::string::npos) << e;
+}
+
+TEST(EvalHeldOutRig, AnotherRigIsRefusedNamingTheManifest) {
+  const ExampleSet& set = arm();
+  const ExampleSet own = load_example_set(std::string(TSK_SOURCE_DIR) + "/samples/arm/heldout.json", false);
+  EXPECT_EQ(error_of([&] { check_heldout_rig(set, own); }), "");
+  const ExampleSet leg = load_example_set(std::string(TSK_SOURCE_DIR) + "/samples/leg/heldout.json", false);
+  std::string e = error_of([&] { run_degree_study(set, &leg, StudyProtocol::HeldOut, 0, FitOptions{}, false); });
+  EXPECT_EQ(e.rfind(leg.manifest.path, 0), 0u) << e;
+  EXPECT_NE(e.find("glTF vertices"), std::string::npos) << e;
+  ExampleSet renamed = own;
+  renamed.skeleton.name[2] = "knee";
+  e = error_of([&] { check_heldout_rig(set, renamed); });
+  EXPECT_NE(e.find("named 'knee'"), std::string::npos) << e;
+  ExampleSet other_joint = own;
+  other_joint.torque_node = set.torque_node - 1;
+  e = error_of([&] { check_heldout_rig(set, other_joint); });
+  EXPECT_NE(e.find("torque joint"), std::string::npos) << e;
+}
+
+TEST(PairedTest, KnownValuesAndEdgeCases) {
+  // d = (1, 2, 3, 4, 5) - 0: mean 3, sd sqrt(2.5), t = 3 / (sqrt(2.5) / sqrt(5)) = 4.2426..., df 4,
+  // two-sided p = 0.0132356 (scipy.stats.ttest_rel).
+  const stats::PairedComparison c = stats::paired_t_test({2, 3, 4, 5, 6}, {1, 1, 1, 1, 1});
+  EXPECT_NEAR(c.mean_diff, 3.0, 1e-15);
+  EXPECT_NEAR(c.t, 4.242640687119285, 1e-12);
+  EXPECT_EQ(c.df, 4.0);
+  EXPECT_NEAR(c.p, 0.01323559956368269, 1e-12);
+  EXPECT_EQ(stats::paired_t_test({1, 2, 3}, {1, 2, 3}).p, 1.0);
+  EXPECT_EQ(stats::paired_t_test({2, 3, 4}, {1, 2, 3}).p, 0.0);
+  EXPECT_NE(error_of([] { stats::paired_t_test({1, 2}, {1}); }), "");
+  EXPECT_NE(error_of([] { stats::paired_t_test({1}, {1}); }), "");
+  // Holm: sorted 0.01, 0.02, 0.04 -> 0.03, 0.04, 0.04 (monotone), back in the given order.
+  const std::vector<double> h = stats::holm_adjusted({0.04, 0.01, 0.02});
+  EXPECT_NEAR(h[0], 0.04, 1e-15);
+  EXPECT_NEAR(h[1], 0.03, 1e-15);
+  EXPECT_NEAR(h[2], 0.04, 1e-15);
 }
 
 TEST(EvalCsv, ColumnsRowsAndFullPrecision) {

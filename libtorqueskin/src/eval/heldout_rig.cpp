@@ -30,8 +30,8 @@ std::string rig_difference(const ExampleSet& training, const ExampleSet& heldout
       return "node " + std::to_string(n) + " is named '" + heldout.skeleton.name[n] + "' (the training rig's is '" +
              training.skeleton.name[n] + "')";
   if (heldout.torque_node != training.torque_node)
-    return "torque joint '" + heldout.skeleton.label(heldout.torque_node) + "' (the training manifest's is '" +
-           training.skeleton.label(training.torque_node) + "')";
+    return "torque joint " + heldout.skeleton.label(heldout.torque_node) + " (the training manifest's is " +
+           training.skeleton.label(training.torque_node) + ")";
   return "";
 }
 
