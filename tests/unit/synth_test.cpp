@@ -400,6 +400,35 @@ TEST(LimbRig, ExampleGroundTruth) {
   }
 }
 
+// The parent-joint held-out examples: the root turned 30° / 60° beyond rest, which on the limb
+// samples moves the limb rigidly about the root joint (the muscle crosses the torque joint only).
+TEST(LimbRig, ParentTurnMovesTheLimbRigidlyAboutTheRoot) {
+  const LimbDef d = limb_def(Limb::Leg);
+  const LimbRig rig = build_limb_rig(d, 16, 10);
+  const std::vector<ExampleSpec> plan = plan_parent_heldout(d);
+  ASSERT_EQ(plan.size(), 8u);
+  for (size_t k = 0; k < plan.size(); ++k) {
+    const ExampleSpec& e = plan[k];
+    EXPECT_EQ(e.parent_deg, k < 4 ? 30.0 : 60.0);
+    EXPECT_EQ(e.flexion_deg, 15.0 + 30.0 * double(k % 4));
+    EXPECT_GT(e.torque, d.torque_min);
+    EXPECT_LE(e.torque, d.torque_max);
+    const auto turned = example_positions(rig, e.flexion_deg * kDeg, e.torque, e.parent_deg * kDeg);
+    const auto straight = example_positions(rig, e.flexion_deg * kDeg, e.torque);
+    // G = the root's turned world transform times the inverse of its rest one.
+    const Mat4 g = joint_world(d, 0.0, e.parent_deg * kDeg)[0] * joint_world(d, 0.0)[0].inverse();
+    EXPECT_NEAR(Eigen::AngleAxisd(Mat3(g.block<3, 3>(0, 0))).angle(), e.parent_deg * kDeg, 1e-12);
+    double worst = 0.0, moved = 0.0;
+    for (size_t v = 0; v < turned.size(); ++v) {
+      const Vec3 want = g.block<3, 3>(0, 0) * straight[v] + g.block<3, 1>(0, 3);
+      worst = std::max(worst, (turned[v] - want).norm());
+      moved = std::max(moved, (turned[v] - straight[v]).norm());
+    }
+    EXPECT_LT(worst, 1e-9) << "example " << k;
+    EXPECT_GT(moved, 0.1) << "example " << k;  // the turn is not a no-op
+  }
+}
+
 // --- plan ----------------------------------------------------------------------------------------
 
 TEST(SamplePlan, DefaultGridHasMinAndMaxAtEveryAngle) {
@@ -554,7 +583,8 @@ TEST(SynthFiles, BytesAreDeterministicAndStaleExamplesGo) {
   std::sort(fa.begin(), fa.end());
   std::sort(fb.begin(), fb.end());
   EXPECT_EQ(fa, fb);
-  EXPECT_EQ(fa.size(), size_t(3 + 12 + 4));  // rig + 2 manifests, 3×4 examples, 2×2 held out
+  // rig + 2 manifests, 3×4 examples, 2×2 held out, 3 parent-joint manifests and 8 examples
+  EXPECT_EQ(fa.size(), size_t(3 + 12 + 4 + 3 + 8));
   for (const auto& f : fa) EXPECT_EQ(read_bytes(a.path / f), read_bytes(b.path / f)) << f;
 }
 
