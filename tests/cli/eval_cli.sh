@@ -89,6 +89,23 @@ json.dump(j, open(sys.argv[2], "w"), indent=2)
 PY
 expect_error "one_angle/manifest.json: --protocol leave-one-angle-out holds out whole torque-joint angles, but every example" -- \
   "$tsk" -q eval "$work/one_angle/manifest.json" --protocol leave-one-angle-out
+# The maximum torque only at the largest angle: leave-one-angle-out skips (and lists) the fold holding
+# that angle out; extrapolate-angle=1 has no fold left and stops.
+mkdir -p "$work/max_one_angle"
+cp -r "$src/samples/leg/rig.glb" "$src/samples/leg/examples" "$work/max_one_angle/"
+python3 - "$m" "$work/max_one_angle/manifest.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+for e in j["examples"][:25]:  # angles 0..96 deg
+    if e["torque"] == j["torque"]["max"]:
+        e["torque"] = 0.9 * j["torque"]["max"]
+json.dump(j, open(sys.argv[2], "w"), indent=2)
+PY
+"$tsk" -q eval "$work/max_one_angle/manifest.json" --protocol leave-one-angle-out > "$work/skip.txt" || fail "leave-one-angle-out with a skipped fold"
+grep -q "(1 of 6 folds skipped: fold 5: no training example at the maximum torque)" "$work/skip.txt" ||
+  fail "the skipped fold is not listed: $(head -1 "$work/skip.txt")"
+expect_error "max_one_angle/manifest.json: no fold of --protocol extrapolate-angle=1 could be fitted (fold 0: no training example at the maximum torque)" -- \
+  "$tsk" -q eval "$work/max_one_angle/manifest.json" --protocol extrapolate-angle=1
 arm="$src/samples/arm/manifest.json"
 expect_error "samples/leg/heldout.json: not a held-out set for the rig of $arm: it has glTF vertices 1394" -- \
   "$tsk" -q eval "$arm" --heldout "$src/samples/leg/heldout.json"
