@@ -81,21 +81,6 @@ nlohmann::ordered_json paired_json(const PairedComparisons& paired) {
           {"comparisons", rows}};
 }
 
-std::string paired_text(const PairedComparisons& paired, const std::string& unit) {
-  std::string out = "Paired t-tests against the best cell (f_r " + std::to_string(paired.best_fr) + ", f_s " +
-                    std::to_string(paired.best_fs) + "), per " + (unit == "vertex" ? "glTF vertex" : "(example, glTF vertex)") +
-                    "; difference = method - best; two-sided p, Holm-adjusted over the rows:\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "%-24s %14s %12s %10s %12s %12s\n", "method", "mean diff", "t", "df", "p", "p (Holm)");
-  out += line;
-  for (const PairedMethodTest& r : paired.rows) {
-    std::snprintf(line, sizeof line, "%-24s %14.6e %12.5g %10.0f %12.4g %12.4g\n", r.method.c_str(), r.test.mean_diff, r.test.t, r.test.df,
-                  r.test.p, r.p_holm);
-    out += line;
-  }
-  return out;
-}
-
 std::string json_output(const EvalSummary& s, const DegreeStudy& study, const std::string& csv, const PairedComparisons* paired) {
   nlohmann::ordered_json j;
   j["manifest"] = s.manifest;

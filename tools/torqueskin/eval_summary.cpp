@@ -1,4 +1,5 @@
-// The comparison table and the recommendation of `eval`, as text (also embedded in its Markdown report).
+// The comparison table, the recommendation and the paired tests of `eval`, as text (also embedded in its
+// Markdown report).
 #include "eval_summary.h"
 
 #include <cmath>
@@ -35,6 +36,21 @@ std::string recommendation_text(const EvalSummary& s) {
     out += std::string(c % 3 ? "  " : "\n  ") + "f_r " + std::to_string(c / 3 + 1) + ", f_s " + std::to_string(c % 3 + 1) + ": " +
            format("%.4g", r.p_vs_best[c]);
   out += "\nRule: " + recommendation_rule(r.alpha) + ".\n";
+  return out;
+}
+
+std::string paired_text(const PairedComparisons& paired, const std::string& unit) {
+  std::string out = "Paired t-tests against the best cell (f_r " + std::to_string(paired.best_fr) + ", f_s " +
+                    std::to_string(paired.best_fs) + "), per " + (unit == "vertex" ? "glTF vertex" : "(example, glTF vertex)") +
+                    "; difference = method - best; two-sided p, Holm-adjusted over the rows:\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "%-24s %14s %12s %10s %12s %12s\n", "method", "mean diff", "t", "df", "p", "p (Holm)");
+  out += line;
+  for (const PairedMethodTest& r : paired.rows) {
+    std::snprintf(line, sizeof line, "%-24s %14.6e %12.5g %10.0f %12.4g %12.4g\n", r.method.c_str(), r.test.mean_diff, r.test.t, r.test.df,
+                  r.test.p, r.p_holm);
+    out += line;
+  }
   return out;
 }
 

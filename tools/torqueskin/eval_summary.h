@@ -29,6 +29,8 @@ struct EvalSummary {
 // Every line of the comparison table and the recommendation as text (shared by text and Markdown).
 std::string method_table_text(const EvalSummary& s);
 std::string recommendation_text(const EvalSummary& s);
+// `eval --paired`: the paired t-tests against the best cell; `unit` is the ANOVA unit they pair on.
+std::string paired_text(const PairedComparisons& paired, const std::string& unit);
 
 // The Markdown report with images rendered by torqueskin-preview (see eval_report.cpp); `paired_section`
 // is the text of `--paired` (empty: none). Returns
