@@ -2,6 +2,7 @@
 // private file in the temporary folder (inspect reads a path) and inspected, then rendered as JSON.
 // tsk::Error is the expected answer to bad input; anything else is a finding.
 #include <torqueskin/inspect.h>
+#include <torqueskin/types.h>
 
 #include <unistd.h>
 

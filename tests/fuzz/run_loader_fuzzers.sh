@@ -34,9 +34,15 @@ fi
 export TSK_FUZZ_BASE="$base"
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-for name in fit pose inspect; do
+failed=""
+for name in fit pose inspect; do  # every fuzzer runs, whatever an earlier one found
   mkdir -p "$work/corpus/$name" "$work/artifacts/$name"
   echo "== ${name}_fuzzer, $seconds s"
   "$bin_dir/${name}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
-    -dict="$src/tests/fuzz/gltf.dict" -artifact_prefix="$work/artifacts/$name/" "$work/corpus/$name" "$work/seeds/$name"
+    -dict="$src/tests/fuzz/gltf.dict" -artifact_prefix="$work/artifacts/$name/" "$work/corpus/$name" "$work/seeds/$name" ||
+    failed="$failed $name"
 done
+if [ -n "$failed" ]; then
+  echo "FAIL: findings in:$failed (inputs under $work/artifacts/)" >&2
+  exit 1
+fi
