@@ -27,7 +27,7 @@ set(TSK_RUNTIME_SOURCES
   issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp
   extension/extension_reader.cpp extension/tsk_extension.cpp
   runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
-  runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/runtime_noexcept.cpp runtime/skin_stream.cpp
+  runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/rest_offset_skinning.cpp runtime/runtime_noexcept.cpp runtime/skin_stream.cpp
   runtime/triangle_kernel.cpp)
 set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp

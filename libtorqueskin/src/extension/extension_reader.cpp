@@ -162,11 +162,9 @@ bool Reader::header(const json& e, int64_t node) {
   bool ok = true;
   std::string formulation;
   if (props.string(e, ptr, "formulation", true, formulation)) {
-    if (formulation == "paper")
-      m.formulation = Formulation::Paper;
-    else if (formulation != "lbs-relative") {
+    if (!formulation_from_name(formulation, m.formulation)) {
       sink.add("TSK_FORMULATION_UNSUPPORTED", pointer_join(ptr, "formulation"),
-               "formulation is \"" + formulation + "\"; it must be \"lbs-relative\" or \"paper\".");
+               "formulation is \"" + formulation + "\"; it must be \"lbs-relative\", \"rest\" or \"paper\".");
       ok = false;
     }
   } else {
@@ -619,7 +617,8 @@ bool Reader::frames(const json& pred, const std::string& pp, uint64_t A) {
   if (m.formulation != Formulation::Paper) {
     if (frames)
       sink.add("TSK_FRAMES_IGNORED", pointer_join(pp, "frames"),
-               "predictors.frames is only read by the \"paper\" formulation; this model is lbs-relative.");
+               std::string("predictors.frames is only read by the \"paper\" formulation; this model is ") +
+                   formulation_name(m.formulation) + ".");
     return true;
   }
   if (!frames) return false;

@@ -171,7 +171,7 @@ const std::vector<CodeInfo>& code_table() {
        "Only triangle meshes can carry the extension"},
       {"TSK_VERSION_UNSUPPORTED", E, "The extension's layout version is not one this torqueskin reads (it reads version 1).",
        "Use the torqueskin that wrote the file, or fit again"},
-      {"TSK_FORMULATION_UNSUPPORTED", E, "formulation is not \"lbs-relative\" or \"paper\".", kRefit},
+      {"TSK_FORMULATION_UNSUPPORTED", E, "formulation is not \"lbs-relative\", \"rest\" or \"paper\".", kRefit},
       {"TSK_UNKNOWN_PROPERTY", I, "A property layout version 1 does not define; readers ignore it.",
        "None needed, unless it is a misspelt required property"},
       {"TSK_SKIN_MISMATCH", E, "The extension's skin is not the node's skin.", "The rig was edited after fitting: fit again"},
@@ -210,7 +210,7 @@ const std::vector<CodeInfo>& code_table() {
       {"TSK_AREA_MISMATCH", E, "An area differs from the rest triangle's area computed from restPositions by more than 1e-5 relative.",
        kRefit},
       {"TSK_REST_FRAME_MISMATCH", E, "A restFrameInverses matrix is not the inverse of the rest frame built from restPositions.", kRefit},
-      {"TSK_FRAMES_IGNORED", I, "predictors.frames is present although the formulation is lbs-relative (it is ignored).", "None needed"},
+      {"TSK_FRAMES_IGNORED", I, "predictors.frames is present although the formulation is not paper (it is ignored).", "None needed"},
       // The factor.
       {"TSK_FACTOR_SIZE_MISMATCH", E, "poisson.factor.size is not the number of free vertices.", kRefit},
       {"TSK_FACTOR_PERMUTATION_INVALID", E, "factor.permutation is not a permutation of 0..size-1.", kRefit},

@@ -14,6 +14,7 @@
 #include "runtime/packed_solve.h"
 #include "runtime/predictor_basis.h"
 #include "runtime/rest_normals.h"
+#include "runtime/rest_offset_skinning.h"
 #include "runtime/skin_stream.h"
 #include "runtime/triangle_kernel.h"
 #include "util/group_by_key.h"
@@ -37,6 +38,11 @@ struct Evaluator::Impl {
   // vertex add Σ a_k y_o, merged per (free vertex, anchor) into anchor_weight. Per factor row.
   std::vector<uint32_t> anchor_offset, anchor_vertex;
   std::vector<float> anchor_weight;
+  // Rest formulation: the anchors sit at x̂, so their terms are the same every frame (packed rows in
+  // factor order, summed as the per-frame loop sums them); the solved rest-space positions are then
+  // skinned as offsets (rest_offset_skinning.h; timed as part of the scatter).
+  std::vector<float> anchor_rest_rhs;
+  std::unique_ptr<RestOffsetSkinning> rest_offset;
   // Per factor row: its welded vertex and that vertex's first glTF copy; the seams' other copies.
   std::vector<uint32_t> row_vertex, row_copy, extra_copy_row, extra_copy;
   // Scratch, sized once.
@@ -92,6 +98,24 @@ struct Evaluator::Impl {
     packed.resize(4 * kernel->rhs_rows());  // the free vertices' rows and the kernel's scratch row
     frame.resize(m.frame_nodes.size());
     build_vertex_maps();
+    if (m.formulation == Formulation::Rest) {
+      std::vector<float> rest_rows(4 * nw, 0.f);
+      for (size_t v = 0; v < nw; ++v)
+        for (int c = 0; c < 3; ++c) rest_rows[4 * v + c] = m.rest_positions[3 * v + c];
+      anchor_rest_rhs.resize(4 * static_cast<size_t>(m.factor_n));
+      anchor_terms(rest_rows.data(), anchor_rest_rhs.data());
+      rest_offset = std::make_unique<RestOffsetSkinning>(m, g, s, row_vertex);
+    }
+  }
+
+  // The anchors' terms of the right-hand side, Σ a y_o per factor row, from the packed rows `at`.
+  void anchor_terms(const float* at, float* rows) const {
+    for (uint32_t i = 0; i < factor.n; ++i) {
+      PackedRow acc = {0.f, 0.f, 0.f, 0.f};
+      for (uint32_t e = anchor_offset[i]; e < anchor_offset[i + 1]; ++e)
+        acc += anchor_weight[e] * load_row(at + 4 * static_cast<size_t>(anchor_vertex[e]));
+      store_row(rows + 4 * static_cast<size_t>(i), acc);
+    }
   }
 
   // The welded → glTF copies, the normals step, and the two skinning streams.
@@ -228,19 +252,19 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   s.basis_max.project(s.x.data(), s.zmax.data());
   stage(s.times.features);
   if (m.free_count()) {
-    // Right-hand side in factor order: the anchors' terms here, then the kernel adds the gradients'.
-    for (uint32_t i = 0; i < s.factor.n; ++i) {
-      PackedRow acc = {0.f, 0.f, 0.f, 0.f};
-      for (uint32_t e = s.anchor_offset[i]; e < s.anchor_offset[i + 1]; ++e)
-        acc += s.anchor_weight[e] * load_row(&s.y[4 * static_cast<size_t>(s.anchor_vertex[e])]);
-      store_row(&s.packed[4 * i], acc);
-    }
+    // Right-hand side in factor order: the anchors' terms here (at LBS, or at rest: fixed), then the
+    // kernel adds the gradients'.
+    if (s.rest_offset)
+      std::memcpy(s.packed.data(), s.anchor_rest_rhs.data(), s.anchor_rest_rhs.size() * sizeof(float));
+    else
+      s.anchor_terms(s.y.data(), s.packed.data());
     stage(s.times.right_hand_side);
     s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.normal_correction->lbs_face_slots(),
                   NormalCorrection::kFaceStride);
     stage(s.times.triangles);
     s.solver->solve(s.packed.data());
     stage(s.times.solve);
+    if (s.rest_offset) s.rest_offset->apply(s.joint.data(), s.y.data(), s.packed.data());  // rest space → posed
     // The solution to its welded rows and glTF copies (the first copy here, the seams' others after).
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const float* r = &s.packed[4 * static_cast<size_t>(i)];

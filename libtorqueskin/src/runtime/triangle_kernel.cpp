@@ -34,7 +34,10 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
       blocks_((count_ + L - 1) / L),
       rank_min_(min.rank),
       rank_max_(max.rank),
-      lbs_relative_(m.formulation == Formulation::LbsRelative) {
+      base_(m.formulation == Formulation::LbsRelative ? Base::LbsGradient
+            : m.formulation == Formulation::Paper     ? Base::FrameRotation
+                                                      : Base::Identity) {
+  const bool lbs_relative = base_ == Base::LbsGradient;
   const int RT = rank_min_ + rank_max_;
   coef_.assign(blocks_ * RT * 9 * L, 0.f);
   vinv_.assign(blocks_ * 9 * L, 0.f);
@@ -57,8 +60,8 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
               e < rank_min_ ? min.coefficients[(k * rank_min_ + e) * 9 + r] : max.coefficients[(k * rank_max_ + e - rank_min_) * 9 + r];
           coef_[((b * RT + e) * 9 + r) * L + l] = static_cast<float>(c);
         }
-      for (int i = 0; i < 9; ++i)  // the paper formulation's base is the frame itself: V̂⁻¹ = I there
-        vinv_[(b * 9 + i) * L + l] = lbs_relative_ ? m.rest_frame_inverse[9 * k + i] : (i % 4 == 0 ? 1.f : 0.f);
+      for (int i = 0; i < 9; ++i)  // the paper and rest bases are the frame itself or I: V̂⁻¹ = I there
+        vinv_[(b * 9 + i) * L + l] = lbs_relative ? m.rest_frame_inverse[9 * k + i] : (i % 4 == 0 ? 1.f : 0.f);
       const Triangle& t = m.triangles[m.active_triangles[k]];
       for (int c = 0; c < 3; ++c) {
         corner_[(b * 3 + c) * L + l] = t[c];
@@ -67,7 +70,7 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
         if (c < 2)  // corner 2's is minus the sum of the other two
           for (int i = 0; i < 3; ++i) edge_[(b * 6 + 3 * c + i) * L + l] = static_cast<float>(e[i]);
       }
-      if (!lbs_relative_) frame_[b * L + l] = m.triangle_frame[k];
+      if (base_ == Base::FrameRotation) frame_[b * L + l] = m.triangle_frame[k];
     }
 }
 
@@ -91,8 +94,8 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
   const Mat3 R = blend_rotation(ymin, ymax, fr);
   Vec6 sv;
   for (int r = 0; r < 6; ++r) sv[r] = (1.0 - fs) * ymin[3 + r] + fs * ymax[3 + r];
-  Mat3 base;
-  if (lbs_relative_) {
+  Mat3 base = Mat3::Identity();  // the rest formulation's
+  if (base_ == Base::LbsGradient) {
     Mat3 vinv;
     for (int i = 0; i < 9; ++i) vinv(i % 3, i / 3) = vinv_[(b * 9 + i) * L + l];
     auto at = [&](int c) {
@@ -100,7 +103,7 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
       return Vec3(p[0], p[1], p[2]);
     };
     base = deformation_gradient(vinv, at(0), at(1), at(2));
-  } else {
+  } else if (base_ == Base::FrameRotation) {
     base = frames[frame_[b * L + l]];
   }
   const Mat3 D = base * R * unpack_symmetric(sv);
@@ -145,10 +148,11 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         for (int i = 3 * L; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * zew;
       }
     }
-    // The base gradient as P · Q per lane: P = V, Q = V̂⁻¹ (default), or P = the frame, Q = I (paper).
+    // The base gradient as P · Q per lane: P = V, Q = V̂⁻¹ (default), P = the frame, Q = I (paper), or
+    // P = Q = I (rest).
     alignas(32) float B[9][L];   // P, row-major
     alignas(32) float fn[3][L];  // the LBS face normals (cross of the edges), for the normals step
-    if (lbs_relative_) {
+    if (base_ == Base::LbsGradient) {
       alignas(32) float e1[3][L], e2[3][L];
       const uint32_t* corner = &corner_[b * 3 * L];
       // The corners' rows, four lanes at a time to lanes in registers, stored as whole vectors of
@@ -188,11 +192,14 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
           B[3 * r + 2][l] = n[r];
         }
       }
-    } else {
+    } else if (base_ == Base::FrameRotation) {
       for (int l = 0; l < L; ++l) {
         const Mat3& F = frames[frame_[b * L + l]];
         for (int i = 0; i < 9; ++i) B[i][l] = static_cast<float>(F(i / 3, i % 3));
       }
+    } else {
+      for (int i = 0; i < 9; ++i)
+        for (int l = 0; l < L; ++l) B[i][l] = i % 4 == 0 ? 1.f : 0.f;
     }
     // Blend, compose, and the right-hand-side shares.
     alignas(32) float out[9][L];
@@ -243,7 +250,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
       }
       for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
-    if (lbs_relative_)
+    if (base_ == Base::LbsGradient)
       for (int h = 0; h < L; h += 4)
         lanes_to_rows(&fn[0][h], &fn[1][h], &fn[2][h], lbs_face_normal + lbs_face_stride * (b * L + h), lbs_face_stride);
     // The shares as packed rows per lane.

@@ -2,7 +2,8 @@
 // triangles at a time in float32 lanes so the compiler vectorises it:
 //   y_min, y_max = C_k z_min, C_k z_max          (predictors in their shared bases, predictor_basis.h)
 //   R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r),   S = (1 − f_s) S_min + f_s S_max
-//   D = base · R · S,   base = D_lbs (default) or the frame node's rotation (paper formulation)
+//   D = base · R · S,   base = D_lbs (default), the frame node's rotation (paper formulation) or the
+//                       identity (rest formulation: the gradient of the un-skinned shape itself)
 //   b[row of corner c] += D · edge[3k + c]        (its share of the Poisson right-hand side, poisson.h;
 //                                                 corner 2's is −(corner 0's + corner 1's): Σ edges = 0)
 // exp and slerp use short Taylor series (float32-accurate) where the angles are small, which is where
@@ -28,14 +29,14 @@ class TriangleKernel {
                  const std::vector<int32_t>& rhs_row);
 
   // zmin, zmax: the pose features in each basis (rank entries each). y: current positions of the
-  // welded vertices (LBS) as packed rows (x, y, z, 0). frames: the paper formulation's per-frame-node
-  // rotations (unused by the default). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
+  // welded vertices (LBS) as packed rows (x, y, z, 0; read by the default formulation only). frames:
+  // the paper formulation's per-frame-node rotations (unused by the others). rhs: rhs_rows() packed rows (x, y, z, 0): one per free vertex as rhs_row numbers them,
   // to which each triangle adds its free corners' shares (in ascending triangle order per row), and a
   // last scratch row that takes the anchor corners' shares (garbage: never read it). lbs_face_normal:
   // (y1 − y0) × (y2 − y0) on the LBS positions as a packed row per active triangle k at
   // lbs_face_normal + lbs_face_stride · k, for k < lbs_face_rows() (the count, padded to whole
-  // blocks), a by-product of the default formulation's base gradient (untouched by the paper
-  // formulation). Allocation-free.
+  // blocks), a by-product of the default formulation's base gradient (untouched by the paper and
+  // rest formulations). Allocation-free.
   void run(const double* zmin, const double* zmax, double fr, double fs, const float* y, const Mat3* frames, float* rhs,
            float* lbs_face_normal, size_t lbs_face_stride) const;
 
@@ -52,7 +53,9 @@ class TriangleKernel {
 
   size_t count_ = 0, blocks_ = 0, rhs_rows_ = 0;
   int rank_min_ = 0, rank_max_ = 0;
-  bool lbs_relative_ = true;
+  // What D's base is: the LBS gradient (lbs-relative), the frame node's rotation (paper) or I (rest).
+  enum class Base { LbsGradient, FrameRotation, Identity };
+  Base base_ = Base::LbsGradient;
   // Per block of kLanes triangles, lane-minor: [block][...][lane]. The last block's unused lanes
   // repeat its first triangle and are never written back.
   std::vector<float> coef_;       // [block][e < rank_min + rank_max][9][lane]

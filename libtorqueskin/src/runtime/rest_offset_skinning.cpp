@@ -1,0 +1,51 @@
+#include "runtime/rest_offset_skinning.h"
+
+#include <string>
+
+#include "model/vertex_skinning.h"
+
+namespace tsk {
+
+std::vector<Mat4> rest_joint_matrices(const MeshGeometry& rig, const Skeleton& skeleton) {
+  std::vector<Mat4> world, joint;
+  compute_world(skeleton, skeleton.rest_local, world);
+  joint_matrices(rig, world, joint);
+  return joint;
+}
+
+bool rest_skinning_inverse_of(const MeshGeometry& rig, const std::vector<Mat4>& rest_joint, uint32_t source, Mat3& inverse) {
+  const Mat3 l = skinning_linear_part(rig, rest_joint.data(), source);
+  if (!skinning_invertible(l)) return false;
+  inverse = l.inverse();
+  return true;
+}
+
+RestOffsetSkinning::RestOffsetSkinning(const TorqueModel& m, const MeshGeometry& rig, const Skeleton& skeleton,
+                                       const std::vector<uint32_t>& row_vertex)
+    : rig_(rig), row_vertex_(row_vertex) {
+  const std::vector<Mat4> rest_joint = rest_joint_matrices(rig, skeleton);
+  for (uint32_t w : row_vertex_) {
+    const uint32_t source = m.representative[w];
+    row_source_.push_back(source);
+    row_rest_.emplace_back(m.rest_positions[3 * w], m.rest_positions[3 * w + 1], m.rest_positions[3 * w + 2]);
+    Mat3 inverse;
+    if (!rest_skinning_inverse_of(rig, rest_joint, source, inverse))
+      throw Error("glTF vertex " + std::to_string(source) +
+                  " (free in the rest formulation) has a singular skinning matrix at the rest pose, so its solved offset cannot be " +
+                  "skinned; fix its skin weights or inverse-bind matrices and fit again");
+    rest_inverse_.push_back(inverse);
+  }
+}
+
+void RestOffsetSkinning::apply(const Mat4* joint, const float* y, float* rows) const {
+  for (size_t i = 0; i < row_vertex_.size(); ++i) {
+    float* r = rows + 4 * i;
+    const float* lbs = y + 4 * static_cast<size_t>(row_vertex_[i]);
+    const Vec3 offset = Vec3(r[0], r[1], r[2]) - row_rest_[i];
+    // K (p − x̂) as L(q) · (L(rest)⁻¹ · offset): two mat-vecs instead of a 3×3 product.
+    const Vec3 posed = skinning_linear_part(rig_, joint, row_source_[i]) * (rest_inverse_[i] * offset);
+    for (int c = 0; c < 3; ++c) r[c] = static_cast<float>(lbs[c] + posed[c]);
+  }
+}
+
+}  // namespace tsk
