@@ -119,7 +119,7 @@ TEST(RotationBlend, MatchesTheReferenceFunctions) {
 // The eight-lane float32 kernel against its own double reference on every active triangle, both
 // formulations, at the examples' poses and torques beyond the trained range.
 TEST(TriangleKernel, LanesMatchTheDoubleReference) {
-  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper}) {
+  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper, tsk::Formulation::Rest}) {
     const Fitted& f = fitted(formulation);
     const tsk::TorqueModel& m = f.model;
     const size_t na = m.active_triangles.size();
