@@ -9,7 +9,7 @@ if(NOT Vulkan_FOUND OR NOT Vulkan_glslc_FOUND OR NOT OpenGL_OpenGL_FOUND OR NOT 
   return()
 endif()
 
-set(TSK_GLSL_PASSES features skin gradient rhs solve_forward solve_backward normals)
+set(TSK_GLSL_PASSES features skin gradient rhs solve_forward solve_backward rest_offset normals)
 set(TSK_SPV_DIR ${CMAKE_CURRENT_BINARY_DIR}/spv)
 set(TSK_GLSL_DIR ${CMAKE_CURRENT_BINARY_DIR}/glsl)  # the generated prelude and the spliced sources
 file(MAKE_DIRECTORY ${TSK_SPV_DIR} ${TSK_GLSL_DIR})

@@ -11,7 +11,7 @@ namespace tsk {
 const char* gpu_backend_name(GpuBackend b) { return b == GpuBackend::Vulkan ? "vulkan" : "gl"; }
 
 GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton)
-    : GpuEvaluator(backend, model, rig, skeleton, pack_gpu_blob(model, rig)) {}
+    : GpuEvaluator(backend, model, rig, skeleton, pack_gpu_blob(model, rig, skeleton)) {}
 
 GpuEvaluator::GpuEvaluator(GpuBackend backend, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton,
                            const GpuBlob& blob, uint32_t narrow_level)

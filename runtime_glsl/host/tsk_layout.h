@@ -24,7 +24,8 @@ namespace tsk::gpu {
 
 constexpr uint32_t kMagic = 0x47'4B'53'54u;  // "TSKG" little-endian
 // 2: LBS normals turned by the torque model's change of the one-ring (kSecRestNormal, kHdrWorkLbs).
-constexpr uint32_t kVersion = 2;
+// 3: the rest formulation (kHdrFormulation 2, kSecRestSkinInverse, kPassRestOffset).
+constexpr uint32_t kVersion = 3;
 constexpr uint32_t kHeaderWords = 96;
 constexpr uint32_t kWorkgroupSize = 64;
 constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
@@ -36,7 +37,7 @@ enum Header : uint32_t {
   kHdrMagic = 0,
   kHdrVersion,
   kHdrTotalWords,
-  kHdrFormulation,  // 0 LBS-relative, 1 paper
+  kHdrFormulation,  // 0 LBS-relative, 1 paper, 2 rest
   kHdrGltfVertices,
   kHdrWelded,
   kHdrTriangles,
@@ -59,7 +60,7 @@ enum Header : uint32_t {
   kHdrWorkVec4s = kHdrScaleBlend + kMaxBlendCoefficients,
   kHdrWorkFeatures,   // [0] = (f_r, f_s, 0, 0), then x packed 4 per vec4
   kHdrWorkFrames,     // paper: 3 vec4 (columns) per frame node
-  kHdrWorkPositions,  // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones)
+  kHdrWorkPositions,  // 1 vec4 per welded vertex (LBS, then the solve overwrites the free ones; rest: then their posed offsets)
   kHdrWorkGradients,  // 3 vec4 (columns of D) per active triangle
   kHdrWorkSolve,      // 1 vec4 per free vertex, in factor order: rhs → forward → backward
   kHdrWorkLbs,        // 1 vec4 per welded vertex: its LBS position (kept for the normals pass)
@@ -103,6 +104,7 @@ enum Section : uint32_t {
   kSecRing,               // u per entry: incident welded triangle (ascending)
   kSecWeldMap,            // u per glTF vertex: its welded vertex
   kSecRestNormal,         // f ×4 per glTF vertex: bind-space normal N_v (x, y, z, 0)
+  kSecRestSkinInverse,    // rest: f ×12 per factor position: L_v(rest)⁻¹ of its vertex, 3 columns (x, y, z, 0); else empty
   kSectionCount,
 };
 static_assert(kHdrSection + kSectionCount + 1 <= kHeaderWords, "header too small");
@@ -115,10 +117,12 @@ enum Pass : uint32_t {
   kPassRhs,           // right-hand side (gather), written permuted: z = P b
   kPassForward,       // L z = z: one wide level, or a run of narrow levels in one workgroup
   kPassBackward,      // Lᵀ w = z, likewise; scatters w into the welded positions
+  kPassRestOffset,    // rest formulation: y = LBS + L(q) L(rest)⁻¹ (w − x̂) per free vertex (no dispatch otherwise)
   kPassNormals,       // per glTF vertex: LBS normal turned by the one-ring's change + scatter
   kPassCount,
 };
-constexpr const char* kPassNames[kPassCount] = {"features", "skin", "gradient", "rhs", "solve_forward", "solve_backward", "normals"};
+constexpr const char* kPassNames[kPassCount] = {"features",      "skin",           "gradient",    "rhs",
+                                                "solve_forward", "solve_backward", "rest_offset", "normals"};
 
 // Push constants (Vulkan) / std140 uniform block at binding 0 (OpenGL): only 32-bit scalars, so the
 // two layouts agree. One struct for every pass (each reads the fields it names); 120 bytes.
@@ -156,11 +160,14 @@ static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes
   X(sec_predictor_max, uint) X(sec_triangle_frame, uint) X(feature_count, uint) X(formulation, uint)
 #define TSK_PARAMS_RHS(X)                                                                           \
   X(sec_solve_free, uint) X(sec_incidence_offset, uint) X(sec_incidence, uint) X(sec_active, uint)  \
-  X(sec_triangle, uint) X(sec_area, uint) X(sec_rest, uint)
+  X(sec_triangle, uint) X(sec_area, uint) X(sec_rest, uint) X(formulation, uint)
 // Both solves: the factor's rows (forward) or columns (backward) as (index, value) pairs.
 #define TSK_PARAMS_SOLVE(X)                                                                         \
   X(sec_level_ptr, uint) X(sec_level_rows, uint) X(sec_factor_ptr, uint) X(sec_factor, uint)        \
   X(sec_diagonal, uint) X(sec_solve_vertex, uint) X(level_count, uint)
+#define TSK_PARAMS_REST_OFFSET(X)                                                                   \
+  X(sec_solve_vertex, uint) X(sec_rest, uint) X(sec_influence_offset, uint) X(sec_influence, uint)  \
+  X(sec_rest_skin_inverse, uint) X(work_lbs, uint)
 #define TSK_PARAMS_NORMALS(X)                                                                       \
   X(sec_weld_map, uint) X(sec_ring_offset, uint) X(sec_ring, uint) X(sec_triangle, uint)            \
   X(sec_rest_normal, uint) X(sec_influence_offset, uint) X(sec_influence, uint) X(work_lbs, uint)
@@ -169,7 +176,7 @@ static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes
   P(features, features, TSK_PARAMS_FEATURES) P(skin, skin, TSK_PARAMS_SKIN)                         \
   P(gradient, gradient, TSK_PARAMS_GRADIENT) P(rhs, rhs, TSK_PARAMS_RHS)                            \
   P(solve_forward, solve, TSK_PARAMS_SOLVE) P(solve_backward, solve, TSK_PARAMS_SOLVE)              \
-  P(normals, normals, TSK_PARAMS_NORMALS)
+  P(rest_offset, rest_offset, TSK_PARAMS_REST_OFFSET) P(normals, normals, TSK_PARAMS_NORMALS)
 
 // slot::<pass>::<name>: the index into PassParams::sec of a pass's parameter; kCount: how many.
 namespace slot {
@@ -180,6 +187,7 @@ namespace skin { enum : uint32_t { TSK_PARAMS_SKIN(TSK_SLOT_INDEX) kCount }; }
 namespace gradient { enum : uint32_t { TSK_PARAMS_GRADIENT(TSK_SLOT_INDEX) kCount }; }
 namespace rhs { enum : uint32_t { TSK_PARAMS_RHS(TSK_SLOT_INDEX) kCount }; }
 namespace solve { enum : uint32_t { TSK_PARAMS_SOLVE(TSK_SLOT_INDEX) kCount }; }
+namespace rest_offset { enum : uint32_t { TSK_PARAMS_REST_OFFSET(TSK_SLOT_INDEX) kCount }; }
 namespace normals { enum : uint32_t { TSK_PARAMS_NORMALS(TSK_SLOT_INDEX) kCount }; }
 #undef TSK_SLOT_INDEX
 }  // namespace slot
@@ -296,6 +304,7 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[n::sec_triangle] = s[kSecTriangle];
       p.sec[n::sec_area] = s[kSecArea];
       p.sec[n::sec_rest] = s[kSecRest];
+      p.sec[n::formulation] = header[kHdrFormulation];
       break;
     }
     case kPassForward:
@@ -312,6 +321,17 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[n::sec_solve_vertex] = s[kSecSolveVertex];
       p.sec[n::level_count] = level_count;
       if (level_count > 1) p.count = 1;
+      break;
+    }
+    case kPassRestOffset: {
+      namespace n = slot::rest_offset;
+      p.count = header[kHdrFormulation] == 2u ? header[kHdrFree] : 0;
+      p.sec[n::sec_solve_vertex] = s[kSecSolveVertex];
+      p.sec[n::sec_rest] = s[kSecRest];
+      p.sec[n::sec_influence_offset] = s[kSecInfluenceOffset];
+      p.sec[n::sec_influence] = s[kSecInfluence];
+      p.sec[n::sec_rest_skin_inverse] = s[kSecRestSkinInverse];
+      p.sec[n::work_lbs] = header[kHdrWorkLbs];
       break;
     }
     case kPassNormals: {
@@ -371,6 +391,7 @@ inline void frame_dispatches(const uint32_t* blob, const OutputLayout& out, std:
       }
     }
   }
+  add(kPassRestOffset, 0, 1);
   add(kPassNormals, 0, 1);
 }
 

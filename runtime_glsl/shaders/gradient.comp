@@ -5,7 +5,7 @@
 // slerp_shortest, unpack_symmetric, deformation_gradient). Fused in one pass: each stage is
 // per-triangle and their intermediates (18 floats) would only round-trip through memory.
 //   y_min = P_min x, y_max = P_max x;  R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r);
-//   S = sym((1 − f_s) y_min[3:9] + f_s y_max[3:9]);  D = base · R · S, base = D_lbs or the frame.
+//   S = sym((1 − f_s) y_min[3:9] + f_s y_max[3:9]);  D = base · R · S, base = D_lbs, the frame or I (rest).
 //
 // Bindings (set 0)                 Push constants / GL uniform block 0 (PassParams)
 //   0 blob  uint[] read              count           active triangles (0 when nothing is free)
@@ -13,7 +13,7 @@
 //                                    work_gradients  3 vec4 (columns of D) per active triangle
 //                                    sec_active, sec_triangle, sec_rest_frame_inverse,
 //                                    sec_predictor_min, sec_predictor_max, sec_triangle_frame,
-//                                    feature_count (F), formulation (0 LBS-relative, 1 paper)
+//                                    feature_count (F), formulation (0 LBS-relative, 1 paper, 2 rest)
 // Dispatch: ceil(active / 64) groups.
 #define TSK_PASS_GRADIENT
 #include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
@@ -85,9 +85,11 @@ void main() {
     mat3 Vinv = mat3(blob_float(o), blob_float(o + 1u), blob_float(o + 2u), blob_float(o + 3u), blob_float(o + 4u),
                      blob_float(o + 5u), blob_float(o + 6u), blob_float(o + 7u), blob_float(o + 8u));
     base = V * Vinv;
-  } else {
+  } else if (pc.formulation == 1u) {
     uint i = pc.work_frames + 3u * blob[pc.sec_triangle_frame + k];
     base = mat3(work[i].xyz, work[i + 1u].xyz, work[i + 2u].xyz);
+  } else {
+    base = mat3(1.0);  // rest: the gradient of the un-skinned shape itself
   }
   mat3 D = base * quat_matrix(q) * S;
   uint g = pc.work_gradients + 3u * k;

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 7 — per glTF vertex v (welded vertex w), schemas/README.md Evaluation step 9, as
+// Pass 8 — per glTF vertex v (welded vertex w), schemas/README.md Evaluation step 9, as
 // runtime/skin_stream.h + normal_correction.h: the LBS normal m = normalize(M_w · N_v) (the authored normal
 // skinned like the position), turned by the smallest rotation taking the one-ring normal of the LBS
 // positions to that of the final positions; then the scatter of position and normal. Rings without a

@@ -42,12 +42,16 @@ struct Sample {
 int run(const std::string& command) { return std::system(command.c_str()); }
 
 // samples/<limb>/manifest.json when shipped, else generated into the scratch dir; fitted there once.
-// "<limb>_paper" fits the paper formulation (absolute gradients in joint frames) instead of the default.
+// "<limb>_paper" fits the paper formulation (absolute gradients in joint frames) instead of the default,
+// "<limb>_rest" the rest formulation (solved in rest space, offsets skinned).
 const Sample& sample(const std::string& key) {
   static std::map<std::string, std::unique_ptr<Sample>> cache;
   auto& slot = cache[key];
-  const bool paper = key.size() > 6 && key.compare(key.size() - 6, 6, "_paper") == 0;
-  const std::string name = paper ? key.substr(0, key.size() - 6) : key;
+  auto ends_with = [&key](const std::string& tail) {
+    return key.size() > tail.size() && key.compare(key.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  const std::string formulation = ends_with("_paper") ? "paper" : ends_with("_rest") ? "rest" : "";
+  const std::string name = formulation.empty() ? key : key.substr(0, key.size() - formulation.size() - 1);
   if (slot) return *slot;
   const fs::path scratch = fs::path(TSK_SCRATCH_DIR);
   fs::create_directories(scratch);
@@ -64,8 +68,9 @@ const Sample& sample(const std::string& key) {
       fs::last_write_time(fitted) < fs::last_write_time(fs::path(TSK_CLI))) {
     // Fitted under a private name, then renamed: test processes running in parallel never see half a file.
     const fs::path tmp = scratch / (key + "_" + std::to_string(::getpid()) + ".glb");
-    EXPECT_EQ(
-        run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + tmp.string() + (paper ? " --formulation paper" : "")), 0);
+    EXPECT_EQ(run(std::string(TSK_CLI) + " --quiet fit " + manifest.string() + " -o " + tmp.string() +
+                  (formulation.empty() ? "" : " --formulation " + formulation)),
+              0);
     fs::rename(tmp, fitted);
   }
   // Built aside and cached only when complete, so a failed load fails every test that needs it.
@@ -128,7 +133,7 @@ Deviation compare(const std::vector<float>& p_ref, const std::vector<float>& n_r
 // (packing, shader compilation, pipeline creation) propagates and fails the test.
 std::unique_ptr<GpuEvaluator> make_gpu(GpuBackend b, const FittedAsset& a, const GpuBlob* blob = nullptr,
                                        uint32_t narrow_level = gpu::kNarrowLevel) {
-  const GpuBlob packed = blob ? *blob : pack_gpu_blob(a.model, a.geometry);
+  const GpuBlob packed = blob ? *blob : pack_gpu_blob(a.model, a.geometry, a.skeleton);
   try {
     return std::make_unique<GpuEvaluator>(b, a.model, a.geometry, a.skeleton, packed, narrow_level);
   } catch (const Error& e) {
@@ -201,7 +206,8 @@ INSTANTIATE_TEST_SUITE_P(Backends, GpuParityPerLevel, ::testing::Values(GpuBacke
                          [](const auto& info) { return std::string(gpu_backend_name(info.param)); });
 
 INSTANTIATE_TEST_SUITE_P(Samples, GpuParity,
-                         ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg"), std::string("arm_paper")),
+                         ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg"), std::string("arm_paper"),
+                                                              std::string("arm_rest"), std::string("makehuman_arm_rest")),
                                             ::testing::Values(GpuBackend::Vulkan, GpuBackend::GL)),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + gpu_backend_name(std::get<1>(info.param)); });
 
@@ -213,7 +219,7 @@ TEST_P(GpuPerturbation, CorruptedBlobIsCaught) {
   const Sample& s = sample("arm");
   const TorqueModel& m = s.asset.model;
   ASSERT_GT(m.free_count(), 0u);
-  const GpuBlob clean = pack_gpu_blob(m, s.asset.geometry);
+  const GpuBlob clean = pack_gpu_blob(m, s.asset.geometry, s.asset.skeleton);
   {
     GpuBlob bad = clean;
     const uint32_t F = static_cast<uint32_t>(m.feature_count()), k = static_cast<uint32_t>(m.active_triangles.size() / 2);
@@ -244,6 +250,24 @@ TEST_P(GpuPerturbation, CorruptedBlobIsCaught) {
     EXPECT_TRUE(d.position > kMaxRelativeDeviation || d.normal_deg > kMaxNormalDegrees) << "a perturbed factor went unnoticed";
   }
   {
+    // The rest formulation's L(rest)⁻¹ of one free vertex, 10% off: its skinned offset moves.
+    const Sample& r = sample("arm_rest");
+    GpuBlob bad = pack_gpu_blob(r.asset.model, r.asset.geometry, r.asset.skeleton);
+    ASSERT_EQ(bad.section_words(gpu::kSecRestSkinInverse), 12 * bad.header(gpu::kHdrFree));
+    for (uint32_t i = 0; i < bad.header(gpu::kHdrFree); ++i) {  // every free vertex: one may barely move
+      uint32_t& w = bad.words[bad.section(gpu::kSecRestSkinInverse) + 12 * i];
+      float v;
+      std::memcpy(&v, &w, 4);
+      v *= 1.1f;
+      std::memcpy(&w, &v, 4);
+    }
+    auto gpu = make_gpu(GetParam(), r.asset, &bad);
+    if (!gpu) GTEST_SKIP() << "no device";
+    const Deviation d = worst_over_pairs(r, *gpu, 99);
+    std::printf("[ perturb  ] rest skinning inverses: max deviation %.3g x bbox diagonal, %.3g deg\n", d.position, d.normal_deg);
+    EXPECT_TRUE(d.position > kMaxRelativeDeviation || d.normal_deg > kMaxNormalDegrees) << "perturbed L(rest)⁻¹ went unnoticed";
+  }
+  {
     // And the clean blob through the same path passes (the check itself is not trivially failing).
     auto gpu = make_gpu(GetParam(), s.asset, &clean);
     ASSERT_TRUE(gpu);
@@ -259,7 +283,7 @@ INSTANTIATE_TEST_SUITE_P(Backends, GpuPerturbation, ::testing::Values(GpuBackend
 // The packed layout itself: header, alignment, and the solve's level sets cover every row once.
 TEST(GpuBlob, LayoutIsConsistent) {
   const Sample& s = sample("leg");
-  const GpuBlob b = pack_gpu_blob(s.asset.model, s.asset.geometry);
+  const GpuBlob b = pack_gpu_blob(s.asset.model, s.asset.geometry, s.asset.skeleton);
   EXPECT_EQ(b.header(gpu::kHdrMagic), gpu::kMagic);
   EXPECT_EQ(b.header(gpu::kHdrTotalWords), b.words.size());
   for (uint32_t sec = 0; sec < gpu::kSectionCount; ++sec) {
@@ -275,6 +299,13 @@ TEST(GpuBlob, LayoutIsConsistent) {
     for (uint32_t i = 0; i < nf; ++i) ++seen[b.words[b.section(rows) + i]];
     for (uint32_t i = 0; i < nf; ++i) EXPECT_EQ(seen[i], 1);
   }
+  // The formulation word and the rest formulation's own section (empty for the others).
+  EXPECT_EQ(b.header(gpu::kHdrFormulation), 0u);
+  EXPECT_EQ(b.section_words(gpu::kSecRestSkinInverse), 0u);
+  const Sample& r = sample("arm_rest");
+  const GpuBlob rb = pack_gpu_blob(r.asset.model, r.asset.geometry, r.asset.skeleton);
+  EXPECT_EQ(rb.header(gpu::kHdrFormulation), 2u);
+  EXPECT_EQ(rb.section_words(gpu::kSecRestSkinInverse), 12 * rb.header(gpu::kHdrFree));
 }
 
 }  // namespace

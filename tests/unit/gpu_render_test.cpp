@@ -287,7 +287,7 @@ TEST(GpuRender, RuntimeOutputBufferRendersLikeCpuReferenceAtThreeTorques) {
 
   // The runtime, engine-style: our buffers, tsk_gl.h, the shipped GLSL sources (the self-contained
   // texts the install ships, prelude spliced in: GL does not resolve the repository sources' #include).
-  const GpuBlob blob = pack_gpu_blob(m, a.geometry);
+  const GpuBlob blob = pack_gpu_blob(m, a.geometry, a.skeleton);
   const size_t out_bytes = 4 * 6 * n;
   GLuint buf[5];  // blob, frame, work, output (= the GPU image's vertex buffer), CPU vertex buffer
   glGenBuffers(5, buf);

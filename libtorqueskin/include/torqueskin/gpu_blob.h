@@ -26,11 +26,12 @@ struct GpuBlob {
 };
 
 // Packs `model` for the GLSL runtime. `rig` is the skinned mesh's geometry (bind positions and skin
-// influences; the vertex count must match the model). Builds what the shaders gather over: the
+// influences; the vertex count must match the model); `skeleton` the asset's nodes (the rest
+// formulation's per-vertex L_v(rest)⁻¹ comes from its rest pose). Builds what the shaders gather over: the
 // factor's rows (CSR) for the forward solve, its columns for the backward solve, the level sets of
 // both, and the welded one-ring (vertex → incident triangles). Throws tsk::Error when the model and
 // mesh disagree or the model exceeds what the layout can address.
-GpuBlob pack_gpu_blob(const TorqueModel& model, const MeshGeometry& rig);
+GpuBlob pack_gpu_blob(const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton);
 
 struct GpuFrameScratch {
   std::vector<Mat4> world, rest_world;  // per node; sized by the first call

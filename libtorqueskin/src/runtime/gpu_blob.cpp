@@ -12,6 +12,7 @@
 #include "model/cholesky_factor.h"
 #include "model/pose_features.h"
 #include "runtime/rest_normals.h"
+#include "runtime/rest_offset_skinning.h"
 
 namespace tsk {
 
@@ -55,7 +56,7 @@ void quat_words(Writer& w, const Quat& q) {
 
 }  // namespace
 
-GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
+GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleton& skeleton) {
   const uint32_t nv = m.gltf_vertex_count, nw = static_cast<uint32_t>(m.welded_count());
   const uint32_t nt = static_cast<uint32_t>(m.triangles.size()), na = static_cast<uint32_t>(m.active_triangles.size());
   const uint32_t nf = static_cast<uint32_t>(m.free_count()), F = static_cast<uint32_t>(m.feature_count());
@@ -239,12 +240,33 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g) {
     for (int c = 0; c < 3; ++c) w.f(n[c]);
     w.f(0.0);
   }
+  // Rest formulation: per factor position, L_v(rest)⁻¹ of its vertex (fixed by the rig: the shaders
+  // only blend L_v(q)), as 3 columns.
+  w.begin(kSecRestSkinInverse);
+  if (m.formulation == Formulation::Rest) {
+    if (skeleton.size() != skeleton.rest_local.size() || g.inverse_bind.size() != g.joints.size())
+      fail("the skeleton does not match the rig; pass the asset's own skeleton");
+    for (int j : g.joints)
+      if (j < 0 || static_cast<size_t>(j) >= skeleton.size()) fail("skin joint node " + std::to_string(j) + " is not in the skeleton");
+    const std::vector<Mat4> rest_joint = rest_joint_matrices(g, skeleton);
+    for (uint32_t i = 0; i < nf; ++i) {
+      const uint32_t source = m.representative[m.free_vertices[m.factor_perm[i]]];
+      Mat3 inverse;
+      if (!rest_skinning_inverse_of(g, rest_joint, source, inverse))
+        fail("glTF vertex " + std::to_string(source) +
+             " (free) has a singular skinning matrix at the rest pose; fix its skin and fit again");
+      for (int c = 0; c < 3; ++c) {
+        for (int r = 0; r < 3; ++r) w.f(inverse(r, c));
+        w.f(0.0);
+      }
+    }
+  }
   w.finish();
 
   // Header.
   words[kHdrMagic] = kMagic;
   words[kHdrVersion] = kVersion;
-  words[kHdrFormulation] = paper ? 1u : 0u;
+  words[kHdrFormulation] = paper ? 1u : m.formulation == Formulation::Rest ? 2u : 0u;
   words[kHdrGltfVertices] = nv;
   words[kHdrWelded] = nw;
   words[kHdrTriangles] = nt;
