@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Every valid output of `torqueskin fit` on the shipped samples lints with 0 errors and 0 warnings:
-# arm and leg (samples/<limb>, or freshly synthesised when the repository has none yet), both
-# formulations, as .glb and as .gltf + .bin, and Draco-compressed (fit --draco).
+# arm and leg (samples/<limb>, or freshly synthesised when the repository has none yet), all three
+# formulations (lbs-relative, paper, rest), as .glb and as .gltf + .bin, and Draco-compressed (fit --draco).
 # Usage: lint_samples.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
@@ -19,7 +19,7 @@ for limb in arm leg; do
     "$bin" --quiet synth "$limb" -o "$scratch/$limb" || { echo "FAIL: synth $limb" >&2; status=1; continue; }
     manifest="$scratch/$limb/manifest.json"
   fi
-  for variant in lbs-relative.glb lbs-relative.gltf paper.glb paper.gltf draco.glb; do
+  for variant in lbs-relative.glb lbs-relative.gltf paper.glb paper.gltf rest.glb rest.gltf draco.glb; do
     case "$variant" in
       draco.*) options=(--draco) ;;
       *) options=(--formulation "${variant%.*}") ;;

@@ -5,7 +5,7 @@
 #
 # Inputs: the arm and leg limbs from `torqueskin synth` (into SCRATCH_DIR), and SOURCE_DIR/samples/arm
 # and SOURCE_DIR/samples/leg when their manifests exist. Each is fitted to .glb, .gltf (+ .bin) and, with
-# --formulation paper, .glb. Then:
+# --formulation paper and with --formulation rest, .glb. Then:
 #   (a) every TSK_torque_skinning object validates against schemas/node.TSK_torque_skinning.schema.json
 #       and every manifest against schemas/examples.schema.json (Python jsonschema, Draft 2020-12);
 #       the conformance rules of schemas/README.md ("Validation") hold (tests/cli/check_tsk_conformance.py);
@@ -135,9 +135,10 @@ for n in "${NAMES[@]}"; do
   rm -rf "$WORK/$n.out" "$WORK/$n.again" "$WORK/$n.j1"
   mkdir -p "$WORK/$n.out" "$WORK/$n.again" "$WORK/$n.j1"
   rig=$(rig_of "${MANIFEST[$n]}")
-  for variant in "$n.glb" "$n.gltf" "${n}_paper.glb"; do
+  for variant in "$n.glb" "$n.gltf" "${n}_paper.glb" "${n}_rest.glb"; do
     opts=()
     [[ $variant == *_paper.glb ]] && opts=(--formulation paper)
+    [[ $variant == *_rest.glb ]] && opts=(--formulation rest)
     if fit "$n" "$WORK/$n.out/$variant" "${opts[@]}"; then
       OUTPUTS+=("$WORK/$n.out/$variant")
       OUT_RIG[$WORK/$n.out/$variant]=$rig

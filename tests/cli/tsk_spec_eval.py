@@ -235,6 +235,7 @@ def evaluate(asset, pose_json, torque):
     else:
         ibm = [mat4_identity() for _ in joints]
     M = [mat4_mul(world[joints[i]], ibm[i]) for i in range(len(joints))]
+    M0 = [mat4_mul(rest_world[joints[i]], ibm[i]) for i in range(len(joints))]  # at the rest pose ("rest", step 8)
 
     # glTF vertices: morphed bind positions, normalised influences, and the authored NORMAL (as stored;
     # None for the vertices of a primitive without one).
@@ -277,11 +278,12 @@ def evaluate(asset, pose_json, torque):
 
     # Step 2 (and M̄_w of step 9: the upper-left 3x3 parts of the same joint matrices, same weights).
     # p stays the LBS positions of all welded vertices; step 8 copies it into y.
-    p, Mbar = [], []
+    p, Mbar, Mbar0 = [], [], []
     for w in range(W):
         r = reps[w]
         acc = [0.0, 0.0, 0.0]
         mb = [[0.0, 0.0, 0.0] for _ in range(3)]
+        mb0 = [[0.0, 0.0, 0.0] for _ in range(3)]
         b = bind[r]
         for j, om in influences[r]:
             m = M[j]
@@ -289,8 +291,10 @@ def evaluate(asset, pose_json, torque):
                 acc[row] += om * (m[row][0] * b[0] + m[row][1] * b[1] + m[row][2] * b[2] + m[row][3])
                 for col in range(3):
                     mb[row][col] += om * m[row][col]
+                    mb0[row][col] += om * M0[j][row][col]
         p.append(tuple(acc))
         Mbar.append(mb)
+        Mbar0.append(mb0)
 
     # Step 3.
     if ext["features"].get("terms") != "quadratic":
@@ -318,6 +322,7 @@ def evaluate(asset, pose_json, torque):
     vinv_flat = asset.read(pred["restFrameInverses"])
     pmin, pmax = asset.read(pred["min"]), asset.read(pred["max"])
     paper = ext["formulation"] == "paper"
+    rest = ext["formulation"] == "rest"
     if paper:
         fnodes = pred["frames"]["nodes"]
         tframe = asset.read(pred["frames"]["triangleFrames"])
@@ -331,6 +336,8 @@ def evaluate(asset, pose_json, torque):
         S = sym([(1 - fs) * ymin[3 + i] + fs * ymax[3 + i] for i in range(6)])
         if paper:
             B = Q[tframe[k]]
+        elif rest:
+            B = [[1.0 if r == c else 0.0 for c in range(3)] for r in range(3)]
         else:
             c0, c1, c2 = tris[t]
             vinv = [[vinv_flat[9 * k + 3 * c + r] for c in range(3)] for r in range(3)]
@@ -357,7 +364,7 @@ def evaluate(asset, pose_json, torque):
             for o in (o1, o2):
                 if not is_free[o]:
                     for r in range(3):
-                        term[r] += p[o][r]
+                        term[r] += xhat[o][r] if rest else p[o][r]
             for r in range(3):
                 acc[r] += areas[t] * term[r]
         b.append(acc)
@@ -390,7 +397,11 @@ def evaluate(asset, pose_json, torque):
     # Step 8.
     y = list(p)
     for f, v in enumerate(free):
-        y[v] = tuple(Y[f])
+        if rest:  # the rest-space result's offset, skinned: p + L(G) L(G0)^-1 (Y - x^)
+            d = mat3_vec(inverse3(Mbar0[v]), sub(Y[f], xhat[v]))
+            y[v] = tuple(p[v][r] + mat3_vec(Mbar[v], d)[r] for r in range(3))
+        else:
+            y[v] = tuple(Y[f])
 
     # Step 9.
     def one_ring(q):
