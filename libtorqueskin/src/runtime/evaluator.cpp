@@ -43,6 +43,7 @@ struct Evaluator::Impl {
   // skinned as offsets (rest_offset_skinning.h; timed as part of the scatter).
   std::vector<float> anchor_rest_rhs;
   std::unique_ptr<RestOffsetSkinning> rest_offset;
+  std::vector<double> free_linear_part;  // this frame's L_v(q) per free vertex (skin_stream.h), rest only
   // Per factor row: its welded vertex and that vertex's first glTF copy; the seams' other copies.
   std::vector<uint32_t> row_vertex, row_copy, extra_copy_row, extra_copy;
   // Scratch, sized once.
@@ -104,7 +105,8 @@ struct Evaluator::Impl {
         for (int c = 0; c < 3; ++c) rest_rows[4 * v + c] = m.rest_positions[3 * v + c];
       anchor_rest_rhs.resize(4 * static_cast<size_t>(m.factor_n));
       anchor_terms(rest_rows.data(), anchor_rest_rhs.data());
-      rest_offset = std::make_unique<RestOffsetSkinning>(m, g, s, row_vertex);
+      rest_offset = std::make_unique<RestOffsetSkinning>(m, g, s);
+      free_linear_part.resize(9 * m.free_count());
     }
   }
 
@@ -163,7 +165,7 @@ struct Evaluator::Impl {
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
   // written to all its glTF vertices with their LBS normals.
   void skin(float* positions, float* normals) {
-    skin_stream(welded_stream, joint, positions, normals, y.data());
+    skin_stream(welded_stream, joint, positions, normals, y.data(), rest_offset ? free_linear_part.data() : nullptr);
     if (model.formulation != Formulation::LbsRelative)  // the normals step's LBS faces (else the kernel's)
       for (uint32_t w : normal_correction->near_vertices()) store_row(&y_lbs[4 * w], load_row(&y[4 * w]));
   }
@@ -264,7 +266,7 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     stage(s.times.triangles);
     s.solver->solve(s.packed.data());
     stage(s.times.solve);
-    if (s.rest_offset) s.rest_offset->apply(s.joint.data(), s.y.data(), s.packed.data());  // rest space → posed
+    if (s.rest_offset) s.rest_offset->apply(s.free_linear_part.data(), s.y.data(), s.packed.data());  // rest space → posed
     // The solution to its welded rows and glTF copies (the first copy here, the seams' others after).
     for (uint32_t i = 0; i < s.factor.n; ++i) {
       const float* r = &s.packed[4 * static_cast<size_t>(i)];

@@ -20,13 +20,12 @@ bool rest_skinning_inverse_of(const MeshGeometry& rig, const std::vector<Mat4>& 
   return true;
 }
 
-RestOffsetSkinning::RestOffsetSkinning(const TorqueModel& m, const MeshGeometry& rig, const Skeleton& skeleton,
-                                       const std::vector<uint32_t>& row_vertex)
-    : rig_(rig), row_vertex_(row_vertex) {
+RestOffsetSkinning::RestOffsetSkinning(const TorqueModel& m, const MeshGeometry& rig, const Skeleton& skeleton) {
   const std::vector<Mat4> rest_joint = rest_joint_matrices(rig, skeleton);
-  for (uint32_t w : row_vertex_) {
-    const uint32_t source = m.representative[w];
-    row_source_.push_back(source);
+  for (uint32_t i = 0; i < m.factor_n; ++i) {
+    const uint32_t f = m.factor_perm[i], w = m.free_vertices[f], source = m.representative[w];
+    row_free_.push_back(f);
+    row_vertex_.push_back(w);
     row_rest_.emplace_back(m.rest_positions[3 * w], m.rest_positions[3 * w + 1], m.rest_positions[3 * w + 2]);
     Mat3 inverse;
     if (!rest_skinning_inverse_of(rig, rest_joint, source, inverse))
@@ -37,14 +36,14 @@ RestOffsetSkinning::RestOffsetSkinning(const TorqueModel& m, const MeshGeometry&
   }
 }
 
-void RestOffsetSkinning::apply(const Mat4* joint, const float* y, float* rows) const {
+void RestOffsetSkinning::apply(const double* linear_parts, const float* y, float* rows) const {
   for (size_t i = 0; i < row_vertex_.size(); ++i) {
     float* r = rows + 4 * i;
     const float* lbs = y + 4 * static_cast<size_t>(row_vertex_[i]);
-    const Vec3 offset = Vec3(r[0], r[1], r[2]) - row_rest_[i];
-    // K (p − x̂) as L(q) · (L(rest)⁻¹ · offset): two mat-vecs instead of a 3×3 product.
-    const Vec3 posed = skinning_linear_part(rig_, joint, row_source_[i]) * (rest_inverse_[i] * offset);
-    for (int c = 0; c < 3; ++c) r[c] = static_cast<float>(lbs[c] + posed[c]);
+    const Vec3 d = rest_inverse_[i] * (Vec3(r[0], r[1], r[2]) - row_rest_[i]);
+    // K (p − x̂) as L(q) · (L(rest)⁻¹ (p − x̂)): two mat-vecs instead of a 3×3 product.
+    const double* L = linear_parts + 9 * static_cast<size_t>(row_free_[i]);
+    for (int c = 0; c < 3; ++c) r[c] = static_cast<float>(lbs[c] + (L[3 * c] * d[0] + L[3 * c + 1] * d[1] + L[3 * c + 2] * d[2]));
   }
 }
 

@@ -2,7 +2,8 @@
 // gives rest-space positions p_v of the free vertices, and each is skinned as an offset from the rest
 // shape, y_v = LBS_v(q) + K_v(q) (p_v − x̂_v) with K_v(q) = L_v(q) · L_v(rest)⁻¹ (model/vertex_skinning.h,
 // the map the fit un-skinned the examples with). L_v(rest)⁻¹ is fixed by the rig, so it is computed
-// once here; per frame only L_v(q) (the vertex's few influences) and two 3×3 products remain.
+// once here; L_v(q) is the 3×3 part of the matrix that skins v's LBS position, which the skinning
+// stream hands over (skin_stream.h linear_parts), so per frame only two mat-vecs remain.
 #pragma once
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/model.h>
@@ -14,22 +15,19 @@ namespace tsk {
 
 class RestOffsetSkinning {
  public:
-  // row_vertex: per solve row, its welded vertex. Throws tsk::Error when a free vertex's skinning
-  // matrix at the rest pose (the skeleton's rest_local) is singular (lint reports it with its pointer).
-  RestOffsetSkinning(const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const std::vector<uint32_t>& row_vertex);
+  // Solve row i is free vertex model.factor_perm[i]. Throws tsk::Error when a free vertex's skinning
+  // matrix at the rest pose (the skeleton's rest_local) is singular (lint's smoke evaluation reports it).
+  RestOffsetSkinning(const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton);
 
-  // joint: this frame's skinning matrices (one per skin joint). rows: per solve row, the solved
-  // rest-space position p as a packed row (x, y, z, 0), replaced by its posed position. y: the welded
-  // vertices' LBS positions as packed rows (read at the solve rows). Allocation-free.
-  void apply(const Mat4* joint, const float* y, float* rows) const;
-
-  const std::vector<Mat3>& rest_inverse() const { return rest_inverse_; }
+  // linear_parts: this frame's L_v(q) per free vertex (model.free_vertices order), 9 doubles row-major
+  // each. rows: per solve row, the solved rest-space position p as a packed row (x, y, z, 0), replaced
+  // by its posed position. y: the welded vertices' LBS positions as packed rows. Allocation-free.
+  void apply(const double* linear_parts, const float* y, float* rows) const;
 
  private:
-  const MeshGeometry& rig_;
-  std::vector<uint32_t> row_vertex_, row_source_;  // per solve row: welded vertex, its glTF representative
-  std::vector<Vec3> row_rest_;                     // x̂ per solve row (the stored float32 rest shape)
-  std::vector<Mat3> rest_inverse_;                 // L_v(rest)⁻¹ per solve row
+  std::vector<uint32_t> row_free_, row_vertex_;  // per solve row: its free vertex index, its welded vertex
+  std::vector<Vec3> row_rest_;                   // x̂ per solve row (the stored float32 rest shape)
+  std::vector<Mat3> rest_inverse_;               // L_v(rest)⁻¹ per solve row
 };
 
 // L_v(rest)⁻¹ of glTF vertex `source` under the skeleton's rest pose, with `rest_joint` the rest pose's

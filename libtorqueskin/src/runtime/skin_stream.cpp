@@ -31,11 +31,14 @@ namespace {
 
 template <bool kUnitNormals, bool kPositions>
 void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows, size_t begin,
-                size_t end) {
+                size_t end, double* linear_parts = nullptr) {
   for (size_t i = begin; i < end; ++i) {
     Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
     for (uint32_t k = s.influence_offset[i]; k < s.influence_offset[i + 1]; ++k)
       M += s.influence_weight[k] * joint[s.influence_joint[k]].topRows<3>();
+    if (linear_parts)
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) linear_parts[9 * (i - begin) + 3 * r + c] = M(r, c);
     const Vec3 p = M.leftCols<3>() * s.bind[i] + M.col(3);
     if (rows)  // x, y, z (the pads are the caller's)
       for (int c = 0; c < 3; ++c) rows[4 * static_cast<size_t>(s.row.empty() ? i : s.row[i]) + c] = static_cast<float>(p[c]);
@@ -59,11 +62,11 @@ void skin_range(const SkinStream& s, const std::vector<Mat4>& joint, float* posi
 
 }  // namespace
 
-void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows) {
+void skin_stream(const SkinStream& s, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows, double* linear_parts) {
   const size_t count = s.influence_offset.size() - 1, positions_end = std::max(s.unit_normals, std::min(s.positions_end, count));
   skin_range<true, true>(s, joint, positions, normals, rows, 0, s.unit_normals);
   skin_range<false, true>(s, joint, positions, normals, rows, s.unit_normals, positions_end);
-  skin_range<false, false>(s, joint, positions, normals, rows, positions_end, count);
+  skin_range<false, false>(s, joint, positions, normals, rows, positions_end, count, linear_parts);
 }
 
 }  // namespace tsk

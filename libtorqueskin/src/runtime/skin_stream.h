@@ -39,7 +39,11 @@ SkinStream make_skin_stream(const MeshGeometry& rig, const std::vector<uint32_t>
 // joint: the skinning matrices (world · inverse bind). positions, normals: 3 floats per glTF vertex
 // (normals may be null). rows: the source vertices' positions as packed rows, 4 floats each, the
 // layout the evaluator's later steps read (may be null); x, y, z are written, the pads are left as
-// the caller set them (0). Allocation-free.
-void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows);
+// the caller set them (0). linear_parts (may be null): for the sources from positions_end on (those
+// the caller positions), the 3×3 part of their blended skinning matrix, L_v of model/vertex_skinning.h,
+// 9 doubles row-major each in source order (the rest formulation skins their offsets with it).
+// Allocation-free.
+void skin_stream(const SkinStream& stream, const std::vector<Mat4>& joint, float* positions, float* normals, float* rows,
+                 double* linear_parts = nullptr);
 
 }  // namespace tsk
