@@ -36,7 +36,7 @@ int main() {
   check(fit != nullptr, "fit_model links");
 
 #ifdef TSK_SHADER_DIR
-  check(tsk::gpu::kMagic == 0x474B5354u && tsk::gpu::kPassCount == 7, "tsk_layout.h constants");
+  check(tsk::gpu::kMagic == 0x474B5354u && tsk::gpu::kPassCount == 8, "tsk_layout.h constants");
   namespace fs = std::filesystem;
   for (const char* pass : tsk::gpu::kPassNames) {
     const fs::path dir(TSK_SHADER_DIR);

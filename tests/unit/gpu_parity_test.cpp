@@ -308,6 +308,14 @@ TEST(GpuBlob, LayoutIsConsistent) {
   EXPECT_EQ(rb.section_words(gpu::kSecRestSkinInverse), 12 * rb.header(gpu::kHdrFree));
 }
 
+// The packer refuses a rest model whose rig is singular at the rest pose (no L(rest)⁻¹ to store).
+TEST(GpuBlob, RestFormulationNeedsInvertibleRestSkinning) {
+  const Sample& r = sample("arm_rest");
+  MeshGeometry rig = r.asset.geometry;
+  for (Mat4& ibm : rig.inverse_bind) ibm.topLeftCorner<3, 3>().setZero();
+  EXPECT_THROW(pack_gpu_blob(r.asset.model, rig, r.asset.skeleton), Error);
+}
+
 }  // namespace
 }  // namespace tsk
 

@@ -209,3 +209,19 @@ TEST(RestFormulation, ExactUnskinnedGradientsReproduceTheExamples) {
     EXPECT_LT(ratio, 5e-3) << e.file;
   }
 }
+
+// A rig whose skinning matrices are singular at the rest pose cannot skin rest-space offsets: the
+// evaluator refuses it at construction, naming the glTF vertex (the lint's smoke evaluation reports
+// that message under the extension's pointer).
+TEST(RestFormulation, SingularRestSkinningIsRefused) {
+  const RestFit& f = rest_fit("arm");
+  MeshGeometry rig = f.set.rig;
+  for (Mat4& ibm : rig.inverse_bind) ibm.topLeftCorner<3, 3>().setZero();
+  try {
+    Evaluator ev(f.model, rig, f.set.skeleton);
+    FAIL() << "a singular rest skinning matrix was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("singular skinning matrix at the rest pose"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("glTF vertex"), std::string::npos) << e.what();
+  }
+}
