@@ -172,7 +172,7 @@ TEST(RestFormulation, ExactUnskinnedGradientsReproduceTheShapeTheyCameFrom) {
   std::vector<Mat4> world, joint;
   for (size_t i = 0; i < f.set.examples.size(); i += 4) {
     const Example& e = f.set.examples[i];
-    std::vector<Vec3> u = unskinned_shape(f.set, e, rest_inverse), target(u.size());
+    std::vector<Vec3> u = unskinned_shape(f.set, e, f.set.rest, rest_inverse), target(u.size());
     compute_world(f.set.skeleton, e.local, world);
     joint_matrices(f.set.rig, world, joint);
     double offset = 0.0;
@@ -202,7 +202,7 @@ TEST(RestFormulation, ExactUnskinnedGradientsReproduceTheExamples) {
   for (size_t i = 0; i < f.set.examples.size(); i += 3) {
     const Example& e = f.set.examples[i];
     TorqueModel exact = f.model;
-    constant_gradients(exact, exact_gradients(f.model, unskinned_shape(f.set, e, rest_inverse)));
+    constant_gradients(exact, exact_gradients(f.model, unskinned_shape(f.set, e, f.set.rest, rest_inverse)));
     Evaluator ev(exact, f.set.rig, f.set.skeleton);
     ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
     const double ratio = mean_squared(ev.welded_positions(), e.shape) / mean_squared(e.lbs, e.shape);

@@ -78,6 +78,11 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
       std::fprintf(stderr, "stage write          %8.3f s\n", write_s);
       for (size_t i = 0; i < report.tau_hat.size(); ++i)
         std::fprintf(stderr, "example %3zu  tau^ %.3f  w_r %8.4f  w_s %8.4f\n", i, report.tau_hat[i], report.w_r[i], report.w_s[i]);
+      if (!report.objective.empty()) {
+        std::fprintf(stderr, "alternating fit objective per pass:");
+        for (double o : report.objective) std::fprintf(stderr, " %.6g", o);
+        std::fprintf(stderr, "\n");
+      }
       std::fprintf(stderr, "f_r coefficients:");
       for (double c : model.rotation_blend) std::fprintf(stderr, " %.6g", c);
       std::fprintf(stderr, "\nf_s coefficients:");

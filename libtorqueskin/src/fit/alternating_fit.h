@@ -35,7 +35,7 @@ struct AlternatingFitInput {
   const std::vector<size_t>& at_max;
 };
 
-constexpr int kAlternatingMaxIterations = 8;
+constexpr int kAlternatingMaxIterations = 25;
 constexpr int kAlternatingBlendDegree = 3;      // the pinned polynomials of step (c) (fewer distinct torques: lower)
 constexpr double kAlternatingTolerance = 1e-3;  // relative improvement of the objective
 

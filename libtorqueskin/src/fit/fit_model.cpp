@@ -415,7 +415,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   std::vector<std::vector<Vec3>> unskinned;
   if (opt.formulation == Formulation::Rest) {
     const std::vector<Mat3> rest_inverse = rest_skinning_inverse(set);
-    for (size_t t : train) unskinned.push_back(unskinned_shape(set, set.examples[t], rest_inverse));
+    for (size_t t : train) unskinned.push_back(unskinned_shape(set, set.examples[t], rest, rest_inverse));
   }
 
   // 4. Per active triangle: gradient samples and the two predictors.

@@ -32,7 +32,8 @@ std::vector<Mat3> rest_skinning_inverse(const ExampleSet& set) {
   return inverse;
 }
 
-std::vector<Vec3> unskinned_shape(const ExampleSet& set, const Example& e, const std::vector<Mat3>& rest_inverse) {
+std::vector<Vec3> unskinned_shape(const ExampleSet& set, const Example& e, const std::vector<Vec3>& rest,
+                                  const std::vector<Mat3>& rest_inverse) {
   const std::vector<Mat4> jm = joint_matrices_at(set, e.local);
   std::vector<Vec3> u(set.weld.size());
   for (size_t v = 0; v < u.size(); ++v) {
@@ -42,7 +43,7 @@ std::vector<Vec3> unskinned_shape(const ExampleSet& set, const Example& e, const
       throw Error(e.file + ": glTF vertex " + std::to_string(g) +
                   " has a singular skinning matrix at this example's pose, so the rest formulation cannot un-skin it; " +
                   "use --formulation lbs-relative");
-    u[v] = set.rest[v] + k.inverse() * (e.shape[v] - e.lbs[v]);
+    u[v] = rest[v] + k.inverse() * (e.shape[v] - e.lbs[v]);
   }
   return u;
 }

@@ -13,8 +13,10 @@ namespace tsk {
 // Throws tsk::Error naming the rig and the glTF vertex whose skinning matrix is singular.
 std::vector<Mat3> rest_skinning_inverse(const ExampleSet& set);
 
-// u for example `e` (one Vec3 per welded vertex). Throws tsk::Error naming the example file and the
-// glTF vertex when its skinning matrix at the example pose is singular.
-std::vector<Vec3> unskinned_shape(const ExampleSet& set, const Example& e, const std::vector<Mat3>& rest_inverse);
+// u for example `e` (one Vec3 per welded vertex), about `rest` (x̂: the float-rounded rest shape the
+// asset stores, so fit and run time share it). Throws tsk::Error naming the example file and the glTF
+// vertex when its skinning matrix at the example pose is singular.
+std::vector<Vec3> unskinned_shape(const ExampleSet& set, const Example& e, const std::vector<Vec3>& rest,
+                                  const std::vector<Mat3>& rest_inverse);
 
 }  // namespace tsk
