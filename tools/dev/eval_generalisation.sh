@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The generalisation table of docs/eval.md ("Generalisation"): on each sample, MSE / LBS of the torque
-# model (default options: lbs-relative, f_r = f_s = 2), pose-space correctives, the torque-blind
+# model (default options: --formulation auto, f_r = f_s = 2), pose-space correctives, the torque-blind
 # predictor, and LBS's own MSE, under extrapolate-angle=1 and =2, leave-one-angle-out, the held-out
 # set and the parent-joint held-out sets (+30 and +60 deg). Prints Markdown rows; rerun after a change
 # of the fit and paste them over the table.
