@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -109,9 +110,9 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
       }
     }
     (void)global;
-    return 0;
+    return finish_stdout(0);
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 

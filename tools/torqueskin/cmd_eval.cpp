@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "eval_summary.h"
 #include "formulation_option.h"
 #include "log.h"
@@ -146,9 +147,9 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
     if (global.verbose && !args.csv.empty()) log_line(global, "wrote " + args.csv);
-    return std::fflush(stdout) == 0 ? 0 : 2;
+    return finish_stdout(0);
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 

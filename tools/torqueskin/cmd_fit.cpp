@@ -3,36 +3,23 @@
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
 #include <torqueskin/fit.h>
+#include <torqueskin/output_safety.h>
 
 #include <chrono>
-#include <filesystem>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "formulation_option.h"
 #include "log.h"
 
 namespace tsk::cli {
-
-namespace fs = std::filesystem;
-
-namespace {
-bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::absolute(a).lexically_normal() == fs::absolute(b).lexically_normal();
-}
-}  // namespace
 
 int run_fit(const GlobalArgs& global, const FitArgs& args) {
   try {
     const auto t0 = std::chrono::steady_clock::now();
     ExampleSet set = load_example_set(args.manifest);
     for (const auto& w : set.warnings) warn(w);
-    // Never overwrite an input.
-    std::vector<std::string> inputs{args.manifest, set.manifest.rig};
-    for (const auto& e : set.manifest.examples) inputs.push_back(e.file);
-    for (const auto& in : inputs)
-      if (same_file(in, args.output)) return report_error(args.output + ": is one of the inputs; choose another output path");
+    check_output_against_inputs(args.output);  // every file the load read, buffers and images included
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     FitOptions opt;
@@ -91,7 +78,7 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     log_line(global, "wrote " + args.output);
     return 0;
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 

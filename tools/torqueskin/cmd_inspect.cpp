@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -70,10 +71,10 @@ int run_inspect(const GlobalArgs& global, const InspectArgs& args) {
     else
       print_text(a);
     for (const auto& m : a.meshes)
-      if (!m.error.empty()) return 1;
-    return 0;
+      if (!m.error.empty()) return finish_stdout(1);
+    return finish_stdout(0);
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 

@@ -3,12 +3,14 @@
 // libtorqueskin/src/lint; this file parses the options, prints, and picks the exit status
 // (0 clean, 1 problems at the --fail-on level, 2 could not run).
 #include <torqueskin/lint.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/types.h>
 
 #include <chrono>
 #include <cstdio>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -55,6 +57,14 @@ int run_lint(const GlobalArgs& global, const LintArgs& args) {
       return report_error("lint: --override: unknown code '" + o.substr(0, eq) + "' (torqueskin lint --list-codes lists them)", 2);
     options.overrides[o.substr(0, eq)] = sev;
   }
+  for (const std::string& file : args.files) remember_gltf_inputs(file);  // -o must not replace one, nor a buffer of one
+  if (!args.output.empty()) {
+    try {
+      check_output_against_inputs(args.output);
+    } catch (const Error& e) {
+      return report_failure(e);
+    }
+  }
   const bool fail_on_warning = args.fail_on == "warning";
   bool unreadable = false, failed = false;
   std::vector<LintResult> reports;
@@ -89,7 +99,7 @@ int run_lint(const GlobalArgs& global, const LintArgs& args) {
       return report_error(e.what(), 2);
     }
   }
-  return unreadable ? 2 : failed ? 1 : 0;
+  return finish_stdout(unreadable ? 2 : failed ? 1 : 0);
 }
 
 }  // namespace tsk::cli

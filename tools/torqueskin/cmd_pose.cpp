@@ -3,11 +3,13 @@
 // GPU) or headless OpenGL 4.5 (EGL; llvmpipe when there is no GPU).
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fitted_asset.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/pose.h>
 
 #include <cmath>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 #ifdef TSK_HAVE_GPU
 #include <gpu_evaluator.h>  // torqueskin_gpu's public header
@@ -23,9 +25,10 @@ int run_pose(const GlobalArgs& global, const PoseArgs& args) {
     std::vector<std::string> warnings;
     const std::vector<Mat4> local = load_pose(args.pose, asset.skeleton, &warnings);
     for (const auto& w : warnings) warn(w);
+    check_output_against_inputs(args.output);  // the model, the pose file and their buffers
     if (args.torque < asset.model.torque_min || args.torque > asset.model.torque_max)
-      warn("torque " + std::to_string(args.torque) + " is outside the trained range [" + std::to_string(asset.model.torque_min) + ", " +
-           std::to_string(asset.model.torque_max) + "]; the blend functions clamp it");
+      warn("torque " + readable_number(args.torque) + " is outside the trained range [" + readable_number(asset.model.torque_min) + ", " +
+           readable_number(asset.model.torque_max) + "]; the blend functions clamp it");
     std::vector<float> positions(3 * asset.geometry.vertex_count()), normals(positions.size());
     if (args.backend == "cpu") {
       Evaluator evaluator(asset.model, asset.geometry, asset.skeleton);
@@ -44,7 +47,7 @@ int run_pose(const GlobalArgs& global, const PoseArgs& args) {
     log_line(global, "wrote " + args.output);
     return 0;
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 

@@ -4,13 +4,18 @@
 #include <torqueskin/types.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
+
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 #include "stats_report.h"
 
@@ -38,14 +43,13 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
       choice.factor_b = trimmed(args.factors.substr(comma + 1));
     }
     if (comma == std::string::npos || choice.factor_a.empty() || choice.factor_b.empty() || choice.factor_b.find(',') != std::string::npos)
-      return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 1);
+      return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 2);
   }
   // An unreadable file means the command could not run (exit 2), unlike a file with bad content (exit 1).
-  if (std::FILE* f = std::fopen(args.csv.c_str(), "rb")) {
-    std::fclose(f);
-  } else {
-    return report_error(args.csv + ": cannot open the file", 2);
-  }
+  // stat, not open: opening a FIFO would block.
+  struct stat st {};
+  if (::stat(args.csv.c_str(), &st) != 0) return report_error(args.csv + ": cannot open the file (" + std::strerror(errno) + ")", 2);
+  if (!S_ISREG(st.st_mode)) return report_error(args.csv + ": is not a regular file; give the path of a CSV file", 2);
 
   const auto t0 = std::chrono::steady_clock::now();
   stats::TwoWaySamples samples;
@@ -72,7 +76,7 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
 
   const std::string out = args.format == "json" ? json_report(r) : text_report(r);
   std::fwrite(out.data(), 1, out.size(), stdout);
-  return std::fflush(stdout) == 0 ? 0 : 2;
+  return finish_stdout(0);
 }
 
 }  // namespace tsk::cli

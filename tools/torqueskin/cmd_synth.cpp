@@ -8,9 +8,11 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <string>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "log.h"
 
 namespace tsk::cli {
@@ -21,6 +23,22 @@ std::string fmt_vec(const Vec3& v) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f)", v.x(), v.y(), v.z());
   return buf;
+}
+
+// A sample is a set of files that reference each other: writing one into a folder that already holds
+// files would mix two samples (or replace a rig's examples), so only --force allows it.
+void check_output_folder(const std::string& dir, bool force) {
+  namespace fs = std::filesystem;
+  if (dir.empty()) throw FileError("synth -o: the output folder is empty; give a folder name");
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (!fs::exists(st)) return;
+  if (!fs::is_directory(st)) throw FileError("synth -o " + dir + ": is not a folder; give a new or empty folder");
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw FileError("synth -o " + dir + ": cannot list the folder (" + ec.message() + ")");
+  if (it == fs::directory_iterator() || force) return;
+  throw FileError("synth -o " + dir + ": the folder is not empty (it holds " + it->path().filename().string() +
+                  ", ...); give a new or empty folder, or --force to write the sample over its files");
 }
 
 // The closing lines of every synth source: the two manifests and the examples beside them.
@@ -107,6 +125,7 @@ int run_synth(const GlobalArgs& global, const SynthArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   try {
     int rc = 0;
+    check_output_folder(args.output_dir, args.force);
     if (args.what == "makehuman") {
       if (!args.from.empty()) return report_error("synth: give either makehuman or --from RIG, not both", 2);
       rc = run_makehuman(global, args);
@@ -126,9 +145,9 @@ int run_synth(const GlobalArgs& global, const SynthArgs& args) {
     }
     return rc;
   } catch (const Error& e) {
-    return report_error(e.what(), 1);
+    return report_failure(e);
   } catch (const std::exception& e) {
-    return report_error(std::string("synth failed: ") + e.what(), 2);
+    return report_error("synth -o " + args.output_dir + ": " + describe_unexpected(e), 2);
   }
 }
 

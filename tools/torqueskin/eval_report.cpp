@@ -3,11 +3,11 @@
 // torqueskin-preview from a job file, so this executable never loads OpenImageIO.
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/types.h>
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "eval_summary.h"
@@ -92,11 +92,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
   plot["panels"] = {blend_panel("f_r (rotation)", "w_r", fr.tau_hat, fr.w_r), blend_panel("f_s (scale/shear)", "w_s", fr.tau_hat, fr.w_s)};
   job["plots"] = {plot};
   const fs::path job_path = fs::path(dir) / "render_job.json";
-  {
-    std::ofstream f(job_path);
-    f << job.dump();
-    if (!f) throw Error(job_path.string() + ": cannot write the render job");
-  }
+  write_output_file(job_path.string(), job.dump());
   bool images = false;
   const int rc = run_preview_child({"--job", job_path.string(), "-q"});
   if (rc == 0) {
@@ -129,9 +125,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
           "time).\n\n![blend](blend.png)\n";
   }
   const fs::path md_path = fs::path(dir) / "report.md";
-  std::ofstream f(md_path);
-  f << md;
-  if (!f) throw Error(md_path.string() + ": cannot write the report");
+  write_output_file(md_path.string(), md);  // atomic, checked against the inputs
   return warnings;
 }
 

@@ -2,14 +2,18 @@
 // in the library (see commands.h).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include <torqueskin/load_policy.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/version.h>
 
 #include "commands.h"
+#include "exit_status.h"
 
 using namespace tsk::cli;
 
@@ -28,12 +32,43 @@ struct CommandArgs {
   PreviewArgs preview;
 };
 
+// Numeric options are checked as text before CLI11 converts them: CLI::Range lets NaN through, and an
+// empty value or 1e400 must be refused naming the option, not become 0 or inf.
+const CLI::Validator kFiniteNumber(
+    [](std::string& text) -> std::string {
+      if (text.empty()) return "needs a number (got an empty value)";
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0') return "needs a number (got '" + text + "')";
+      if (!std::isfinite(value)) return "needs a finite number (got '" + text + "', which is " + (std::isnan(value) ? "not a number" : "out of range") + ")";
+      return {};
+    },
+    "NUMBER");
+
+// Output paths are checked before any work (a wrong extension after a whole fit wastes it).
+CLI::Validator output_path_check(std::vector<std::string> extensions) {
+  return CLI::Validator(
+      [extensions](std::string& path) -> std::string {
+        try {
+          tsk::check_output_path(path, "", extensions);
+        } catch (const tsk::Error& e) {
+          return e.what();
+        }
+        return {};
+      },
+      "PATH");
+}
+const CLI::Validator kGltfOutput = output_path_check({".glb", ".gltf"});
+const CLI::Validator kAnyOutput = output_path_check({});
+const CLI::Validator kNonEmpty([](std::string& text) -> std::string { return text.empty() ? "needs a value (got an empty one)" : ""; },
+                               "TEXT");
+
 // `fit`: manifest → fitted asset.
 void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   FitArgs& fit = args.fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
-  fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required();
+  fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required()->check(kGltfOutput);
   fit_cmd
       ->add_option("--fr-degree", fit.fr_degree,
                    "Degree of the rotation blend polynomial f_r: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")
@@ -52,12 +87,13 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
   fit_cmd
       ->add_option("--anchor-threshold", fit.anchor_threshold,
                    "Vertices whose LBS error is below this fraction of the largest are anchored to LBS")
+      ->check(kFiniteNumber)
       ->check(CLI::Range(0.0, 1.0));
   fit_cmd
       ->add_option("--free-rings", fit.free_rings,
                    "Rings of neighbours freed around the high-error vertices (0 is faster per frame, 1 is more accurate)")
       ->check(CLI::Range(0, 8));
-  fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(CLI::Range(0.0, 1e3));
+  fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(kFiniteNumber)->check(CLI::Range(0.0, 1e3));
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
   fit_cmd->add_flag(
       "--draco", fit.draco,
@@ -80,19 +116,21 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
       ->add_option("--unit", eval.unit,
                    "ANOVA unit: vertex (each vertex's error averaged over the examples, the paper's n) or vertex-example")
       ->check(CLI::IsMember({"vertex", "vertex-example"}));
-  eval_cmd->add_option("--csv", eval.csv, "Write the nine cells' raw errors (fr_degree,fs_degree,example,vertex,sq_error) for `stats`");
-  eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder");
+  eval_cmd->add_option("--csv", eval.csv, "Write the nine cells' raw errors (fr_degree,fs_degree,example,vertex,sq_error) for `stats`")
+      ->check(kAnyOutput);
+  eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder")
+      ->check(kNonEmpty);
   eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")
-      ->check(CLI::Range(1e-12, 0.5));
+      ->check(kFiniteNumber)->check(CLI::Range(1e-12, 0.5));
   eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd
       ->add_option("--formulation", eval.fit.formulation,
                    "As for fit: auto (chosen on the training manifest's examples), lbs-relative, rest or paper")
       ->check(CLI::IsMember({"auto", "lbs-relative", "rest", "paper"}));
-  eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(CLI::Range(0.0, 1.0));
+  eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(kFiniteNumber)->check(CLI::Range(0.0, 1.0));
   eval_cmd->add_option("--free-rings", eval.fit.free_rings, "As for fit")->check(CLI::Range(0, 8));
-  eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(CLI::Range(0.0, 1e3));
+  eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(kFiniteNumber)->check(CLI::Range(0.0, 1e3));
   eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
   eval_cmd->callback([&] { rc = run_eval(global, eval); });
 }
@@ -105,8 +143,10 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")
       ->required()
       ->check(CLI::ExistingFile);
-  pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required();
-  pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")->required();
+  pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required()->check(kFiniteNumber);
+  pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")
+      ->required()
+      ->check(kGltfOutput);
   pose_cmd->add_option("--node", pose.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
   pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")
       ->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
@@ -139,8 +179,13 @@ void add_synth_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
   synth_cmd->add_option("--from", synth.from, "Make examples for this skinned glTF/GLB instead of a sample limb")->check(CLI::ExistingFile);
   synth_cmd->add_option("--joint", synth.joint, "With --from: the joint to flex, node name or index (default: a mid-chain joint)");
   synth_cmd->add_option("--mesh", synth.mesh, "With --from: the skinned mesh node (when the rig has several)");
-  synth_cmd->add_option("--max-angle", synth.max_angle, "With --from: flexion range 0..DEG (default 90)")->check(CLI::Range(0.0, 180.0));
-  synth_cmd->add_option("-o,--output", synth.output_dir, "Output folder (created)")->required();
+  synth_cmd->add_option("--max-angle", synth.max_angle, "With --from: flexion range 0..DEG (default 90)")
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(0.0, 180.0));
+  synth_cmd->add_option("-o,--output", synth.output_dir, "Output folder (created; refused when it holds files, unless --force)")
+      ->required()
+      ->check(kNonEmpty);
+  synth_cmd->add_flag("--force", synth.force, "Write into an output folder that already holds files (replacing a sample's files there)");
   synth_cmd->add_option("--rings", synth.rings, "Rings along the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));
   synth_cmd->add_option("--segments", synth.segments, "Vertices around the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));
   synth_cmd->add_option("--angles", synth.angles, "Sampled joint angles (0 = default)")->check(CLI::Range(0, 1000));
@@ -156,7 +201,7 @@ void add_stats_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
   stats_cmd->add_option("--factors", stats.factors, "The two factor columns, A,B (default: the first two)");
   stats_cmd->add_option("--value", stats.value, "The value column (default: the last)");
   stats_cmd->add_option("--format", stats.format, "text or json")->check(CLI::IsMember({"text", "json"}));
-  stats_cmd->add_option("--alpha", stats.alpha, "Significance level")->check(CLI::Range(1e-12, 0.5));
+  stats_cmd->add_option("--alpha", stats.alpha, "Significance level")->check(kFiniteNumber)->check(CLI::Range(1e-12, 0.5));
   stats_cmd->callback([&] { rc = run_stats(global, stats); });
 }
 
@@ -172,7 +217,7 @@ void add_lint_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
       ->add_option("--format", lint.format,
                    "Standard output: text (one line per message) or json (the validator's report; an array for several files)")
       ->check(CLI::IsMember({"text", "json"}));
-  lint_cmd->add_option("-o,--output", lint.output, "Also write the JSON report to this file");
+  lint_cmd->add_option("-o,--output", lint.output, "Also write the JSON report to this file")->check(kAnyOutput);
   lint_cmd->add_option("--max-issues", lint.max_issues, "Report at most N messages per file (0 = all)")->check(CLI::Range(0, 1000000000));
   lint_cmd->add_option("--ignore", lint.ignore, "Codes to leave out, comma-separated")->delimiter(',')->allow_extra_args(false);
   lint_cmd->add_option("--only", lint.only, "Report only these codes, comma-separated")->delimiter(',')->allow_extra_args(false);
@@ -225,6 +270,7 @@ int main(int argc, char** argv) {
       "--allow-external-uris", [](std::int64_t) { tsk::set_allow_external_uris(true); },
       "Let glTF buffer URIs leave the asset's folder (absolute paths, .., symlinks out); for trusted input only");
   int rc = 0;
+  tsk::install_temp_file_cleanup();  // Ctrl-C or kill leaves no OUT.tmp.* behind
 
   CommandArgs args;
   for (auto* add_command : {add_fit_command, add_eval_command, add_pose_command, add_bench_command, add_synth_command, add_stats_command,
@@ -236,8 +282,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  } catch (const tsk::Error& e) {
+    return report_failure(e);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
+    std::fprintf(stderr, "error: %s\n", describe_unexpected(e).c_str());
     return 2;
   }
   return rc;

@@ -25,4 +25,12 @@ class Error : public std::runtime_error {
   explicit Error(const std::string& message) : std::runtime_error(message) {}
 };
 
+// A file could not be read or written at all (missing, not a regular file, no permission, disk
+// full, an output that would replace an input): the command could not run. The CLI exits 2 for
+// these and 1 for every other Error (the input was read and is wrong).
+class FileError : public Error {
+ public:
+  explicit FileError(const std::string& message) : Error(message) {}
+};
+
 }  // namespace tsk

@@ -1,21 +1,21 @@
 #include "eval/degree_csv.h"
 
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
-#include <memory>
+
+#include "io/output_file.h"
 
 namespace tsk {
 
 void write_degree_csv(const std::string& path, const DegreeStudy& study, const std::vector<uint32_t>& weld_map) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f) throw Error(path + ": cannot write the CSV (" + std::strerror(errno) + ")");
-  std::fputs("fr_degree,fs_degree,example,vertex,sq_error\n", f.get());
+  std::string csv = "fr_degree,fs_degree,example,vertex,sq_error\n";
+  char line[96];
   for (const DegreeCell& c : study.cells)
     for (size_t r = 0; r < c.squared.size(); ++r)
-      for (size_t v = 0; v < weld_map.size(); ++v)
-        std::fprintf(f.get(), "%d,%d,%zu,%zu,%.17g\n", c.fr, c.fs, study.example[r], v, c.squared[r][weld_map[v]]);
-  if (std::fflush(f.get()) != 0 || std::ferror(f.get())) throw Error(path + ": writing the CSV failed (" + std::strerror(errno) + ")");
+      for (size_t v = 0; v < weld_map.size(); ++v) {
+        std::snprintf(line, sizeof line, "%d,%d,%zu,%zu,%.17g\n", c.fr, c.fs, study.example[r], v, c.squared[r][weld_map[v]]);
+        csv += line;
+      }
+  write_file_atomic(path, csv);  // atomic, checked against the inputs (io/output_file.h)
 }
 
 }  // namespace tsk

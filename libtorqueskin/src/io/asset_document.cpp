@@ -1,6 +1,7 @@
 #include "io/asset_document.h"
 
 #include "io/gltf_guard.h"
+#include "io/gltf_pair_output.h"
 
 #include <torqueskin/types.h>
 
@@ -158,12 +159,9 @@ void save_asset_document(AssetDocument doc, const std::string& path) {
     doc.json["buffers"][0].erase("uri");
     write_glb_atomic(path, doc.json, doc.bin);
   } else if (ext == ".gltf") {
-    const std::string bin_name = fs::path(path).stem().string() + ".bin";
-    doc.json["buffers"][0]["uri"] = bin_name;
-    write_file_atomic((out_dir / bin_name).string(), std::string(doc.bin.begin(), doc.bin.end()));
-    write_file_atomic(path, doc.json.dump(2) + "\n");
+    write_gltf_pair(path, std::move(doc.json), doc.bin);
   } else {
-    throw Error(path + ": the output must end in .glb or .gltf");
+    throw FileError(path + ": the output must end in .glb or .gltf");
   }
 }
 

@@ -19,8 +19,8 @@ struct AssetDocument {
 // Reads a .gltf or .glb. Throws tsk::Error naming the file and what is wrong.
 AssetDocument load_asset_document(const std::string& path);
 
-// Writes `doc` as .glb (one file) or .gltf (+ "<stem>.bin" beside it), chosen by the extension of
-// `path`, atomically. Relative image URIs are rebased from doc.source_dir to the output's folder.
+// Writes `doc` as .glb (one file) or .gltf (+ its .bin, io/gltf_pair_output.h), chosen by the extension
+// of `path`, atomically. Relative image URIs are rebased from doc.source_dir to the output's folder.
 void save_asset_document(AssetDocument doc, const std::string& path);
 
 // Standard base64 (RFC 4648) decoding of a data URI's payload; throws tsk::Error on bad input.

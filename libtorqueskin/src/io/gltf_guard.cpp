@@ -1,6 +1,7 @@
 #include "io/gltf_guard.h"
 
 #include <torqueskin/load_policy.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/types.h>
 
 #include <nlohmann/json.hpp>
@@ -77,22 +78,24 @@ int json_nesting_depth(const char* text, size_t size, size_t& deepest_at) {
 
 std::string read_regular_file(const std::string& path, const std::string& missing_message) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw Error(missing_message.empty() ? path + ": file not found" : missing_message);
-  if (!S_ISREG(st.st_mode)) throw Error(not_regular(path, st.st_mode));
+  if (::stat(path.c_str(), &st) != 0) throw FileError(missing_message.empty() ? path + ": file not found" : missing_message);
+  if (!S_ISREG(st.st_mode)) throw FileError(not_regular(path, st.st_mode));
   // O_NONBLOCK: should the path have been swapped for a FIFO since the stat, opening does not block.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-  if (fd < 0) throw Error(path + ": cannot open the file for reading");
+  if (fd < 0) throw FileError(path + ": cannot open the file for reading");
   struct Closer {
     int fd;
     ~Closer() { ::close(fd); }
   } closer{fd};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw Error(not_regular(path, st.st_mode));
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) throw FileError(not_regular(path, st.st_mode));
+  remember_input_file(path);  // no output of this process may replace it
   std::string bytes(static_cast<size_t>(st.st_size), '\0');
   size_t got = 0;
   while (got < bytes.size()) {
     const ssize_t n = ::read(fd, &bytes[got], bytes.size() - got);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
+    if (n < 0) throw FileError(path + ": cannot read the file (" + std::strerror(errno) + ")");
+    if (n == 0) break;
     got += static_cast<size_t>(n);
   }
   bytes.resize(got);  // a file that shrank while being read
@@ -269,6 +272,25 @@ const json* member(const json& j, const char* key) {
 
 }  // namespace
 
+namespace {
+
+// Images are kept undecoded and never read, but a writer must not replace one either (an output
+// named like the rig's texture): remembered as inputs. Their URI errors are tinygltf's to report.
+void remember_image_inputs(const json* images, const std::string& base_dir, const std::string& file) {
+  if (!images) return;
+  for (size_t i = 0; i < images->size(); ++i) {
+    const json* uri = member((*images)[i], "uri");
+    if (!uri || !uri->is_string() || uri->get<std::string>().rfind("data:", 0) == 0) continue;
+    try {
+      remember_input_file(resolve_external_uri(uri->get<std::string>(), base_dir, file + "/images/" + std::to_string(i) + "/uri", true));
+    } catch (const Error&) {
+      // not inside the folder: never read, and not an output's concern
+    }
+  }
+}
+
+}  // namespace
+
 void check_gltf_bytes(const std::string& bytes, const std::string& name, const std::string& base_dir, const GuardSource& source) {
   const char* json_begin = bytes.data();
   size_t json_size = bytes.size();
@@ -361,6 +383,8 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
                     " bytes; the asset is truncated or its byteLength is wrong, export it again");
       buffer_len.push_back(has_len ? len : (known ? have : kHuge));
     }
+
+  if (source.on_disk) remember_image_inputs(array("images"), base_dir, file);
 
   // Buffer views inside their buffers.
   std::vector<uint64_t> view_len, view_stride;

@@ -94,24 +94,6 @@ void GltfBuilder::finish() {
   doc_["buffers"][buffer_index_]["byteLength"] = bin_.size();
 }
 
-void write_file_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write the output file (is the folder there and writable?)");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error(path + ": writing failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot move the finished file into place");
-  }
-}
-
 void write_glb_atomic(const std::string& path, const ojson& doc, const std::vector<uint8_t>& bin) {
   std::string json = doc.dump();
   while (json.size() % 4 != 0) json.push_back(' ');

@@ -5,6 +5,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "io/output_file.h"  // write_file_atomic, which the writers of glTF files call
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -49,8 +51,5 @@ int accessor_type_components(const std::string& type);
 // Writes a GLB container (JSON chunk padded with spaces, BIN chunk padded with zeros) atomically:
 // to a temporary file beside `path`, then renamed over it. Throws tsk::Error naming the path.
 void write_glb_atomic(const std::string& path, const ojson& doc, const std::vector<uint8_t>& bin);
-
-// Writes bytes to `path` atomically (temporary file + rename).
-void write_file_atomic(const std::string& path, const std::string& bytes);
 
 }  // namespace tsk
