@@ -4,6 +4,7 @@
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
 #include <torqueskin/fit.h>
+#include <torqueskin/output_safety.h>
 
 #include <cmath>
 #include <cstdio>
@@ -101,6 +102,7 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
       return report_error("--protocol must be in-sample, loo or kfold=K (got '" + args.protocol + "')", 2);
     }
 
+    if (!args.csv.empty()) check_output_against_inputs(args.csv);  // before the study, not after it
     const DegreeStudy study = run_degree_study(set, protocol == StudyProtocol::HeldOut ? &held : nullptr, protocol, folds, opt);
     const ExampleSet& measured_set = protocol == StudyProtocol::HeldOut ? held : set;
     if (!study.skipped.empty()) {

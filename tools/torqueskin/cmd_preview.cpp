@@ -12,6 +12,7 @@
 #include <torqueskin/evaluate.h>
 #include <torqueskin/examples.h>
 #include <torqueskin/fitted_asset.h>
+#include <torqueskin/output_safety.h>
 #include <torqueskin/pose.h>
 
 #include <algorithm>
@@ -22,10 +23,27 @@
 #include <limits>
 #include <sstream>
 
+#include "exit_status.h"
+
 namespace {
 
 using namespace tsk;
 using namespace tsk::render;
+
+// OpenImageIO writes to a file name, so the image goes to a registered temporary beside the output
+// (the extension kept: it picks the format) and is published only when complete (a full disk leaves
+// no truncated image and exits 2).
+void save_image_safely(const Image& img, const std::string& path) {
+  tsk::check_output_against_inputs(path);
+  const std::string temp = tsk::make_temp_file_path(path);
+  try {
+    save_image(img, temp);
+  } catch (const std::exception& e) {
+    tsk::discard_temp_file(temp);
+    throw tsk::FileError(path + ": cannot write the image (" + std::string(e.what()) + "); free some space or choose another folder");
+  }
+  tsk::publish_temp_file(temp, path);
+}
 
 struct Options {
   std::string model, pose, torques, error_against, output, job;
@@ -118,7 +136,7 @@ int preview(const Options& o) {
     render_mesh(m, frame_meshes({&m}, double(W - bar) / (H - top)), img, 0, top, W - bar, H - top);
     draw_text(img, 4, 2, torque_label(torque, asset.model.torque_unit) + " vs example", kBlack, style);
     draw_color_bar(img, W - bar + 6, 2, 14, H - 4, 0.0, hi, "sq. err. m^2", style);
-    save_image(img, o.output);
+    save_image_safely(img, o.output);
   } else {
     std::vector<double> torques;
     if (o.torques.empty()) {
@@ -164,7 +182,7 @@ int preview(const Options& o) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "tint: moved vs first, max %.2f mm", 1000.0 * dmax);  // (keeps its meaning with --tint-scale)
     draw_text(img, 4, H - bottom + 3, buf, kBlack, style);
-    save_image(img, o.output);
+    save_image_safely(img, o.output);
   }
   if (!o.quiet)
     for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -192,7 +210,7 @@ int run_job(const Options& o) {
     render_mesh(m, frame_meshes({&m}, double(W - bar) / (H - top)), img, 0, top, W - bar, H - top);
     draw_text(img, 4, 3, h.value("title", ""), kBlack, style);
     draw_color_bar(img, W - bar + 8, 3, 16, H - 6, lo, hi, h.value("value_label", ""), style);
-    save_image(img, h.at("output").get<std::string>());
+    save_image_safely(img, h.at("output").get<std::string>());
   }
   for (const auto& p : job.value("plots", nlohmann::json::array())) {
     const auto& panels = p.at("panels");
@@ -209,7 +227,7 @@ int run_job(const Options& o) {
         panel.curves.push_back({c.at("label").get<std::string>(), c.at("coefficients").get<std::vector<double>>()});
       draw_plot_panel(img, k++ * pw, 0, pw, H, panel, style);
     }
-    save_image(img, p.at("output").get<std::string>());
+    save_image_safely(img, p.at("output").get<std::string>());
   }
   return 0;
 }
@@ -230,6 +248,13 @@ int main(int argc, char** argv) {
   app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
   app.add_option("--height", o.height, "Sheet height in pixels (default 320)")->check(CLI::Range(16, 16384));
   app.add_option("--tint-scale", o.tint_scale_mm, "Displacement (mm) drawn at full tint (default: the sheet's largest), to compare sheets")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            return text.empty() || *end != '\0' || !std::isfinite(v) ? "needs a finite number (got '" + text + "')" : std::string();
+          },
+          "NUMBER"))
       ->check(CLI::Range(0.0, 1e6));
   app.add_flag("--builtin-font", o.builtin_font,
                "Label with the built-in bitmap font even where a system font exists (reproducible pixels)");
@@ -241,15 +266,19 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  tsk::install_temp_file_cleanup();
   try {
+    if (!o.output.empty()) tsk::check_output_path(o.output, "-o");
     if (!o.job.empty()) return run_job(o);
     if (o.model.empty() || o.output.empty()) {
       std::fprintf(stderr, "error: preview needs MODEL and -o SHEET.png (see --help)\n");
       return 2;
     }
     return preview(o);
+  } catch (const tsk::Error& e) {
+    return tsk::cli::report_failure(e);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "error: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "error: %s\n", tsk::cli::describe_unexpected(e).c_str());
+    return 2;
   }
 }

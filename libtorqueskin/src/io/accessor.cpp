@@ -1,5 +1,7 @@
 #include "io/accessor.h"
 
+#include <cstdio>
+
 #include <torqueskin/types.h>
 #include <tiny_gltf.h>
 
@@ -38,10 +40,20 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
   const size_t elem = cs * nc;
   const size_t stride = stride_override ? stride_override : (view.byteStride ? view.byteStride : elem);
   if (count == 0) return;
-  const size_t need = byte_offset + stride * (count - 1) + elem;
-  if (need > view.byteLength || view.byteOffset + view.byteLength > buffer.size())
-    throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (needs " + std::to_string(need) +
-                " bytes, the view has " + std::to_string(view.byteLength) + "); the file is truncated or its accessor counts are wrong");
+  if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
+    throw Error(what + ": bufferView " + std::to_string(view_index) + " (byteOffset " + std::to_string(view.byteOffset) + ", byteLength " +
+                std::to_string(view.byteLength) + ") runs past the end of buffer " + std::to_string(view.buffer) + " (" +
+                std::to_string(buffer.size()) + " bytes); the file is truncated, export it again");
+  // need = byte_offset + stride * (count - 1) + elem, refused before it could overflow.
+  const size_t room = view.byteLength >= elem && view.byteLength - elem >= byte_offset ? view.byteLength - elem - byte_offset : 0;
+  const bool fits = view.byteLength >= elem && view.byteLength - elem >= byte_offset && (count - 1) <= (stride ? room / stride : room);
+  if (!fits) {
+    const long double need = static_cast<long double>(byte_offset) + static_cast<long double>(stride) * (count - 1) + elem;
+    char need_text[48];
+    std::snprintf(need_text, sizeof need_text, "%.0Lf", need);
+    throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (it needs " + need_text +
+                " bytes, the view has only " + std::to_string(view.byteLength) + "); the file is truncated or its accessor count is wrong");
+  }
   const unsigned char* base = buffer.data() + view.byteOffset + byte_offset;
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * stride + c * cs, ct, normalized);

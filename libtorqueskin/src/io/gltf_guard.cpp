@@ -42,7 +42,7 @@ const char* kind_of(mode_t mode) {
 
 std::string not_regular(const std::string& path, mode_t mode) {
   return path + ": is " + std::string(kind_of(mode)) +
-         ", not a regular file; only regular files are read (give the path of a .gltf, .glb or .bin file)";
+         ", not a regular file; only regular files are read (give the path of a file, not a FIFO, device or folder)";
 }
 
 }  // namespace

@@ -46,8 +46,9 @@ std::string input_file_at(const std::string& path) {
 
 void check_not_an_input(const std::string& path) {
   const std::string input = input_file_at(path);
-  if (!input.empty())
-    throw FileError(path + ": is the input " + input + " (the same file, through a link or another path); choose another output path");
+  if (input.empty()) return;
+  if (input == path) throw FileError(path + ": is an input of this command; writing it would destroy it, choose another output path");
+  throw FileError(path + ": is the input " + input + " (the same file, through a link or another path); choose another output path");
 }
 
 }  // namespace tsk

@@ -46,7 +46,8 @@ void write_in_place(const std::string& path, const std::string& bytes) {
   if (fd < 0) throw FileError(write_failure_message(path, errno));
   const int write_error = write_all(fd, bytes);
   const int close_error = ::close(fd) == 0 ? 0 : errno;
-  if (write_error != 0 || close_error != 0) throw FileError(write_failure_message(path, write_error != 0 ? write_error : close_error));
+  if (write_error != 0 || close_error != 0)
+    throw FileError(write_failure_message(path, write_error != 0 ? write_error : close_error) + "; the output is incomplete");
 }
 
 // Where a regular-file output really lands: symlinks resolved, so the rename replaces the file
@@ -89,7 +90,7 @@ void write_through_temp(const std::string& target, const std::string& shown, con
   int error = write_all(fd, bytes);
   if (error == 0 && ::fsync(fd) != 0) error = errno;
   if (::close(fd) != 0 && error == 0) error = errno;
-  if (error != 0) throw FileError(write_failure_message(shown, error));
+  if (error != 0) throw FileError(write_failure_message(shown, error) + "; nothing was written");
   check_not_an_input(shown);  // again at the last moment: the target may have changed
   if (::rename(temp.path().c_str(), target.c_str()) != 0) throw FileError(write_failure_message(shown, errno));
   temp.mark_published();
@@ -105,7 +106,7 @@ std::string write_failure_message(const std::string& path, int error_number) {
     what += "; choose a folder you can write to";
   else if (error_number == ENOENT || error_number == ENOTDIR)
     what += "; create the folder first";
-  return what + "; nothing was written";
+  return what;
 }
 
 void check_output_path(const std::string& path, const std::string& option, const std::vector<std::string>& extensions) {
