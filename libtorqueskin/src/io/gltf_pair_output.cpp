@@ -68,8 +68,7 @@ void write_gltf_pair(const std::string& gltf_path, ojson json, const std::vector
   const fs::path folder = gltf.parent_path();
   const std::string stem = gltf.stem().string();
   const fs::path plain_bin = folder / (stem + ".bin");
-  check_not_an_input(plain_bin.string());  // the sidecar a user expects must not be an input either
-  check_not_an_input(gltf_path);
+  check_output_against_inputs(gltf_path);  // the .gltf, and the plain .bin a user expects beside it
   const bool replacing = names_regular_file(gltf) || names_regular_file(plain_bin);
   const std::string bin_name = replacing ? stem + "-" + content_tag(bin) + ".bin" : stem + ".bin";
   const std::vector<std::string> previous = replacing ? old_buffer_names(gltf) : std::vector<std::string>{};

@@ -130,7 +130,12 @@ void check_output_path(const std::string& path, const std::string& option, const
 void check_output_against_inputs(const std::string& path) {
   check_not_an_input(path);
   const fs::path p(path);
-  if (lower(p.extension().string()) == ".gltf") check_not_an_input((p.parent_path() / (p.stem().string() + ".bin")).string());
+  if (lower(p.extension().string()) != ".gltf") return;
+  const std::string sidecar = (p.parent_path() / (p.stem().string() + ".bin")).string();
+  const std::string input = input_file_at(sidecar);
+  if (!input.empty())
+    throw FileError(path + ": a .gltf output writes its buffer beside it as " + sidecar + ", which is the input " + input +
+                    "; choose another output name");
 }
 
 void write_output_file(const std::string& path, const std::string& bytes) {
