@@ -106,16 +106,21 @@ mkdir forced && touch forced/keep.txt
 
 sha256sum --quiet -c sums.txt || fail "an input changed"
 
-# Devices: written in place, errors reported, never renamed over.
-out=$("$bin" lint model.glb -o /dev/full 2>&1 > /dev/null); rc=$?
-[ "$rc" = 2 ] && grep -qF "/dev/full" <<< "$out" || fail "lint -o /dev/full: exit $rc: $out"
-[ -c /dev/full ] || fail "lint -o /dev/full replaced the device node"
-out=$("${evalq[@]}" arm/manifest.json --csv /dev/full 2>&1 > /dev/null); rc=$?
-[ "$rc" = 2 ] && grep -qF "/dev/full" <<< "$out" || fail "eval --csv /dev/full: exit $rc: $out"
-[ -c /dev/full ] || fail "eval --csv /dev/full replaced the device node"
+# Devices: written in place, errors reported, never renamed over. A private "full" device node (as
+# root) so that a broken build replaces only this copy, never the machine's /dev/full.
+full=/dev/full
+if mknod full c 1 7 2> /dev/null; then full="$scratch/full"; fi
+[ -c "$full" ] || { echo "FAIL: no full device to test with" >&2; exit 1; }
+out=$("$bin" lint model.glb -o "$full" 2>&1 > /dev/null); rc=$?
+[ "$rc" = 2 ] && grep -qF "$full" <<< "$out" || fail "lint -o $full: exit $rc: $out"
+[ -c "$full" ] || fail "lint -o $full replaced the device node"
+[ -c "$full" ] || mknod -m 666 "$full" c 1 7 2> /dev/null
+out=$("${evalq[@]}" arm/manifest.json --csv "$full" 2>&1 > /dev/null); rc=$?
+[ "$rc" = 2 ] && grep -qF "$full" <<< "$out" || fail "eval --csv $full: exit $rc: $out"
+[ -c "$full" ] || fail "eval --csv $full replaced the device node"
 "$bin" lint model.glb -o /dev/stdout > stdout_report.txt 2> /dev/null || fail "lint -o /dev/stdout failed"
 grep -q '"mimeType"' stdout_report.txt || fail "lint -o /dev/stdout wrote no report"
-[ -c /dev/null ] && [ -L /dev/stdout ] || fail "a device node or /dev/stdout was replaced"
+[ -L /dev/stdout ] || fail "/dev/stdout was replaced"
 
 # A write error on a regular file: exit 2 naming it, the old file kept, no temporary left.
 limited() { (ulimit -f 1; trap '' XFSZ; exec "$@"); }  # 512 bytes: every output below is larger

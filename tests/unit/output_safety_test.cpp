@@ -10,6 +10,8 @@
 #include <string>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -91,11 +93,17 @@ TEST(OutputSafety, WriteErrorLeavesTheOldFileAndNoTemporary) {
 }
 
 TEST(OutputSafety, DevicesAreWrittenInPlaceAndTheirErrorsReported) {
-  const std::string e = write_error("/dev/full", "bytes");
-  EXPECT_NE(e.find("/dev/full: cannot write"), std::string::npos) << e;
-  EXPECT_TRUE(fs::is_character_file("/dev/full")) << "the device node was replaced";
-  EXPECT_EQ(write_error("/dev/null", "bytes"), "");
-  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  // Private device nodes: a broken writer replaces these copies, never the machine's /dev/full.
+  const fs::path dir = fresh_dir("devices");
+  const fs::path full = dir / "full", null = dir / "null";
+  if (::mknod(full.c_str(), S_IFCHR | 0666, makedev(1, 7)) != 0 || ::mknod(null.c_str(), S_IFCHR | 0666, makedev(1, 3)) != 0)
+    GTEST_SKIP() << "mknod needs root";
+  const std::string e = write_error(full.string(), "bytes");
+  EXPECT_NE(e.find(full.string() + ": cannot write"), std::string::npos) << e;
+  EXPECT_TRUE(fs::is_character_file(full)) << "the device node was replaced";
+  EXPECT_EQ(write_error(null.string(), "bytes"), "");
+  EXPECT_TRUE(fs::is_character_file(null));
+  EXPECT_EQ(entries(dir), 2u);
 }
 
 TEST(OutputSafety, InputsAreNeverReplaced) {

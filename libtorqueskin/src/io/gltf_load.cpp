@@ -119,6 +119,16 @@ bool disk_read(std::vector<unsigned char>* out, std::string* err, const std::str
 }
 bool disk_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
 
+// tinygltf passes nlohmann's messages on with their "[json.exception.parse_error.101] " tags, which
+// mean nothing to a user: dropped, the sentence after them kept.
+std::string without_json_tags(std::string text) {
+  for (size_t at; (at = text.find("[json.exception.")) != std::string::npos;) {
+    const size_t end = text.find("] ", at);
+    text.erase(at, end == std::string::npos ? std::string::npos : end + 2 - at);
+  }
+  return text;
+}
+
 // The one path into tinygltf: `bytes` have passed check_gltf_bytes.
 void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model,
                    std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs) {
@@ -135,7 +145,8 @@ void parse_checked(const std::string& bytes, const std::string& name, const std:
   if (!warn.empty() && warnings) warnings->push_back(name + ": " + warn);
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
+    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : without_json_tags(err)) +
+                "; export it again (torqueskin lint " + name + " says more)");
   }
   repair_draco_decoding(model, name);
 }

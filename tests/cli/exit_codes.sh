@@ -1,0 +1,158 @@
+#!/usr/bin/env bash
+# Exit codes and messages (issue 13; README "Exit status"): 0 done, 1 an input was read and is wrong
+# (or lint found problems), 2 the command could not run (a bad option, a file that cannot be opened,
+# read or written, standard output full). For every command: unreadable inputs (missing, FIFO, folder,
+# a manifest naming a missing file) exit 2; damaged content exits 1; NaN, infinite, empty and
+# out-of-range numeric options and wrong output paths are refused before any work, naming the option;
+# a full standard output exits 2 saying so. No message carries library text (json.exception,
+# std::bad_alloc, filesystem error) or a number printed with hundreds of digits.
+# Usage: exit_codes.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
+set -uo pipefail
+
+bin="$1"
+src="$2"
+scratch="$3"
+rm -rf "$scratch"
+mkdir -p "$scratch"
+cd "$scratch" || exit 1
+
+status=0
+fail() {
+  echo "FAIL: $*" >&2
+  status=1
+}
+
+"$bin" -q synth arm --rings 8 --segments 8 -o arm > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
+"$bin" -q fit arm/manifest.json --formulation lbs-relative -o model.glb || { echo "FAIL: fit" >&2; exit 1; }
+"$bin" -q eval arm/manifest.json --formulation lbs-relative --csv errors.csv > /dev/null || { echo "FAIL: eval --csv" >&2; exit 1; }
+pose=arm/heldout/000.glb
+have_preview=0
+[ -x "$(dirname "$bin")/torqueskin-preview" ] && have_preview=1
+
+# The inputs that cannot be read, and the ones that are read and wrong.
+mkfifo fifo.glb fifo.json fifo.csv
+mkdir folder.glb
+printf 'not a glTF' > garbage.glb
+printf '{"rig": ' > garbage.json
+printf 'a,b\n1\n' > garbage.csv
+python3 - arm/manifest.json <<'PY'
+import json, os, sys
+src = sys.argv[1]
+folder = os.path.dirname(os.path.abspath(src))
+m = json.load(open(src))
+m["rig"] = os.path.join(folder, m["rig"])
+for e in m["examples"]:
+    e["file"] = os.path.join(folder, e["file"])
+def write(name, change):
+    d = json.loads(json.dumps(m))
+    change(d)
+    json.dump(d, open(name, "w"))
+write("missing_rig.json", lambda d: d.update(rig=os.path.join(folder, "nope.glb")))
+write("missing_example.json", lambda d: d["examples"][0].update(file=os.path.join(folder, "nope.glb")))
+write("fifo_example.json", lambda d: d["examples"][0].update(file=os.path.abspath("fifo.glb")))
+# Numbers JSON parsers overflow on, and values of the wrong type.
+text = json.dumps(m).replace('"max": ' + json.dumps(m["torque"]["max"]), '"max": 1e400', 1)
+open("torque_1e400.json", "w").write(text)
+write("torque_string.json", lambda d: d["examples"][0].update(torque="10"))
+write("file_number.json", lambda d: d["examples"][0].update(file=5))
+PY
+
+# expect RC WHAT COMMAND...: exit RC, the message contains WHAT, no library text, within 60 s.
+expect() {
+  local want=$1 what=$2
+  shift 2
+  local out rc
+  out=$(timeout 60 "$@" 2>&1 < /dev/null)
+  rc=$?
+  local name="${*:2}"
+  [ "$rc" = "$want" ] || { fail "$name: exit $rc, expected $want"; echo "$out" | tail -3 >&2; return; }
+  [ -z "$what" ] || grep -qF -- "$what" <<< "$out" || { fail "$name: the message lacks '$what'"; echo "$out" | tail -3 >&2; }
+  if grep -qE 'json\.exception|std::bad_alloc|filesystem error|what\(\)|[0-9]{40}' <<< "$out"; then
+    fail "$name: library text or an unreadable number in: $out"
+  fi
+}
+
+fit=("$bin" -q fit --formulation lbs-relative)
+eval=("$bin" -q eval --formulation lbs-relative)
+
+# Unreadable input: exit 2 naming it, in every command that reads one.
+for p in nope.glb fifo.glb folder.glb; do
+  expect 2 "$p" "$bin" inspect "$p"
+  expect 2 "$p" "$bin" lint "$p"
+  expect 2 "$p" "$bin" bench "$p"
+  expect 2 "$p" "$bin" -q pose "$p" --pose "$pose" --torque 1 -o out.glb
+  expect 2 "$p" "$bin" -q pose model.glb --pose "$p" --torque 1 -o out.glb
+  expect 2 "$p" "$bin" -q synth --from "$p" -o "synth_$p"
+  [ "$have_preview" = 0 ] || expect 2 "$p" "$bin" preview "$p" -o out.png
+done
+for p in nope.json fifo.json missing_rig.json missing_example.json fifo_example.json; do
+  expect 2 "" "${fit[@]}" "$p" -o out.glb
+  expect 2 "" "${eval[@]}" "$p"
+done
+for p in nope.csv fifo.csv; do expect 2 "$p" "$bin" stats "$p"; done
+expect 2 "nope.glb" "${fit[@]}" missing_rig.json -o out.glb
+expect 2 "fifo.glb" "${eval[@]}" fifo_example.json
+
+# Read and wrong: exit 1 naming the file.
+expect 1 garbage.glb "$bin" inspect garbage.glb
+expect 1 garbage.glb "$bin" lint garbage.glb
+expect 1 garbage.glb "$bin" bench garbage.glb
+expect 1 garbage.glb "$bin" -q pose garbage.glb --pose "$pose" --torque 1 -o out.glb
+expect 1 garbage.glb "$bin" -q pose model.glb --pose garbage.glb --torque 1 -o out.glb
+expect 1 garbage.glb "$bin" -q synth --from garbage.glb -o synth_garbage
+[ "$have_preview" = 0 ] || expect 1 garbage.glb "$bin" preview garbage.glb -o out.png
+for p in garbage.json torque_1e400.json torque_string.json file_number.json; do
+  expect 1 "$p" "${fit[@]}" "$p" -o out.glb
+  expect 1 "$p" "${eval[@]}" "$p"
+done
+expect 1 garbage.csv "$bin" stats garbage.csv
+
+# Options checked before any work, naming the option.
+for v in nan inf -inf 1e400 "" abc; do
+  expect 2 --torque "$bin" -q pose model.glb --pose "$pose" --torque "$v" -o out.glb
+  expect 2 --alpha "${eval[@]}" arm/manifest.json --alpha "$v"
+  expect 2 --alpha "$bin" stats errors.csv --alpha "$v"
+  expect 2 --ridge "${fit[@]}" arm/manifest.json --ridge "$v" -o out.glb
+  expect 2 --anchor-threshold "${fit[@]}" arm/manifest.json --anchor-threshold "$v" -o out.glb
+  expect 2 --max-angle "$bin" -q synth --from arm/rig.glb --max-angle "$v" -o synth_angle
+  [ "$have_preview" = 0 ] || expect 2 --tint-scale "$bin" preview model.glb --tint-scale "$v" -o out.png
+done
+for o in out.obj "" . no_such_folder/out.glb out; do
+  expect 2 --output "${fit[@]}" arm/manifest.json -o "$o"
+  expect 2 --output "$bin" -q pose model.glb --pose "$pose" --torque 1 -o "$o"
+done
+expect 2 "must end in .glb or .gltf" "${fit[@]}" arm/manifest.json -o out.obj
+expect 2 --output "$bin" lint model.glb -o ""
+expect 2 --csv "${eval[@]}" arm/manifest.json --csv ""
+expect 2 --output "$bin" -q synth arm -o ""
+[ ! -e out.glb ] && [ ! -e out.obj ] || fail "a refused command wrote an output"
+# -o x.obj is refused before the fit, not after it.
+start=$(date +%s.%N)
+"${fit[@]}" arm/manifest.json -o out.obj 2> /dev/null
+python3 -c "import sys; sys.exit(0 if float('$(date +%s.%N)') - $start < 0.5 else 1)" || fail "fit -o out.obj ran before refusing"
+
+# A full standard output: exit 2 saying so (a private full device as root, see output_safety.sh).
+full_device=/dev/full
+if mknod full c 1 7 2> /dev/null; then full_device="$scratch/full"; fi
+full() {
+  local name=$1
+  shift
+  local out rc
+  out=$("$@" 2>&1 > "$full_device")
+  rc=$?
+  [ "$rc" = 2 ] && grep -qF "standard output" <<< "$out" || fail "$name > /dev/full: exit $rc: $out"
+}
+full inspect "$bin" inspect model.glb
+full "inspect --format json" "$bin" inspect model.glb --format json
+full lint "$bin" lint model.glb
+full "lint --format json" "$bin" lint model.glb --format json
+full bench "$bin" bench model.glb --frames 2 --repetitions 1
+full eval "${eval[@]}" arm/manifest.json
+full stats "$bin" stats errors.csv
+
+# Numbers in messages stay readable.
+out=$("$bin" -q pose model.glb --pose "$pose" --torque 1e300 -o big.glb 2>&1)
+grep -qF "1e+300" <<< "$out" || fail "pose --torque 1e300: the warning does not print 1e+300: $out"
+
+[ "$status" = 0 ] && echo "exit codes: ok"
+exit "$status"
