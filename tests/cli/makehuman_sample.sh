@@ -25,7 +25,7 @@ if [ -d "$data" ]; then
   "$tsk" -q synth makehuman --data "$data" -o "$work/b" || fail "synth makehuman (second run)"
   same_tree "$work/a" "$work/b" || fail "two runs of synth makehuman differ"
   if [ -d "$shipped" ]; then
-    same_tree "$shipped" "$work/a" || fail "samples/makehuman_arm differs from a fresh synth (regenerate: torqueskin synth makehuman --data $data -o samples/makehuman_arm)"
+    same_tree "$shipped" "$work/a" || fail "samples/makehuman_arm differs from a fresh synth (regenerate: torqueskin synth makehuman --data $data -o samples/makehuman_arm --force)"
     echo "deterministic: two runs and the shipped copy are byte-identical"
   fi
   sample="$work/a"

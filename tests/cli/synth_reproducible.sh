@@ -31,7 +31,7 @@ for limb in arm leg; do
   count=0
   while IFS= read -r f; do
     if ! cmp -s "$shipped/$f" "$fresh/$f"; then
-      echo "FAIL: $limb: $f differs from the shipped sample (regenerate with: torqueskin synth $limb -o samples/$limb)" >&2
+      echo "FAIL: $limb: $f differs from the shipped sample (regenerate with: torqueskin synth $limb -o samples/$limb --force)" >&2
       status=1
     fi
     count=$((count + 1))
