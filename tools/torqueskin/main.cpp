@@ -40,7 +40,8 @@ const CLI::Validator kFiniteNumber(
       char* end = nullptr;
       const double value = std::strtod(text.c_str(), &end);
       if (end == text.c_str() || *end != '\0') return "needs a number (got '" + text + "')";
-      if (!std::isfinite(value)) return "needs a finite number (got '" + text + "', which is " + (std::isnan(value) ? "not a number" : "out of range") + ")";
+      if (!std::isfinite(value))
+        return "needs a finite number (got '" + text + "', which is " + (std::isnan(value) ? "not a number" : "out of range") + ")";
       return {};
     },
     "NUMBER");
@@ -68,7 +69,9 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
   FitArgs& fit = args.fit;
   auto* fit_cmd = app.add_subcommand("fit", "Fit a TSK_torque_skinning model from example meshes (see README: manifest format)");
   fit_cmd->add_option("manifest", fit.manifest, "Manifest JSON listing the rig and the examples")->required()->check(CLI::ExistingFile);
-  fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")->required()->check(kGltfOutput);
+  fit_cmd->add_option("-o,--output", fit.output, "Output asset: .glb or .gltf (the rig plus the extension)")
+      ->required()
+      ->check(kGltfOutput);
   fit_cmd
       ->add_option("--fr-degree", fit.fr_degree,
                    "Degree of the rotation blend polynomial f_r: 1, 2, 3 or auto (chosen as `eval` recommends, in-sample)")
@@ -93,7 +96,9 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
       ->add_option("--free-rings", fit.free_rings,
                    "Rings of neighbours freed around the high-error vertices (0 is faster per frame, 1 is more accurate)")
       ->check(CLI::Range(0, 8));
-  fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")->check(kFiniteNumber)->check(CLI::Range(0.0, 1e3));
+  fit_cmd->add_option("--ridge", fit.ridge, "Relative ridge regularisation of the predictors")
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(0.0, 1e3));
   fit_cmd->add_option("-j,--threads", fit.threads, "Threads for the per-triangle work (0 = all cores)")->check(CLI::Range(0, 1024));
   fit_cmd->add_flag(
       "--draco", fit.draco,
@@ -121,7 +126,8 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   eval_cmd->add_option("--report", eval.report_dir, "Write a Markdown report with tables, heat maps and the blend plot into this folder")
       ->check(kNonEmpty);
   eval_cmd->add_option("--alpha", eval.alpha, "Significance level of the ANOVA, Scheffe tests and the recommendation")
-      ->check(kFiniteNumber)->check(CLI::Range(1e-12, 0.5));
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(1e-12, 0.5));
   eval_cmd->add_option("--fr-degree", eval.fit.fr_degree, "Degree of f_r: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd
@@ -143,7 +149,9 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")
       ->required()
       ->check(CLI::ExistingFile);
-  pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")->required()->check(kFiniteNumber);
+  pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")
+      ->required()
+      ->check(kFiniteNumber);
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")
       ->required()
       ->check(kGltfOutput);

@@ -12,7 +12,7 @@ namespace tsk {
 
 namespace {
 
-constexpr int kTempSlots = 64;        // more outputs than any command writes at once
+constexpr int kTempSlots = 64;         // more outputs than any command writes at once
 constexpr size_t kTempPathMax = 4096;  // PATH_MAX on Linux
 
 enum SlotState : int { kFree = 0, kFilling = 1, kLive = 2 };
