@@ -45,14 +45,14 @@ expect_error 1 "nodes carrying TSK_torque_skinning: '$mesh_node'" -- "$tsk" pose
 
 # Bad input: clear errors, non-zero exits.
 expect_error 2 "does not exist\|not found" -- "$tsk" fit "$work/nope.json" -o "$work/x.glb"
-expect_error 1 "is one of the inputs" -- "$tsk" fit "$m" -o "$work/arm/rig.glb"
+expect_error 2 "is an input" -- "$tsk" fit "$m" -o "$work/arm/rig.glb"
 cp "$m" "$work/arm/bad_joint.json"; sed -i 's/"elbow"/"knee"/' "$work/arm/bad_joint.json"
 expect_error 1 "/torque/joint" -- "$tsk" fit "$work/arm/bad_joint.json" -o "$work/x.glb"
 cp "$m" "$work/arm/bad_file.json"; sed -i 's#examples/004.glb#examples/404.glb#' "$work/arm/bad_file.json"
-expect_error 1 "404.glb: file not found" -- "$tsk" fit "$work/arm/bad_file.json" -o "$work/x.glb"
+expect_error 2 "404.glb: file not found" -- "$tsk" fit "$work/arm/bad_file.json" -o "$work/x.glb"
 expect_error 1 "no node carries TSK_torque_skinning" -- "$tsk" pose "$work/arm/rig.glb" --pose "$work/arm/heldout/003.glb" --torque 1 -o "$work/x.glb"
 expect_error 2 "finite" -- "$tsk" pose "$work/a.glb" --pose "$work/arm/heldout/003.glb" --torque nan -o "$work/x.glb"
-expect_error 1 "must end in .glb or .gltf" -- "$tsk" fit "$m" -o "$work/x.obj"
+expect_error 2 "must end in .glb or .gltf" -- "$tsk" fit "$m" -o "$work/x.obj"
 # NaN in an example's positions is named with its vertex.
 python3 - "$work/arm/examples/007.glb" "$work/arm/examples/nan.glb" <<'PY' || fail "making a NaN example"
 import json, struct, sys

@@ -109,7 +109,7 @@ sha256sum --quiet -c sums.txt || fail "an input changed"
 # Devices: written in place, errors reported, never renamed over. A private "full" device node (as
 # root) so that a broken build replaces only this copy, never the machine's /dev/full.
 full=/dev/full
-if mknod full c 1 7 2> /dev/null; then full="$scratch/full"; fi
+if mknod full_device c 1 7 2> /dev/null; then full="$scratch/full_device"; fi
 [ -c "$full" ] || { echo "FAIL: no full device to test with" >&2; exit 1; }
 out=$("$bin" lint model.glb -o "$full" 2>&1 > /dev/null); rc=$?
 [ "$rc" = 2 ] && grep -qF "$full" <<< "$out" || fail "lint -o $full: exit $rc: $out"
@@ -118,9 +118,12 @@ out=$("$bin" lint model.glb -o "$full" 2>&1 > /dev/null); rc=$?
 out=$("${evalq[@]}" arm/manifest.json --csv "$full" 2>&1 > /dev/null); rc=$?
 [ "$rc" = 2 ] && grep -qF "$full" <<< "$out" || fail "eval --csv $full: exit $rc: $out"
 [ -c "$full" ] || fail "eval --csv $full replaced the device node"
-"$bin" lint model.glb -o /dev/stdout > stdout_report.txt 2> /dev/null || fail "lint -o /dev/stdout failed"
-grep -q '"mimeType"' stdout_report.txt || fail "lint -o /dev/stdout wrote no report"
-[ -L /dev/stdout ] || fail "/dev/stdout was replaced"
+# -o /dev/stdout, through a private link like /dev/stdout's (a broken build replaces only the link):
+# into a pipe it is written in place; into a redirected regular file it replaces that file.
+ln -s /proc/self/fd/1 my_stdout
+"$bin" lint model.glb -o my_stdout 2> /dev/null | cat > stdout_report.txt || fail "lint -o /dev/stdout into a pipe failed"
+grep -q '"mimeType"' stdout_report.txt || fail "lint -o /dev/stdout into a pipe wrote no report"
+[ -L my_stdout ] || fail "lint -o /dev/stdout replaced the link"
 
 # A write error on a regular file: exit 2 naming it, the old file kept, no temporary left.
 limited() { (ulimit -f 1; trap '' XFSZ; exec "$@"); }  # 512 bytes: every output below is larger
