@@ -29,7 +29,12 @@ std::string describe_unexpected(const std::exception& e) {
     const std::string path = fe->path1().string();
     return (path.empty() ? std::string("a path is empty") : path) + ": " + fe->code().message() + "; check the path";
   }
-  return std::string("internal error (") + e.what() + "); please report it with the command line";
+  const std::string text = e.what();
+  const size_t tag_end = text.find("] ");
+  if (text.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos)  // nlohmann's, from JSON no check caught
+    return "an input holds a JSON value this command cannot use (" + text.substr(tag_end + 2) +
+           "); check the files named on the command line with `torqueskin lint` or against README's manifest format";
+  return "internal error (" + text + "); please report it with the command line";
 }
 
 std::string readable_number(double value) {
