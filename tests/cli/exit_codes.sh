@@ -125,6 +125,8 @@ expect 2 "must end in .glb or .gltf" "${fit[@]}" arm/manifest.json -o out.obj
 expect 2 --output "$bin" lint model.glb -o ""
 expect 2 --csv "${eval[@]}" arm/manifest.json --csv ""
 expect 2 --output "$bin" -q synth arm -o ""
+touch a_file
+expect 2 "a_file" "${eval[@]}" arm/manifest.json --report a_file
 [ ! -e out.glb ] && [ ! -e out.obj ] || fail "a refused command wrote an output"
 # -o x.obj is refused before the fit, not after it.
 start=$(date +%s.%N)

@@ -60,7 +60,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
   std::vector<std::string> warnings;
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw Error(dir + ": cannot create the report folder (" + ec.message() + ")");
+  if (ec) throw FileError(dir + ": cannot create the report folder (" + ec.message() + "); give a folder path you can write to");
 
   // Best and worst cells by mean; the example shown is the measured one where LBS errs most.
   size_t best = 0, worst = 0;
