@@ -10,6 +10,7 @@
 #include <torqueskin/load_policy.h>
 #include <torqueskin/types.h>
 
+#include "io/accessor.h"
 #include "io/gltf_load.h"
 
 namespace {
@@ -82,3 +83,43 @@ TEST(LoadGuard, ReaderUrisStayInsideTheFolderUnlessAllowed) {
 }
 
 }  // namespace
+
+namespace {
+
+// The accessor reader's own bounds (io/accessor.cpp), behind the guard: each message states the
+// comparison that failed, never "needs N bytes, the view has N".
+std::string accessor_error(size_t buffer_bytes, size_t view_offset, size_t view_length, size_t count) {
+  tinygltf::Model model;
+  model.buffers.resize(1);
+  model.buffers[0].data.resize(buffer_bytes);
+  tinygltf::BufferView view;
+  view.buffer = 0;
+  view.byteOffset = view_offset;
+  view.byteLength = view_length;
+  model.bufferViews.push_back(view);
+  tinygltf::Accessor accessor;
+  accessor.bufferView = 0;
+  accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  accessor.type = TINYGLTF_TYPE_VEC3;
+  accessor.count = count;
+  model.accessors.push_back(accessor);
+  try {
+    tsk::read_accessor_as_double(model, 0, "mem.gltf: /accessors/0");
+  } catch (const tsk::Error& e) {
+    return e.what();
+  }
+  return {};
+}
+
+}  // namespace
+
+TEST(AccessorBounds, MessagesStateTheFailedComparison) {
+  EXPECT_EQ(accessor_error(24, 0, 24, 2), "");
+  const std::string past_view = accessor_error(24, 0, 24, 3);
+  EXPECT_NE(past_view.find("needs 36 bytes, the view has only 24"), std::string::npos) << past_view;
+  const std::string past_buffer = accessor_error(24, 12, 24, 2);  // the view itself overruns the buffer
+  EXPECT_NE(past_buffer.find("runs past the end of buffer 0 (24 bytes)"), std::string::npos) << past_buffer;
+  EXPECT_EQ(past_buffer.find("needs 24 bytes, the view has 24"), std::string::npos) << past_buffer;
+  const std::string huge = accessor_error(24, 0, 24, size_t(1) << 62);  // no overflow of the byte count
+  EXPECT_NE(huge.find("the view has only 24"), std::string::npos) << huge;
+}

@@ -1,5 +1,6 @@
 #include "io/accessor.h"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <torqueskin/types.h>
@@ -26,9 +27,10 @@ size_t component_size(int ct) {
   return gltf_component_size(ct);
 }
 
-// Reads `count` elements of `nc` components from a bufferView into out (row-major).
-void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct, bool normalized,
-               size_t stride_override, const std::string& what, double* out) {
+// Throws unless `count` elements of `nc` components from `byte_offset` lie inside bufferView
+// `view_index` and the view inside its buffer; returns the stride. Called before anything is allocated.
+size_t check_view_fits(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct,
+                       size_t stride_override, const std::string& what) {
   if (view_index < 0 || view_index >= static_cast<int>(model.bufferViews.size()))
     throw Error(what + ": bufferView " + std::to_string(view_index) + " does not exist");
   const auto& view = model.bufferViews[view_index];
@@ -39,14 +41,14 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
   const size_t cs = component_size(ct);
   const size_t elem = cs * nc;
   const size_t stride = stride_override ? stride_override : (view.byteStride ? view.byteStride : elem);
-  if (count == 0) return;
+  if (count == 0) return stride;
   if (view.byteOffset > buffer.size() || view.byteLength > buffer.size() - view.byteOffset)
     throw Error(what + ": bufferView " + std::to_string(view_index) + " (byteOffset " + std::to_string(view.byteOffset) + ", byteLength " +
                 std::to_string(view.byteLength) + ") runs past the end of buffer " + std::to_string(view.buffer) + " (" +
                 std::to_string(buffer.size()) + " bytes); the file is truncated, export it again");
   // need = byte_offset + stride * (count - 1) + elem, refused before it could overflow.
-  const size_t room = view.byteLength >= elem && view.byteLength - elem >= byte_offset ? view.byteLength - elem - byte_offset : 0;
-  const bool fits = view.byteLength >= elem && view.byteLength - elem >= byte_offset && (count - 1) <= (stride ? room / stride : room);
+  const bool fits = view.byteLength >= elem && view.byteLength - elem >= byte_offset &&
+                    (count - 1) <= (view.byteLength - elem - byte_offset) / std::max<size_t>(stride, 1);
   if (!fits) {
     const long double need = static_cast<long double>(byte_offset) + static_cast<long double>(stride) * (count - 1) + elem;
     char need_text[48];
@@ -54,6 +56,17 @@ void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset,
     throw Error(what + ": accessor reads past the end of bufferView " + std::to_string(view_index) + " (it needs " + need_text +
                 " bytes, the view has only " + std::to_string(view.byteLength) + "); the file is truncated or its accessor count is wrong");
   }
+  return stride;
+}
+
+// Reads `count` elements of `nc` components from a bufferView into out (row-major).
+void read_view(const tinygltf::Model& model, int view_index, size_t byte_offset, size_t count, int nc, int ct, bool normalized,
+               size_t stride_override, const std::string& what, double* out) {
+  const size_t stride = check_view_fits(model, view_index, byte_offset, count, nc, ct, stride_override, what);
+  if (count == 0) return;
+  const auto& view = model.bufferViews[view_index];
+  const auto& buffer = model.buffers[view.buffer].data;
+  const size_t cs = component_size(ct);
   const unsigned char* base = buffer.data() + view.byteOffset + byte_offset;
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < nc; ++c) out[i * nc + c] = read_component(base + i * stride + c * cs, ct, normalized);
@@ -120,7 +133,8 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
   const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
   if (nc <= 0 || component_size(acc.componentType) == 0)
     throw Error(what + ": accessor " + std::to_string(accessor) + " has an invalid type or componentType");
-  std::vector<double> out(acc.count * nc, 0.0);
+  if (acc.bufferView >= 0) check_view_fits(model, acc.bufferView, acc.byteOffset, acc.count, nc, acc.componentType, 0, what);
+  std::vector<double> out(acc.count * nc, 0.0);  // only once the bytes are known to be there
   if (acc.bufferView >= 0)
     read_view(model, acc.bufferView, acc.byteOffset, acc.count, nc, acc.componentType, acc.normalized, 0, what, out.data());
   if (acc.sparse.isSparse) {
