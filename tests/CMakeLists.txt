@@ -3,7 +3,8 @@ include(GoogleTest)
 set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_parity_test gpu_render_test lint_test load_guard_test manifest_errors_test pipeline_test
-  poisson_test polar_test public_api_test real_assets_test rest_formulation_test ridge_regression_test rotational_regression_test
+  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test ridge_regression_test
+  rotational_regression_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)
@@ -33,8 +34,9 @@ if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
 endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
-  check_layering check_public_includes eval_cli eval_paired_vs_scipy fit_draco fit_pose_cli gpu_pose hostile_inputs install_consumer lint_corpus
-  lint_samples makehuman_sample preview_golden real_assets schema_and_validator stats_vs_statsmodels
+  check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs
+  install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
+  stats_vs_statsmodels
   synth_reproducible)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})

@@ -4,6 +4,7 @@
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
 #include <torqueskin/fit.h>
+#include <torqueskin/output_safety.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "exit_status.h"
 #include "eval_summary.h"
 #include "formulation_option.h"
 #include "log.h"
@@ -178,6 +180,7 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
           "--protocol must be in-sample, loo, kfold=K, extrapolate-angle=K or leave-one-angle-out (got '" + args.protocol + "')", 2);
     }
 
+    if (!args.csv.empty()) check_output_against_inputs(args.csv);  // before the study, not after it
     const DegreeStudy study = run_degree_study(set, protocol == StudyProtocol::HeldOut ? &held : nullptr, protocol, folds, opt);
     const ExampleSet& measured_set = protocol == StudyProtocol::HeldOut ? held : set;
     if (protocol == StudyProtocol::ExtrapolateAngle || protocol == StudyProtocol::LeaveOneAngleOut)
@@ -230,9 +233,9 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
     if (global.verbose && !args.csv.empty()) log_line(global, "wrote " + args.csv);
-    return std::fflush(stdout) == 0 ? 0 : 2;
+    return finish_stdout(0);
   } catch (const Error& e) {
-    return report_error(e.what());
+    return report_failure(e);
   }
 }
 
