@@ -63,6 +63,8 @@ std::vector<AngleGroup> merge_angle_groups(const std::vector<AngleGroup>& groups
 
 // At most this many folds (neighbouring angles merged), which bounds the fit time.
 constexpr size_t kFormulationChoiceMaxFolds = 6;
+// Passes of the alternating fit in each fold (the final fit runs to convergence): enough to rank.
+constexpr int kFormulationChoicePasses = 3;
 
 struct FormulationChoice {
   Formulation chosen = Formulation::LbsRelative;

@@ -60,6 +60,7 @@ FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& op
     }
     FitVariant variant;
     variant.training = training;
+    variant.max_alternating_passes = kFormulationChoicePasses;
     for (size_t c = 0; c < candidates.size(); ++c) {
       opt.formulation = candidates[c];
       const TorqueModel m = fit_model(set, opt, variant, nullptr);

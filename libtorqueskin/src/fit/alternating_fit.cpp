@@ -49,7 +49,7 @@ AlternatingFitResult fit_predictors_alternating(const AlternatingFitInput& in, c
   std::vector<double> w_r(in.nt), w_s(in.nt), fitted_r(in.nt), fitted_s(in.nt);
   std::vector<float> best_min, best_max;
   double best = std::numeric_limits<double>::infinity();
-  for (int it = 0; it < kAlternatingMaxIterations; ++it) {
+  for (int it = 0; it < in.max_passes; ++it) {
     for (size_t t = 0; t < in.nt; ++t) {
       w_r[t] = evaluate_blend_polynomial(f_r, in.tau_hat[t]);
       w_s[t] = evaluate_blend_polynomial(f_s, in.tau_hat[t]);

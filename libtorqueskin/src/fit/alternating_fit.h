@@ -19,6 +19,10 @@
 
 namespace tsk {
 
+constexpr int kAlternatingMaxIterations = 25;
+constexpr int kAlternatingBlendDegree = 3;      // the pinned polynomials of step (c) (fewer distinct torques: lower)
+constexpr double kAlternatingTolerance = 1e-3;  // relative improvement of the objective
+
 struct AlternatingFitResult {
   std::vector<double> w_r, w_s;   // per training example, fitted to the kept predictors
   std::vector<double> objective;  // per iteration (fit/example_blend_weights.h blend_objective)
@@ -33,11 +37,8 @@ struct AlternatingFitInput {
   const std::vector<double>& tau_hat;  // per training example
   const std::vector<size_t>& at_min;   // positions (in 0..nt) of the examples at either torque end
   const std::vector<size_t>& at_max;
+  int max_passes = kAlternatingMaxIterations;
 };
-
-constexpr int kAlternatingMaxIterations = 25;
-constexpr int kAlternatingBlendDegree = 3;      // the pinned polynomials of step (c) (fewer distinct torques: lower)
-constexpr double kAlternatingTolerance = 1e-3;  // relative improvement of the objective
 
 // Writes model.predictor_min / predictor_max (every active triangle). `model` must have its active
 // triangles, areas and feature joints.

@@ -13,6 +13,9 @@ namespace tsk {
 struct FitVariant {
   bool torque_blind = false;     // baseline: one predictor set on all examples, no blend
   std::vector<size_t> training;  // example indices to fit on; empty = all
+  // At most this many passes of the alternating fit (0: kAlternatingMaxIterations). The formulation
+  // choice's folds use fewer: they only rank the formulations.
+  int max_alternating_passes = 0;
 };
 
 struct FitDiagnostics {

@@ -430,7 +430,9 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   std::vector<double> tau_hat(nt), w_r(nt, 0.0), w_s(nt, 0.0);
   for (size_t t = 0; t < nt; ++t) tau_hat[t] = set.tau_hat(train[t]);
   if (all_examples) {
-    const AlternatingFitResult alt = fit_predictors_alternating({X, samples, nt, tau_hat, split.at_min, split.at_max}, opt, threads, model);
+    const int passes = variant.max_alternating_passes > 0 ? variant.max_alternating_passes : kAlternatingMaxIterations;
+    const AlternatingFitResult alt =
+        fit_predictors_alternating({X, samples, nt, tau_hat, split.at_min, split.at_max, passes}, opt, threads, model);
     w_r = alt.w_r;
     w_s = alt.w_s;
     if (report) {
