@@ -16,8 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const std::map<std::string, std::string> files = tsk_fuzz::load_files();
   const tsk_fuzz::Mutation m = tsk_fuzz::split_input(data, size, 2);
   try {
-    const tsk::FittedAsset asset =
-        tsk::load_fitted_asset_from_memory(m.target == 0 ? m.bytes : files.at("model.glb"), "model.glb", "");
+    const tsk::FittedAsset asset = tsk::load_fitted_asset_from_memory(m.target == 0 ? m.bytes : files.at("model.glb"), "model.glb", "");
     std::vector<std::string> warnings;
     const std::vector<tsk::Mat4> local =
         tsk::load_pose_from_memory(m.target == 1 ? m.bytes : files.at("pose.glb"), "pose.glb", "", asset.skeleton, &warnings);
