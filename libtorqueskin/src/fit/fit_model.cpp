@@ -1,6 +1,8 @@
 // The fit, step by step (docs/design.md "Data flow of fit"): anchors from the LBS error → Poisson
-// system and factor → per-triangle gradient samples → min/max predictors → per-example blend weights
-// → blend polynomials → the model. Each step is one function of fit/; this file only sequences them.
+// system and factor → per-triangle gradient samples → the predictors and per-example blend weights
+// (lbs-relative and rest: both sets on every example, alternating, docs/method.md §10; paper: each set
+// on its torque end, then the weights) → blend polynomials → the model. Each step is one function of
+// fit/; this file only sequences them.
 #include <torqueskin/fit.h>
 
 #include <algorithm>
