@@ -54,6 +54,28 @@ struct Options {
 
 const Rgb kBlack{0.f, 0.f, 0.f};
 
+// Embree aborts on a non-finite or huge vertex and reads out of bounds on a bad index: every mesh is
+// checked before it is rendered. 1e6 m bounds any limb; beyond it the camera's arithmetic breaks down.
+constexpr double kMaxCoordinate = 1e6;
+constexpr size_t kMaxPanels = 16;  // a sheet of 16 panels is 4096 px wide; more is a slow unreadable strip
+
+void check_render_mesh(const RenderMesh& m, const std::string& what) {
+  if (m.positions.size() % 3 != 0 || m.triangles.size() % 3 != 0)
+    throw Error(what + ": positions and triangles need 3 values per vertex / triangle");
+  const size_t vertices = m.positions.size() / 3;
+  if (!m.colors.empty() && m.colors.size() != m.positions.size())
+    throw Error(what + ": " + std::to_string(m.colors.size() / 3) + " colours for " + std::to_string(vertices) + " vertices");
+  for (size_t i = 0; i < m.positions.size(); ++i)
+    if (!std::isfinite(m.positions[i]) || std::abs(m.positions[i]) > kMaxCoordinate)
+      throw Error(what + ": vertex " + std::to_string(i / 3) + " is at a position that is " +
+                  (std::isfinite(m.positions[i]) ? "beyond 1e6 m" : "not a finite number") +
+                  "; nothing was rendered (check the model and the pose with `torqueskin lint` and `torqueskin pose`)");
+  for (size_t t = 0; t < m.triangles.size(); ++t)
+    if (m.triangles[t] >= vertices)
+      throw Error(what + ": triangle " + std::to_string(t / 3) + " names vertex " + std::to_string(m.triangles[t]) + " of " +
+                  std::to_string(vertices));
+}
+
 RenderMesh mesh_of(const std::vector<float>& positions, const MeshGeometry& g) {
   RenderMesh m;
   m.positions = positions;
@@ -79,6 +101,9 @@ std::vector<double> parse_torques(const std::string& list) {
     out.push_back(v);
   }
   if (out.empty()) throw Error("--torques: the list is empty");
+  if (out.size() > kMaxPanels)
+    throw Error("--torques: " + std::to_string(out.size()) + " torques; a sheet holds at most " + std::to_string(kMaxPanels) +
+                " panels: give fewer (or render several sheets)");
   return out;
 }
 
@@ -118,6 +143,8 @@ int preview(const Options& o) {
     }
     ev.evaluate(local.data(), torque, pos.data(), nullptr);
     RenderMesh m = mesh_of(pos, asset.geometry);
+    check_render_mesh(
+        m, o.model + " posed by " + (o.pose.empty() ? o.error_against : o.pose) + " at " + torque_label(torque, asset.model.torque_unit));
     std::vector<double> err(asset.geometry.vertex_count());
     double hi = 0.0;
     for (size_t v = 0; v < err.size(); ++v) {
@@ -149,6 +176,8 @@ int preview(const Options& o) {
     for (double t : torques) {
       ev.evaluate(local.data(), t, pos.data(), nullptr);
       meshes.push_back(mesh_of(pos, asset.geometry));
+      check_render_mesh(meshes.back(), o.model + " posed by " + (o.pose.empty() ? "its rest pose" : o.pose) + " at " +
+                                           torque_label(t, asset.model.torque_unit));
     }
     // Tint: displacement from the first panel's shape, one scale for the sheet.
     double dmax = 0.0;
@@ -189,18 +218,30 @@ int preview(const Options& o) {
   return 0;
 }
 
-// eval --report's images: heat maps of given per-vertex values and blend-polynomial plots.
-int run_job(const Options& o) {
-  std::ifstream f(o.job);
-  if (!f) throw Error(o.job + ": cannot read the render job");
-  const nlohmann::json job = nlohmann::json::parse(f);
+// A job's number, refused unless finite.
+double finite_number(const nlohmann::json& value, const std::string& what) {
+  const double v = value.get<double>();
+  if (!std::isfinite(v)) throw Error(what + ": is not a finite number");
+  return v;
+}
+
+// The images of a parsed job; its sizes, indices and numbers are checked before use (it is input).
+int render_job(const Options& o, const nlohmann::json& job) {
   const TextStyle style{13, o.builtin_font};
+  size_t heatmap = 0;
   for (const auto& h : job.value("heatmaps", nlohmann::json::array())) {
+    const std::string where = o.job + ": /heatmaps/" + std::to_string(heatmap++);
     RenderMesh m;
     m.positions = h.at("positions").get<std::vector<float>>();
     m.triangles = h.at("triangles").get<std::vector<uint32_t>>();
+    check_render_mesh(m, where);
     const std::vector<double> values = h.at("values").get<std::vector<double>>();
-    const double lo = h.at("range")[0].get<double>(), hi = h.at("range")[1].get<double>();
+    if (values.size() != m.positions.size() / 3)
+      throw Error(where + "/values: " + std::to_string(values.size()) + " values for " + std::to_string(m.positions.size() / 3) +
+                  " vertices");
+    for (size_t v = 0; v < values.size(); ++v) finite_number(values[v], where + "/values/" + std::to_string(v));
+    if (h.at("range").size() != 2) throw Error(where + "/range: needs [low, high]");
+    const double lo = finite_number(h.at("range")[0], where + "/range/0"), hi = finite_number(h.at("range")[1], where + "/range/1");
     for (double v : values) {
       const Rgb c = heat_color(hi > lo ? (v - lo) / (hi - lo) : 0.0);
       m.colors.insert(m.colors.end(), c.begin(), c.end());
@@ -212,8 +253,12 @@ int run_job(const Options& o) {
     draw_color_bar(img, W - bar + 8, 3, 16, H - 6, lo, hi, h.value("value_label", ""), style);
     save_image_safely(img, h.at("output").get<std::string>());
   }
+  size_t plot = 0;
   for (const auto& p : job.value("plots", nlohmann::json::array())) {
+    const std::string where = o.job + ": /plots/" + std::to_string(plot++);
     const auto& panels = p.at("panels");
+    if (!panels.is_array() || panels.empty() || panels.size() > kMaxPanels)
+      throw Error(where + "/panels: needs 1 to " + std::to_string(kMaxPanels) + " panels");
     const int pw = 440, H = 330;
     Image img(pw * static_cast<int>(panels.size()), H);
     int k = 0;
@@ -222,14 +267,35 @@ int run_job(const Options& o) {
       panel.title = jp.value("title", "");
       panel.x_label = jp.value("x_label", "");
       panel.y_label = jp.value("y_label", "");
-      for (const auto& pt : jp.at("points")) panel.points.emplace_back(pt[0].get<double>(), pt[1].get<double>());
-      for (const auto& c : jp.at("curves"))
-        panel.curves.push_back({c.at("label").get<std::string>(), c.at("coefficients").get<std::vector<double>>()});
+      for (const auto& pt : jp.at("points")) {
+        if (pt.size() != 2) throw Error(where + ": a point needs [x, y]");
+        panel.points.emplace_back(finite_number(pt[0], where + ": a point's x"), finite_number(pt[1], where + ": a point's y"));
+      }
+      for (const auto& c : jp.at("curves")) {
+        std::vector<double> coefficients = c.at("coefficients").get<std::vector<double>>();
+        if (coefficients.size() > 16) throw Error(where + ": a curve has more than 16 coefficients");
+        for (double k : coefficients) finite_number(k, where + ": a curve's coefficient");
+        panel.curves.push_back({c.at("label").get<std::string>(), std::move(coefficients)});
+      }
       draw_plot_panel(img, k++ * pw, 0, pw, H, panel, style);
     }
     save_image_safely(img, p.at("output").get<std::string>());
   }
   return 0;
+}
+
+// eval --report's images: heat maps of given per-vertex values and blend-polynomial plots.
+int run_job(const Options& o) {
+  std::ifstream f(o.job);
+  if (!f) throw Error(o.job + ": cannot read the render job");
+  try {
+    return render_job(o, nlohmann::json::parse(f));
+  } catch (const nlohmann::json::exception& e) {
+    const std::string text = e.what();
+    const size_t tag_end = text.find("] ");
+    throw Error(o.job + ": not a render job as `eval --report` writes it (" +
+                (tag_end == std::string::npos ? text : text.substr(tag_end + 2)) + ")");
+  }
 }
 
 }  // namespace
@@ -259,6 +325,14 @@ int main(int argc, char** argv) {
   app.add_flag("--builtin-font", o.builtin_font,
                "Label with the built-in bitmap font even where a system font exists (reproducible pixels)");
   app.add_flag("-q,--quiet", o.quiet, "No warnings on stderr");
+  app.add_option_function<std::string>(
+         "--missing-joints",
+         [](const std::string& policy) {
+           tsk::set_missing_joints(policy == "rest" ? tsk::MissingJoints::rest : tsk::MissingJoints::refuse);
+         },
+         "A --pose or --error-against file lacking some of the rig's skin joints: refuse (default) or rest (keep them at rest, "
+         "with a warning)")
+      ->check(CLI::IsMember({"refuse", "rest"}));
   app.add_option("--job", o.job, "Render the images of an `eval --report` job file (internal)")->check(CLI::ExistingFile);
   try {
     app.parse(argc, argv);

@@ -10,6 +10,7 @@
 
 #include <torqueskin/load_policy.h>
 #include <torqueskin/output_safety.h>
+#include <torqueskin/pose.h>
 #include <torqueskin/version.h>
 
 #include "commands.h"
@@ -64,6 +65,20 @@ const CLI::Validator kAnyOutput = output_path_check({});
 const CLI::Validator kNonEmpty([](std::string& text) -> std::string { return text.empty() ? "needs a value (got an empty one)" : ""; },
                                "TEXT");
 
+// --missing-joints on the commands that read poses or examples: refused by default (a file lacking a
+// skin joint would silently be taken at rest), or accepted at rest with a warning.
+void add_missing_joints_option(CLI::App& command) {
+  command
+      .add_option_function<std::string>(
+          "--missing-joints",
+          [](const std::string& policy) {
+            tsk::set_missing_joints(policy == "rest" ? tsk::MissingJoints::rest : tsk::MissingJoints::refuse);
+          },
+          "A pose or example file lacking some of the rig's skin joints (by node name): refuse (default) or rest (keep those "
+          "joints at their rest transform, with a warning)")
+      ->check(CLI::IsMember({"refuse", "rest"}));
+}
+
 // `fit`: manifest → fitted asset.
 void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   FitArgs& fit = args.fit;
@@ -104,6 +119,7 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
       "--draco", fit.draco,
       "Compress the skinned mesh with KHR_draco_mesh_compression (Draco's sequential encoder keeps the vertex order; lossless; "
       "marks the extension required; refused for meshes with morph targets)");
+  add_missing_joints_option(*fit_cmd);
   fit_cmd->callback([&] { rc = run_fit(global, fit); });
 }
 
@@ -142,6 +158,7 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   eval_cmd->add_option("--free-rings", eval.fit.free_rings, "As for fit")->check(CLI::Range(0, 8));
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(kFiniteNumber)->check(CLI::Range(0.0, 1e3));
   eval_cmd->add_option("-j,--threads", eval.fit.threads, "As for fit")->check(CLI::Range(0, 1024));
+  add_missing_joints_option(*eval_cmd);
   eval_cmd->callback([&] { rc = run_eval(global, eval); });
 }
 
@@ -162,6 +179,7 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   pose_cmd->add_option("--node", pose.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
   pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")
       ->check(CLI::IsMember({"cpu", "vulkan", "gl"}));
+  add_missing_joints_option(*pose_cmd);
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
 }
 

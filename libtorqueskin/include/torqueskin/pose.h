@@ -2,8 +2,10 @@
 //
 // load_pose: a glTF file whose nodes give a pose (any asset with the rig's node names: an example,
 // an animation frame exported as a scene) → the local transform of every node of `skeleton`
-// (matched by node name; unnamed rigs by node index when the node counts agree; nodes the file
-// lacks keep their rest transform). Output: one Mat4 per skeleton node, as Evaluator::evaluate takes.
+// (matched by node name; unnamed rigs by node index when the node counts agree). Every node of
+// skeleton.skin_joints must be given: a file lacking some is refused naming them, unless the
+// missing-joints policy is `rest` (they keep their rest transform, with a warning). Other nodes the
+// file lacks keep their rest transform. Output: one Mat4 per skeleton node, as Evaluator::evaluate takes.
 //
 // write_posed_mesh: an evaluated frame → a static glTF: one mesh node named `node_name` with the
 // primitives, vertex count and order of `geometry`, world-space POSITION and NORMAL, and its indices.
@@ -18,7 +20,13 @@
 
 namespace tsk {
 
-// Throws tsk::Error naming the file when it cannot be read. Node names the rig lacks are reported in
+// What a pose or example file lacking some skin joints means: refused (default), or those joints at rest.
+enum class MissingJoints { refuse, rest };
+// Process-wide, for every pose and example loader (the CLI: --missing-joints); thread-safe.
+void set_missing_joints(MissingJoints policy);
+MissingJoints missing_joints();
+
+// Throws tsk::Error naming the file when it cannot be read or lacks skin joints. Node names the rig lacks are reported in
 // `warnings` (may be null), as are the parser's warnings.
 std::vector<Mat4> load_pose(const std::string& path, const Skeleton& skeleton, std::vector<std::string>* warnings);
 

@@ -18,6 +18,9 @@ struct Skeleton {
   std::vector<std::string> name;  // per node ("" when unnamed)
   std::vector<Mat4> rest_local;   // per node: its stored transform (the rest pose)
   std::vector<int> order;         // all nodes, parents before children
+  // The nodes a pose must give (the skinned mesh's joints), set where the skeleton is read with its
+  // mesh (load_fitted_asset, load_example_set); empty = no node is required.
+  std::vector<int> skin_joints;
 
   size_t size() const { return parent.size(); }
   // Node index with this name, or −1. With `allow_index`, a decimal string is taken as a node index.

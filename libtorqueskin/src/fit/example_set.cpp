@@ -67,6 +67,7 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   set.skeleton = read_skeleton(rig, m.rig);
   const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
   set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
+  set.skeleton.skin_joints = set.rig.joints;  // every example must pose these
   if (set.rig.renormalized_vertices)
     set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) +
                            " vertices had skin weights not summing to 1; renormalized");

@@ -12,7 +12,12 @@ FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const To
   FittedAssetWriteSummary summary;
   AssetDocument doc = load_asset_document(rig_path);
   GltfBuilder builder(doc.json, doc.bin, 0);
-  write_tsk_extension(doc.json, builder, model);
+  try {
+    write_tsk_extension(doc.json, builder, model);
+  } catch (const Error& e) {  // a non-finite model value: refused before any byte is written
+    throw Error(output + ": not written: the fitted model is not finite: " + e.what() +
+                "; an input (the rig or an example) holds a value the fit cannot use; check them with `torqueskin inspect`");
+  }
   builder.finish();
   if (options.draco) {
     // After the extension is written: its per-vertex data is keyed to the order Draco must keep.

@@ -6,6 +6,7 @@
 #include <torqueskin/types.h>
 #include <tiny_gltf.h>
 
+#include <cmath>
 #include <cstring>
 
 namespace tsk {
@@ -151,6 +152,11 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
       for (int c = 0; c < nc; ++c) out[target * nc + c] = vals[i * nc + c];
     }
   }
+  // glTF forbids NaN and infinity in accessors; one would spread through every result computed from it.
+  for (size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]))
+      throw Error(what + ": accessor " + std::to_string(accessor) + " element " + std::to_string(i / nc) + " holds " +
+                  (std::isnan(out[i]) ? "NaN" : "an infinite value") + " (glTF allows finite numbers only); fix or re-export the file");
   return out;
 }
 

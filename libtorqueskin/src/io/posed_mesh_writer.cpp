@@ -2,6 +2,8 @@
 
 #include <torqueskin/types.h>
 
+#include <cmath>
+
 #include "io/asset_document.h"
 #include "util/gltf_builder.h"
 
@@ -9,6 +11,13 @@ namespace tsk {
 
 void write_posed_mesh(const std::string& path, const MeshGeometry& g, const std::string& node_name, const std::vector<float>& positions,
                       const std::vector<float>& normals) {
+  // A NaN would make invalid glTF (null min/max); refuse before writing, naming the first vertex.
+  for (const auto* values : {&positions, &normals})
+    for (size_t i = 0; i < values->size(); ++i)
+      if (!std::isfinite((*values)[i]))
+        throw Error(path + ": not written: the posed mesh's vertex " + std::to_string(i / 3) + " has a " +
+                    (values == &positions ? "position" : "normal") +
+                    " that is not a finite number; the model or the pose gives NaN or infinity there (check them with `torqueskin lint`)");
   ojson doc;
   doc["asset"] = {{"version", "2.0"}, {"generator", "torqueskin pose"}};
   doc["scene"] = 0;

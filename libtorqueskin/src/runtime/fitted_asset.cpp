@@ -40,6 +40,7 @@ void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAsse
   a.skeleton = read_skeleton(gltf, path);
   a.model = read_tsk_extension(gltf, path, choose_node(gltf, a.skeleton, path, options.node));
   a.geometry = read_mesh_geometry(gltf, a.model.mesh_node, path);
+  a.skeleton.skin_joints = a.geometry.joints;  // every pose must give these
   if (a.geometry.vertex_count() != a.model.gltf_vertex_count)
     throw Error(path + ": TSK_torque_skinning describes " + std::to_string(a.model.gltf_vertex_count) + " vertices but mesh node " +
                 std::to_string(a.model.mesh_node) + " has " + std::to_string(a.geometry.vertex_count()) +

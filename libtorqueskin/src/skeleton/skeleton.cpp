@@ -50,6 +50,9 @@ Skeleton read_skeleton(const tinygltf::Model& model, const std::string& file) {
   for (int i = 0; i < n; ++i) {
     sk.name[i] = model.nodes[i].name;
     sk.rest_local[i] = node_local_matrix(model, i);
+    if (!sk.rest_local[i].allFinite())
+      throw Error(file + ": /nodes/" + std::to_string(i) +
+                  ": its matrix / translation / rotation / scale holds a value that is not a finite number; fix the exporter");
     for (int c : model.nodes[i].children) {
       if (c < 0 || c >= n)
         throw Error(file + ": /nodes/" + std::to_string(i) + "/children names node " + std::to_string(c) + ", which does not exist");

@@ -58,6 +58,12 @@ int GltfBuilder::add_floats(const std::vector<float>& values, const std::string&
   const int nc = accessor_type_components(type);
   if (values.size() % nc != 0) throw Error("internal: float accessor size is not a multiple of its type");
   const size_t count = values.size() / nc;
+  // NaN or infinity is invalid glTF (and makes min/max null); no output may carry one.
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw Error("the " + type + " float array for accessor " + std::to_string(doc_.contains("accessors") ? doc_["accessors"].size() : 0) +
+                  " holds " + (std::isnan(values[i]) ? "NaN" : "an infinite value") + " at element " + std::to_string(i / nc) +
+                  " (glTF allows finite numbers only)");
   if (!with_min_max)
     return add_raw(values.data(), values.size() * 4, 4, ComponentType::Float, count, type, target, false, nullptr, nullptr);
   ojson mn = ojson::array(), mx = ojson::array();

@@ -1,0 +1,99 @@
+#!/usr/bin/env python3
+"""Writes the "silent wrong results" corpus: variants of one valid small fitted .glb that every loader
+once took without a word and turned into wrong output. Classes: pose or example files lacking skin
+joints (one renamed, all unnamed, no nodes at all), non-finite inputs (NaN / infinity in the
+inverse-bind matrices, positions, weights, node transforms) and finite inputs whose result overflows
+(a huge node scale). silent_wrong.sh runs the commands on each.
+
+    make_silent_wrong_corpus.py VALID.glb OUT_DIR
+
+writes OUT_DIR/<case>.glb and prints one line per case: NAME|ROLES|what the error must contain, where
+ROLES (comma-separated) are the places the file is given: pose (pose --pose), model (pose MODEL),
+rig (fit's rig), example (fit's first example), preview (preview --pose). Standard library only.
+"""
+import copy
+import json
+import math
+import os
+import struct
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from make_hostile_corpus import glb  # noqa: E402
+from tsk_gltf import read_container  # noqa: E402
+
+
+def element_offset(doc, accessor, element):
+    """Byte offset in the BIN chunk of component 0 of `element` of a tightly packed FLOAT accessor."""
+    acc = doc["accessors"][accessor]
+    assert acc["componentType"] == 5126 and "sparse" not in acc
+    view = doc["bufferViews"][acc["bufferView"]]
+    components = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}[acc["type"]]
+    stride = view.get("byteStride", 4 * components)
+    return view.get("byteOffset", 0) + acc.get("byteOffset", 0) + element * stride
+
+
+def skinned_primitive(doc):
+    for node in doc["nodes"]:
+        if "mesh" in node and "skin" in node:
+            return node, doc["meshes"][node["mesh"]]["primitives"][0]
+    raise SystemExit("no skinned mesh node")
+
+
+def main():
+    valid, out = sys.argv[1], sys.argv[2]
+    doc, binary, _ = read_container(valid)
+    os.makedirs(out, exist_ok=True)
+    mesh_node, prim = skinned_primitive(doc)
+    skin = doc["skins"][mesh_node["skin"]]
+    cases = []
+
+    def write(name, roles, expect, d, data=None, text=None):
+        with open(os.path.join(out, name), "wb") as f:
+            f.write(glb(text if text is not None else json.dumps(d, separators=(",", ":")), data if data is not None else binary))
+        cases.append((name, roles, expect))
+
+    # Missing joints: one skin joint renamed, every node unnamed, no nodes at all.
+    d = copy.deepcopy(doc)
+    d["nodes"][skin["joints"][-1]]["name"] = "not_a_joint_of_the_rig"
+    write("joint_renamed.glb", "pose,example", "lacks 1 of the rig's", d)
+    d = copy.deepcopy(doc)
+    for node in d["nodes"]:
+        node.pop("name", None)
+    write("joints_unnamed.glb", "pose,example", "lacks", d)
+    with open(os.path.join(out, "no_nodes.gltf"), "w") as f:
+        json.dump({"asset": {"version": "2.0"}, "nodes": []}, f)
+    cases.append(("no_nodes.gltf", "pose", "lacks"))
+
+    # Non-finite accessor data, at the place each is read.
+    def with_value(accessor, element, value):
+        data = bytearray(binary)
+        struct.pack_into("<f", data, element_offset(doc, accessor, element), value)
+        return bytes(data)
+
+    write("nan_inverse_bind.glb", "model,rig", "/skins/0/inverseBindMatrices", doc, with_value(skin["inverseBindMatrices"], 1, math.nan))
+    write("inf_position.glb", "model,rig,example", "/attributes/POSITION", doc, with_value(prim["attributes"]["POSITION"], 3, math.inf))
+    write("nan_weight.glb", "model,rig", "/attributes/WEIGHTS_0", doc, with_value(prim["attributes"]["WEIGHTS_0"], 2, math.nan))
+
+    # Non-finite node transforms: JSON has no NaN, and 1e999 is refused as it is parsed.
+    node = skin["joints"][-1]
+    d = copy.deepcopy(doc)
+    d["nodes"][node].pop("matrix", None)
+    d["nodes"][node]["translation"] = [1.0, 0.0, 0.0]
+    text = json.dumps(d, separators=(",", ":")).replace("[1.0,0.0,0.0]", "[1e999,0.0,0.0]", 1)
+    write("inf_translation.glb", "pose,model,rig,example", "1e999", None, text=text)
+
+    # Finite but overflowing: a pose scaling a joint by 1e38 gives float positions of infinity.
+    d = copy.deepcopy(doc)
+    d["nodes"][node].pop("matrix", None)
+    d["nodes"][node]["scale"] = [1e38, 1e38, 1e38]
+    write("huge_scale.glb", "pose", "not a finite number", d)
+    d["nodes"][node]["scale"] = [1e7, 1e7, 1e7]  # finite in float, but no limb: Embree's arithmetic fails
+    write("far_scale.glb", "preview", "beyond 1e6 m", d)
+
+    for name, roles, expect in cases:
+        print(f"{name}|{roles}|{expect}")
+
+
+if __name__ == "__main__":
+    main()

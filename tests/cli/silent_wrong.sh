@@ -1,0 +1,117 @@
+#!/usr/bin/env bash
+# Inputs that once gave silently wrong results (make_silent_wrong_corpus.py): pose and example files
+# lacking skin joints, non-finite inputs, results that overflow. Each command that reads such a file
+# must exit 1 (README's exit rule) with a message naming the file and the cause, writing no output.
+# Then --missing-joints rest accepts the missing joints at rest, with a warning.
+# Usage: silent_wrong.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
+set -uo pipefail
+
+bin="$1"
+src="$2"
+scratch="$3"
+rm -rf "$scratch"
+mkdir -p "$scratch"
+
+"$bin" --quiet synth arm --rings 8 --segments 8 -o "$scratch/arm" > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
+"$bin" --quiet fit "$scratch/arm/manifest.json" -o "$scratch/valid.glb" || { echo "FAIL: fit" >&2; exit 1; }
+python3 "$src/tests/cli/make_silent_wrong_corpus.py" "$scratch/valid.glb" "$scratch/corpus" > "$scratch/cases.txt" ||
+  { echo "FAIL: make_silent_wrong_corpus.py" >&2; exit 1; }
+
+status=0
+fail() {
+  echo "FAIL: $*" >&2
+  status=1
+}
+
+# A manifest like the valid one (absolute paths), with the rig or the first example replaced by FILE.
+manifest_with() {  # role file out
+  python3 - "$scratch/arm/manifest.json" "$1" "$2" "$3" <<'PY'
+import json, os, sys
+src, role, file, out = sys.argv[1:]
+m = json.load(open(src))
+folder = os.path.dirname(os.path.abspath(src))
+m["rig"] = os.path.join(folder, m["rig"])
+for e in m["examples"]:
+    e["file"] = os.path.join(folder, e["file"])
+if role == "rig":
+    m["rig"] = file
+else:
+    m["examples"][0]["file"] = file
+json.dump(m, open(out, "w"), indent=1)
+PY
+}
+
+# expect_refusal NAME EXPECT OUTFILE COMMAND...: exit 1, names the file and EXPECT, no OUTFILE.
+expect_refusal() {
+  local name=$1 expect=$2 outfile=$3
+  shift 3
+  rm -f "$outfile"
+  local out rc
+  out=$(timeout 60 "$@" 2>&1)
+  rc=$?
+  local what="$name: ${*:2}"
+  [ "$rc" = 1 ] || { fail "$what: exit $rc, expected 1"; echo "$out" | tail -3 >&2; }
+  grep -qF -- "$name" <<< "$out" || { fail "$what: the message does not name the file"; echo "$out" | tail -3 >&2; }
+  grep -qF -- "$expect" <<< "$out" || { fail "$what: the message lacks '$expect'"; echo "$out" | tail -3 >&2; }
+  [ ! -e "$outfile" ] || fail "$what: wrote $outfile"
+}
+
+checked=0
+while IFS='|' read -r name roles expect; do
+  [ -z "$name" ] && continue
+  file="$scratch/corpus/$name"
+  o="$scratch/out_$name.glb"
+  for role in ${roles//,/ }; do
+    case $role in
+      pose) expect_refusal "$name" "$expect" "$o" "$bin" pose "$scratch/valid.glb" --pose "$file" --torque 10 -o "$o" ;;
+      model) expect_refusal "$name" "$expect" "$o" "$bin" pose "$file" --pose "$scratch/arm/examples/000.glb" --torque 10 -o "$o" ;;
+      rig | example)
+        manifest_with "$role" "$file" "$scratch/m_$role.json"
+        expect_refusal "$name" "$expect" "$o" "$bin" -q fit "$scratch/m_$role.json" -o "$o"
+        [ "$role" = example ] && expect_refusal "$name" "$expect" "$o" "$bin" -q eval "$scratch/m_$role.json" --fr-degree 1 --fs-degree 1
+        ;;
+      preview)
+        [ -x "$(dirname "$bin")/torqueskin-preview" ] || continue
+        expect_refusal "$name" "$expect" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"
+        ;;
+    esac
+    checked=$((checked + 1))
+  done
+done < "$scratch/cases.txt"
+[ "$checked" -ge 17 ] || fail "only $checked cases (17 wanted)"
+
+# The missing-joints messages say what to do.
+out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)
+grep -qF -- "--missing-joints rest" <<< "$out" || fail "the missing-joints error does not name --missing-joints rest"
+grep -qF "'" <<< "$out" || fail "the missing-joints error does not name the missing joint"
+
+# The opt-in: --missing-joints rest accepts them, with a warning, on pose, fit and eval.
+out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/rest.glb" --missing-joints rest 2>&1) ||
+  fail "pose --missing-joints rest refused: $out"
+grep -qF "kept at their rest transform" <<< "$out" || fail "pose --missing-joints rest gave no warning"
+[ -s "$scratch/rest.glb" ] || fail "pose --missing-joints rest wrote nothing"
+manifest_with example "$scratch/corpus/joint_renamed.glb" "$scratch/m_rest.json"
+out=$("$bin" fit "$scratch/m_rest.json" -o "$scratch/rest_fit.glb" --missing-joints rest 2>&1) || fail "fit --missing-joints rest refused: $out"
+grep -qF "kept at their rest transform" <<< "$out" || fail "fit --missing-joints rest gave no warning"
+"$bin" -q eval "$scratch/m_rest.json" --fr-degree 1 --fs-degree 1 --missing-joints rest > /dev/null 2>&1 || fail "eval --missing-joints rest refused"
+out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/x.glb" --missing-joints maybe 2>&1)
+[ "$?" = 2 ] || fail "--missing-joints maybe: expected exit 2 (bad arguments)"
+
+# torqueskin-preview: --torques is capped, and a --job file is checked before anything is rendered.
+if [ -x "$(dirname "$bin")/torqueskin-preview" ]; then
+  many=$(seq -s, 0 16)
+  expect_refusal --torques "at most 16" "$scratch/many.png" "$bin" preview "$scratch/valid.glb" --torques "$many" -o "$scratch/many.png"
+  job() {  # name json expect
+    printf '%s' "$2" > "$scratch/$1.json"
+    expect_refusal "$1.json" "$3" "$scratch/job.png" "$bin" preview --job "$scratch/$1.json"
+  }
+  tri='"positions":[0,0,0,1,0,0,0,1,0],"values":[0,1,2],"range":[0,2],"output":"'"$scratch"'/job.png"'
+  job index_out_of_range '{"heatmaps":[{'"$tri"',"triangles":[0,1,3]}]}' "names vertex 3"
+  job huge_position '{"heatmaps":[{"positions":[0,0,0,1e30,0,0,0,1,0],"triangles":[0,1,2],"values":[0,1,2],"range":[0,2],"output":"'"$scratch"'/job.png"}]}' "beyond 1e6 m"
+  job short_values '{"heatmaps":[{"positions":[0,0,0,1,0,0,0,1,0],"triangles":[0,1,2],"values":[0],"range":[0,2],"output":"'"$scratch"'/job.png"}]}' "1 values for 3 vertices"
+  job not_a_job '{"heatmaps":[{"positions":"none"}]}' "not a render job"
+  job no_panels '{"plots":[{"panels":[],"output":"'"$scratch"'/job.png"}]}' "panels"
+fi
+
+echo "silent wrong results: $checked cases"
+exit $status
