@@ -26,7 +26,7 @@ set(TSK_RUNTIME_SOURCES
   io/temp_file_registry.cpp io/tinygltf_impl.cpp
   util/gltf_builder.cpp
   issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp
-  extension/extension_reader.cpp extension/tsk_extension.cpp
+  extension/extension_reader.cpp extension/mesh_consistency.cpp extension/tsk_extension.cpp
   runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
   runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/rest_offset_skinning.cpp runtime/runtime_noexcept.cpp runtime/skin_stream.cpp
   runtime/triangle_kernel.cpp)

@@ -3,13 +3,14 @@
 once took without a word and turned into wrong output. Classes: pose or example files lacking skin
 joints (one renamed, all unnamed, no nodes at all), non-finite inputs (NaN / infinity in the
 inverse-bind matrices, positions, weights, node transforms) and finite inputs whose result overflows
-(a huge node scale). silent_wrong.sh runs the commands on each.
+(a huge node scale), and fitted assets edited by another tool after the fit (vertices reordered,
+indices altered). silent_wrong.sh runs the commands on each.
 
     make_silent_wrong_corpus.py VALID.glb OUT_DIR
 
 writes OUT_DIR/<case>.glb and prints one line per case: NAME|ROLES|what the error must contain, where
 ROLES (comma-separated) are the places the file is given: pose (pose --pose), model (pose MODEL),
-rig (fit's rig), example (fit's first example), preview (preview --pose). Standard library only.
+rig (fit's rig), example (fit's first example), preview (preview --pose), lint (lint FILE: exit 1). Standard library only.
 """
 import copy
 import json
@@ -90,6 +91,38 @@ def main():
     write("huge_scale.glb", "pose", "not a finite number", d)
     d["nodes"][node]["scale"] = [1e7, 1e7, 1e7]  # finite in float, but no limb: Embree's arithmetic fails
     write("far_scale.glb", "preview", "beyond 1e6 m", d)
+
+    # Stale extensions: another tool's edit after the fit. Two vertices swapped (in every attribute and
+    # the indices), and two triangles of the index list swapped.
+    def raw_elements(accessor):
+        acc = doc["accessors"][accessor]
+        size = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}[acc["componentType"]]
+        element = size * {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4}[acc["type"]]
+        view = doc["bufferViews"][acc["bufferView"]]
+        base = view.get("byteOffset", 0) + acc.get("byteOffset", 0)
+        return base, view.get("byteStride", element), element, size
+
+    def swap(data, accessor, i, j, block=1):
+        base, stride, element, _ = raw_elements(accessor)
+        a, b = base + i * stride, base + j * stride
+        n = block * element if stride == element else element
+        data[a:a + n], data[b:b + n] = data[b:b + n], data[a:a + n]
+
+    last = doc["accessors"][prim["attributes"]["POSITION"]]["count"] - 1
+    data = bytearray(binary)
+    for accessor in prim["attributes"].values():
+        swap(data, accessor, 0, last)
+    base, stride, element, size = raw_elements(prim["indices"])
+    code = {1: "B", 2: "H", 4: "I"}[size]
+    count = doc["accessors"][prim["indices"]]["count"]
+    for k in range(count):
+        v = struct.unpack_from("<" + code, data, base + k * stride)[0]
+        if v in (0, last):
+            struct.pack_into("<" + code, data, base + k * stride, last if v == 0 else 0)
+    write("vertices_reordered.glb", "model,lint", "after fitting", doc, bytes(data))
+    data = bytearray(binary)
+    swap(data, prim["indices"], 0, 3, block=3)
+    write("indices_altered.glb", "model,lint", "TSK_TRIANGLES_MISMATCH", doc, bytes(data))
 
     for name, roles, expect in cases:
         print(f"{name}|{roles}|{expect}")

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Inputs that once gave silently wrong results (make_silent_wrong_corpus.py): pose and example files
-# lacking skin joints, non-finite inputs, results that overflow. Each command that reads such a file
+# lacking skin joints, non-finite inputs, results that overflow, fitted assets another tool edited. Each command that reads such a file
 # must exit 1 (README's exit rule) with a message naming the file and the cause, writing no output.
 # Then --missing-joints rest accepts the missing joints at rest, with a warning.
 # Usage: silent_wrong.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
@@ -70,6 +70,7 @@ while IFS='|' read -r name roles expect; do
         expect_refusal "$name" "$expect" "$o" "$bin" -q fit "$scratch/m_$role.json" -o "$o"
         [ "$role" = example ] && expect_refusal "$name" "$expect" "$o" "$bin" -q eval "$scratch/m_$role.json" --fr-degree 1 --fs-degree 1
         ;;
+      lint) expect_refusal "$name" "$expect" "$o" "$bin" lint "$file" ;;
       preview)
         [ -x "$(dirname "$bin")/torqueskin-preview" ] || continue
         expect_refusal "$name" "$expect" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"
@@ -78,7 +79,7 @@ while IFS='|' read -r name roles expect; do
     checked=$((checked + 1))
   done
 done < "$scratch/cases.txt"
-[ "$checked" -ge 17 ] || fail "only $checked cases (17 wanted)"
+[ "$checked" -ge 22 ] || fail "only $checked cases (22 wanted)"
 
 # The missing-joints messages say what to do.
 out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)

@@ -84,6 +84,7 @@ SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::str
     report.add("TSK_LOAD_FAILED", ptr, std::string("torqueskin's loader rejects the asset: ") + e.what());
     return r;
   }
+  check_triangles_against_mesh(model, geometry, ptr, report);
   const size_t nw = model.welded_count();
   if (nw == 0 || model.rest_positions.size() != 3 * nw) return r;
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);

@@ -6,6 +6,7 @@
 #pragma once
 #include <string>
 
+#include "extension/mesh_consistency.h"
 #include "lint/extension_checks.h"
 
 namespace tsk::lint {
@@ -14,7 +15,7 @@ namespace tsk::lint {
 // docs/lint-codes.md). restPositions match LBS at rest to ~5e-8 (float32 rounding). The model at rest
 // and minimum torque is a regression, not an interpolation: valid fits of the samples give it back to
 // 5e-4 .. 5e-3 (ridge 0 .. 1), 1e-2 at the largest --ridge; a broken model is off by O(1).
-inline constexpr double kRestPositionsTolerance = 1e-5;
+// (kRestPositionsTolerance: extension/mesh_consistency.h, which the loader shares.)
 inline constexpr double kRestShapeTolerance = 2e-2;
 
 struct SmokeResult {

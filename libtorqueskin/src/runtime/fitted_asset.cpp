@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include "extension/mesh_consistency.h"
 #include "extension/tsk_extension.h"
 #include "io/gltf_document.h"
 #include "io/gltf_load.h"
@@ -45,6 +46,10 @@ void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAsse
     throw Error(path + ": TSK_torque_skinning describes " + std::to_string(a.model.gltf_vertex_count) + " vertices but mesh node " +
                 std::to_string(a.model.mesh_node) + " has " + std::to_string(a.geometry.vertex_count()) +
                 "; was the mesh edited after fitting? Fit again");
+  // Another tool's edit after the fit (a vertex reorder, altered indices) is refused with lint's code.
+  ThrowingSink stale(path);
+  check_extension_against_mesh(a.model, a.geometry, a.skeleton,
+                               "/nodes/" + std::to_string(a.model.mesh_node) + "/extensions/TSK_torque_skinning", stale);
 }
 
 }  // namespace
