@@ -10,7 +10,7 @@ indices altered). silent_wrong.sh runs the commands on each.
 
 writes OUT_DIR/<case>.glb and prints one line per case: NAME|ROLES|what the error must contain, where
 ROLES (comma-separated) are the places the file is given: pose (pose --pose), model (pose MODEL),
-rig (fit's rig), example (fit's first example), preview (preview --pose), lint (lint FILE: exit 1). Standard library only.
+rig (fit's rig), example (fit's first example), preview (preview --pose), lint (lint FILE: exit 1), synth (synth --from). Standard library only.
 """
 import copy
 import json
@@ -123,6 +123,36 @@ def main():
     data = bytearray(binary)
     swap(data, prim["indices"], 0, 3, block=3)
     write("indices_altered.glb", "model,lint", "TSK_TRIANGLES_MISMATCH", doc, bytes(data))
+
+    # Rigs fit refuses, which synth --from must refuse too: a zero inverse-bind matrix, every triangle collapsed.
+    data = bytearray(binary)
+    for k in range(16):
+        struct.pack_into("<f", data, element_offset(doc, skin["inverseBindMatrices"], 0) + 4 * k, 0.0)
+    write("zero_inverse_bind.glb", "synth", "inverseBindMatrices", doc, bytes(data))
+    data = bytearray(binary)
+    base, stride, element, size = raw_elements(prim["indices"])
+    for k in range(count):
+        struct.pack_into("<" + code, data, base + k * stride, 0)
+    write("triangles_collapsed.glb", "synth,rig", "no triangle with a non-zero area", doc, bytes(data))
+
+    # An example whose mesh is split into two primitives of the same total vertex count.
+    d = copy.deepcopy(doc)
+    pos = d["accessors"][prim["attributes"]["POSITION"]]
+    half = pos["count"] // 2
+    first, second = dict(pos, count=half), dict(pos, count=pos["count"] - half)
+    second["byteOffset"] = pos.get("byteOffset", 0) + 12 * half
+    for acc in (first, second):
+        acc.pop("min", None)
+        acc.pop("max", None)
+    d["accessors"] += [first, second]
+    n = len(d["accessors"])
+    mesh = d["meshes"][mesh_node["mesh"]]
+    mesh["primitives"] = [{"attributes": {"POSITION": n - 2}, "mode": 4}, {"attributes": {"POSITION": n - 1}, "mode": 4}]
+    mesh_node.get("extensions", {}).pop("TSK_torque_skinning", None)
+    for node in d["nodes"]:
+        node.pop("extensions", None)
+    d.pop("extensionsUsed", None)
+    write("primitives_split.glb", "example", "primitives", d)
 
     for name, roles, expect in cases:
         print(f"{name}|{roles}|{expect}")

@@ -70,6 +70,10 @@ while IFS='|' read -r name roles expect; do
         expect_refusal "$name" "$expect" "$o" "$bin" -q fit "$scratch/m_$role.json" -o "$o"
         [ "$role" = example ] && expect_refusal "$name" "$expect" "$o" "$bin" -q eval "$scratch/m_$role.json" --fr-degree 1 --fs-degree 1
         ;;
+      synth)
+        rm -rf "$scratch/synth_out"
+        expect_refusal "$name" "$expect" "$scratch/synth_out" "$bin" -q synth --from "$file" -o "$scratch/synth_out"
+        ;;
       lint) expect_refusal "$name" "$expect" "$o" "$bin" lint "$file" ;;
       preview)
         [ -x "$(dirname "$bin")/torqueskin-preview" ] || continue
@@ -79,7 +83,7 @@ while IFS='|' read -r name roles expect; do
     checked=$((checked + 1))
   done
 done < "$scratch/cases.txt"
-[ "$checked" -ge 22 ] || fail "only $checked cases (22 wanted)"
+[ "$checked" -ge 26 ] || fail "only $checked cases (26 wanted)"
 
 # The missing-joints messages say what to do.
 out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)

@@ -138,6 +138,10 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     if (g.vertex_count() != set.rig.vertex_count())
       throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
                   std::to_string(set.rig.vertex_count()) + "; examples must keep the rig's primitives and vertex order");
+    if (g.primitive_offset != set.rig.primitive_offset)  // same total, split differently: vertex v is not the rig's v
+      throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.primitive_offset.size() - 1) +
+                  " primitives split at other vertices than the rig's " + std::to_string(set.rig.primitive_offset.size() - 1) +
+                  "; examples must keep the rig's primitives and vertex order (export them from the rig's mesh)");
     const Skeleton exsk = read_skeleton(ex, me.file);
     std::vector<Mat4> exlocal(exsk.size()), exworld;
     for (size_t n = 0; n < exsk.size(); ++n) exlocal[n] = exsk.rest_local[n];

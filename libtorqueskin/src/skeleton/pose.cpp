@@ -43,7 +43,7 @@ void check_skin_joints(const tinygltf::Model& pose, const std::string& file, con
 }
 
 Mat4 finite_local_matrix(const tinygltf::Model& pose, int node, const std::string& file) {
-  const Mat4 m = node_local_matrix(pose, node);
+  Mat4 m = node_local_matrix(pose, node);
   if (!m.allFinite())
     throw Error(file + ": /nodes/" + std::to_string(node) +
                 ": its matrix / translation / rotation / scale holds a value that is not a finite number; fix the exporter");
