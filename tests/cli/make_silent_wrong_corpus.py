@@ -137,22 +137,25 @@ def main():
 
     # An example whose mesh is split into two primitives of the same total vertex count.
     d = copy.deepcopy(doc)
-    pos = d["accessors"][prim["attributes"]["POSITION"]]
-    half = pos["count"] // 2
-    first, second = dict(pos, count=half), dict(pos, count=pos["count"] - half)
-    second["byteOffset"] = pos.get("byteOffset", 0) + 12 * half
-    for acc in (first, second):
-        acc.pop("min", None)
-        acc.pop("max", None)
-    d["accessors"] += [first, second]
-    n = len(d["accessors"])
+    half = d["accessors"][prim["attributes"]["POSITION"]]["count"] // 2
+    halves = [{}, {}]
+    for attribute, accessor in prim["attributes"].items():
+        acc = d["accessors"][accessor]
+        base, stride, element, _ = raw_elements(accessor)
+        first, second = dict(acc, count=half), dict(acc, count=acc["count"] - half)
+        second["byteOffset"] = acc.get("byteOffset", 0) + stride * half
+        for part, piece in zip(halves, (first, second)):
+            piece.pop("min", None)
+            piece.pop("max", None)
+            d["accessors"].append(piece)
+            part[attribute] = len(d["accessors"]) - 1
     mesh = d["meshes"][mesh_node["mesh"]]
-    mesh["primitives"] = [{"attributes": {"POSITION": n - 2}, "mode": 4}, {"attributes": {"POSITION": n - 1}, "mode": 4}]
+    mesh["primitives"] = [{"attributes": halves[0], "mode": 4}, {"attributes": halves[1], "mode": 4}]
     mesh_node.get("extensions", {}).pop("TSK_torque_skinning", None)
     for node in d["nodes"]:
         node.pop("extensions", None)
     d.pop("extensionsUsed", None)
-    write("primitives_split.glb", "example", "primitives", d)
+    write("primitives_split.glb", "example", "split at other vertices", d)
 
     for name, roles, expect in cases:
         print(f"{name}|{roles}|{expect}")
