@@ -155,8 +155,9 @@ std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int ac
   // glTF forbids NaN and infinity in accessors; one would spread through every result computed from it.
   for (size_t i = 0; i < out.size(); ++i)
     if (!std::isfinite(out[i]))
-      throw Error(what + ": accessor " + std::to_string(accessor) + " element " + std::to_string(i / nc) + " holds " +
-                  (std::isnan(out[i]) ? "NaN" : "an infinite value") + " (glTF allows finite numbers only); fix or re-export the file");
+      throw Error(what + ": " + (what.find("/attributes/") != std::string::npos ? "vertex " : "element ") + std::to_string(i / nc) +
+                  " is not finite (" + (std::isnan(out[i]) ? "NaN" : "infinity") + " in accessor " + std::to_string(accessor) +
+                  "; glTF allows finite numbers only); fix or re-export the file");
   return out;
 }
 
