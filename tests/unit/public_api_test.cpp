@@ -107,5 +107,26 @@ TEST(PublicApi, FittedAssetByPathAndFromMemory) {
   const std::vector<Mat4> p2 = load_pose_from_memory(read_bytes(pose), "000.glb", "", a.skeleton, &w2);
   ASSERT_EQ(p1.size(), p2.size());
   for (size_t i = 0; i < p1.size(); ++i) EXPECT_EQ(p1[i], p2[i]);
+
+  // The loaded skeleton requires its skin joints: a pose lacking one is refused naming it, or with
+  // MissingJoints::rest kept at rest with a warning.
+  ASSERT_FALSE(a.skeleton.skin_joints.empty());
+  Skeleton renamed = a.skeleton;
+  const int joint = renamed.skin_joints.back();
+  renamed.name[joint] = "joint_the_pose_lacks";
+  try {
+    load_pose(pose.string(), renamed, nullptr);
+    FAIL() << "expected tsk::Error for a pose lacking a skin joint";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'joint_the_pose_lacks'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--missing-joints rest"), std::string::npos) << e.what();
+  }
+  set_missing_joints(MissingJoints::rest);
+  std::vector<std::string> w3;
+  const std::vector<Mat4> p3 = load_pose(pose.string(), renamed, &w3);
+  set_missing_joints(MissingJoints::refuse);
+  EXPECT_EQ(p3[joint], renamed.rest_local[joint]);
+  ASSERT_FALSE(w3.empty());
+  EXPECT_NE(w3.front().find("kept at their rest transform"), std::string::npos) << w3.front();
   fs::remove_all(out.parent_path());
 }
