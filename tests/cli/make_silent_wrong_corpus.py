@@ -57,7 +57,7 @@ def main():
     # Missing joints: one skin joint renamed, every node unnamed, no nodes at all.
     d = copy.deepcopy(doc)
     d["nodes"][skin["joints"][-1]]["name"] = "not_a_joint_of_the_rig"
-    write("joint_renamed.glb", "pose,example", "lacks 1 of the rig's", d)
+    write("joint_renamed.glb", "pose,example,preview", "lacks 1 of the rig's", d)
     d = copy.deepcopy(doc)
     for node in d["nodes"]:
         node.pop("name", None)

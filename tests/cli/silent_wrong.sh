@@ -83,7 +83,7 @@ while IFS='|' read -r name roles expect; do
     checked=$((checked + 1))
   done
 done < "$scratch/cases.txt"
-[ "$checked" -ge 26 ] || fail "only $checked cases (26 wanted)"
+[ "$checked" -ge 27 ] || fail "only $checked cases (27 wanted)"
 
 # The missing-joints messages say what to do.
 out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)
