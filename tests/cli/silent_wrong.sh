@@ -83,7 +83,9 @@ while IFS='|' read -r name roles expect; do
     checked=$((checked + 1))
   done
 done < "$scratch/cases.txt"
-[ "$checked" -ge 27 ] || fail "only $checked cases (27 wanted)"
+wanted=25  # and the 2 preview cases where torqueskin-preview is built
+[ -x "$(dirname "$bin")/torqueskin-preview" ] && wanted=27
+[ "$checked" -ge "$wanted" ] || fail "only $checked cases ($wanted wanted)"
 
 # The missing-joints messages say what to do.
 out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)
