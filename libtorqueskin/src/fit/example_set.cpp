@@ -67,6 +67,7 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   set.skeleton = read_skeleton(rig, m.rig);
   const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
   set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
+  set.skeleton.skin_joints = set.rig.joints;  // every example must pose these
   if (set.rig.renormalized_vertices)
     set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) +
                            " vertices had skin weights not summing to 1; renormalized");
@@ -137,6 +138,10 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     if (g.vertex_count() != set.rig.vertex_count())
       throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
                   std::to_string(set.rig.vertex_count()) + "; examples must keep the rig's primitives and vertex order");
+    if (g.primitive_offset != set.rig.primitive_offset)  // same total, split differently: vertex v is not the rig's v
+      throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.primitive_offset.size() - 1) +
+                  " primitives split at other vertices than the rig's " + std::to_string(set.rig.primitive_offset.size() - 1) +
+                  "; examples must keep the rig's primitives and vertex order (export them from the rig's mesh)");
     const Skeleton exsk = read_skeleton(ex, me.file);
     std::vector<Mat4> exlocal(exsk.size()), exworld;
     for (size_t n = 0; n < exsk.size(); ++n) exlocal[n] = exsk.rest_local[n];
