@@ -4,6 +4,7 @@
 #include <torqueskin/eval.h>
 #include <torqueskin/fit.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "fit/alternating_fit.h"
 #include "fit/blend_polynomial.h"
 #include "fit/fit_internal.h"
 #include "fit/predictor_pair.h"
@@ -105,6 +107,30 @@ TEST(AlternatingFit, ConvergesAndBeatsTheTorqueBlindFitInSample) {
     return s / static_cast<double>(n);
   };
   EXPECT_LT(mean(model), 0.8 * mean(blind_model));
+}
+
+// Degenerate targets (a NaN gradient sample, as a hostile example can give): a clear error, never a
+// model built from no finite pass (the fuzzer found the loop keeping nothing and reading on).
+TEST(AlternatingFit, NonFiniteTargetsAreAnErrorNotAnEmptyModel) {
+  TorqueModel model;
+  model.feature_nodes = {0};
+  model.feature_rest_rotation = {Quat::Identity()};
+  model.active_triangles = {0, 1};
+  model.area = {1.f, 1.f};
+  const int F = model.feature_count();
+  const size_t nt = 4;
+  MatX X = MatX::Zero(nt, F);
+  for (size_t t = 0; t < nt; ++t) {
+    X(t, 0) = 0.1 * t;
+    X(t, F - 1) = 1.0;
+  }
+  std::vector<GradientSample> samples(2 * nt, GradientSample{Vec3::Zero(), Vec6(1, 1, 1, 0, 0, 0)});
+  samples[1].r = Vec3(std::nan(""), 0, 0);
+  const std::vector<double> tau = {0.0, 1.0, 0.0, 1.0};
+  const std::vector<size_t> at_min = {0, 2}, at_max = {1, 3};
+  FitOptions opt;
+  opt.threads = 1;
+  EXPECT_THROW(fit_predictors_alternating({X, samples, nt, tau, at_min, at_max}, opt, 1, model), Error);
 }
 
 // Leave-one-angle-out: with one torque-joint angle there is nothing to compare (the first candidate,

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 #include "fit/blend_polynomial.h"
 #include "fit/example_blend_weights.h"
@@ -72,6 +73,10 @@ AlternatingFitResult fit_predictors_alternating(const AlternatingFitInput& in, c
     f_r = fit_pinned_blend_polynomial(in.tau_hat, fitted_r, degree);                              // (c)
     f_s = fit_pinned_blend_polynomial(in.tau_hat, fitted_s, degree);
   }
+  // No pass gave a finite objective (degenerate examples: NaN gradients or weights): nothing to keep.
+  if (best_min.empty())
+    throw Error("the fit of predictors and blend weights gives no finite objective (" + std::to_string(result.objective.front()) +
+                "); the examples' shapes or poses are degenerate (check them with `torqueskin inspect`)");
   model.predictor_min = std::move(best_min);
   model.predictor_max = std::move(best_max);
   // The weights the output polynomials are fitted to: those of the kept predictors.

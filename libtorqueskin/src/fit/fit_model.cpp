@@ -433,8 +433,12 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   for (size_t t = 0; t < nt; ++t) tau_hat[t] = set.tau_hat(train[t]);
   if (all_examples) {
     const int passes = variant.max_alternating_passes > 0 ? variant.max_alternating_passes : kAlternatingMaxIterations;
-    const AlternatingFitResult alt =
-        fit_predictors_alternating({X, samples, nt, tau_hat, split.at_min, split.at_max, passes}, opt, threads, model);
+    AlternatingFitResult alt;
+    try {
+      alt = fit_predictors_alternating({X, samples, nt, tau_hat, split.at_min, split.at_max, passes}, opt, threads, model);
+    } catch (const Error& e) {
+      throw Error(set.manifest.path + ": " + e.what());
+    }
     w_r = alt.w_r;
     w_s = alt.w_s;
     if (report) {
