@@ -5,6 +5,7 @@
 #include <torqueskin/eval.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include "fit/fit_internal.h"
@@ -12,6 +13,8 @@
 namespace tsk {
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 // Mean squared error over the glTF vertices of `test` (as eval reports it).
 double gltf_mean(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map) {
@@ -54,7 +57,9 @@ FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& op
     for (size_t i : all)
       if (!std::binary_search(g.examples.begin(), g.examples.end(), i)) training.push_back(i);
     if (!spans_torque_range(set, training)) {
-      choice.notes.push_back("fold at " + std::to_string(g.angle * 180.0 / 3.14159265358979) +
+      char angle[32];
+      std::snprintf(angle, sizeof angle, "%.1f", g.angle * 180.0 / kPi);
+      choice.notes.push_back(std::string("fold at ") + angle +
                              " degrees skipped: without it no training example sits at the minimum or maximum torque");
       continue;
     }
