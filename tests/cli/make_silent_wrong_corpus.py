@@ -73,6 +73,11 @@ def main():
         return bytes(data)
 
     write("nan_inverse_bind.glb", "model,rig", "/skins/0/inverseBindMatrices", doc, with_value(skin["inverseBindMatrices"], 1, math.nan))
+    # An index out of range where it is read (inspect_fuzzer found this one reaching users as raw
+    # std::out_of_range text).
+    d = copy.deepcopy(doc)
+    d["skins"][mesh_node["skin"]]["inverseBindMatrices"] = len(d["accessors"])
+    write("inverse_bind_index.glb", "model,rig,inspect", "/skins/0/inverseBindMatrices: accessor", d)
     write("inf_position.glb", "model,rig,example", "/attributes/POSITION", doc, with_value(prim["attributes"]["POSITION"], 3, math.inf))
     write("nan_weight.glb", "model,rig", "/attributes/WEIGHTS_0", doc, with_value(prim["attributes"]["WEIGHTS_0"], 2, math.nan))
 

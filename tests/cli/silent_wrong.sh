@@ -75,6 +75,7 @@ while IFS='|' read -r name roles expect; do
         expect_refusal "$name" "$expect" "$scratch/synth_out" "$bin" -q synth --from "$file" -o "$scratch/synth_out"
         ;;
       lint) expect_refusal "$name" "$expect" "$o" "$bin" lint "$file" ;;
+      inspect) expect_refusal "$name" "$expect" "$o" "$bin" inspect "$file" ;;
       preview)
         [ -x "$(dirname "$bin")/torqueskin-preview" ] || continue
         expect_refusal "$name" "$expect" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"

@@ -123,8 +123,8 @@ double read_component(const unsigned char* p, int ct, bool normalized) {
 }
 
 int accessor_components(const tinygltf::Model& model, int accessor) {
-  const int nc = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(model.accessors.at(accessor).type));
-  return nc;
+  if (accessor < 0 || accessor >= static_cast<int>(model.accessors.size())) return 0;  // callers report the shape they need
+  return tinygltf::GetNumComponentsInType(static_cast<uint32_t>(model.accessors[accessor].type));
 }
 
 std::vector<double> read_accessor_as_double(const tinygltf::Model& model, int accessor, const std::string& what) {

@@ -46,7 +46,9 @@ std::vector<int> skinned_mesh_nodes(const tinygltf::Model& model) {
 MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const std::string& file) {
   MeshGeometry g;
   g.node = node;
-  const auto& n = model.nodes.at(node);
+  if (node < 0 || node >= static_cast<int>(model.nodes.size()))
+    throw Error(file + ": node " + std::to_string(node) + " does not exist (the asset has " + std::to_string(model.nodes.size()) + ")");
+  const auto& n = model.nodes[node];
   g.mesh = n.mesh;
   g.skin = n.skin;
   if (g.mesh < 0 || g.mesh >= static_cast<int>(model.meshes.size()))
@@ -66,8 +68,8 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
     g.inverse_bind.assign(g.joints.size(), Mat4::Identity());
     if (skin.inverseBindMatrices >= 0) {
       const std::string where = file + ": /skins/" + std::to_string(g.skin) + "/inverseBindMatrices";
-      if (model.accessors.at(skin.inverseBindMatrices).type != TINYGLTF_TYPE_MAT4) throw Error(where + ": must be a MAT4 accessor");
-      const auto ibm = read_accessor_as_double(model, skin.inverseBindMatrices, where);
+      const auto ibm = read_accessor_as_double(model, skin.inverseBindMatrices, where);  // checks the index first
+      if (model.accessors[skin.inverseBindMatrices].type != TINYGLTF_TYPE_MAT4) throw Error(where + ": must be a MAT4 accessor");
       if (ibm.size() < 16 * g.joints.size())
         throw Error(where + ": holds " + std::to_string(ibm.size() / 16) + " matrices for " + std::to_string(g.joints.size()) + " joints");
       for (size_t j = 0; j < g.joints.size(); ++j)
