@@ -23,23 +23,8 @@ fail() {
   status=1
 }
 
-# A manifest like the valid one (absolute paths), with the rig or the first example replaced by FILE.
-manifest_with() {  # role file out
-  python3 - "$scratch/arm/manifest.json" "$1" "$2" "$3" <<'PY'
-import json, os, sys
-src, role, file, out = sys.argv[1:]
-m = json.load(open(src))
-folder = os.path.dirname(os.path.abspath(src))
-m["rig"] = os.path.join(folder, m["rig"])
-for e in m["examples"]:
-    e["file"] = os.path.join(folder, e["file"])
-if role == "rig":
-    m["rig"] = file
-else:
-    m["examples"][0]["file"] = file
-json.dump(m, open(out, "w"), indent=1)
-PY
-}
+# shellcheck source=manifest_with.sh
+source "$src/tests/cli/manifest_with.sh"
 
 # expect_refusal NAME EXPECT OUTFILE COMMAND...: exit 1, names the file and EXPECT, no OUTFILE.
 expect_refusal() {
