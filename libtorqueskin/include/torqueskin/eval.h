@@ -177,6 +177,10 @@ std::vector<DegreeCell> measure_degree_cells(const TorqueModel& fitted, const Fi
 std::vector<double> gltf_vertex_errors(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map,
                                        bool per_vertex);
 
+// The mean of gltf_vertex_errors(squared, weld_map, per_vertex): a method's MSE as eval reports it
+// (0 for no rows).
+double mean_gltf_vertex_error(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map, bool per_vertex);
+
 // ---- Changing the blend degrees without refitting (eval/blend_degrees.cpp)
 //
 // Everything a fit computes except f_r and f_s is independent of the degrees (docs/method.md §4), and the

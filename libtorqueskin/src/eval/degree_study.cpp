@@ -125,4 +125,11 @@ std::vector<double> gltf_vertex_errors(const std::vector<std::vector<double>>& s
   return out;
 }
 
+double mean_gltf_vertex_error(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map, bool per_vertex) {
+  const std::vector<double> e = gltf_vertex_errors(squared, weld_map, per_vertex);
+  double s = 0.0;
+  for (double v : e) s += v;
+  return e.empty() ? 0.0 : s / static_cast<double>(e.size());
+}
+
 }  // namespace tsk

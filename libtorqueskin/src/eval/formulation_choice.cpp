@@ -16,14 +16,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Mean squared error over the glTF vertices of `test` (as eval reports it).
-double gltf_mean(const std::vector<std::vector<double>>& squared, const std::vector<uint32_t>& weld_map) {
-  const std::vector<double> e = gltf_vertex_errors(squared, weld_map, false);
-  double s = 0.0;
-  for (double v : e) s += v;
-  return e.empty() ? 0.0 : s / static_cast<double>(e.size());
-}
-
 // True when the training examples reach both ends of the torque range (the fit needs them).
 bool spans_torque_range(const ExampleSet& set, const std::vector<size_t>& training) {
   bool lo = false, hi = false;
@@ -69,7 +61,8 @@ FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& op
     for (size_t c = 0; c < candidates.size(); ++c) {
       opt.formulation = candidates[c];
       const TorqueModel m = fit_model(set, opt, variant, nullptr);
-      choice.cv_error[c] += gltf_mean(model_squared_errors(m, set, set, g.examples), set.weld.weld_map) * g.examples.size();
+      choice.cv_error[c] +=
+          mean_gltf_vertex_error(model_squared_errors(m, set, set, g.examples), set.weld.weld_map, false) * g.examples.size();
     }
     std::vector<std::vector<double>> lbs;
     for (size_t i : g.examples) {
@@ -77,7 +70,7 @@ FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& op
       for (size_t v = 0; v < sq.size(); ++v) sq[v] = (set.examples[i].lbs[v] - set.examples[i].shape[v]).squaredNorm();
       lbs.push_back(std::move(sq));
     }
-    lbs_total += gltf_mean(lbs, set.weld.weld_map) * g.examples.size();
+    lbs_total += mean_gltf_vertex_error(lbs, set.weld.weld_map, false) * g.examples.size();
     ++choice.folds;
   }
   if (choice.folds == 0) {

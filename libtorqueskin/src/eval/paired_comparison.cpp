@@ -5,23 +5,13 @@
 
 namespace tsk {
 
-namespace {
-
-double mean_of(const std::vector<double>& v) {
-  double s = 0.0;
-  for (double x : v) s += x;
-  return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-}
-
-}  // namespace
-
 PairedComparisons paired_against_best(const DegreeStudy& study, const std::vector<uint32_t>& weld_map, bool per_vertex) {
   // The best cell by the mean of the values the tests pair (glTF vertices): the welded mean can rank
   // near-tied cells the other way.
   size_t best = 0;
   double best_mean = 0.0;
   for (size_t c = 0; c < study.cells.size(); ++c) {
-    const double m = mean_of(gltf_vertex_errors(study.cells[c].squared, weld_map, per_vertex));
+    const double m = mean_gltf_vertex_error(study.cells[c].squared, weld_map, per_vertex);
     if (c == 0 || m < best_mean) {
       best = c;
       best_mean = m;
