@@ -37,7 +37,8 @@ set(TSK_FIT_SOURCES
   fit/unskinned_shape.cpp fit/write_fitted_asset.cpp)
 set(TSK_LINT_SOURCES
   lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
-  lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/smoke_evaluation.cpp
+  lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/resource_uris.cpp
+  lint/smoke_evaluation.cpp
   facade/lint_facade.cpp)
 set(TSK_TOOLS_SOURCES
   eval/angle_groups.cpp eval/blend_degrees.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp

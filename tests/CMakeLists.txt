@@ -37,7 +37,7 @@ set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
   silent_wrong stats_vs_statsmodels
-  synth_reproducible)
+  synth_reproducible uri_confinement)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()

@@ -162,6 +162,8 @@ constexpr const char* kAllowHint =
 
 }  // namespace
 
+bool uri_is_non_relative(const std::string& uri) { return has_scheme(uri) || (!uri.empty() && (uri[0] == '/' || uri[0] == '\\')); }
+
 std::string resolve_external_uri(const std::string& uri, const std::string& base_dir, const std::string& where, bool on_disk) {
   const std::string decoded = percent_decode(uri);
   const fs::path base = base_dir.empty() ? fs::path(".") : fs::path(base_dir);
@@ -274,18 +276,17 @@ const json* member(const json& j, const char* key) {
 
 namespace {
 
-// Images are kept undecoded and never read, but a writer must not replace one either (an output
-// named like the rig's texture): remembered as inputs. Their URI errors are tinygltf's to report.
-void remember_image_inputs(const json* images, const std::string& base_dir, const std::string& file) {
+// Images are kept undecoded and never read (TINYGLTF_NO_EXTERNAL_IMAGE), but their URIs obey the
+// same folder rule as buffers, so that no command passes on a reference lint refuses; on disk they
+// are remembered as inputs too, so that a writer never replaces the rig's texture.
+void check_image_uris(const json* images, const std::string& base_dir, const std::string& file, bool on_disk) {
   if (!images) return;
   for (size_t i = 0; i < images->size(); ++i) {
     const json* uri = member((*images)[i], "uri");
     if (!uri || !uri->is_string() || uri->get<std::string>().rfind("data:", 0) == 0) continue;
-    try {
-      remember_input_file(resolve_external_uri(uri->get<std::string>(), base_dir, file + "/images/" + std::to_string(i) + "/uri", true));
-    } catch (const Error&) {
-      // not inside the folder: never read, and not an output's concern
-    }
+    const std::string path =
+        resolve_external_uri(uri->get<std::string>(), base_dir, file + "/images/" + std::to_string(i) + "/uri", on_disk);
+    if (on_disk) remember_input_file(path);
   }
 }
 
@@ -384,7 +385,7 @@ void check_gltf_bytes(const std::string& bytes, const std::string& name, const s
       buffer_len.push_back(has_len ? len : (known ? have : kHuge));
     }
 
-  if (source.on_disk) remember_image_inputs(array("images"), base_dir, file);
+  check_image_uris(array("images"), base_dir, file, source.on_disk);
 
   // Buffer views inside their buffers.
   std::vector<uint64_t> view_len, view_stride;

@@ -36,6 +36,10 @@ struct GuardSource {
 // Returns the joined path.
 std::string resolve_external_uri(const std::string& uri, const std::string& base_dir, const std::string& where, bool on_disk);
 
+// Whether a URI is absolute or has a scheme (file:, http:, C:...), before percent-decoding: what
+// the validator calls NON_RELATIVE_URI.
+bool uri_is_non_relative(const std::string& uri);
+
 // Disk sizes: stat, regular files only.
 GuardSource disk_guard_source();
 

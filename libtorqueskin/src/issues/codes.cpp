@@ -80,7 +80,12 @@ const std::vector<CodeInfo>& code_table() {
       // Buffers and accessors (Khronos LinkError / DataError / IoError).
       {"FILE_NOT_FOUND", E, "An external buffer file cannot be read.", "Put the .bin file beside the .gltf, or write a .glb"},
       {"INVALID_URI", E, "A buffer URI is malformed (bad data URI or base64).", "Write a valid relative path or base64 data URI"},
-      {"NON_RELATIVE_URI", W, "A buffer URI is absolute or has a scheme; the lint does not follow it.", "Use a path relative to the .gltf"},
+      {"NON_RELATIVE_URI", W, "A buffer or image URI is absolute or has a scheme; the lint does not follow it.",
+       "Use a path relative to the .gltf"},
+      {"TSK_URI_OUTSIDE_ASSET", E,
+       "A buffer or image URI is absolute, has a scheme, or leads out of the glTF's folder (`..`, a symbolic link): no torqueskin "
+       "command reads or passes on such a reference.",
+       "Put the file beside the .gltf (or embed it); for trusted input pass --allow-external-uris"},
       {"BUFFER_DATA_URI_MIME_TYPE_INVALID", E, "A buffer data URI's MIME type is not application/octet-stream or application/gltf-buffer.",
        "Use data:application/octet-stream;base64,..."},
       {"BUFFER_MISSING_GLB_DATA", E, "A buffer without uri refers to a GLB BIN chunk that is not there.",

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "io/accessor.h"
+#include "lint/resource_uris.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::lint {
@@ -17,26 +18,6 @@ namespace {
 // Accessors without a bufferView are zeros of any count; reading more than this is refused so a
 // forged count cannot exhaust memory.
 constexpr uint64_t kMaxViewlessValues = uint64_t(1) << 26;
-
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
-}
-
-std::string percent_decode(const std::string& s) {
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && hex_value(s[i + 1]) >= 0 && hex_value(s[i + 2]) >= 0) {
-      out.push_back(static_cast<char>(hex_value(s[i + 1]) * 16 + hex_value(s[i + 2])));
-      i += 2;
-    } else {
-      out.push_back(s[i]);
-    }
-  }
-  return out;
-}
 
 // Strict RFC 4648 base64 (padding optional); false on any other character.
 bool decode_base64(std::string_view text, std::string& out) {
@@ -71,13 +52,6 @@ bool decode_base64(std::string_view text, std::string& out) {
     }
   }
   return pad <= 2;
-}
-
-bool has_scheme(const std::string& uri) {
-  const size_t colon = uri.find(':');
-  if (colon == std::string::npos) return false;
-  const size_t slash = uri.find('/');
-  return slash == std::string::npos || colon < slash;
 }
 
 }  // namespace
@@ -163,17 +137,15 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
                     "Actual data length " + std::to_string(data.size()) + " is not equal to the declared buffer byteLength " +
                         std::to_string(buf.byte_length) + ".");
     } else {
-      if (has_scheme(uri) || (!uri.empty() && uri[0] == '/')) {
-        report_.add("NON_RELATIVE_URI", pointer_join(ptr, "uri"), "Non-relative URI found: " + uri + " (not followed).");
-        continue;
-      }
-      const std::string rel = percent_decode(uri);
+      const std::string where = pointer_join(ptr, "uri");
+      const std::string resolved = resolve_resource_uri(uri, where, base_dir, allow_external, report_);
+      if (resolved.empty()) continue;
       if (!allow_external) {
-        report_.add("FILE_NOT_FOUND", pointer_join(ptr, "uri"), "File not found. " + rel + " (external files are not read in this mode).");
+        report_.add("FILE_NOT_FOUND", where, "File not found. " + uri + " (external files are not read in this mode).");
         continue;
       }
       namespace fs = std::filesystem;
-      const fs::path path = fs::path(base_dir.empty() ? "." : base_dir) / rel;
+      const fs::path path(resolved);
       std::error_code ec;
       if (!fs::is_regular_file(path, ec)) {
         report_.add("FILE_NOT_FOUND", pointer_join(ptr, "uri"), "File not found. " + path.string());

@@ -13,6 +13,7 @@
 #include "lint/glb_container.h"
 #include "lint/json_checks.h"
 #include "lint/numeric_checks.h"
+#include "lint/resource_uris.h"
 #include "lint/smoke_evaluation.h"
 
 namespace tsk::lint {
@@ -110,6 +111,7 @@ LintOutcome lint_bytes(const std::string& bytes, const std::string& name, const 
   if (!parse_document(container.json, container.json_offset, doc, report)) return out;
   check_float32_numbers(doc, report);
   const GltfData data(doc, container, base_dir, options.allow_external, report);
+  check_image_uris(doc, base_dir, options.allow_external, report);
   const CoreFacts facts = check_core(doc, data, report);
   const std::vector<ExtensionFinding> findings = check_extension(doc, data, facts, report);
   std::vector<NumericFindings> numbers;
@@ -118,7 +120,7 @@ LintOutcome lint_bytes(const std::string& bytes, const std::string& name, const 
   if (!findings.empty()) {
     if (report.errors() == 0) {
       for (size_t i = 0; i < findings.size(); ++i)
-        smoke[i] = smoke_evaluate(bytes, container.is_glb, name, base_dir, options.allow_external, findings[i], report);
+        smoke[i] = smoke_evaluate(bytes, name, base_dir, options.allow_external, findings[i], report);
     } else {
       report.add("TSK_CHECKS_SKIPPED", findings[0].pointer,
                  "torqueskin's loaders and the smoke evaluation did not run because of the errors above.");
