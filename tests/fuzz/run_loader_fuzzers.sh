@@ -5,6 +5,8 @@
 # selector byte, plus the lint corpus's broken variants of the fitted model for pose and inspect.
 # A crash, leak, sanitizer report or hang (10 s) fails the run and leaves the input in
 # WORK_DIR/artifacts/NAME. Corpora grow in WORK_DIR/corpus/NAME, so later runs continue from them.
+# Every earlier finding is kept in tests/fuzz/regressions/NAME (the input that found it, named by
+# its SHA-1): each is replayed once before the timed run, and seeds it.
 # Usage: run_loader_fuzzers.sh BIN_DIR TORQUESKIN SOURCE_DIR WORK_DIR [SECONDS each (default 120)]
 set -euo pipefail
 bin_dir="$1"; tsk="$2"; src="$3"; work="$4"; seconds="${5:-120}"
@@ -37,10 +39,17 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=""
 for name in fit pose inspect; do  # every fuzzer runs, whatever an earlier one found
   mkdir -p "$work/corpus/$name" "$work/artifacts/$name"
+  regressions=()
+  [ -d "$src/tests/fuzz/regressions/$name" ] && regressions=("$src/tests/fuzz/regressions/$name")
+  if [ ${#regressions[@]} -gt 0 ]; then
+    echo "== ${name}_fuzzer, the earlier findings"
+    "$bin_dir/${name}_fuzzer" -timeout=10 -rss_limit_mb=2048 -artifact_prefix="$work/artifacts/$name/" \
+      "${regressions[0]}"/* || failed="$failed $name(regression)"
+  fi
   echo "== ${name}_fuzzer, $seconds s"
   "$bin_dir/${name}_fuzzer" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=262144 -print_final_stats=1 \
-    -dict="$src/tests/fuzz/gltf.dict" -artifact_prefix="$work/artifacts/$name/" "$work/corpus/$name" "$work/seeds/$name" ||
-    failed="$failed $name"
+    -dict="$src/tests/fuzz/gltf.dict" -artifact_prefix="$work/artifacts/$name/" "$work/corpus/$name" "$work/seeds/$name" \
+    ${regressions[@]+"${regressions[@]}"} || failed="$failed $name"
 done
 if [ -n "$failed" ]; then
   echo "FAIL: findings in:$failed (inputs under $work/artifacts/)" >&2
