@@ -29,6 +29,7 @@ if [ ! -f "$base/model.glb" ]; then
   python3 "$src/tests/cli/make_lint_corpus.py" "$base/model.glb" "$work/lint-variants" >/dev/null
   for v in "$work"/lint-variants/*; do
     { printf '\x00'; cat "$v"; } >"$work/seeds/pose/$(basename "$v")"
+    { printf '\x01'; cat "$v"; } >"$work/seeds/pose/as-pose-$(basename "$v")"  # the rig's joint names, broken
     cp "$v" "$work/seeds/inspect/"
   done
   cp "$base/rig.glb" "$base/model.glb" "$work/seeds/inspect/"
