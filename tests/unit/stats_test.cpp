@@ -469,6 +469,23 @@ TEST(SamplesCsv, ErrorsNameFileLineAndColumn) {
   EXPECT_NE(e.find("cannot open"), std::string::npos) << e;
 }
 
+// Only regular files are read, through the project's regular-file reader: a folder or a device is a
+// tsk::FileError (the command could not run, exit 2) naming the file, never opened or read.
+TEST(SamplesCsv, OnlyRegularFilesAreRead) {
+  for (const std::string& path : {::testing::TempDir(), std::string("/dev/null")}) {
+    try {
+      read_two_way_csv(path, {});
+      ADD_FAILURE() << path << " was read";
+    } catch (const tsk::FileError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": is ", 0), 0u) << what;
+      EXPECT_NE(what.find("not a regular file"), std::string::npos) << what;
+    } catch (const tsk::Error& e) {
+      ADD_FAILURE() << path << ": not a FileError: " << e.what();
+    }
+  }
+}
+
 TEST(SamplesCsv, LineNumbersCountQuotedNewlines) {
   const std::string e = error_of(write_temp("multiline.csv", "A,B,y\n\"a\nb\",1,2\n1,1,x\n"));
   EXPECT_NE(e.find("line 4, column 'y'"), std::string::npos) << e;

@@ -4,15 +4,11 @@
 #include <torqueskin/types.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <vector>
-
-#include <sys/stat.h>
 
 #include "commands.h"
 #include "exit_status.h"
@@ -45,18 +41,15 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
     if (comma == std::string::npos || choice.factor_a.empty() || choice.factor_b.empty() || choice.factor_b.find(',') != std::string::npos)
       return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 2);
   }
-  // An unreadable file means the command could not run (exit 2), unlike a file with bad content (exit 1).
-  // stat, not open: opening a FIFO would block.
-  struct stat st {};
-  if (::stat(args.csv.c_str(), &st) != 0) return report_error(args.csv + ": cannot open the file (" + std::strerror(errno) + ")", 2);
-  if (!S_ISREG(st.st_mode)) return report_error(args.csv + ": is not a regular file; give the path of a CSV file", 2);
-
   const auto t0 = std::chrono::steady_clock::now();
   stats::TwoWaySamples samples;
   try {
     samples = stats::read_two_way_csv(args.csv, choice);
   } catch (const Error& e) {
-    return report_error(e.what(), 1);  // the reader's messages already start with the file name
+    // The reader's messages start with the file name. A file it cannot open or that is not a regular
+    // file (a FIFO, a device: refused, never opened) means the command could not run (exit 2), unlike
+    // a file with bad content (exit 1): report_failure tells them apart.
+    return report_failure(e);
   }
   const double t_read = seconds_since(t0);
 

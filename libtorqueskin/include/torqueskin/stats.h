@@ -153,7 +153,8 @@ struct ColumnChoice {
 };
 
 // Throws tsk::Error whose message starts with "<path>: " and names the line and column at fault:
-// unreadable file, empty file or no header, unknown or ambiguous column, a row with the wrong number
+// a file that is missing or not a regular file (tsk::FileError: a FIFO or device is refused, never
+// opened), an unreadable or empty file or no header, unknown or ambiguous column, a row with the wrong number
 // of fields, an empty factor field, a value that is not a finite number, no data rows.
 TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& columns);
 

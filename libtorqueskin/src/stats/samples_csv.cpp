@@ -3,14 +3,14 @@
 #include <torqueskin/types.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <numeric>
 #include <unordered_map>
+
+#include "io/gltf_guard.h"
 
 namespace tsk::stats {
 namespace {
@@ -23,23 +23,11 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-// The whole file in one buffer: one read, then every field is a view into it.
+// The whole file in one buffer: one read, then every field is a view into it. The project's
+// regular-file reader: a FIFO or device is refused (tsk::FileError) instead of blocking, the size is
+// known before reading, and the file is remembered as an input.
 std::string read_whole_file(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) throw Error(path + ": cannot open the file (" + std::strerror(errno) + ")");
-  std::string text;
-  char chunk[1 << 16];
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long size = std::ftell(f);
-    if (size > 0) text.reserve(std::size_t(size));
-    std::rewind(f);
-  }
-  std::size_t got;
-  while ((got = std::fread(chunk, 1, sizeof chunk, f)) > 0) text.append(chunk, got);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) throw Error(path + ": reading the file failed");
-  return text;
+  return read_regular_file(path, path + ": cannot open the file (it does not exist); give the path of a CSV file");
 }
 
 // Splits the text into records of fields, one record per call. Views stay valid until the next call
