@@ -2,6 +2,7 @@
 
 #include "io/accessor.h"
 #include "lint/draco_checks.h"
+#include "skeleton/morph_weights.h"
 
 #include <Eigen/Core>
 #include <Eigen/SVD>
@@ -567,10 +568,10 @@ bool mesh_bind_positions(const json& doc, const GltfData& data, const CoreFacts&
   out.clear();
   if (mesh < 0 || static_cast<size_t>(mesh) >= facts.meshes.size() || !facts.meshes[mesh].ok || facts.meshes[mesh].draco) return false;
   const json& m = doc["meshes"][static_cast<size_t>(mesh)];
-  std::vector<double> weights;
-  const json* w = node_weights ? node_weights : (m.contains("weights") ? &m["weights"] : nullptr);
-  if (w && w->is_array())
-    for (const json& x : *w) weights.push_back(x.is_number() ? x.get<double>() : 0.0);
+  // The loader's rule and reading (skeleton/morph_weights.h), so its weld check agrees with this one.
+  const std::vector<double> from_node = morph_weights_from_json(node_weights);
+  const std::vector<double> from_mesh = morph_weights_from_json(m.contains("weights") ? &m["weights"] : nullptr);
+  const std::vector<double>& weights = instance_morph_weights(from_node, from_mesh);
   const json& prims = m["primitives"];
   for (size_t p = 0; p < prims.size(); ++p) {
     std::vector<double> pos;

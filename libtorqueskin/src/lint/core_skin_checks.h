@@ -34,8 +34,9 @@ struct CoreFacts {
 
 CoreFacts check_core(const json& doc, const GltfData& data, Collector& report);
 
-// The bind-space positions of a mesh (primitives in order) with the default morph weights applied
-// (`node_weights` when the node has them, else the mesh's). False when some data is unreadable.
+// The bind-space positions of a mesh (primitives in order) with the instance's morph weights applied
+// (`node_weights` when the node has any, else the mesh's: skeleton/morph_weights.h, the loader's
+// rule). False when some data is unreadable.
 bool mesh_bind_positions(const json& doc, const GltfData& data, const CoreFacts& facts, int64_t mesh, const json* node_weights,
                          std::vector<double>& out);
 

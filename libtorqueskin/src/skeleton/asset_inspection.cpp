@@ -7,6 +7,7 @@
 #include "io/accessor.h"
 #include "io/gltf_load.h"
 #include "mesh/weld.h"
+#include "skeleton/morph_weights.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
@@ -51,7 +52,7 @@ void inspect_mesh(const tinygltf::Model& model, const Skeleton& sk, int node, co
     }
     std::sort(attrs.begin(), attrs.end());
     m.attributes = attrs;
-    m.morph_weights = n.weights.empty() ? mesh.weights : n.weights;
+    m.morph_weights = instance_morph_weights(n.weights, mesh.weights);
   }
   MeshGeometry g;
   try {

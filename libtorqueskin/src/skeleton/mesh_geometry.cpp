@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "io/accessor.h"
+#include "skeleton/morph_weights.h"
 #include <torqueskin/skeleton.h>
 
 namespace tsk {
@@ -54,8 +55,7 @@ MeshGeometry read_mesh_geometry(const tinygltf::Model& model, int node, const st
   if (g.mesh < 0 || g.mesh >= static_cast<int>(model.meshes.size()))
     throw Error(file + ": /nodes/" + std::to_string(node) + " has no mesh (or names a mesh that does not exist)");
   const auto& mesh = model.meshes[g.mesh];
-  // Morph weights: the node's, else the mesh's defaults.
-  std::vector<double> morph = n.weights.empty() ? mesh.weights : n.weights;
+  const std::vector<double>& morph = instance_morph_weights(n.weights, mesh.weights);
   const bool skinned = g.skin >= 0;
   if (skinned) {
     if (g.skin >= static_cast<int>(model.skins.size()))
