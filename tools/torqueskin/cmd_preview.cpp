@@ -109,7 +109,7 @@ std::vector<double> parse_torques(const std::string& list) {
 
 // The example's shape per glTF vertex (world space), its pose, and its torque from asset.extras when present.
 ExampleShape example_shape(const std::string& path, const FittedAsset& asset, std::vector<float>& positions, double* torque) {
-  ExampleShape ex = load_example_shape(path, asset.skeleton, asset.skeleton.name[asset.model.mesh_node], asset.geometry.vertex_count());
+  ExampleShape ex = load_example_shape(path, asset.skeleton, asset.skeleton.name[asset.model.mesh_node], asset.geometry);
   for (const Vec3& p : ex.positions)
     for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p[c]));
   if (ex.torque) *torque = *ex.torque;

@@ -89,9 +89,10 @@ struct ExampleShape {
   std::optional<double> torque;            // the file's asset.extras.torque, when it has one
 };
 
-// `mesh_node_name`: the rig's mesh node (the example's mesh node of that name is read);
-// `vertex_count`: the rig mesh's (checked). Throws tsk::Error naming the file.
+// `mesh_node_name`: the rig's mesh node (the example's mesh node of that name is read); `rig_mesh`:
+// the rig's mesh, whose vertex count and split into primitives the example must keep (the check fit
+// makes, with its message). Throws tsk::Error naming the file.
 ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& mesh_node_name,
-                                size_t vertex_count);
+                                const MeshGeometry& rig_mesh);
 
 }  // namespace tsk

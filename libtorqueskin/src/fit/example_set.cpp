@@ -34,6 +34,19 @@ void skin_welded(const ExampleSet& set, const std::vector<Mat4>& local, std::vec
 
 namespace {
 
+// An example's mesh matches the rig's vertex for vertex: the same count and the same split into
+// primitives (same total, split differently: vertex v is not the rig's v). fit, eval and
+// preview --error-against refuse the same examples with the same message.
+void check_example_mesh(const MeshGeometry& g, const MeshGeometry& rig, const std::string& file, const std::string& mesh_name) {
+  if (g.vertex_count() != rig.vertex_count())
+    throw Error(file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
+                std::to_string(rig.vertex_count()) + "; examples must keep the rig's primitives and vertex order");
+  if (g.primitive_offset != rig.primitive_offset)
+    throw Error(file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.primitive_offset.size() - 1) +
+                " primitives split at other vertices than the rig's " + std::to_string(rig.primitive_offset.size() - 1) +
+                "; examples must keep the rig's primitives and vertex order (export them from the rig's mesh)");
+}
+
 int find_mesh_node(const tinygltf::Model& model, const std::string& file, const std::string& wanted) {
   const std::vector<int> skinned = skinned_mesh_nodes(model);
   if (!wanted.empty()) {
@@ -135,13 +148,7 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
       throw Error(me.file + ": has no mesh node named '" + mesh_name +
                   "' (each example needs the rig's mesh node, with the example shape)");
     const MeshGeometry g = read_mesh_geometry(ex, node, me.file);
-    if (g.vertex_count() != set.rig.vertex_count())
-      throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.vertex_count()) + " vertices, the rig's has " +
-                  std::to_string(set.rig.vertex_count()) + "; examples must keep the rig's primitives and vertex order");
-    if (g.primitive_offset != set.rig.primitive_offset)  // same total, split differently: vertex v is not the rig's v
-      throw Error(me.file + ": mesh node '" + mesh_name + "' has " + std::to_string(g.primitive_offset.size() - 1) +
-                  " primitives split at other vertices than the rig's " + std::to_string(set.rig.primitive_offset.size() - 1) +
-                  "; examples must keep the rig's primitives and vertex order (export them from the rig's mesh)");
+    check_example_mesh(g, set.rig, me.file, mesh_name);
     const Skeleton exsk = read_skeleton(ex, me.file);
     std::vector<Mat4> exlocal(exsk.size()), exworld;
     for (size_t n = 0; n < exsk.size(); ++n) exlocal[n] = exsk.rest_local[n];
@@ -182,7 +189,8 @@ ExampleSet load_example_set_from_memory(const std::string& manifest_text, const 
   return build_example_set(parse_manifest(manifest_text, manifest_name), load, require_extremes);
 }
 
-ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& name, size_t vertex_count) {
+ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_skeleton, const std::string& name,
+                                const MeshGeometry& rig_mesh) {
   tinygltf::Model ex;
   load_gltf(path, ex, nullptr);
   int node = -1;
@@ -190,8 +198,7 @@ ExampleShape load_example_shape(const std::string& path, const Skeleton& rig_ske
     if (ex.nodes[n].mesh >= 0 && ex.nodes[n].name == name) node = static_cast<int>(n);
   if (node < 0) throw Error(path + ": has no mesh node named '" + name + "' (the example must hold the rig's mesh node with its shape)");
   const MeshGeometry g = read_mesh_geometry(ex, node, path);
-  if (g.vertex_count() != vertex_count)
-    throw Error(path + ": its mesh has " + std::to_string(g.vertex_count()) + " vertices, the model's " + std::to_string(vertex_count));
+  check_example_mesh(g, rig_mesh, path, name);
   const Skeleton sk = read_skeleton(ex, path);
   std::vector<Mat4> world;
   compute_world(sk, sk.rest_local, world);
