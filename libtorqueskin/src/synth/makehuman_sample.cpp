@@ -20,11 +20,11 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <sstream>
 #include <utility>
 
+#include "io/gltf_guard.h"
 #include "mesh/normals.h"
 #include "synth/angles.h"
 #include "synth/dual_quaternion_skinning.h"
@@ -49,13 +49,10 @@ constexpr double kFlexMaxDeg = 120.0, kTorqueMax = 40.0;  // the arm sample's ra
 
 using Triangle = std::array<uint32_t, 3>;
 
+// Through the project's regular-file reader: only regular files, and each one remembered as an input,
+// so that no output of the sample replaces it.
 std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error(p.string() + ": cannot open (is --data the MakeHuman_MPFB2 folder?)");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) throw Error(p.string() + ": read error");
-  return s.str();
+  return read_regular_file(p.string(), p.string() + ": file not found (is --data the MakeHuman_MPFB2 folder?)");
 }
 
 ojson read_json(const fs::path& p) {
@@ -561,8 +558,21 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   const double full = belly_state(muscle, kFlexMaxDeg * kDeg, kTorqueMax).radius - rho0;
   auto bulge = [&](double flexion_deg, double torque) { return (belly_state(muscle, flexion_deg * kDeg, torque).radius - rho0) / full; };
 
-  // --- Files.
+  // The licence files copied beside the sample, read now so that they are inputs before any output.
+  std::vector<std::pair<std::string, std::string>> notices;
+  for (const char* f : {"LICENSE.md", "NOTICE.md"}) {
+    std::error_code ec;
+    if (fs::is_regular_file(data / f, ec)) notices.emplace_back(f, read_bytes(data / f));
+  }
+
+  // --- Files: none is written when one would replace a file read under --data.
   const fs::path root(dir);
+  std::vector<std::string> outputs{"rig.glb", "manifest.json", "heldout.json", "heldout_parent.json"};
+  for (double turn : kParentTurnsDeg) outputs.push_back(parent_turn_manifest_name(turn));
+  for (const auto* specs : {&plan.examples, &plan.heldout, &parent_plan})
+    for (const ExampleSpec& e : *specs) outputs.push_back(e.file);
+  for (const auto& notice : notices) outputs.push_back(notice.first);
+  check_sample_outputs(root, outputs);
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
   make_sample_dir(root / "heldout_parent");
@@ -594,11 +604,9 @@ MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOp
   };
   for (const auto* specs : {&plan.examples, &plan.heldout, &parent_plan})
     for (const ExampleSpec& e : *specs) write_example(e);
-  for (const char* f : {"LICENSE.md", "NOTICE.md"}) {
-    std::error_code ec;
-    if (!fs::is_regular_file(data / f, ec)) continue;
-    write_file_atomic((root / f).string(), read_bytes(data / f));
-    r.copied.push_back(f);
+  for (const auto& [name, bytes] : notices) {
+    write_file_atomic((root / name).string(), bytes);
+    r.copied.push_back(name);
   }
   // Manifests last: a manifest on disk means its files are complete.
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", kMeshName, kTorqueJoint, 0.0, kTorqueMax, plan.examples);

@@ -1,5 +1,6 @@
 #include "synth/sample_files.h"
 
+#include <torqueskin/output_safety.h>
 #include <torqueskin/types.h>
 
 #include <algorithm>
@@ -58,10 +59,15 @@ void write_parent_manifests(const fs::path& root, const std::string& rig, const 
     std::vector<ExampleSpec> one_turn;
     for (const ExampleSpec& e : examples)
       if (e.parent_deg == turn) one_turn.push_back(e);
-    const std::string name = "heldout_parent_" + std::to_string(static_cast<int>(turn)) + ".json";
-    write_sample_manifest((root / name).string(), rig, mesh, joint, torque_min, torque_max, one_turn);
+    write_sample_manifest((root / parent_turn_manifest_name(turn)).string(), rig, mesh, joint, torque_min, torque_max, one_turn);
   }
   remove_stale_examples(root / "heldout_parent", examples);
+}
+
+std::string parent_turn_manifest_name(double turn_deg) { return "heldout_parent_" + std::to_string(static_cast<int>(turn_deg)) + ".json"; }
+
+void check_sample_outputs(const fs::path& root, const std::vector<std::string>& files) {
+  for (const std::string& f : files) check_output_against_inputs((root / f).string());
 }
 
 }  // namespace tsk::synth

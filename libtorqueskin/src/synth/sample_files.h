@@ -32,4 +32,12 @@ void write_parent_manifests(const std::filesystem::path& root, const std::string
                             const nlohmann::ordered_json& joint, double torque_min, double torque_max,
                             const std::vector<ExampleSpec>& examples);
 
+// "heldout_parent_30.json": the manifest of one parent turn (write_parent_manifests).
+std::string parent_turn_manifest_name(double turn_deg);
+
+// Refuses (tsk::FileError, exit 2) before any file is written when one of `files` (relative to `root`)
+// is a file this process read: a generator that reads files (MakeHuman's --data) must not replace
+// them, whether -o is that folder or holds links to its files.
+void check_sample_outputs(const std::filesystem::path& root, const std::vector<std::string>& files);
+
 }  // namespace tsk::synth
