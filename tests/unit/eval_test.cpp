@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -219,6 +220,35 @@ TEST(EvalCsv, ColumnsRowsAndFullPrecision) {
   double v = 0.0;
   ASSERT_TRUE(stats::parse_number("0.43333333333333335", v));
   EXPECT_EQ(v, 0.1 + 1.0 / 3.0);
+}
+
+// A NaN or infinite error is refused before any byte is written, naming the file, the line and the
+// column (as fit and pose refuse non-finite arrays); an old file stays as it was.
+TEST(EvalCsv, NonFiniteValuesAreRefusedBeforeWriting) {
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    DegreeStudy s;
+    s.example = {4};
+    for (int fr = 1; fr <= 3; ++fr)
+      for (int fs = 1; fs <= 3; ++fs) s.cells.push_back(DegreeCell{fr, fs, {{0.5, fr == 2 && fs == 1 ? bad : 1.0}}});
+    const std::string path = ::testing::TempDir() + "/eval_csv_nan_test.csv";
+    std::ofstream(path) << "old";
+    try {
+      write_degree_csv(path, s, {0, 1});
+      ADD_FAILURE() << "a non-finite error was written";
+    } catch (const FileError& e) {
+      ADD_FAILURE() << "a bad value is not a file that cannot be written: " << e.what();
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      // Line 1 is the header; cell (2, 1) is the fourth, two lines each: its vertex 1 is line 9.
+      EXPECT_EQ(what.rfind(path + ": not written: line 9 (fr_degree 2, fs_degree 1, example 4, vertex 1), column sq_error is ", 0), 0u)
+          << what;
+      EXPECT_NE(what.find(std::isnan(bad) ? "NaN" : "infinity"), std::string::npos) << what;
+      EXPECT_NE(what.find("torqueskin inspect"), std::string::npos) << what;
+    }
+    std::ifstream f(path);
+    std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, "old");
+  }
 }
 
 TEST(EvalAnova, EqualsStatsOnTheCsv) {

@@ -130,6 +130,34 @@ TEST(OutputSafety, InputsAreNeverReplaced) {
   EXPECT_FALSE(fs::exists(dir / "pair.gltf"));
 }
 
+// The outputs of one command (eval's CSV and report files) are distinct files: a link, a hard link or
+// a `..` path from one to another is refused naming both; new paths are compared after their folder's
+// links are resolved.
+TEST(OutputSafety, OutputsOfOneCommandAreDistinct) {
+  const fs::path dir = fresh_dir("distinct");
+  std::ofstream(dir / "a.png") << "a";
+  fs::create_symlink(dir / "a.png", dir / "soft.png");
+  fs::create_hard_link(dir / "a.png", dir / "hard.png");
+  fs::create_directories(dir / "sub");
+  fs::create_directory_symlink(dir / "sub", dir / "sublink");
+  EXPECT_NO_THROW(tsk::check_distinct_outputs({(dir / "a.png").string(), (dir / "b.png").string(), (dir / "sub" / "b.png").string()}));
+  const std::vector<std::pair<fs::path, fs::path>> same{{dir / "a.png", dir / "soft.png"},
+                                                        {dir / "a.png", dir / "hard.png"},
+                                                        {dir / "a.png", dir / "sub" / ".." / "a.png"},
+                                                        {dir / "sub" / "new.png", dir / "sublink" / "new.png"}};
+  for (const auto& [first, second] : same) {
+    try {
+      tsk::check_distinct_outputs({first.string(), second.string()});
+      ADD_FAILURE() << first << " and " << second << " passed as distinct";
+    } catch (const tsk::FileError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(second.string() + ": is the same file as " + first.string(), 0), 0u) << what;
+      EXPECT_NE(what.find("choose distinct output paths"), std::string::npos) << what;
+    }
+  }
+  EXPECT_EQ(read_text(dir / "a.png"), "a");
+}
+
 TEST(OutputSafety, GltfPairIsReplacedOldOrNew) {
   const fs::path dir = fresh_dir("pair");
   const std::string gltf = (dir / "m.gltf").string();

@@ -239,7 +239,8 @@ std::string recommendation_rule(double alpha);
 
 // `example` is the 0-based index in the measured manifest; `vertex` the 0-based glTF vertex index
 // over the rig mesh's primitives in order (each gets its welded vertex's error). Throws tsk::Error
-// naming the file when it cannot be written.
+// naming the file, the line and the column, before writing anything, when an error is not a finite
+// number; tsk::FileError when the file cannot be written.
 void write_degree_csv(const std::string& path, const DegreeStudy& study, const std::vector<uint32_t>& weld_map);
 
 }  // namespace tsk

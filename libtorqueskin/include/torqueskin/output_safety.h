@@ -25,6 +25,17 @@ void check_not_an_input(const std::string& path);
 // check_not_an_input for `path` and, for a .gltf, the STEM.bin a fresh output writes beside it.
 void check_output_against_inputs(const std::string& path);
 
+// Throws tsk::FileError "A and B are the same file ...; choose distinct output paths" when two of the
+// outputs one command writes are one file (through a symlink, a hard link or `..`): the second would
+// replace the first. A path that does not exist yet is compared after resolving its folder's links.
+void check_distinct_outputs(const std::vector<std::string>& paths);
+
+// The message for a number that is not finite (NaN, infinite) about to be written to `output`:
+// "OUTPUT: not written: WHERE is NaN (not a finite number); WHAT_TO_DO". `where` names the row and
+// column (or vertex). Callers test std::isfinite and throw it as tsk::Error (exit 1: an input led to
+// it) before writing anything.
+std::string non_finite_output_message(const std::string& output, const std::string& where, double value, const std::string& what_to_do);
+
 // Remembers a .gltf/.glb and the files its buffer and image URIs name (resolved in its folder) as
 // inputs, for readers that do not go through the loaders (lint). Unreadable parts are skipped.
 void remember_gltf_inputs(const std::string& path);
