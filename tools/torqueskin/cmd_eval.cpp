@@ -181,6 +181,7 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     }
 
     if (!args.csv.empty()) check_output_against_inputs(args.csv);  // before the study, not after it
+    if (!args.report_dir.empty()) check_eval_report_outputs(args.report_dir, args.csv);
     const DegreeStudy study = run_degree_study(set, protocol == StudyProtocol::HeldOut ? &held : nullptr, protocol, folds, opt);
     const ExampleSet& measured_set = protocol == StudyProtocol::HeldOut ? held : set;
     if (protocol == StudyProtocol::ExtrapolateAngle || protocol == StudyProtocol::LeaveOneAngleOut)
@@ -209,6 +210,8 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
 
     std::optional<PairedComparisons> paired;
     if (args.paired) paired = paired_against_best(study, weld, per_vertex);
+    // Every number of every output checked before the first is written: a refusal writes nothing.
+    if (!args.report_dir.empty()) check_eval_report_numbers(args.report_dir, s, study, set, measured_set);
     if (!args.csv.empty()) write_degree_csv(args.csv, study, weld);
     if (!args.report_dir.empty()) {
       std::string cmd = "torqueskin eval " + args.manifest;

@@ -7,6 +7,7 @@
 #include <torqueskin/types.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,16 @@ namespace tsk::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// The files a report writes in its folder; the images are torqueskin-preview's (a child process that
+// knows nothing of eval's inputs), so eval checks their paths itself.
+constexpr const char* kReportFile = "report.md";
+constexpr const char* kJobFile = "render_job.json";
+constexpr const char* kBestImage = "errors_best.png";
+constexpr const char* kWorstImage = "errors_worst.png";
+constexpr const char* kBlendImage = "blend.png";
+
+std::string in_dir(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
 
 // The heat map of one cell: its per-vertex mean error on the measured example where LBS is worst.
 nlohmann::ordered_json heatmap_job(const std::string& output, const std::string& title, const std::vector<double>& values, double hi,
@@ -53,16 +64,16 @@ nlohmann::ordered_json blend_panel(const std::string& title, const std::string& 
   return p;
 }
 
-}  // namespace
+// What the report draws and prints, built before any file is written so that every number can be
+// checked first.
+struct ReportContent {
+  nlohmann::ordered_json job;
+  size_t shown = 0;  // the measured example the heat maps are drawn on
+};
 
-std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
-                                           const ExampleSet& measured_set, const std::string& command_line,
-                                           const std::string& paired_section) {
-  std::vector<std::string> warnings;
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw FileError(dir + ": cannot create the report folder (" + ec.message() + "); give a folder path you can write to");
-
+ReportContent build_report_content(const std::string& dir, const DegreeStudy& study, const ExampleSet& set,
+                                   const ExampleSet& measured_set) {
+  ReportContent content;
   // Best and worst cells by mean; the example shown is the measured one where LBS errs most.
   size_t best = 0, worst = 0;
   for (size_t c = 1; c < study.cells.size(); ++c) {
@@ -72,28 +83,100 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
   const std::vector<double> vb = gltf_vertex_errors(study.cells[best].squared, set.weld.weld_map, true);
   const std::vector<double> vw = gltf_vertex_errors(study.cells[worst].squared, set.weld.weld_map, true);
   const double hi = std::max(*std::max_element(vb.begin(), vb.end()), *std::max_element(vw.begin(), vw.end()));
-  size_t shown = 0;
   double shown_err = -1.0;
   for (size_t i : study.example) {
     const Example& e = measured_set.examples[i];
     double err = 0.0;
     for (size_t v = 0; v < e.shape.size(); ++v) err += (e.lbs[v] - e.shape[v]).squaredNorm();
-    if (err > shown_err) shown_err = err, shown = i;
+    if (err > shown_err) shown_err = err, content.shown = i;
   }
   auto cell_name = [&](size_t c) {
     return "f_r deg " + std::to_string(study.cells[c].fr) + ", f_s deg " + std::to_string(study.cells[c].fs);
   };
-  nlohmann::ordered_json job;
-  job["heatmaps"] = {
-      heatmap_job((fs::path(dir) / "errors_best.png").string(), "best: " + cell_name(best), vb, hi, set, measured_set.examples[shown]),
-      heatmap_job((fs::path(dir) / "errors_worst.png").string(), "worst: " + cell_name(worst), vw, hi, set, measured_set.examples[shown])};
+  const Example& shown = measured_set.examples[content.shown];
+  content.job["heatmaps"] = {heatmap_job(in_dir(dir, kBestImage), "best: " + cell_name(best), vb, hi, set, shown),
+                             heatmap_job(in_dir(dir, kWorstImage), "worst: " + cell_name(worst), vw, hi, set, shown)};
   const FitReport& fr = study.first_report;
   nlohmann::ordered_json plot;
-  plot["output"] = (fs::path(dir) / "blend.png").string();
+  plot["output"] = in_dir(dir, kBlendImage);
   plot["panels"] = {blend_panel("f_r (rotation)", "w_r", fr.tau_hat, fr.w_r), blend_panel("f_s (scale/shear)", "w_s", fr.tau_hat, fr.w_s)};
-  job["plots"] = {plot};
-  const fs::path job_path = fs::path(dir) / "render_job.json";
-  write_output_file(job_path.string(), job.dump());
+  content.job["plots"] = {plot};
+  return content;
+}
+
+// The first number of `values` that is not finite, as an error naming `output` and `where(i)`.
+template <typename Where>
+void check_finite(const std::string& output, const std::vector<double>& values, Where where) {
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw Error(non_finite_output_message(output, where(i), values[i],
+                                            "the study gave no finite value there; check the manifest's examples with `torqueskin "
+                                            "inspect` and run `torqueskin eval` without --report to see the table"));
+}
+
+void check_content_numbers(const std::string& dir, const EvalSummary& s, const ReportContent& content) {
+  // The tables of report.md: every method row's MSE, MSE/LBS and RMS/length.
+  const std::string md = in_dir(dir, kReportFile);
+  for (const MethodRow& m : s.methods) {
+    const std::vector<double> row{m.mse, m.mse / s.lbs_mse(), std::sqrt(m.mse) / s.length};
+    const char* columns[] = {"MSE", "MSE/LBS", "RMS/length"};
+    check_finite(md, row, [&](size_t c) { return "the method table, row '" + m.method + "', column " + columns[c]; });
+  }
+  // The heat maps: each vertex's position and value, and the colour scale.
+  for (const auto& h : content.job["heatmaps"]) {
+    const std::string image = h["output"].get<std::string>();
+    check_finite(image, h["positions"].get<std::vector<double>>(),
+                 [](size_t i) { return "vertex " + std::to_string(i / 3) + "'s position, coordinate " + std::to_string(i % 3); });
+    check_finite(image, h["values"].get<std::vector<double>>(), [](size_t v) { return "vertex " + std::to_string(v) + "'s error"; });
+    check_finite(image, h["range"].get<std::vector<double>>(), [](size_t) { return std::string("the colour scale's range"); });
+  }
+  // The blend plot: each example's point and each curve's coefficients.
+  for (const auto& p : content.job["plots"]) {
+    const std::string image = p["output"].get<std::string>();
+    for (const auto& panel : p["panels"]) {
+      const std::string title = panel["title"].get<std::string>();
+      const auto& points = panel["points"];
+      for (size_t i = 0; i < points.size(); ++i)
+        check_finite(image, points[i].get<std::vector<double>>(), [&](size_t c) {
+          return "panel '" + title + "', example " + std::to_string(i) + ", column " + (c == 0 ? "normalised torque" : "weight");
+        });
+      for (const auto& curve : panel["curves"])
+        check_finite(image, curve["coefficients"].get<std::vector<double>>(), [&](size_t k) {
+          return "panel '" + title + "', curve '" + curve["label"].get<std::string>() + "', coefficient " + std::to_string(k);
+        });
+    }
+  }
+}
+
+}  // namespace
+
+void check_eval_report_outputs(const std::string& dir, const std::string& csv) {
+  std::vector<std::string> outputs;
+  for (const char* name : {kReportFile, kJobFile, kBestImage, kWorstImage, kBlendImage}) {
+    outputs.push_back(in_dir(dir, name));
+    check_output_against_inputs(outputs.back());
+  }
+  if (!csv.empty()) outputs.push_back(csv);
+  check_distinct_outputs(outputs);
+}
+
+void check_eval_report_numbers(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
+                               const ExampleSet& measured_set) {
+  check_content_numbers(dir, s, build_report_content(dir, study, set, measured_set));
+}
+
+std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
+                                           const ExampleSet& measured_set, const std::string& command_line,
+                                           const std::string& paired_section) {
+  const ReportContent content = build_report_content(dir, study, set, measured_set);
+  check_content_numbers(dir, s, content);  // before the folder or any file is made
+  std::vector<std::string> warnings;
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError(dir + ": cannot create the report folder (" + ec.message() + "); give a folder path you can write to");
+  check_eval_report_outputs(dir, "");  // again now that the folder exists: the child writes the images unchecked
+  const fs::path job_path = in_dir(dir, kJobFile);
+  write_output_file(job_path.string(), content.job.dump());
   bool images = false;
   const int rc = run_preview_child({"--job", job_path.string(), "-q"});
   if (rc == 0) {
@@ -107,6 +190,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
                        job_path.string());
   }
 
+  const size_t shown = content.shown;
   const Example& ex = measured_set.examples[shown];
   std::string md = "# torqueskin eval: " + s.manifest + "\n\n";
   md += "Command:\n\n```sh\n" + command_line + "\n```\n\n";
@@ -126,8 +210,7 @@ std::vector<std::string> write_eval_report(const std::string& dir, const EvalSum
           " against the normalised torque, with the fitted polynomials of degree 1, 2 and 3 (clamped to [0, 1] at run "
           "time).\n\n![blend](blend.png)\n";
   }
-  const fs::path md_path = fs::path(dir) / "report.md";
-  write_output_file(md_path.string(), md);  // atomic, checked against the inputs
+  write_output_file(in_dir(dir, kReportFile), md);  // atomic, checked against the inputs
   return warnings;
 }
 

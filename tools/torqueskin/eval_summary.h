@@ -32,10 +32,21 @@ std::string recommendation_text(const EvalSummary& s);
 // `eval --paired`: the paired t-tests against the best cell; `unit` is the ANOVA unit they pair on.
 std::string paired_text(const PairedComparisons& paired, const std::string& unit);
 
+// Refuses (tsk::FileError) a report whose files (report.md, render_job.json and the images
+// torqueskin-preview will write) include one of eval's inputs, or two of which (with `csv`, when
+// given) are one file. Call before the study.
+void check_eval_report_outputs(const std::string& dir, const std::string& csv);
+
+// Refuses (tsk::Error naming the output, the row and column or vertex) a report that would carry a
+// number that is not finite: the method table, the heat maps, the blend plot. Call before writing
+// any output.
+void check_eval_report_numbers(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
+                               const ExampleSet& measured_set);
+
 // The Markdown report with images rendered by torqueskin-preview (see eval_report.cpp); `paired_section`
 // is the text of `--paired` (empty: none). Returns
 // warnings (e.g. images skipped because torqueskin-preview is not built). Throws tsk::Error when
-// the folder cannot be written.
+// the folder cannot be written or a number is not finite (the checks above, again).
 std::vector<std::string> write_eval_report(const std::string& dir, const EvalSummary& s, const DegreeStudy& study, const ExampleSet& set,
                                            const ExampleSet& measured_set, const std::string& command_line,
                                            const std::string& paired_section = "");
