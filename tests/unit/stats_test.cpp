@@ -392,7 +392,7 @@ TEST(Scheffe, PairwiseAgainstScipy) {
 // --- CSV reading ------------------------------------------------------------------------------------
 
 std::string write_temp(const std::string& name, const std::string& content) {
-  const std::string path = ::testing::TempDir() + "tsk_stats_" + name;
+  std::string path = ::testing::TempDir() + "tsk_stats_" + name;
   std::ofstream(path, std::ios::binary) << content;
   return path;
 }
