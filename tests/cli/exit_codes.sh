@@ -9,25 +9,12 @@
 # Usage: exit_codes.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
 cd "$scratch" || exit 1
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
-
-"$bin" -q synth arm --rings 8 --segments 8 -o arm > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
-"$bin" -q fit arm/manifest.json --formulation lbs-relative -o model.glb || { echo "FAIL: fit" >&2; exit 1; }
+tiny_arm model.glb --formulation lbs-relative
 "$bin" -q eval arm/manifest.json --formulation lbs-relative --csv errors.csv > /dev/null || { echo "FAIL: eval --csv" >&2; exit 1; }
 pose=arm/heldout/000.glb
-have_preview=0
-[ -x "$(dirname "$bin")/torqueskin-preview" ] && have_preview=1
 
 # The inputs that cannot be read, and the ones that are read and wrong.
 mkfifo fifo.glb fifo.json fifo.csv

@@ -8,21 +8,10 @@
 # Usage: hostile_inputs.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
-
-"$bin" --quiet synth arm --rings 8 --segments 8 -o "$scratch/arm" > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
-"$bin" --quiet fit "$scratch/arm/manifest.json" -o "$scratch/valid.glb" || { echo "FAIL: fit" >&2; exit 1; }
-python3 "$src/tests/cli/make_hostile_corpus.py" "$scratch/valid.glb" "$scratch/corpus" > "$scratch/cases.txt" || { echo "FAIL: make_hostile_corpus.py" >&2; exit 1; }
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
+tiny_arm "$scratch/valid.glb"
+make_corpus make_hostile_corpus.py
 
 # shellcheck source=manifest_with.sh
 source "$src/tests/cli/manifest_with.sh"
@@ -47,7 +36,6 @@ run() {
   [ ! -e "$outfile" ] || fail "$what: wrote $outfile"
 }
 
-checked=0
 while IFS='|' read -r name expect; do
   [ -z "$name" ] && continue
   file="$scratch/corpus/in/$name"

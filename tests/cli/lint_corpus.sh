@@ -6,11 +6,8 @@
 # Usage: lint_corpus.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
 
 # The valid asset: the shipped arm sample when there is one, else a freshly synthesised one.
 if [ -f "$src/samples/arm/manifest.json" ]; then
@@ -25,7 +22,7 @@ if ! "$bin" lint "$scratch/valid.glb" > "$scratch/valid.txt"; then
   cat "$scratch/valid.txt" >&2
   exit 1
 fi
-python3 "$src/tests/cli/make_lint_corpus.py" "$scratch/valid.glb" "$scratch/corpus" > "$scratch/cases.txt" || { echo "FAIL: make_lint_corpus.py" >&2; exit 1; }
+make_corpus make_lint_corpus.py
 
 # case | exit status | code that must appear (!CODE: must not) | extra lint arguments
 expectations=$(cat <<'EOF'
@@ -129,13 +126,6 @@ factor_value_perturbed.glb|1|TSK_FACTOR_MISMATCH|
 EOF
 )
 
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
-
-checked=0
 while IFS='|' read -r name want_rc code args; do
   [ -z "$name" ] && continue
   file="$scratch/corpus/$name"

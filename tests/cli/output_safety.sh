@@ -11,22 +11,11 @@
 # Usage: output_safety.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
 cd "$scratch" || exit 1
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
-
-"$bin" -q synth arm --rings 8 --segments 8 -o arm > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
 # lbs-relative: the default `auto` formulation is not the subject here.
-"$bin" -q fit arm/manifest.json --formulation lbs-relative -o model.glb || { echo "FAIL: fit" >&2; exit 1; }
+tiny_arm model.glb --formulation lbs-relative
 first=$(python3 "$src/tests/cli/make_output_cases.py" arm cases) || { echo "FAIL: make_output_cases.py" >&2; exit 1; }
 pose=arm/heldout/000.glb
 ln -s ../model.glb cases/model_symlink.glb
@@ -86,7 +75,7 @@ refused eval-csv-buffer cases/rig_gltf/data.bin "${evalq[@]}" cases/gltf_manifes
 refused eval-csv-image cases/rig_gltf/skin.png "${evalq[@]}" cases/gltf_manifest.json --csv cases/rig_gltf/skin.png
 
 # preview -o: the model and the pose file (when torqueskin-preview is built).
-if [ -x "$(dirname "$bin")/torqueskin-preview" ]; then
+if [ "$have_preview" = 1 ]; then
   refused preview-model model.glb "$bin" preview model.glb -o model.glb
   refused preview-symlink cases/model_symlink.glb "$bin" preview model.glb -o cases/model_symlink.glb
   refused preview-pose "$pose" "$bin" preview model.glb --pose "$pose" -o "$pose"

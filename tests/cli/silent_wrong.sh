@@ -6,22 +6,10 @@
 # Usage: silent_wrong.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
-
-"$bin" --quiet synth arm --rings 8 --segments 8 -o "$scratch/arm" > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
-"$bin" --quiet fit "$scratch/arm/manifest.json" -o "$scratch/valid.glb" || { echo "FAIL: fit" >&2; exit 1; }
-python3 "$src/tests/cli/make_silent_wrong_corpus.py" "$scratch/valid.glb" "$scratch/corpus" > "$scratch/cases.txt" ||
-  { echo "FAIL: make_silent_wrong_corpus.py" >&2; exit 1; }
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
+tiny_arm "$scratch/valid.glb"
+make_corpus make_silent_wrong_corpus.py
 
 # shellcheck source=manifest_with.sh
 source "$src/tests/cli/manifest_with.sh"
@@ -41,7 +29,6 @@ expect_refusal() {
   [ ! -e "$outfile" ] || fail "$what: wrote $outfile"
 }
 
-checked=0
 while IFS='|' read -r name roles expect; do
   [ -z "$name" ] && continue
   file="$scratch/corpus/$name"
@@ -62,7 +49,7 @@ while IFS='|' read -r name roles expect; do
       lint) expect_refusal "$name" "$expect" "$o" "$bin" lint "$file" ;;
       inspect) expect_refusal "$name" "$expect" "$o" "$bin" inspect "$file" ;;
       preview)
-        [ -x "$(dirname "$bin")/torqueskin-preview" ] || continue
+        [ "$have_preview" = 1 ] || continue
         expect_refusal "$name" "$expect" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"
         ;;
     esac
@@ -70,7 +57,7 @@ while IFS='|' read -r name roles expect; do
   done
 done < "$scratch/cases.txt"
 wanted=25  # and the 2 preview cases where torqueskin-preview is built
-[ -x "$(dirname "$bin")/torqueskin-preview" ] && wanted=27
+[ "$have_preview" = 1 ] && wanted=27
 [ "$checked" -ge "$wanted" ] || fail "only $checked cases ($wanted wanted)"
 
 # The missing-joints messages say what to do.
@@ -91,7 +78,7 @@ out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb
 [ "$?" = 2 ] || fail "--missing-joints maybe: expected exit 2 (bad arguments)"
 
 # torqueskin-preview: --torques is capped, and a --job file is checked before anything is rendered.
-if [ -x "$(dirname "$bin")/torqueskin-preview" ]; then
+if [ "$have_preview" = 1 ]; then
   many=$(seq -s, 0 16)
   expect_refusal --torques "at most 16" "$scratch/many.png" "$bin" preview "$scratch/valid.glb" --torques "$many" -o "$scratch/many.png"
   job() {  # name json expect

@@ -7,10 +7,7 @@ set -euo pipefail
 bin=$1
 src=$2
 work=$3
-mkdir -p "$work"
-venv="$work/../pyvenv"
-if ! "$venv/bin/python" -c 'import numpy, scipy, statsmodels, pandas' 2>/dev/null; then
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check numpy scipy statsmodels pandas
-fi
+# shellcheck source=pyvenv.sh
+source "${BASH_SOURCE%/*}/pyvenv.sh"
+pyvenv "$work"
 exec "$venv/bin/python" "$src/tests/cli/stats_crosscheck.py" "$bin" "$work"
