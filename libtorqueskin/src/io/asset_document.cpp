@@ -2,6 +2,7 @@
 
 #include "io/gltf_guard.h"
 #include "io/gltf_pair_output.h"
+#include "util/json_message.h"
 
 #include <torqueskin/types.h>
 
@@ -93,8 +94,8 @@ AssetDocument load_asset_document(const std::string& path) {
   }
   try {
     doc.json = ojson::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(path + ": the glTF JSON does not parse: " + e.what());
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number such as 1e400
+    throw Error(path + ": the glTF JSON does not parse: " + without_json_tags(e.what()));
   }
   if (!doc.json.is_object()) throw Error(path + ": the glTF JSON must be an object");
   // Merge every buffer into one, 16-byte aligned, and rebase the views.

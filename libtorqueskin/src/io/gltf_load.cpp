@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include "io/gltf_guard.h"
+#include "util/json_message.h"
 
 #include <filesystem>
 #include <map>
@@ -118,16 +119,6 @@ bool disk_read(std::vector<unsigned char>* out, std::string* err, const std::str
   }
 }
 bool disk_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
-
-// tinygltf passes nlohmann's messages on with their "[json.exception.parse_error.101] " tags, which
-// mean nothing to a user: dropped, the sentence after them kept.
-std::string without_json_tags(std::string text) {
-  for (size_t at; (at = text.find("[json.exception.")) != std::string::npos;) {
-    const size_t end = text.find("] ", at);
-    text.erase(at, end == std::string::npos ? std::string::npos : end + 2 - at);
-  }
-  return text;
-}
 
 // The one path into tinygltf: `bytes` have passed check_gltf_bytes.
 void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model,

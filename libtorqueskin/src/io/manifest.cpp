@@ -3,6 +3,7 @@
 #include <torqueskin/types.h>
 
 #include "io/gltf_guard.h"
+#include "util/json_message.h"
 
 #include <cmath>
 #include <filesystem>
@@ -17,23 +18,12 @@ Manifest read_manifest(const std::string& path) {
   return parse_manifest(read_regular_file(path, path + ": cannot open the manifest"), path);
 }
 
-namespace {
-
-// nlohmann's message without its "[json.exception.parse_error.101] " prefix, which means nothing to a user.
-std::string json_error_text(const nlohmann::json::exception& e) {
-  const std::string text = e.what();
-  const size_t end = text.find("] ");
-  return text.rfind("[json.exception.", 0) == 0 && end != std::string::npos ? text.substr(end + 2) : text;
-}
-
-}  // namespace
-
 Manifest parse_manifest(const std::string& text, const std::string& path) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for a number such as 1e400
-    throw Error(path + ": not valid JSON (" + json_error_text(e) + "); fix the manifest (see README: manifest format)");
+    throw Error(path + ": not valid JSON (" + without_json_tags(e.what()) + "); fix the manifest (see README: manifest format)");
   }
   auto fail = [&](const std::string& pointer, const std::string& what) { throw Error(path + ": " + pointer + ": " + what); };
   if (!j.is_object()) fail("/", "the manifest must be a JSON object");

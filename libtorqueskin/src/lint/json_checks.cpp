@@ -3,6 +3,8 @@
 #include <cfloat>
 #include <cmath>
 
+#include "util/json_message.h"
+
 namespace tsk::lint {
 
 namespace {
@@ -51,7 +53,7 @@ bool parse_document(std::string_view text, int64_t file_offset, json& out, Colle
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     size_t line, column;
     line_column(text, at, line, column);
-    std::string what = e.what();
+    std::string what = without_json_tags(e.what());
     const size_t colon = what.find(": ", what.find("parse error"));
     if (colon != std::string::npos) what = what.substr(colon + 2);
     report.add_at_offset(
@@ -60,7 +62,7 @@ bool parse_document(std::string_view text, int64_t file_offset, json& out, Colle
     return false;
   } catch (const json::exception& e) {
     // Number overflow (1e400) and the like: nlohmann reports no position, so find the token.
-    std::string what = e.what();
+    const std::string what = without_json_tags(e.what());
     size_t at = 0;
     const size_t q0 = what.find('\''), q1 = what.rfind('\'');
     if (q0 != std::string::npos && q1 > q0) {

@@ -33,6 +33,7 @@
 #include "synth/rigid_transform.h"
 #include "synth/sample_files.h"
 #include "util/gltf_builder.h"
+#include "util/json_message.h"
 
 namespace tsk::synth {
 
@@ -62,7 +63,7 @@ ojson read_json(const fs::path& p) {
   try {
     return ojson::parse(read_bytes(p));
   } catch (const ojson::exception& e) {
-    throw Error(p.string() + ": not valid JSON (" + e.what() + ")");
+    throw Error(p.string() + ": not valid JSON (" + without_json_tags(e.what()) + ")");
   }
 }
 
