@@ -1,6 +1,9 @@
 #include "lint/accessor_data.h"
 
+#include <torqueskin/types.h>
+
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -8,6 +11,7 @@
 #include <fstream>
 
 #include "io/accessor.h"
+#include "io/gltf_guard.h"
 #include "util/gltf_builder.h"
 
 namespace tsk::lint {
@@ -173,7 +177,19 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
         continue;
       }
       namespace fs = std::filesystem;
-      const fs::path path = fs::path(base_dir.empty() ? "." : base_dir) / rel;
+      // The loaders' one URI policy (io/gltf_guard.h): nothing outside the asset's folder (.., %2e%2e,
+      // a symbolic link out) unless external URIs are allowed, so lint reads what the commands read.
+      const std::string where = pointer_join(ptr, "uri");
+      fs::path path;
+      try {
+        path = resolve_external_uri(uri, base_dir, where, true);
+      } catch (const Error& e) {
+        std::string why = e.what();
+        if (why.rfind(where + ": ", 0) == 0) why.erase(0, where.size() + 2);
+        if (!why.empty()) why[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(why[0])));
+        report_.add("TSK_URI_OUTSIDE_ASSET", where, why + ".");
+        continue;
+      }
       std::error_code ec;
       if (!fs::is_regular_file(path, ec)) {
         report_.add("FILE_NOT_FOUND", pointer_join(ptr, "uri"), "File not found. " + path.string());

@@ -118,7 +118,7 @@ LintOutcome lint_bytes(const std::string& bytes, const std::string& name, const 
   if (!findings.empty()) {
     if (report.errors() == 0) {
       for (size_t i = 0; i < findings.size(); ++i)
-        smoke[i] = smoke_evaluate(bytes, container.is_glb, name, base_dir, options.allow_external, findings[i], report);
+        smoke[i] = smoke_evaluate(bytes, name, base_dir, options.allow_external, findings[i], report);
     } else {
       report.add("TSK_CHECKS_SKIPPED", findings[0].pointer,
                  "torqueskin's loaders and the smoke evaluation did not run because of the errors above.");

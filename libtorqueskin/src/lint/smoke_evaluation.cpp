@@ -6,7 +6,7 @@
 #include <tiny_gltf.h>
 
 #include <cmath>
-#include <filesystem>
+#include <functional>
 
 #include "extension/tsk_extension.h"
 #include "model/rotation.h"
@@ -15,39 +15,6 @@
 namespace tsk::lint {
 
 namespace {
-
-bool keep_image_undecoded(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
-  return true;
-}
-bool no_file(const std::string&, void*) { return false; }
-std::string same_path(const std::string& p, void*) { return p; }
-bool no_read(std::vector<unsigned char>*, std::string* err, const std::string& p, void*) {
-  if (err) *err += "external file " + p + " is not read in this mode\n";
-  return false;
-}
-bool no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
-
-// The same settings as io/gltf_load.cpp, from memory.
-void load_tinygltf(const std::string& bytes, bool is_glb, const std::string& name, const std::string& base_dir, bool allow_external,
-                   tinygltf::Model& model) {
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(keep_image_undecoded, nullptr);
-  loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
-  if (!allow_external) loader.SetFsCallbacks(tinygltf::FsCallbacks{no_file, same_path, no_read, no_write, nullptr});
-  std::error_code ec;
-  const std::string dir = base_dir.empty() ? std::string(".") : base_dir;
-  const std::string abs_dir = std::filesystem::absolute(dir, ec).string();
-  std::string err, warn;
-  const bool ok =
-      is_glb ? loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                           static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir)
-             : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), ec ? dir : abs_dir);
-  if (!ok) {
-    while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
-    throw Error(name + ": not a readable glTF 2.0 asset: " + (err.empty() ? std::string("unknown parse error") : err));
-  }
-  repair_draco_decoding(model, name);
-}
 
 double max_deviation(const std::vector<Vec3>& a, const std::vector<float>& rest, size_t& worst) {
   double out = 0;
@@ -64,7 +31,7 @@ double max_deviation(const std::vector<Vec3>& a, const std::vector<float>& rest,
 
 }  // namespace
 
-SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::string& name, const std::string& base_dir, bool allow_external,
+SmokeResult smoke_evaluate(const std::string& bytes, const std::string& name, const std::string& base_dir, bool allow_external,
                            const ExtensionFinding& finding, Collector& report) {
   SmokeResult r;
   const std::string& ptr = finding.pointer;
@@ -73,7 +40,12 @@ SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::str
   TorqueModel model;
   MeshGeometry geometry;
   try {
-    load_tinygltf(bytes, is_glb, name, base_dir, allow_external, gltf);
+    // The loaders' own path into tinygltf (io/gltf_load.h), hardened and with their URI policy; without
+    // `allow_external` (the fuzzer) no external file is read.
+    const std::function<std::string(const std::string&)> no_files = [](const std::string& path) -> std::string {
+      throw Error("external file " + path + " is not read in this mode");
+    };
+    load_gltf_from_memory(bytes, name, base_dir, gltf, nullptr, allow_external ? nullptr : &no_files);
     skeleton = read_skeleton(gltf, name);
     model = read_tsk_extension(gltf, name, static_cast<int>(finding.node));
     geometry = read_mesh_geometry(gltf, static_cast<int>(finding.node), name);

@@ -28,7 +28,7 @@ struct SmokeResult {
 // `bytes`: the whole file; `base_dir`: the folder of a .gltf for external buffers (not read when
 // `allow_external` is false). Reports TSK_LOAD_FAILED, TSK_REST_POSITIONS_MISMATCH,
 // TSK_REST_SHAPE_NOT_REPRODUCED, TSK_EVALUATION_FAILED.
-SmokeResult smoke_evaluate(const std::string& bytes, bool is_glb, const std::string& name, const std::string& base_dir, bool allow_external,
+SmokeResult smoke_evaluate(const std::string& bytes, const std::string& name, const std::string& base_dir, bool allow_external,
                            const ExtensionFinding& finding, Collector& report);
 
 }  // namespace tsk::lint
