@@ -32,6 +32,13 @@ void skin_welded(const ExampleSet& set, const std::vector<Mat4>& local, std::vec
   linear_blend_skin(set.rig, jm.data(), set.bind.data(), set.weld.representative.data(), set.weld.size(), out.data());
 }
 
+void refuse_singular_inverse_binds(const MeshGeometry& rig, const Skeleton& skeleton, const std::string& file) {
+  for (size_t j = 0; j < rig.inverse_bind.size(); ++j)
+    if (!(std::abs(rig.inverse_bind[j].block<3, 3>(0, 0).determinant()) > 0.0))
+      throw Error(file + ": /skins/" + std::to_string(rig.skin) + "/inverseBindMatrices: matrix " + std::to_string(j) + " (joint " +
+                  skeleton.label(rig.joints[j]) + ") is singular, so fit cannot use this rig; fix the skin's inverse bind matrices");
+}
+
 namespace {
 
 int find_mesh_node(const tinygltf::Model& model, const std::string& file, const std::string& wanted) {
@@ -68,6 +75,7 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
   const int mesh_node = find_mesh_node(rig, m.rig, m.mesh);
   set.rig = read_mesh_geometry(rig, mesh_node, m.rig);
   set.skeleton.skin_joints = set.rig.joints;  // every example must pose these
+  refuse_singular_inverse_binds(set.rig, set.skeleton, m.rig);
   if (set.rig.renormalized_vertices)
     set.warnings.push_back(m.rig + ": " + std::to_string(set.rig.renormalized_vertices) +
                            " vertices had skin weights not summing to 1; renormalized");

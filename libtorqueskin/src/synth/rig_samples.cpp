@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "fit/example_set.h"
 #include "io/gltf_load.h"
 #include "mesh/normals.h"
 #include "mesh/weld.h"
@@ -196,18 +197,14 @@ struct RigScene {
 // Examples are made to be fitted: a rig fit would refuse (no triangle with an area at rest, a
 // singular inverse-bind matrix) is refused here, before any file is written. Fit's area rule.
 void refuse_unfittable_rig(const RigScene& scene, const std::string& file, const std::string& mesh_label) {
-  const MeshGeometry& g = scene.g;
-  for (size_t j = 0; j < g.inverse_bind.size(); ++j)
-    if (!(std::abs(g.inverse_bind[j].block<3, 3>(0, 0).determinant()) > 0.0))
-      throw Error(file + ": /skins/" + std::to_string(g.skin) + "/inverseBindMatrices: matrix " + std::to_string(j) + " (joint " +
-                  scene.sk.label(g.joints[j]) + ") is singular, so fit cannot use this rig; fix the skin's inverse bind matrices");
+  refuse_singular_inverse_binds(scene.g, scene.sk, file);
   const double min_area2 = 1e-14 * scene.diag * scene.diag;
   for (const Triangle& t : scene.weld.triangles) {
     const Vec3& a = scene.rest_welded[t[0]];
     if ((scene.rest_welded[t[1]] - a).cross(scene.rest_welded[t[2]] - a).norm() > min_area2) return;
   }
   throw Error(file + ": mesh node " + mesh_label + " has no triangle with a non-zero area at the rest pose (" +
-              std::to_string(g.triangles.size()) + " triangles, all degenerate or collapsed), so fit cannot use this rig");
+              std::to_string(scene.g.triangles.size()) + " triangles, all degenerate or collapsed), so fit cannot use this rig");
 }
 
 RigScene load_rig_scene(const std::string& file, const RigSynthOptions& o, RigSynthResult& r) {
