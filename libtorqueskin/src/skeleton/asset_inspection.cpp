@@ -4,8 +4,11 @@
 
 #include <algorithm>
 
+#include "extension/mesh_consistency.h"
+#include "extension/tsk_extension.h"
 #include "io/accessor.h"
 #include "io/gltf_load.h"
+#include "issues/issue_sink.h"
 #include "mesh/weld.h"
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
@@ -81,6 +84,19 @@ void inspect_mesh(const tinygltf::Model& model, const Skeleton& sk, int node, co
   if (m.non_indexed_primitives && m.welded_vertices < m.vertices)
     warnings.push_back(file + ": mesh node " + m.label + ": non-indexed geometry, " + std::to_string(m.vertices) +
                        " vertices welded by position into " + std::to_string(m.welded_vertices));
+  // A fitted asset another tool edited after the fit (a vertex reorder, altered indices) is refused
+  // by every command that loads it: inspect reports the same error, after the description.
+  if (n.extensions.count("TSK_torque_skinning")) {
+    try {
+      const TorqueModel fitted = read_tsk_extension(model, file, node);
+      Skeleton posed = sk;
+      posed.skin_joints = g.joints;
+      ThrowingSink stale(file);
+      check_extension_against_mesh(fitted, g, posed, "/nodes/" + std::to_string(node) + "/extensions/TSK_torque_skinning", stale);
+    } catch (const Error& e) {
+      m.error = e.what();
+    }
+  }
   if (g.skin < 0) return;
   m.influence_histogram.assign(1, 0);
   size_t total = 0;
