@@ -2,7 +2,7 @@
 # silent_wrong, hostile_inputs, lint_corpus), so that their set-up cannot drift apart.
 # Reads the sourcing script's arguments: TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR. Sets bin, src and
 # scratch (emptied), have_preview (1 when torqueskin-preview is built beside the binary), status and
-# checked (0); defines fail, tiny_arm and make_corpus.
+# checked (0) and library_text; defines fail, tiny_arm and make_corpus.
 bin="$1"
 src="$2"
 scratch="$3"
@@ -16,6 +16,9 @@ fail() {
   echo "FAIL: $*" >&2
   status=1
 }
+
+# Text of a library, not ours, in a message (grep -E): an error that reached the user untranslated.
+library_text='json\.exception|std::|bad_alloc|filesystem error|what\(\)|terminate called'
 
 # `preview` is a separate binary, optional in the build; the tests skip its cases without it.
 have_preview=0

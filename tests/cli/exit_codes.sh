@@ -2,7 +2,9 @@
 # Exit codes and messages (issue 13; README "Exit status"): 0 done, 1 an input was read and is wrong
 # (or lint found problems), 2 the command could not run (a bad option, a file that cannot be opened,
 # read or written, standard output full). For every command: unreadable inputs (missing, FIFO, folder,
-# a manifest naming a missing file) exit 2; damaged content exits 1; NaN, infinite, empty and
+# a manifest naming a missing file) exit 2 naming it; damaged content (garbage, JSON nested 20,000
+# levels, numbers past double's range, a glTF or CSV where a manifest belongs, damaged CSVs) exits 1
+# naming the file; NaN, infinite, empty and
 # out-of-range numeric options and wrong output paths are refused before any work, naming the option;
 # a full standard output exits 2 saying so. No message carries library text (json.exception,
 # std::bad_alloc, filesystem error) or a number printed with hundreds of digits.
@@ -18,10 +20,26 @@ pose=arm/heldout/000.glb
 
 # The inputs that cannot be read, and the ones that are read and wrong.
 mkfifo fifo.glb fifo.json fifo.csv
-mkdir folder.glb
+mkdir folder.glb folder.json folder.csv
 printf 'not a glTF' > garbage.glb
 printf '{"rig": ' > garbage.json
 printf 'a,b\n1\n' > garbage.csv
+# JSON nested 20,000 levels where the rig's path belongs (parsers that recurse overflow their stack).
+python3 -c 'print("{\"rig\": " + "[" * 20000 + "]" * 20000 + "}")' > deep.json
+# Damaged CSVs of eval's shape: a value NaN or past double's range, no rows, nothing, NUL bytes, one
+# 5 MB line.
+python3 - errors.csv <<'PY'
+import sys
+header, first, *rest = open(sys.argv[1]).read().splitlines()
+def write(name, *rows):
+    open(name, "w").write("\n".join(rows) + "\n")
+write("nan_value.csv", header, first.rsplit(",", 1)[0] + ",nan", *rest)
+write("value_1e400.csv", header, first.rsplit(",", 1)[0] + ",1e400", *rest)
+write("header_only.csv", header)
+open("empty.csv", "w").close()
+open("nul.csv", "wb").write(b"\0" * 100)
+write("long_line.csv", "a" * 5000000)
+PY
 python3 - arm/manifest.json <<'PY'
 import json, os, sys
 src = sys.argv[1]
@@ -51,6 +69,7 @@ expect() {
   local out rc
   out=$(timeout 60 "$@" 2>&1 < /dev/null)
   rc=$?
+  checked=$((checked + 1))
   local name="${*:2}"
   [ "$rc" = "$want" ] || { fail "$name: exit $rc, expected $want"; echo "$out" | tail -3 >&2; return; }
   [ -z "$what" ] || grep -qF -- "$what" <<< "$out" || { fail "$name: the message lacks '$what'"; echo "$out" | tail -3 >&2; }
@@ -72,13 +91,17 @@ for p in nope.glb fifo.glb folder.glb; do
   expect 2 "$p" "$bin" -q synth --from "$p" -o "synth_$p"
   [ "$have_preview" = 0 ] || expect 2 "$p" "$bin" preview "$p" -o out.png
 done
-for p in nope.json fifo.json missing_rig.json missing_example.json fifo_example.json; do
-  expect 2 "" "${fit[@]}" "$p" -o out.glb
-  expect 2 "" "${eval[@]}" "$p"
+for p in nope.json fifo.json folder.json; do
+  expect 2 "$p" "${fit[@]}" "$p" -o out.glb
+  expect 2 "$p" "${eval[@]}" "$p"
+  expect 2 "$p" "${eval[@]}" arm/manifest.json --heldout "$p"
 done
-for p in nope.csv fifo.csv; do expect 2 "$p" "$bin" stats "$p"; done
-expect 2 "nope.glb" "${fit[@]}" missing_rig.json -o out.glb
-expect 2 "fifo.glb" "${eval[@]}" fifo_example.json
+# A manifest naming a file that cannot be read: the message names that file.
+for p in missing_rig.json:nope.glb missing_example.json:nope.glb fifo_example.json:fifo.glb; do
+  expect 2 "${p#*:}" "${fit[@]}" "${p%%:*}" -o out.glb
+  expect 2 "${p#*:}" "${eval[@]}" "${p%%:*}"
+done
+for p in nope.csv fifo.csv folder.csv; do expect 2 "$p" "$bin" stats "$p"; done
 
 # Read and wrong: exit 1 naming the file.
 expect 1 garbage.glb "$bin" inspect garbage.glb
@@ -88,11 +111,15 @@ expect 1 garbage.glb "$bin" -q pose garbage.glb --pose "$pose" --torque 1 -o out
 expect 1 garbage.glb "$bin" -q pose model.glb --pose garbage.glb --torque 1 -o out.glb
 expect 1 garbage.glb "$bin" -q synth --from garbage.glb -o synth_garbage
 [ "$have_preview" = 0 ] || expect 1 garbage.glb "$bin" preview garbage.glb -o out.png
-for p in garbage.json torque_1e400.json torque_string.json file_number.json; do
+# A glTF or a CSV where the manifest belongs, too.
+for p in garbage.json torque_1e400.json torque_string.json file_number.json deep.json model.glb errors.csv; do
   expect 1 "$p" "${fit[@]}" "$p" -o out.glb
   expect 1 "$p" "${eval[@]}" "$p"
 done
-expect 1 garbage.csv "$bin" stats garbage.csv
+expect 1 garbage.json "${eval[@]}" arm/manifest.json --heldout garbage.json
+for p in garbage.csv nan_value.csv value_1e400.csv header_only.csv empty.csv nul.csv long_line.csv model.glb; do
+  expect 1 "$p" "$bin" stats "$p"
+done
 
 # Options checked before any work, naming the option.
 for v in nan inf -inf 1e400 "" abc; do
@@ -143,5 +170,5 @@ full stats "$bin" stats errors.csv
 out=$("$bin" -q pose model.glb --pose "$pose" --torque 1e300 -o big.glb 2>&1)
 grep -qF "1e+300" <<< "$out" || fail "pose --torque 1e300: the warning does not print 1e+300: $out"
 
-[ "$status" = 0 ] && echo "exit codes: ok"
+[ "$status" = 0 ] && echo "exit codes: ok, $checked runs"
 exit "$status"

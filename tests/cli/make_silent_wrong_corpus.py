@@ -8,9 +8,13 @@ indices altered). silent_wrong.sh runs the commands on each.
 
     make_silent_wrong_corpus.py VALID.glb OUT_DIR
 
-writes OUT_DIR/<case>.glb and prints one line per case: NAME|ROLES|what the error must contain, where
-ROLES (comma-separated) are the places the file is given: pose (pose --pose), model (pose MODEL),
-rig (fit's rig), example (fit's first example), preview (preview --pose), lint (lint FILE: exit 1), synth (synth --from). Standard library only.
+writes OUT_DIR/<case>.glb and prints one line per case: NAME|ROLES|what the error must contain|OTHER,
+where OTHER (COMMAND=TEXT;...) gives the text instead for a command that says it in other words (lint's
+codes, preview's render limit), and
+ROLES (comma-separated) say what the file stands for; silent_wrong.sh gives it to every command that
+takes such a file: pose (a pose file: pose --pose, preview --pose), model (a fitted asset: pose,
+inspect, bench, lint, preview), rig (a manifest's rig: fit, eval; synth --from), example (a manifest's
+first example: fit, eval), preview (preview --pose only). Standard library only.
 """
 import copy
 import json
@@ -49,22 +53,22 @@ def main():
     skin = doc["skins"][mesh_node["skin"]]
     cases = []
 
-    def write(name, roles, expect, d, data=None, text=None):
+    def write(name, roles, expect, d, data=None, text=None, other=""):
         with open(os.path.join(out, name), "wb") as f:
             f.write(glb(text if text is not None else json.dumps(d, separators=(",", ":")), data if data is not None else binary))
-        cases.append((name, roles, expect))
+        cases.append((name, roles, expect, other))
 
     # Missing joints: one skin joint renamed, every node unnamed, no nodes at all.
     d = copy.deepcopy(doc)
     d["nodes"][skin["joints"][-1]]["name"] = "not_a_joint_of_the_rig"
-    write("joint_renamed.glb", "pose,example,preview", "lacks 1 of the rig's", d)
+    write("joint_renamed.glb", "pose,example", "lacks 1 of the rig's", d)
     d = copy.deepcopy(doc)
     for node in d["nodes"]:
         node.pop("name", None)
     write("joints_unnamed.glb", "pose,example", "lacks", d)
     with open(os.path.join(out, "no_nodes.gltf"), "w") as f:
         json.dump({"asset": {"version": "2.0"}, "nodes": []}, f)
-    cases.append(("no_nodes.gltf", "pose", "lacks"))
+    cases.append(("no_nodes.gltf", "pose", "lacks", ""))
 
     # Non-finite accessor data, at the place each is read.
     def with_value(accessor, element, value):
@@ -72,14 +76,17 @@ def main():
         struct.pack_into("<f", data, element_offset(doc, accessor, element), value)
         return bytes(data)
 
-    write("nan_inverse_bind.glb", "model,rig", "/skins/0/inverseBindMatrices", doc, with_value(skin["inverseBindMatrices"], 1, math.nan))
+    write("nan_inverse_bind.glb", "model,rig", "/skins/0/inverseBindMatrices", doc, with_value(skin["inverseBindMatrices"], 1, math.nan),
+          other="lint=ACCESSOR_INVALID_FLOAT")
     # An index out of range where it is read (inspect_fuzzer found this one reaching users as raw
     # std::out_of_range text).
     d = copy.deepcopy(doc)
     d["skins"][mesh_node["skin"]]["inverseBindMatrices"] = len(d["accessors"])
-    write("inverse_bind_index.glb", "model,rig,inspect", "/skins/0/inverseBindMatrices: accessor", d)
-    write("inf_position.glb", "model,rig,example", "/attributes/POSITION", doc, with_value(prim["attributes"]["POSITION"], 3, math.inf))
-    write("nan_weight.glb", "model,rig", "/attributes/WEIGHTS_0", doc, with_value(prim["attributes"]["WEIGHTS_0"], 2, math.nan))
+    write("inverse_bind_index.glb", "model,rig", "/skins/0/inverseBindMatrices: accessor", d, other="lint=UNRESOLVED_REFERENCE")
+    write("inf_position.glb", "model,rig,example", "/attributes/POSITION", doc, with_value(prim["attributes"]["POSITION"], 3, math.inf),
+          other="lint=ACCESSOR_INVALID_FLOAT")
+    write("nan_weight.glb", "model,rig", "/attributes/WEIGHTS_0", doc, with_value(prim["attributes"]["WEIGHTS_0"], 2, math.nan),
+          other="lint=ACCESSOR_INVALID_FLOAT")
 
     # Non-finite node transforms: JSON has no NaN, and 1e999 is refused as it is parsed.
     node = skin["joints"][-1]
@@ -87,13 +94,13 @@ def main():
     d["nodes"][node].pop("matrix", None)
     d["nodes"][node]["translation"] = [1.0, 0.0, 0.0]
     text = json.dumps(d, separators=(",", ":")).replace("[1.0,0.0,0.0]", "[1e999,0.0,0.0]", 1)
-    write("inf_translation.glb", "pose,model,rig,example", "1e999", None, text=text)
+    write("inf_translation.glb", "pose,model,rig,example", "1e999", None, text=text, other="lint=INVALID_JSON")
 
     # Finite but overflowing: a pose scaling a joint by 1e38 gives float positions of infinity.
     d = copy.deepcopy(doc)
     d["nodes"][node].pop("matrix", None)
     d["nodes"][node]["scale"] = [1e38, 1e38, 1e38]
-    write("huge_scale.glb", "pose", "not a finite number", d)
+    write("huge_scale.glb", "pose", "not a finite number", d, other="preview=beyond 1e6 m")  # preview's limit comes first
     d["nodes"][node]["scale"] = [1e7, 1e7, 1e7]  # finite in float, but no limb: Embree's arithmetic fails
     write("far_scale.glb", "preview", "beyond 1e6 m", d)
 
@@ -124,21 +131,21 @@ def main():
         v = struct.unpack_from("<" + code, data, base + k * stride)[0]
         if v in (0, last):
             struct.pack_into("<" + code, data, base + k * stride, last if v == 0 else 0)
-    write("vertices_reordered.glb", "model,lint", "after fitting", doc, bytes(data))
+    write("vertices_reordered.glb", "model", "after fitting", doc, bytes(data))
     data = bytearray(binary)
     swap(data, prim["indices"], 0, 3, block=3)
-    write("indices_altered.glb", "model,lint", "TSK_TRIANGLES_MISMATCH", doc, bytes(data))
+    write("indices_altered.glb", "model", "TSK_TRIANGLES_MISMATCH", doc, bytes(data))
 
     # Rigs fit refuses, which synth --from must refuse too: a zero inverse-bind matrix, every triangle collapsed.
     data = bytearray(binary)
     for k in range(16):
         struct.pack_into("<f", data, element_offset(doc, skin["inverseBindMatrices"], 0) + 4 * k, 0.0)
-    write("zero_inverse_bind.glb", "synth", "inverseBindMatrices", doc, bytes(data))
+    write("zero_inverse_bind.glb", "rig", "inverseBindMatrices", doc, bytes(data))
     data = bytearray(binary)
     base, stride, element, size = raw_elements(prim["indices"])
     for k in range(count):
         struct.pack_into("<" + code, data, base + k * stride, 0)
-    write("triangles_collapsed.glb", "synth,rig", "no triangle with a non-zero area", doc, bytes(data))
+    write("triangles_collapsed.glb", "rig", "no triangle with a non-zero area", doc, bytes(data))
 
     # An example whose mesh is split into two primitives of the same total vertex count.
     d = copy.deepcopy(doc)
@@ -162,8 +169,8 @@ def main():
     d.pop("extensionsUsed", None)
     write("primitives_split.glb", "example", "split at other vertices", d)
 
-    for name, roles, expect in cases:
-        print(f"{name}|{roles}|{expect}")
+    for name, roles, expect, other in cases:
+        print(f"{name}|{roles}|{expect}|{other}")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Inputs that once gave silently wrong results (make_silent_wrong_corpus.py): pose and example files
-# lacking skin joints, non-finite inputs, results that overflow, fitted assets another tool edited. Each command that reads such a file
-# must exit 1 (README's exit rule) with a message naming the file and the cause, writing no output.
+# lacking skin joints, non-finite inputs, results that overflow, fitted assets another tool edited. Every
+# command that takes such a file (pose, inspect, bench, lint, preview, fit, eval, synth --from; the
+# roles in the generator) must exit 1 (README's exit rule) with a message naming the file and the
+# cause and no library text, writing no output.
 # Then --missing-joints rest accepts the missing joints at rest, with a warning.
 # Usage: silent_wrong.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
@@ -14,51 +16,70 @@ make_corpus make_silent_wrong_corpus.py
 # shellcheck source=manifest_with.sh
 source "$src/tests/cli/manifest_with.sh"
 
-# expect_refusal NAME EXPECT OUTFILE COMMAND...: exit 1, names the file and EXPECT, no OUTFILE.
+# expect_refusal NAME EXPECT OUTFILE COMMAND...: exit 1, names the file and EXPECT, no library text, no
+# OUTFILE (a file or a folder). Counts the runs in `checked`.
 expect_refusal() {
   local name=$1 expect=$2 outfile=$3
   shift 3
-  rm -f "$outfile"
+  rm -rf "$outfile"
   local out rc
-  out=$(timeout 60 "$@" 2>&1)
+  out=$(timeout 60 "$@" 2>&1 < /dev/null)
   rc=$?
+  checked=$((checked + 1))
   local what="$name: ${*:2}"
   [ "$rc" = 1 ] || { fail "$what: exit $rc, expected 1"; echo "$out" | tail -3 >&2; }
   grep -qF -- "$name" <<< "$out" || { fail "$what: the message does not name the file"; echo "$out" | tail -3 >&2; }
   grep -qF -- "$expect" <<< "$out" || { fail "$what: the message lacks '$expect'"; echo "$out" | tail -3 >&2; }
+  ! grep -qE "$library_text" <<< "$out" || { fail "$what: library text in the message"; echo "$out" | tail -3 >&2; }
   [ ! -e "$outfile" ] || fail "$what: wrote $outfile"
 }
 
-while IFS='|' read -r name roles expect; do
+# Each role is a kind of file; the file goes to every command that takes that kind.
+cases=0
+# said COMMAND: the text COMMAND's message must contain, the case's or the COMMAND=TEXT in its $other.
+said() {
+  local pair pairs
+  IFS=';' read -ra pairs <<< "$other"
+  for pair in "${pairs[@]}"; do [ "${pair%%=*}" = "$1" ] && { echo "${pair#*=}"; return; }; done
+  echo "$expect"
+}
+
+while IFS='|' read -r name roles expect other; do
   [ -z "$name" ] && continue
   file="$scratch/corpus/$name"
   o="$scratch/out_$name.glb"
+  cases=$((cases + 1))
   for role in ${roles//,/ }; do
     case $role in
-      pose) expect_refusal "$name" "$expect" "$o" "$bin" pose "$scratch/valid.glb" --pose "$file" --torque 10 -o "$o" ;;
-      model) expect_refusal "$name" "$expect" "$o" "$bin" pose "$file" --pose "$scratch/arm/examples/000.glb" --torque 10 -o "$o" ;;
+      pose)
+        expect_refusal "$name" "$(said pose)" "$o" "$bin" pose "$scratch/valid.glb" --pose "$file" --torque 10 -o "$o"
+        [ "$have_preview" = 0 ] || expect_refusal "$name" "$(said preview)" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"
+        ;;
+      model)
+        expect_refusal "$name" "$(said pose)" "$o" "$bin" pose "$file" --pose "$scratch/arm/examples/000.glb" --torque 10 -o "$o"
+        expect_refusal "$name" "$(said inspect)" "$o" "$bin" inspect "$file"
+        expect_refusal "$name" "$(said bench)" "$o" "$bin" bench "$file" --frames 2 --repetitions 1
+        expect_refusal "$name" "$(said lint)" "$o" "$bin" lint "$file"
+        [ "$have_preview" = 0 ] || expect_refusal "$name" "$(said preview)" "$o.png" "$bin" preview "$file" -o "$o.png"
+        ;;
       rig | example)
         manifest_with "$role" "$file" "$scratch/m_$role.json"
-        expect_refusal "$name" "$expect" "$o" "$bin" -q fit "$scratch/m_$role.json" -o "$o"
-        [ "$role" = example ] && expect_refusal "$name" "$expect" "$o" "$bin" -q eval "$scratch/m_$role.json" --fr-degree 1 --fs-degree 1
+        expect_refusal "$name" "$(said fit)" "$o" "$bin" -q fit "$scratch/m_$role.json" -o "$o"
+        expect_refusal "$name" "$(said eval)" "$o" "$bin" -q eval "$scratch/m_$role.json" --fr-degree 1 --fs-degree 1
+        [ "$role" = example ] || expect_refusal "$name" "$(said synth)" "$scratch/synth_out" "$bin" -q synth --from "$file" -o "$scratch/synth_out"
         ;;
-      synth)
-        rm -rf "$scratch/synth_out"
-        expect_refusal "$name" "$expect" "$scratch/synth_out" "$bin" -q synth --from "$file" -o "$scratch/synth_out"
-        ;;
-      lint) expect_refusal "$name" "$expect" "$o" "$bin" lint "$file" ;;
-      inspect) expect_refusal "$name" "$expect" "$o" "$bin" inspect "$file" ;;
-      preview)
-        [ "$have_preview" = 1 ] || continue
-        expect_refusal "$name" "$expect" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png"
-        ;;
+      preview) [ "$have_preview" = 0 ] || expect_refusal "$name" "$(said preview)" "$o.png" "$bin" preview "$scratch/valid.glb" --pose "$file" -o "$o.png" ;;
+      *) fail "$name: unknown role $role" ;;
     esac
-    checked=$((checked + 1))
   done
 done < "$scratch/cases.txt"
-wanted=25  # and the 2 preview cases where torqueskin-preview is built
-[ "$have_preview" = 1 ] && wanted=27
-[ "$checked" -ge "$wanted" ] || fail "only $checked cases ($wanted wanted)"
+# 15 cases: 5 pose files (1 run each), 7 models (4), 7 rigs (3), 5 examples (2); with torqueskin-preview
+# 5 + 7 more runs and the 1 preview-only case.
+wanted=64
+[ "$have_preview" = 1 ] && wanted=77
+[ "$cases" -ge 15 ] || fail "only $cases cases (15 wanted)"
+[ "$checked" = "$wanted" ] || fail "$checked runs ($wanted wanted)"
+runs=$checked
 
 # The missing-joints messages say what to do.
 out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb" --torque 10 -o "$scratch/p.glb" 2>&1)
@@ -93,5 +114,5 @@ if [ "$have_preview" = 1 ]; then
   job no_panels '{"plots":[{"panels":[],"output":"'"$scratch"'/job.png"}]}' "panels"
 fi
 
-echo "silent wrong results: $checked cases"
+echo "silent wrong results: $cases cases, $runs runs"
 exit $status
