@@ -1,5 +1,6 @@
 # Sourced by the CLI tests that run the binary on one tiny fitted arm (exit_codes, output_safety,
-# silent_wrong, hostile_inputs, lint_corpus), so that their set-up cannot drift apart.
+# silent_wrong, hostile_inputs, lint_corpus, input_registration, uri_confinement), so that their
+# set-up cannot drift apart.
 # Reads the sourcing script's arguments: TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR. Sets bin, src and
 # scratch (emptied), have_preview (1 when torqueskin-preview is built beside the binary), status and
 # checked (0) and library_text; defines fail, tiny_arm and make_corpus.

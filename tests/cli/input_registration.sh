@@ -13,20 +13,9 @@
 # Usage: input_registration.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
-mkdir -p "$scratch"
+# shellcheck source=cli_test_common.sh
+source "$2/tests/cli/cli_test_common.sh"
 cd "$scratch" || exit 1
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
-have_preview=0
-[ -x "$(dirname "$bin")/torqueskin-preview" ] && have_preview=1
 
 # expect RC WHAT COMMAND...: exits RC within 60 s and the message contains WHAT.
 expect() {

@@ -8,20 +8,10 @@
 # Usage: uri_confinement.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
 set -uo pipefail
 
-bin="$1"
-src="$2"
-scratch="$3"
-rm -rf "$scratch"
+# shellcheck source=cli_test_common.sh
+source "$2/tests/cli/cli_test_common.sh"
 mkdir -p "$scratch/in" "$scratch/fitted"
-
-"$bin" --quiet synth arm --rings 8 --segments 8 -o "$scratch/arm" > /dev/null || { echo "FAIL: synth arm" >&2; exit 1; }
-"$bin" --quiet fit "$scratch/arm/manifest.json" -o "$scratch/fitted/model.gltf" || { echo "FAIL: fit" >&2; exit 1; }
-
-status=0
-fail() {
-  echo "FAIL: $*" >&2
-  status=1
-}
+tiny_arm "$scratch/fitted/model.gltf"
 
 # shellcheck source=manifest_with.sh
 source "$src/tests/cli/manifest_with.sh"
@@ -75,7 +65,6 @@ hits = [m for m in report["issues"]["messages"] if m["code"] == "TSK_URI_OUTSIDE
 sys.exit(0 if hits and hits[0]["severity"] == 0 else 1)
 PY
 
-checked=0
 while IFS='|' read -r name pointer; do
   [ -z "$name" ] && continue
   file="$scratch/in/$name.gltf"
