@@ -22,7 +22,7 @@ set(TSK_RUNTIME_SOURCES
   model/vertex_skinning.cpp
   mesh/normals.cpp mesh/weld.cpp
   skeleton/mesh_geometry.cpp skeleton/morph_weights.cpp skeleton/pose.cpp skeleton/pose_file.cpp skeleton/skeleton.cpp
-  io/accessor.cpp io/asset_document.cpp io/gltf_guard.cpp io/gltf_inputs.cpp io/gltf_load.cpp io/gltf_pair_output.cpp io/input_identity.cpp io/distinct_outputs.cpp io/finite_output.cpp io/output_file.cpp io/posed_mesh_writer.cpp
+  io/accessor.cpp io/asset_document.cpp io/embed_images.cpp io/gltf_guard.cpp io/gltf_inputs.cpp io/gltf_load.cpp io/gltf_pair_output.cpp io/input_identity.cpp io/distinct_outputs.cpp io/finite_output.cpp io/output_file.cpp io/posed_mesh_writer.cpp
   io/temp_file_registry.cpp io/tinygltf_impl.cpp
   util/gltf_builder.cpp
   issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp

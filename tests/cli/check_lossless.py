@@ -8,7 +8,8 @@ that the skinned mesh node gains extensions.TSK_torque_skinning, every original 
 every original bufferView's JSON except its buffer/byteOffset (torqueskin merges buffers into one)
 and the bytes of every original bufferView, so every decoded accessor value is unchanged (Draco
 data included: its compressed bytes are carried verbatim). extensionsUsed gains exactly
-TSK_torque_skinning. Image URIs may be rewritten for the output's folder but must name the same file.
+TSK_torque_skinning. An image the rig references by a relative URI is embedded (a bufferView with the
+file's bytes and a mimeType), so the output is complete in any folder.
 Stdlib only.
 """
 import base64
@@ -16,6 +17,7 @@ import json
 import os
 import struct
 import sys
+import urllib.parse
 
 EXT = "TSK_torque_skinning"
 
@@ -92,18 +94,25 @@ def check(rig_path, out_path):
             problems.append(f"/bufferViews/{i} JSON changed")
         if view_bytes(rig, rig_buffers, i) != view_bytes(out, out_buffers, i):
             problems.append(f"/bufferViews/{i} bytes changed")
+    # An image the rig references by a relative URI is embedded: a bufferView with the file's bytes.
     for i, a in enumerate(rig.get("images", [])):
         b = out["images"][i]
-        if a.keys() != b.keys():
-            problems.append(f"/images/{i} properties changed")
+        external = "uri" in a and not a["uri"].startswith("data:") and "://" not in a["uri"]
         for k in a:
-            if k == "uri" and not a[k].startswith("data:"):
-                src = os.path.join(os.path.dirname(rig_path), a[k])
-                dst = os.path.join(os.path.dirname(out_path), b[k])
-                if not os.path.exists(dst) or not os.path.samefile(src, dst):
-                    problems.append(f"/images/{i}/uri no longer names {a[k]}")
-            elif a[k] != b[k]:
+            if k == "uri" and external:
+                if "uri" in b or "bufferView" not in b:
+                    problems.append(f"/images/{i}: {a[k]} is not embedded")
+                    continue
+                with open(os.path.join(os.path.dirname(rig_path), urllib.parse.unquote(a[k])), "rb") as f:
+                    if view_bytes(out, out_buffers, b["bufferView"]) != f.read():
+                        problems.append(f"/images/{i}: the embedded bytes are not {a[k]}'s")
+                if not b.get("mimeType", "").startswith("image/"):
+                    problems.append(f"/images/{i}: the embedded image has no mimeType")
+            elif k not in b or a[k] != b[k]:
                 problems.append(f"/images/{i}/{k} changed")
+        extra = set(b) - set(a) - ({"bufferView", "mimeType"} if external else set())
+        if extra:
+            problems.append(f"/images/{i} gained {sorted(extra)}")
     return problems
 
 

@@ -56,7 +56,7 @@ struct FittedAssetWriteSummary {
 };
 
 // Writes the fitted asset: the rig file `rig_path` kept as it is (every buffer merged into one,
-// image URIs rebased) plus the TSK_torque_skinning extension on model.mesh_node; .glb or .gltf
+// images referenced by URI embedded) plus the TSK_torque_skinning extension on model.mesh_node; .glb or .gltf
 // (+ "<stem>.bin") by the extension of `output`, written atomically. The bytes depend only on the
 // inputs. Throws tsk::Error naming the file.
 FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const TorqueModel& model, const std::string& output,

@@ -1,5 +1,6 @@
 #include "io/asset_document.h"
 
+#include "io/embed_images.h"
 #include "io/gltf_guard.h"
 #include "io/gltf_pair_output.h"
 #include "util/json_message.h"
@@ -140,19 +141,11 @@ AssetDocument load_asset_document(const std::string& path) {
   if (!base.empty() && doc.json["buffers"][0].contains("name")) merged["name"] = doc.json["buffers"][0]["name"];
   merged["byteLength"] = doc.bin.size();
   doc.json["buffers"] = ojson::array({merged});
+  embed_external_images(doc, path);
   return doc;
 }
 
 void save_asset_document(AssetDocument doc, const std::string& path) {
-  const fs::path out_dir = fs::absolute(fs::path(path)).parent_path();
-  if (doc.json.contains("images"))
-    for (auto& image : doc.json["images"]) {
-      if (!image.contains("uri")) continue;
-      const std::string uri = image["uri"].get<std::string>();
-      if (uri.rfind("data:", 0) == 0 || uri.find("://") != std::string::npos) continue;
-      const fs::path src = fs::absolute(fs::path(doc.source_dir) / uri).lexically_normal();
-      image["uri"] = src.lexically_relative(out_dir).generic_string();
-    }
   while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
   doc.json["buffers"][0]["byteLength"] = doc.bin.size();
   const std::string ext = lower_ext(path);

@@ -1,7 +1,8 @@
 // An asset as raw JSON plus one binary buffer, for writing outputs that keep everything of the input
 // that this tool does not own: the JSON is nlohmann::ordered_json (key order kept, so output bytes are
 // deterministic), every buffer of the input (GLB BIN chunk, data URIs, external .bin files) is merged
-// into buffer 0 with the bufferViews rebased, and relative image URIs are rewritten for the output's folder.
+// into buffer 0 with the bufferViews rebased, and images referenced by relative URIs are embedded
+// (io/embed_images.h), so that an output is complete in any folder.
 #pragma once
 #include <string>
 #include <vector>
@@ -16,11 +17,11 @@ struct AssetDocument {
   std::string source_dir;    // folder of the source file, for relative URIs
 };
 
-// Reads a .gltf or .glb. Throws tsk::Error naming the file and what is wrong.
+// Reads a .gltf or .glb, embedding its external images. Throws tsk::Error naming the file and what is wrong.
 AssetDocument load_asset_document(const std::string& path);
 
 // Writes `doc` as .glb (one file) or .gltf (+ its .bin, io/gltf_pair_output.h), chosen by the extension
-// of `path`, atomically. Relative image URIs are rebased from doc.source_dir to the output's folder.
+// of `path`, atomically.
 void save_asset_document(AssetDocument doc, const std::string& path);
 
 // Standard base64 (RFC 4648) decoding of a data URI's payload; throws tsk::Error on bad input.
