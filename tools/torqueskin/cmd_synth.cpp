@@ -1,4 +1,4 @@
-// `torqueskin synth arm|leg -o DIR`: writes a sample limb (rig, examples from the muscle model,
+// `torqueskin synth arm|leg|twist -o DIR`: writes a sample limb (rig, examples from the muscle model,
 // manifests); the generator and the file contract are in libtorqueskin/src/synth and samples/README.md.
 // `torqueskin synth --from RIG [--joint J] [--mesh M] -o DIR`: the same muscle model on a joint of any
 // skinned glTF (synth/rig_samples.h); the manifests reference RIG itself.
@@ -113,19 +113,36 @@ int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
   return 0;
 }
 
-// `synth arm|leg`: the sample limb's rig and examples (the options are checked by run_synth).
-void run_limb(const GlobalArgs& global, const SynthArgs& args) {
-  const synth::Limb limb = synth::parse_limb(args.what);
+// A size below what the generator can build is a bad option (exit 2, before any file is written),
+// not bad input; 0 keeps the sample's default.
+int check_limb_sizes(const SynthArgs& args) {
+  const struct {
+    const char* flag;
+    int value, minimum;
+  } sizes[] = {{"--rings", args.rings, 4}, {"--segments", args.segments, 6}, {"--angles", args.angles, 2}, {"--torques", args.torques, 2}};
+  for (const auto& s : sizes)
+    if (s.value != 0 && s.value < s.minimum)
+      return report_error("synth " + args.what + ": " + s.flag + " " + std::to_string(s.value) + " is too small; give at least " +
+                              std::to_string(s.minimum) + ", or 0 for the sample's default",
+                          2);
+  return 0;
+}
+
+// `synth arm|leg|twist`: the sample limb's rig and examples (the options are checked by run_synth).
+int run_limb(const GlobalArgs& global, const SynthArgs& args) {
+  if (const int rc = check_limb_sizes(args)) return rc;
   synth::SynthOptions options;
   options.rings = args.rings;
   options.segments = args.segments;
   options.angles = args.angles;
   options.torques = args.torques;
-  const synth::SynthResult r = synth::write_limb_samples(limb, args.output_dir, options);
+  const synth::SynthResult r = args.what == "twist" ? synth::write_twist_samples(args.output_dir, options)
+                                                    : synth::write_limb_samples(synth::parse_limb(args.what), args.output_dir, options);
   const std::string& d = r.dir;
   log_line(global, "wrote " + d + "/rig.glb (" + std::to_string(r.vertices) + " vertices, " + std::to_string(r.triangles) + " triangles)");
   log_manifests(global, d, "", r.examples, r.heldout);
   log_parent_heldout(global, d, r.heldout_parent);
+  return 0;
 }
 
 }  // namespace
@@ -139,14 +156,14 @@ int run_synth(const GlobalArgs& global, const SynthArgs& args) {
       if (!args.from.empty()) return report_error("synth: give either makehuman or --from RIG, not both", 2);
       rc = run_makehuman(global, args);
     } else if (!args.from.empty()) {
-      if (!args.what.empty()) return report_error("synth: give either a limb (arm, leg) or --from RIG, not both", 2);
+      if (!args.what.empty()) return report_error("synth: give either a limb (arm, leg, twist) or --from RIG, not both", 2);
       rc = run_from_rig(global, args);
     } else {
-      if (args.what.empty()) return report_error("synth: name a limb (arm or leg) or give --from RIG", 2);
+      if (args.what.empty()) return report_error("synth: name a limb (arm, leg or twist) or give --from RIG", 2);
       if (!args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
         return report_error("synth: --joint, --mesh and --max-angle need --from RIG", 2);
       if (!args.data.empty()) return report_error("synth: --data applies only to makehuman", 2);
-      run_limb(global, args);
+      rc = run_limb(global, args);
     }
     if (global.verbose) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

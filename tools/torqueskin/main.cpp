@@ -202,8 +202,8 @@ void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
 void add_synth_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   SynthArgs& synth = args.synth;
   auto* synth_cmd = app.add_subcommand("synth", "Generate a sample limb (rig, examples from a muscle model, manifest)");
-  synth_cmd->add_option("limb", synth.what, "arm, leg or makehuman (with --data), or give --from RIG")
-      ->check(CLI::IsMember({"arm", "leg", "makehuman"}));
+  synth_cmd->add_option("limb", synth.what, "arm, leg, twist (a twisting forearm) or makehuman (with --data), or give --from RIG")
+      ->check(CLI::IsMember({"arm", "leg", "twist", "makehuman"}));
   synth_cmd->add_option("--data", synth.data, "With makehuman: the MakeHuman_MPFB2 data folder (base.obj, rig, weights, targets)")
       ->check(CLI::ExistingDirectory);
   synth_cmd->add_option("--from", synth.from, "Make examples for this skinned glTF/GLB instead of a sample limb")->check(CLI::ExistingFile);

@@ -67,6 +67,11 @@ struct SynthResult {
 // removed. The bytes depend only on the arguments. Throws tsk::Error naming the path on I/O failure.
 SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& options);
 
+// The twist sample (samples/README.md "The twist sample"): a forearm whose wrist twists up to ±85°
+// about its bone while the elbow flexes under torque, with the same files as the limbs (the
+// heldout_parent sets turn the upper_arm root). Default 160 rings × 64 segments (20,480 triangles).
+SynthResult write_twist_samples(const std::string& dir, const SynthOptions& options);
+
 // ---- 2. Examples for any skinned glTF
 
 struct RigSynthOptions {

@@ -57,7 +57,7 @@ std::vector<Vec3> round_to_float(const std::vector<Vec3>& v) {
 
 // asset, scene and the node hierarchy shared by the rig and the examples: node 0 is the mesh node (a
 // root with identity transform), nodes 1..3 the joint chain.
-ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson& extras, double parent_angle = 0.0) {
+ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson& extras, double parent_angle = 0.0, double twist = 0.0) {
   ojson doc;
   doc["asset"] = {{"generator", "torqueskin synth"}, {"version", "2.0"}};
   if (!extras.is_null()) doc["asset"]["extras"] = extras;
@@ -71,8 +71,10 @@ ojson base_document(const LimbDef& d, double flexion, bool skinned, const ojson&
     if (j < 2) n["children"] = ojson::array({j + 2});
     n["translation"] = vec_json(d.joints[j].translation);
     const bool turned_parent = j == 0 && parent_angle != 0.0;
+    const bool twisted_end = j == 2 && twist != 0.0;
     n["rotation"] = quat_json(j == 1          ? flexed_rotation(d, flexion)
                               : turned_parent ? parent_rotation(d, parent_angle)
+                              : twisted_end   ? twisted_rotation(d, twist)
                                               : d.joints[j].rotation);
     nodes.push_back(n);
   }
@@ -137,7 +139,8 @@ void write_example(const std::string& path, const LimbRig& rig, const ExampleSpe
   const LimbDef& d = rig.def;
   ojson extras = {{"torque_joint", d.joints[1].name}, {"flexion_deg", json_number(e.flexion_deg)}, {"torque", json_number(e.torque)}};
   if (e.parent_deg != 0.0) extras["parent_joint"] = d.joints[0].name, extras["parent_turn_deg"] = json_number(e.parent_deg);
-  ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras, e.parent_deg * kDeg);
+  if (e.twist_deg != 0.0) extras["twist_joint"] = d.joints[2].name, extras["twist_deg"] = json_number(e.twist_deg);
+  ojson doc = base_document(d, e.flexion_deg * kDeg, false, extras, e.parent_deg * kDeg, e.twist_deg * kDeg);
   std::vector<uint8_t> bin;
   GltfBuilder b(doc, bin);
   const std::vector<Vec3> stored = round_to_float(world);
@@ -267,12 +270,16 @@ LimbDef limb_def(Limb which) {
   d.segments = n.segments;
   d.angles = 6;
   d.torques = 5;
+  finish_limb_def(d);
+  return d;
+}
+
+void finish_limb_def(LimbDef& d) {
   // The flexor lies on the side the child bone folds towards: the torque joint's local +Z, seen from
   // the limb (root) frame.
-  const Vec3 side = d.joints[1].rotation * Z;
+  const Vec3 side = d.joints[1].rotation * Vec3::UnitZ();
   d.muscle.side_angle = std::atan2(side.x(), side.z());
   check_straight_chain(d);
-  return d;
 }
 
 Quat flexed_rotation(const LimbDef& def, double flexion) {
@@ -283,13 +290,17 @@ Quat parent_rotation(const LimbDef& def, double parent_angle) {
   return def.joints[0].rotation * Quat(Eigen::AngleAxisd(parent_angle, Vec3::UnitX()));
 }
 
-std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle) {
+Quat twisted_rotation(const LimbDef& def, double twist) { return def.joints[2].rotation * Quat(Eigen::AngleAxisd(twist, Vec3::UnitY())); }
+
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle, double twist) {
   std::array<Mat4, 3> g;
-  // At ψ = 0 the root keeps its stored rest rotation exactly (the training examples' bytes).
+  // At ψ = 0 and ω = 0 the root and the end keep their stored rest rotations exactly (the arm's and
+  // leg's bytes).
   const Quat root = parent_angle == 0.0 ? def.joints[0].rotation : parent_rotation(def, parent_angle);
+  const Quat end = twist == 0.0 ? def.joints[2].rotation : twisted_rotation(def, twist);
   g[0] = trs(def.joints[0].translation, root.normalized());
   g[1] = g[0] * trs(def.joints[1].translation, flexed_rotation(def, flexion).normalized());
-  g[2] = g[1] * trs(def.joints[2].translation, def.joints[2].rotation.normalized());
+  g[2] = g[1] * trs(def.joints[2].translation, end.normalized());
   return g;
 }
 
@@ -299,8 +310,9 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments) {
   check_straight_chain(def);
   const double u_mid = def.joints[1].translation.y();
   const double u_end = u_mid + def.joints[2].translation.y();
-  rig.mesh =
-      build_limb_mesh(def.tube, {JointBlend{u_mid, def.blend_half_width[0]}, JointBlend{u_end, def.blend_half_width[1]}}, rings, segments);
+  rig.mesh = build_limb_mesh(
+      def.tube, {JointBlend{u_mid, def.blend_half_width[0]}, JointBlend{u_end + def.end_blend_offset, def.blend_half_width[1]}}, rings,
+      segments);
   rig.rest_world = joint_world(def, 0.0);
   const Mat4& root = rig.rest_world[0];
   std::vector<Vec3> world(rig.mesh.positions.size());
@@ -310,7 +322,7 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments) {
   return rig;
 }
 
-std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle) {
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle, double twist) {
   const LimbDef& d = rig.def;
   const BellyState rest = belly_state(d.muscle, 0.0, 0.0);
   const BellyState now = belly_state(d.muscle, flexion, torque);
@@ -322,7 +334,7 @@ std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double t
     const double psi = rig.mesh.around[v];
     displaced[v] += root * Vec3(off * std::sin(psi), 0.0, off * std::cos(psi));
   }
-  const std::array<Mat4, 3> posed = joint_world(d, flexion, parent_angle);
+  const std::array<Mat4, 3> posed = joint_world(d, flexion, parent_angle, twist);
   std::vector<Mat4> skin(3);
   for (int j = 0; j < 3; ++j) skin[j] = posed[j] * rigid_inverse(rig.rest_world[j]);
   return dual_quaternion_skin(displaced, rig.mesh.joints, rig.mesh.weights, skin);
@@ -374,22 +386,23 @@ std::vector<ExampleSpec> plan_parent_heldout(const LimbDef& def) {
   return plan;
 }
 
-SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& o) {
+void check_synth_options(const std::string& dir, const SynthOptions& o) {
   if (dir.empty()) throw Error("synth: no output folder given");
   if (o.rings < 0 || o.segments < 0 || o.angles < 0 || o.torques < 0) throw Error("synth: sizes must not be negative");
-  const LimbDef def = limb_def(which);
-  const SamplePlan plan = plan_samples(def, o.angles ? o.angles : def.angles, o.torques ? o.torques : def.torques);
-  const LimbRig rig = build_limb_rig(def, o.rings ? o.rings : def.rings, o.segments ? o.segments : def.segments);
+}
 
+SynthResult write_limb_files(const LimbRig& rig, const SamplePlan& plan, const std::vector<ExampleSpec>& parent_plan,
+                             const std::string& dir) {
+  const LimbDef& def = rig.def;
   const fs::path root(dir);
   make_sample_dir(root / "examples");
   make_sample_dir(root / "heldout");
   make_sample_dir(root / "heldout_parent");
   write_rig((root / "rig.glb").string(), rig);
-  const std::vector<ExampleSpec> parent_plan = plan_parent_heldout(def);
   for (const auto* specs : {&plan.examples, &plan.heldout, &parent_plan})
     for (const ExampleSpec& e : *specs)
-      write_example((root / e.file).string(), rig, e, example_positions(rig, e.flexion_deg * kDeg, e.torque, e.parent_deg * kDeg));
+      write_example((root / e.file).string(), rig, e,
+                    example_positions(rig, e.flexion_deg * kDeg, e.torque, e.parent_deg * kDeg, e.twist_deg * kDeg));
   // Manifests last: a manifest on disk means every file it lists is complete.
   write_sample_manifest((root / "manifest.json").string(), "rig.glb", def.mesh_name, def.joints[1].name, def.torque_min, def.torque_max,
                         plan.examples);
@@ -407,6 +420,14 @@ SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOp
   r.heldout = int(plan.heldout.size());
   r.heldout_parent = int(parent_plan.size());
   return r;
+}
+
+SynthResult write_limb_samples(Limb which, const std::string& dir, const SynthOptions& o) {
+  check_synth_options(dir, o);
+  const LimbDef def = limb_def(which);
+  const SamplePlan plan = plan_samples(def, o.angles ? o.angles : def.angles, o.torques ? o.torques : def.torques);
+  const LimbRig rig = build_limb_rig(def, o.rings ? o.rings : def.rings, o.segments ? o.segments : def.segments);
+  return write_limb_files(rig, plan, plan_parent_heldout(def), dir);
 }
 
 }  // namespace tsk::synth

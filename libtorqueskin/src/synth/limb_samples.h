@@ -35,6 +35,9 @@ struct LimbDef {
   std::array<JointDef, 3> joints;          // root, torque joint, end
   TubeSpec tube;                           // in the limb frame = the root joint's rest frame
   std::array<double, 2> blend_half_width;  // skin-weight blend at the torque joint and at the end joint, m
+  // Where the end joint's blend is centred, relative to the end joint (m along the axis; 0 = at the
+  // joint). The twist sample moves it up the forearm, so a wrist twist spreads over the forearm.
+  double end_blend_offset = 0;
   MuscleParams muscle;
   double flex_min_deg = 0, flex_max_deg = 0;             // sampled flexion range of the torque joint
   double torque_min = 0, torque_max = 0;                 // N*m
@@ -42,15 +45,21 @@ struct LimbDef {
 };
 
 LimbDef limb_def(Limb which);
+// Sets the muscle's side from the rig (the torque joint's local +Z, where the child bone folds to) and
+// checks the chain is straight along +Y: the last step of every LimbDef.
+void finish_limb_def(LimbDef& def);
 
 // Local rotation of the torque joint at flexion φ (rad).
 Quat flexed_rotation(const LimbDef& def, double flexion);
 // Local rotation of the root (the torque joint's parent) turned ψ (rad) beyond rest: rest · Rx(ψ),
 // about the same local axis as the flexion, so the whole limb swings towards the root's local +Z.
 Quat parent_rotation(const LimbDef& def, double parent_angle);
+// Local rotation of the end joint twisted ω (rad) about its bone: rest · Ry(ω) (the twist sample's
+// pronation / supination; the arm and leg keep ω = 0).
+Quat twisted_rotation(const LimbDef& def, double twist);
 // World transforms of the three joints at flexion φ (rad) with the root turned ψ (rad, 0 = rest, as
-// in every training example); the end joint stays at rest.
-std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle = 0.0);
+// in every training example) and the end joint twisted ω (rad, 0 = rest).
+std::array<Mat4, 3> joint_world(const LimbDef& def, double flexion, double parent_angle = 0.0, double twist = 0.0);
 
 struct LimbRig {
   LimbDef def;
@@ -64,15 +73,16 @@ LimbRig build_limb_rig(const LimbDef& def, int rings, int segments);
 
 // Ground truth of one example, world space: the rest skin offset radially by the muscle model's
 // Δ(u, ψ) at (φ, τ), then dual-quaternion skinned with the rig's weights, the root turned by
-// `parent_angle` (rad). The muscle crosses only the torque joint, so the root's turn moves the limb
-// rigidly about the root joint.
-std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle = 0.0);
+// `parent_angle` (rad) and the end joint twisted `twist` (rad). The muscle crosses only the torque
+// joint, so the root's turn moves the limb rigidly about the root joint.
+std::vector<Vec3> example_positions(const LimbRig& rig, double flexion, double torque, double parent_angle = 0.0, double twist = 0.0);
 
 struct ExampleSpec {
   std::string file;  // relative to the output folder, e.g. "examples/007.glb"
   double flexion_deg = 0;
   double torque = 0;      // N*m
   double parent_deg = 0;  // the torque joint's parent turned this far beyond rest (heldout_parent only)
+  double twist_deg = 0;   // the end joint twisted this far about its bone (twist sample only)
 };
 
 struct SamplePlan {
@@ -89,5 +99,12 @@ SamplePlan plan_samples(const LimbDef& def, int angles, int torques);
 // all of the range, rounded to 0.01 N·m); turn-major, so the first four are the +30° ones.
 constexpr double kParentTurnsDeg[2] = {30.0, 60.0};
 std::vector<ExampleSpec> plan_parent_heldout(const LimbDef& def);
+
+// Writes rig.glb, every example of `plan` and `parent` (their folders created), then the manifests,
+// and removes stale numbered files: the files of every limb-like sample (arm, leg, twist).
+SynthResult write_limb_files(const LimbRig& rig, const SamplePlan& plan, const std::vector<ExampleSpec>& parent, const std::string& dir);
+
+// Throws tsk::Error for an empty folder or negative sizes (0 = the sample's default).
+void check_synth_options(const std::string& dir, const SynthOptions& o);
 
 }  // namespace tsk::synth
