@@ -73,9 +73,12 @@ expect_error 1 "vertex 5 is not finite" -- "$tsk" fit "$work/arm/nan.json" -o "$
 python3 - "$work/bench.json" <<'PY' || fail "bench output"
 import json, math, sys
 j = json.load(open(sys.argv[1]))
-for k in ("tsk_ms_per_frame", "lbs_ms_per_frame", "ratio"):
+for k in ("tsk_ms_per_frame", "lbs_ms_per_frame", "ratio", "lbs_welded_ms_per_frame", "ratio_welded"):
     assert math.isfinite(j[k]) and j[k] > 0, (k, j[k])
 assert abs(j["ratio"] - j["tsk_ms_per_frame"] / j["lbs_ms_per_frame"]) < 1e-9 * j["ratio"], j
+assert abs(j["ratio_welded"] - j["tsk_ms_per_frame"] / j["lbs_welded_ms_per_frame"]) < 1e-9 * j["ratio_welded"], j
+assert 0 < j["welded_vertices"] <= j["vertices"], j
+assert abs(j["free_fraction"] - j["free_vertices"] / j["welded_vertices"]) < 1e-12, j
 assert 0 < j["free_vertices"] < j["vertices"] and 0 < j["active_triangles"] <= j["triangles"], j
 PY
 # --free-rings 0 (no dilation around the high-error vertices) frees fewer vertices than the default 1,

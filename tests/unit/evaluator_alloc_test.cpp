@@ -41,6 +41,7 @@ TEST(Evaluator, EvaluateDoesNotAllocate) {
     for (size_t i = 0; i < set.examples.size(); ++i)
       ev.evaluate(set.examples[i].local.data(), set.examples[i].torque, pos.data(), nrm.data());
     ev.evaluate_lbs(set.examples[7].local.data(), pos.data(), nrm.data());
+    ev.evaluate_lbs_welded(set.examples[7].local.data(), pos.data(), nrm.data());  // bench's second baseline
     g_counting = false;
     EXPECT_EQ(g_allocations.load(), 0) << tsk::formulation_name(formulation);
   }

@@ -6,6 +6,7 @@
 #include <torqueskin/fitted_asset.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -18,21 +19,23 @@ namespace tsk::cli {
 
 namespace {
 
-// Best per-frame time of each over `reps` alternating repetitions (torque skinning, then LBS, ...):
-// interleaving exposes both to the same load, and the best repetition is the least disturbed one.
-template <typename A, typename B>
-std::pair<double, double> seconds_per_frame(int frames, int reps, A a, B b) {
-  double best_a = 1e300, best_b = 1e300;
+// Best per-frame time of each over `reps` alternating repetitions (torque skinning, then LBS, then
+// welded LBS, ...): interleaving exposes all three to the same load, and the best repetition is the
+// least disturbed one.
+template <typename A, typename B, typename C>
+std::array<double, 3> seconds_per_frame(int frames, int reps, A a, B b, C c) {
+  std::array<double, 3> best = {1e300, 1e300, 1e300};
   auto time = [&](auto& fn) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int f = 0; f < frames; ++f) fn(f);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / frames;
   };
   for (int rep = 0; rep < reps; ++rep) {
-    best_a = std::min(best_a, time(a));
-    best_b = std::min(best_b, time(b));
+    best[0] = std::min(best[0], time(a));
+    best[1] = std::min(best[1], time(b));
+    best[2] = std::min(best[2], time(c));
   }
-  return {best_a, best_b};
+  return best;
 }
 
 // The evaluation's steps, as named in the report.
@@ -73,36 +76,47 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     // Warm up caches and branch predictors once.
     ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
+    ev.evaluate_lbs_welded(poses[0].data(), pos.data(), nrm.data());
     const int reps = args.repetitions;
     auto tsk_frame = [&](int f) {
       ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data());
     };
-    const auto [t_tsk, t_lbs] = seconds_per_frame(args.frames, reps, tsk_frame,
-                                                  [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); });
-    const double ratio = t_tsk / t_lbs;
+    const auto [t_tsk, t_lbs, t_welded] = seconds_per_frame(
+        args.frames, reps, tsk_frame, [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); },
+        [&](int f) { ev.evaluate_lbs_welded(poses[f % distinct].data(), pos.data(), nrm.data()); });
+    const double ratio = t_tsk / t_lbs, ratio_welded = t_tsk / t_welded;
+    const size_t welded = a.model.welded_count(), free = a.model.free_count();
+    const double free_fraction = welded ? double(free) / double(welded) : 0.0;
     // Timed separately: the clock reads would otherwise be part of the figures above.
     const EvaluatorStageTimes stages = args.stages ? best_stage_times(ev, args.frames, reps, tsk_frame) : EvaluatorStageTimes{};
     if (args.format == "json") {
       nlohmann::ordered_json j = {{"model", args.model},
                                   {"vertices", a.geometry.vertex_count()},
                                   {"triangles", a.geometry.triangles.size()},
-                                  {"free_vertices", a.model.free_count()},
+                                  {"welded_vertices", welded},
+                                  {"free_vertices", free},
+                                  {"free_fraction", free_fraction},
                                   {"active_triangles", a.model.active_triangles.size()},
                                   {"frames", args.frames},
                                   {"repetitions", reps},
                                   {"tsk_ms_per_frame", 1e3 * t_tsk},
                                   {"lbs_ms_per_frame", 1e3 * t_lbs},
-                                  {"ratio", ratio}};
+                                  {"ratio", ratio},
+                                  {"lbs_welded_ms_per_frame", 1e3 * t_welded},
+                                  {"ratio_welded", ratio_welded}};
       if (args.stages)
         for (const auto& s : kStages)
           j["stages"][s.first] = {{"ms_per_frame", 1e3 * (stages.*s.second)}, {"lbs_frames", stages.*s.second / t_lbs}};
       std::printf("%s\n", j.dump(2).c_str());
     } else {
-      std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", args.model.c_str(),
-                  a.geometry.vertex_count(), a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
+      std::printf("%s: %zu vertices (%zu welded), %zu triangles, %zu free vertices (%.1f%% of the welded), %zu active triangles\n",
+                  args.model.c_str(), a.geometry.vertex_count(), welded, a.geometry.triangles.size(), free, 100.0 * free_fraction,
+                  a.model.active_triangles.size());
       std::printf("torque skinning  %9.4f ms/frame\n", 1e3 * t_tsk);
-      std::printf("LBS              %9.4f ms/frame\n", 1e3 * t_lbs);
+      std::printf("LBS              %9.4f ms/frame (every glTF vertex)\n", 1e3 * t_lbs);
+      std::printf("LBS, welded      %9.4f ms/frame (welded vertices, scattered to their glTF copies)\n", 1e3 * t_welded);
       std::printf("ratio            %9.2f (one thread, best of %d alternating repetitions x %d frames)\n", ratio, reps, args.frames);
+      std::printf("ratio, welded    %9.2f (against the welded LBS)\n", ratio_welded);
       if (args.stages) {
         std::printf("steps of the torque skinning (each its best repetition; in ms and in LBS frames):\n");
         for (const auto& s : kStages) std::printf("  %-16s %9.4f ms  %5.2f\n", s.first, 1e3 * (stages.*s.second), stages.*s.second / t_lbs);

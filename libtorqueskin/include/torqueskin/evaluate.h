@@ -47,6 +47,12 @@ class Evaluator {
   // the baseline engines run today, for benchmarks and comparisons.
   void evaluate_lbs(const Mat4* local, float* positions, float* normals);
 
+  // The same LBS on the welded vertices, as the evaluator's own skinning step: each welded vertex's
+  // position is skinned once (its representative's influences) and copied to its glTF vertices, whose
+  // normals are skinned by that welded vertex's matrix. The fair baseline on heavily split meshes,
+  // where evaluate_lbs skins every seam copy again.
+  void evaluate_lbs_welded(const Mat4* local, float* positions, float* normals);
+
   // The welded positions of the last evaluate() (for tests and accuracy measurements).
   const std::vector<Vec3>& welded_positions() const;
 

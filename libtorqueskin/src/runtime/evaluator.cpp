@@ -66,7 +66,7 @@ struct Evaluator::Impl {
   std::vector<Vec3> rest_normal;                   // N_v per glTF vertex (bind space)
   std::vector<uint32_t> copy_offset, copy_vertex;  // per welded vertex: its glTF vertices
   std::unique_ptr<NormalCorrection> normal_correction;
-  SkinStream welded_stream, lbs_stream;  // skin_stream.h
+  SkinStream welded_stream, lbs_stream, lbs_welded_stream;  // skin_stream.h
 
   Impl(const TorqueModel& m, const MeshGeometry& g, const Skeleton& s) : model(m), rig(g), skeleton(s) {
     if (g.vertex_count() != m.gltf_vertex_count)
@@ -160,6 +160,8 @@ struct Evaluator::Impl {
     std::iota(identity.begin(), identity.end(), 0u);
     const std::vector<uint32_t> vertices(identity.begin(), identity.end() - 1);
     lbs_stream = make_skin_stream(rig, vertices, identity, vertices, rest_normal);
+    // The welded LBS baseline: every welded vertex in index order, all with unit normals and positions.
+    lbs_welded_stream = make_skin_stream(rig, m.representative, copy_offset, copy_vertex, rest_normal);
   }
 
   // LBS of every welded vertex (the anchors keep it, the free region's gradients are relative to it),
@@ -286,6 +288,12 @@ void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals
   Impl& s = *impl_;
   s.pose_skeleton(local);
   skin_stream(s.lbs_stream, s.joint, positions, normals, nullptr);
+}
+
+void Evaluator::evaluate_lbs_welded(const Mat4* local, float* positions, float* normals) {
+  Impl& s = *impl_;
+  s.pose_skeleton(local);
+  skin_stream(s.lbs_welded_stream, s.joint, positions, normals, nullptr);
 }
 
 }  // namespace tsk
