@@ -17,6 +17,8 @@
 #include "synth/limb_mesh.h"
 #include "synth/limb_samples.h"
 #include "synth/muscle_model.h"
+#include "synth/rigid_transform.h"
+#include "synth/twist_sample.h"
 
 namespace fs = std::filesystem;
 using namespace tsk;
@@ -602,4 +604,41 @@ TEST(SynthFiles, LargeMeshUsesUint32Indices) {
   const auto& prim = rig.json["meshes"][0]["primitives"][0];
   EXPECT_EQ(rig.json["accessors"][prim["indices"].get<int>()]["componentType"], 5125);
   EXPECT_THROW(write_limb_samples(Limb::Arm, dir.path.string(), SynthOptions{4000, 4000, 0, 0}), Error);
+}
+
+// The twist sample's point: its wrist twist spreads over the forearm in the dual-quaternion ground
+// truth, which keeps the section's radius, while LBS of the same weights shrinks it where the weights
+// are half and half (by cos(ω/2): the candy wrapper that frees the fit's vertices).
+TEST(TwistSample, DqsKeepsTheSectionWhereLbsCollapsesIt) {
+  const LimbDef d = twist_def();
+  const LimbRig rig = build_limb_rig(d, 60, 24);
+  const double twist = kMaxTwistDeg * kDeg;
+  const std::array<Mat4, 3> posed = joint_world(d, 0.0, 0.0, twist);
+  std::vector<Mat4> skin(3);
+  for (int j = 0; j < 3; ++j) skin[j] = posed[j] * rigid_inverse(rig.rest_world[j]);
+  const std::vector<Vec3> dqs = dual_quaternion_skin(rig.rest, rig.mesh.joints, rig.mesh.weights, skin);
+  const std::vector<Vec3> lbs = linear_blend_skin(rig.rest, rig.mesh.joints, rig.mesh.weights, skin);
+  // Radii about the limb axis (the root's +Y; the limb is straight at flexion 0).
+  const Mat4 to_limb = rigid_inverse(rig.rest_world[0]);
+  auto radius = [&](const Vec3& p) {
+    const Vec3 q = to_limb.block<3, 3>(0, 0) * p + to_limb.block<3, 1>(0, 3);
+    return std::hypot(q.x(), q.z());
+  };
+  size_t mid = 0;  // the vertex whose wrist weight is closest to one half
+  double best = 1.0;
+  for (size_t v = 0; v < rig.rest.size(); ++v) {
+    double w_wrist = 0.0;
+    for (int s = 0; s < 4; ++s)
+      if (rig.mesh.joints[v][s] == 2) w_wrist += rig.mesh.weights[v][s];
+    if (std::abs(w_wrist - 0.5) < best && radius(rig.rest[v]) > 0.02) best = std::abs(w_wrist - 0.5), mid = v;
+    EXPECT_NEAR(radius(dqs[v]), radius(rig.rest[v]), 1e-6) << "vertex " << v;
+  }
+  ASSERT_LT(best, 0.05);
+  EXPECT_NEAR(radius(lbs[mid]) / radius(rig.rest[mid]), std::cos(twist / 2.0), 0.05);
+  // The twist is spread over the forearm: the skin there turns part of the way, not all of it.
+  const Vec3 a = to_limb.block<3, 3>(0, 0) * rig.rest[mid] + to_limb.block<3, 1>(0, 3);
+  const Vec3 b = to_limb.block<3, 3>(0, 0) * dqs[mid] + to_limb.block<3, 1>(0, 3);
+  const double turned = std::abs(std::remainder(std::atan2(b.x(), b.z()) - std::atan2(a.x(), a.z()), 2.0 * kPi));
+  EXPECT_GT(turned, 0.3 * twist);
+  EXPECT_LT(turned, 0.7 * twist);
 }

@@ -22,7 +22,7 @@ LimbDef twist_def();
 // examples; `sign` −1 mirrors it (every second held-out example, off the training twists).
 double twist_at(double x, double sign = 1.0);
 
-// The training, held-out and parent-joint plans of the arm and leg, each example given its twist.
+// The plans of the arm and leg (plan_samples, plan_parent_heldout), each example given its twist.
 SamplePlan plan_twist_samples(const LimbDef& def, int angles, int torques);
 std::vector<ExampleSpec> plan_twist_parent_heldout(const LimbDef& def);
 
