@@ -1,24 +1,27 @@
 // The bench's two LBS baselines agree: skinning welded vertices once and scattering them to their
-// glTF copies (evaluate_lbs_welded) gives what skinning every glTF vertex gives (evaluate_lbs), on a
-// split mesh (the arm's UV seam duplicates a vertex per ring).
+// glTF copies (evaluate_lbs_welded) gives what skinning every glTF vertex gives (evaluate_lbs), on
+// split meshes: the arm's UV seam duplicates a vertex per ring; Fox (../shared/data, skipped without
+// it unless TSK_REQUIRE_SHARED_DATA=1) is split at every triangle, 1,728 glTF vertices on 290 welded.
 #include <gtest/gtest.h>
 #include <torqueskin/evaluate.h>
 #include <torqueskin/fit.h>
+#include <torqueskin/synth.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 #include "fit/example_set.h"
 #include "synth/limb_samples.h"
 
-TEST(LbsBaseline, WeldedLbsEqualsLbsOfEveryVertex) {
-  namespace fs = std::filesystem;
-  const std::string dir = (fs::temp_directory_path() / ("tsk_lbs_welded_" + std::to_string(::getpid()))).string();
-  tsk::synth::SynthOptions coarse;
-  coarse.rings = 12;
-  coarse.segments = 10;
-  tsk::synth::write_limb_samples(tsk::synth::Limb::Arm, dir, coarse);
-  const tsk::ExampleSet set = tsk::load_example_set(dir + "/manifest.json");
+namespace {
+namespace fs = std::filesystem;
+
+std::string scratch(const std::string& name) { return (fs::temp_directory_path() / (name + std::to_string(::getpid()))).string(); }
+
+// Fits the examples of `dir` and compares both baselines at every training pose.
+void expect_baselines_agree(const std::string& manifest) {
+  const tsk::ExampleSet set = tsk::load_example_set(manifest);
   const tsk::TorqueModel model = tsk::fit_model(set, {});
   ASSERT_LT(model.welded_count(), set.rig.vertex_count());  // the mesh is split
   tsk::Evaluator ev(model, set.rig, set.skeleton);
@@ -34,5 +37,30 @@ TEST(LbsBaseline, WeldedLbsEqualsLbsOfEveryVertex) {
       EXPECT_LE((n - m).norm(), 1e-6) << "vertex " << v;
     }
   }
+}
+}  // namespace
+
+TEST(LbsBaseline, WeldedLbsEqualsLbsOfEveryVertex) {
+  const std::string dir = scratch("tsk_lbs_welded_");
+  tsk::synth::SynthOptions coarse;
+  coarse.rings = 12;
+  coarse.segments = 10;
+  tsk::synth::write_limb_samples(tsk::synth::Limb::Arm, dir, coarse);
+  expect_baselines_agree(dir + "/manifest.json");
+  fs::remove_all(dir);
+}
+
+TEST(LbsBaseline, WeldedLbsEqualsLbsOnFox) {
+  const std::string rig = std::string(TSK_SHARED_DIR) + "/data/Fox/glTF-Binary/Fox.glb";
+  if (!fs::is_regular_file(rig)) {
+    const char* required = std::getenv("TSK_REQUIRE_SHARED_DATA");
+    if (required && std::string(required) == "1") FAIL() << rig << " not found, and TSK_REQUIRE_SHARED_DATA=1";
+    GTEST_SKIP() << rig << " not found";
+  }
+  const std::string dir = scratch("tsk_lbs_welded_fox_");
+  tsk::synth::RigSynthOptions o;
+  o.rig = rig;
+  tsk::synth::write_rig_samples(dir, o);
+  expect_baselines_agree(dir + "/manifest.json");
   fs::remove_all(dir);
 }
