@@ -18,7 +18,7 @@ configure_file(${TSK_LAYOUT_HEADER} ${TSK_GENERATED_INCLUDE}/torqueskin/runtime_
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.h.in ${TSK_GENERATED_INCLUDE}/torqueskin/version.h @ONLY)
 
 set(TSK_RUNTIME_SOURCES
-  model/blend_polynomial.cpp model/cholesky_factor.cpp model/model.cpp model/pose_features.cpp model/rotation.cpp
+  model/blend_polynomial.cpp model/cholesky_factor.cpp model/model.cpp model/pose_features.cpp model/rotation.cpp model/linear_gradient.cpp
   model/vertex_skinning.cpp
   mesh/normals.cpp mesh/weld.cpp
   skeleton/mesh_geometry.cpp skeleton/pose.cpp skeleton/pose_file.cpp skeleton/skeleton.cpp

@@ -25,8 +25,14 @@ enum class Formulation {
   // solve runs in rest space with the anchors at rest and the solved offsets are skinned,
   // y_v = LBS_v(q) + K_v(q) (p_v − x̂_v), K_v(q) = L_v(q) · L_v(rest)⁻¹ (model/vertex_skinning.h).
   Rest,
+  // Rest space as `Rest`, with the gradient split linearly instead of by polar decomposition
+  // (docs/method.md §12): D = [r]× + S, r the axial vector of (D − Dᵀ)/2, S = sym(D); both blended
+  // linearly between min and max, so no quaternion blend and no polar decomposition in the fit.
+  RestLinear,
 };
 const char* formulation_name(Formulation f);
+// True for the formulations that solve in rest space and skin the offsets (rest, rest-linear).
+inline bool rest_space(Formulation f) { return f == Formulation::Rest || f == Formulation::RestLinear; }
 // The formulation named `name` (as formulation_name spells it); false for any other name.
 bool formulation_from_name(const std::string& name, Formulation& out);
 
