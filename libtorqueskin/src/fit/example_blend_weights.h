@@ -23,7 +23,9 @@ void fit_example_blend_weights(const TorqueModel& model, const MatX& X, const st
                                const FitOptions& options, std::vector<double>& w_r, std::vector<double>& w_s);
 
 // The fit's objective for per-example weights: Σ_t Σ_k a_k (angle(slerp(ρ_min, ρ_max, w_r[t]), ρ_tk)² +
-// ‖(1 − w_s[t]) s_min + w_s[t] s_max − s_tk‖²), the predictions as run time computes them.
+// ‖(1 − w_s[t]) s_min + w_s[t] s_max − s_tk‖²), the predictions as run time computes them. For
+// rest-linear the rotation term is ‖(1 − w_r[t]) r_min + w_r[t] r_max − r_tk‖² (its rows blend linearly),
+// and fit_example_blend_weights fits w_r to that term.
 double blend_objective(const TorqueModel& model, const MatX& X, const std::vector<GradientSample>& samples, size_t nt, int threads,
                        const std::vector<double>& w_r, const std::vector<double>& w_s);
 

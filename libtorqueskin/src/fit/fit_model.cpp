@@ -18,6 +18,7 @@
 #include "fit/fit_internal.h"
 #include "fit/poisson.h"
 #include "fit/polar.h"
+#include "model/linear_gradient.h"
 #include "fit/moving_joints.h"
 #include "model/pose_features.h"
 #include "fit/ridge_regression.h"
@@ -223,16 +224,21 @@ Mat3 store_rest_frame_inverse(const TriangleFit& c, size_t k, const Triangle& tr
 
 // Per training example: the polar rotation of the triangle's deformation gradient (relative to LBS's in
 // the lbs-relative formulation, of the un-skinned shape in the rest formulation) and, as the sample's
-// scale/shear target, its stretch.
+// scale/shear target, its stretch. Rest-linear splits the un-skinned gradient linearly instead
+// (model/linear_gradient.h) and writes both targets here.
 std::vector<Mat3> triangle_targets(const TriangleFit& c, size_t k, const Triangle& tri, const Mat3& vinv_f) {
   std::vector<Mat3> R(c.nt), S(c.nt);
   for (size_t t = 0; t < c.nt; ++t) {
     const Example& e = c.set.examples[c.split.train[t]];
-    const std::vector<Vec3>& y = c.opt.formulation == Formulation::Rest ? c.unskinned[t] : e.shape;
+    const std::vector<Vec3>& y = rest_space(c.opt.formulation) ? c.unskinned[t] : e.shape;
     Mat3 D = deformation_gradient(vinv_f, y[tri[0]], y[tri[1]], y[tri[2]]);
     if (c.opt.formulation == Formulation::LbsRelative) {
       const Mat3 Dl = deformation_gradient(vinv_f, e.lbs[tri[0]], e.lbs[tri[1]], e.lbs[tri[2]]);
       D = Dl.inverse() * D;  // E = D_lbs⁻¹ D: near identity, almost pose-independent
+    }
+    if (c.opt.formulation == Formulation::RestLinear) {  // both targets at once; R stays unused
+      linear_split(D, c.samples[k * c.nt + t].r, c.samples[k * c.nt + t].s);
+      continue;
     }
     polar_decompose(D, R[t], S[t]);
     c.samples[k * c.nt + t].s = pack_symmetric(S[t]);
@@ -258,7 +264,8 @@ void fit_rows(const TriangleFit& c, size_t k, const std::vector<size_t>& subset,
 // Lbs-relative and rest: rotation log targets; for the torque-blind variant every row ridge-regressed
 // on every feature, per torque end (both ends: all examples).
 void fit_lbs_relative_predictors(const TriangleFit& c, size_t k, const std::vector<Mat3>& R, float* pmin, float* pmax) {
-  for (size_t t = 0; t < c.nt; ++t) c.samples[k * c.nt + t].r = rotation_log(R[t]);
+  if (c.opt.formulation != Formulation::RestLinear)  // rest-linear's r is already the target (triangle_targets)
+    for (size_t t = 0; t < c.nt; ++t) c.samples[k * c.nt + t].r = rotation_log(R[t]);
   if (c.all_examples) return;
   std::vector<int> all(c.F);
   for (int f = 0; f < c.F; ++f) all[f] = f;
@@ -415,7 +422,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   std::vector<std::vector<Mat3>> frame_rotation;
   if (opt.formulation == Formulation::Paper) frame_rotation = frame_rotations(set, train);
   std::vector<std::vector<Vec3>> unskinned;
-  if (opt.formulation == Formulation::Rest) {
+  if (rest_space(opt.formulation)) {
     const std::vector<Mat3> rest_inverse = rest_skinning_inverse(set);
     for (size_t t : train) unskinned.push_back(unskinned_shape(set, set.examples[t], rest, rest_inverse));
   }
