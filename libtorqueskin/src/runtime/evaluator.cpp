@@ -99,7 +99,7 @@ struct Evaluator::Impl {
     packed.resize(4 * kernel->rhs_rows());  // the free vertices' rows and the kernel's scratch row
     frame.resize(m.frame_nodes.size());
     build_vertex_maps();
-    if (m.formulation == Formulation::Rest) {
+    if (rest_space(m.formulation)) {
       std::vector<float> rest_rows(4 * nw, 0.f);
       for (size_t v = 0; v < nw; ++v)
         for (int c = 0; c < 3; ++c) rest_rows[4 * v + c] = m.rest_positions[3 * v + c];

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "model/deformation_gradient.h"
+#include "model/linear_gradient.h"
 #include "model/rotation.h"
 #include "runtime/packed_row.h"
 #include "runtime/rotation_blend.h"
@@ -36,7 +37,8 @@ TriangleKernel::TriangleKernel(const TorqueModel& m, const PredictorBasis& min, 
       rank_max_(max.rank),
       base_(m.formulation == Formulation::LbsRelative ? Base::LbsGradient
             : m.formulation == Formulation::Paper     ? Base::FrameRotation
-                                                      : Base::Identity) {
+                                                      : Base::Identity),
+      linear_(m.formulation == Formulation::RestLinear) {
   const bool lbs_relative = base_ == Base::LbsGradient;
   const int RT = rank_min_ + rank_max_;
   coef_.assign(blocks_ * RT * 9 * L, 0.f);
@@ -91,9 +93,21 @@ void TriangleKernel::reference(size_t k, const double* zmin, const double* zmax,
   const size_t b = k / L, l = k % L;
   double ymin[9], ymax[9];
   predict(k, zmin, zmax, ymin, ymax);
-  const Mat3 R = blend_rotation(ymin, ymax, fr);
   Vec6 sv;
   for (int r = 0; r < 6; ++r) sv[r] = (1.0 - fs) * ymin[3 + r] + fs * ymax[3 + r];
+  if (linear_) {
+    Vec3 rv;
+    for (int r = 0; r < 3; ++r) rv[r] = (1.0 - fr) * ymin[r] + fr * ymax[r];
+    const Mat3 D = linear_compose(rv, sv);
+    for (int c = 0; c < 3; ++c) {
+      Vec3 e;
+      for (int i = 0; i < 3; ++i)
+        e[i] = c < 2 ? edge_[(b * 6 + 3 * c + i) * L + l] : -(edge_[(b * 6 + i) * L + l] + edge_[(b * 6 + 3 + i) * L + l]);
+      contribution[c] = D * e;
+    }
+    return;
+  }
+  const Mat3 R = blend_rotation(ymin, ymax, fr);
   Mat3 base = Mat3::Identity();  // the rest formulation's
   if (base_ == Base::LbsGradient) {
     Mat3 vinv;
@@ -136,15 +150,17 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         for (int i = 0; i < 9 * L; ++i) out[i] = 0.f;
         continue;
       }
-      // The rotation rows (0-2) take z; the scale/shear rows (3-8) take z times the set's blend weight
+      // The rotation rows (0-2) take z (rest-linear: z times 1 - f_r or f_r, so r comes out as the sum
+      // of the two sets' rows); the scale/shear rows (3-8) take z times the set's blend weight
       // (1 - f_s or f_s), so S comes out as the sum of the two sets' rows.
       const float w = set ? fs : 1.f - fs;
-      const float z0 = static_cast<float>(z[first]), z0w = z0 * w;
-      for (int i = 0; i < 3 * L; ++i) out[i] = C[first * 9 * L + i] * z0;  // the first term assigns
+      const float wr = linear_ ? (set ? fr : 1.f - fr) : 1.f;  // × 1 is exact: the others are unchanged
+      const float z0 = static_cast<float>(z[first]), z0w = z0 * w, z0r = z0 * wr;
+      for (int i = 0; i < 3 * L; ++i) out[i] = C[first * 9 * L + i] * z0r;  // the first term assigns
       for (int i = 3 * L; i < 9 * L; ++i) out[i] = C[first * 9 * L + i] * z0w;
       for (int e = first + 1; e < end; ++e) {
-        const float ze = static_cast<float>(z[e]), zew = ze * w;
-        for (int i = 0; i < 3 * L; ++i) out[i] += C[e * 9 * L + i] * ze;
+        const float ze = static_cast<float>(z[e]), zew = ze * w, zer = ze * wr;
+        for (int i = 0; i < 3 * L; ++i) out[i] += C[e * 9 * L + i] * zer;
         for (int i = 3 * L; i < 9 * L; ++i) out[i] += C[e * 9 * L + i] * zew;
       }
     }
@@ -206,50 +222,68 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
     alignas(32) int ok[L];
     const float* ed = &edge_[b * 6 * L];
     const float* vi = &vinv_[b * 9 * L];
-    for (int l = 0; l < L; ++l) {
-      const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
-      const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
-      const float sa = 0.5f * sinc5(0.25f * a2), sb = 0.5f * sinc5(0.25f * b2);
-      const float qa[4] = {sa * ax, sa * ay, sa * az, cos5(0.25f * a2)};
-      float qb[4] = {sb * bx, sb * by, sb * bz, cos5(0.25f * b2)};
-      const float dot = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
-      const float sign = dot < 0.f ? -1.f : 1.f;  // the shorter arc
-      float d2 = 0.f, s2 = 0.f;
-      for (int i = 0; i < 4; ++i) {
-        qb[i] *= sign;
-        d2 += (qa[i] - qb[i]) * (qa[i] - qb[i]);
-        s2 += (qa[i] + qb[i]) * (qa[i] + qb[i]);
+    if (linear_) {
+      // D·e = S·e + r × e (the base and V̂⁻¹ are I in rest space); every lane is exact, none falls back.
+      for (int l = 0; l < L; ++l) {
+        const float rx = p[0][l] + p[9][l], ry = p[1][l] + p[10][l], rz = p[2][l] + p[11][l];
+        float sv[6];
+        for (int i = 0; i < 6; ++i) sv[i] = p[3 + i][l] + p[12 + i][l];
+        for (int c = 0; c < 2; ++c) {
+          const float e0 = ed[(3 * c) * L + l], e1 = ed[(3 * c + 1) * L + l], e2 = ed[(3 * c + 2) * L + l];
+          out[3 * c][l] = sv[0] * e0 + sv[3] * e1 + sv[4] * e2 + (ry * e2 - rz * e1);
+          out[3 * c + 1][l] = sv[3] * e0 + sv[1] * e1 + sv[5] * e2 + (rz * e0 - rx * e2);
+          out[3 * c + 2][l] = sv[4] * e0 + sv[5] * e1 + sv[2] * e2 + (rx * e1 - ry * e0);
+        }
+        for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
+        ok[l] = 1;
       }
-      // φ = 2·atan(|qa − qb| / |qa + qb|); only φ² is needed, and sin(uφ)/sin φ ∝ u·sinc(uφ) up to
-      // the common 1/sinc φ, which the normalisation below removes.
-      const float r2 = d2 / s2;
-      const float at = atanc6(r2);
-      const float phi2 = 4.f * r2 * at * at;
-      const float u = 1.f - fr;
-      const float up2 = u * u * phi2, tp2 = fr * fr * phi2;
-      const float wa = u * sinc5(up2), wb = fr * sinc5(tp2);
-      const float qx = wa * qa[0] + wb * qb[0], qy = wa * qa[1] + wb * qb[1], qz = wa * qa[2] + wb * qb[2], qw = wa * qa[3] + wb * qb[3];
-      const float k2 = 2.f / (qx * qx + qy * qy + qz * qz + qw * qw);
-      const float R[3][3] = {{1.f - k2 * (qy * qy + qz * qz), k2 * (qx * qy - qz * qw), k2 * (qx * qz + qy * qw)},
-                             {k2 * (qx * qy + qz * qw), 1.f - k2 * (qx * qx + qz * qz), k2 * (qy * qz - qx * qw)},
-                             {k2 * (qx * qz - qy * qw), k2 * (qy * qz + qx * qw), 1.f - k2 * (qx * qx + qy * qy)}};
-      ok[l] = (a2 <= 1.f) & (b2 <= 1.f) & (r2 <= 0.04f) & (up2 <= 0.64f) & (tp2 <= 0.64f);
-      float sv[6];
-      for (int i = 0; i < 6; ++i) sv[i] = p[3 + i][l] + p[12 + i][l];
-      const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
-      // D·e = P·(Q·(R·(S·e))) for corners 0 and 1: four mat-vecs each instead of 3×3 products.
-      // The corners' edges sum to zero (Σ_c 2x̂_c − x̂_o1 − x̂_o2 = 0), so corner 2's share is minus
-      // the other two.
-      for (int c = 0; c < 2; ++c) {
-        const float e0 = ed[(3 * c) * L + l], e1 = ed[(3 * c + 1) * L + l], e2 = ed[(3 * c + 2) * L + l];
-        float u[3], v[3], w[3];
-        for (int r = 0; r < 3; ++r) u[r] = S[r][0] * e0 + S[r][1] * e1 + S[r][2] * e2;
-        for (int r = 0; r < 3; ++r) v[r] = R[r][0] * u[0] + R[r][1] * u[1] + R[r][2] * u[2];
-        for (int r = 0; r < 3; ++r) w[r] = vi[r * L + l] * v[0] + vi[(3 + r) * L + l] * v[1] + vi[(6 + r) * L + l] * v[2];  // column-major
-        for (int r = 0; r < 3; ++r) out[3 * c + r][l] = B[3 * r][l] * w[0] + B[3 * r + 1][l] * w[1] + B[3 * r + 2][l] * w[2];
-      }
-      for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
     }
+    if (!linear_)
+      for (int l = 0; l < L; ++l) {
+        const float ax = p[0][l], ay = p[1][l], az = p[2][l], bx = p[9][l], by = p[10][l], bz = p[11][l];
+        const float a2 = ax * ax + ay * ay + az * az, b2 = bx * bx + by * by + bz * bz;
+        const float sa = 0.5f * sinc5(0.25f * a2), sb = 0.5f * sinc5(0.25f * b2);
+        const float qa[4] = {sa * ax, sa * ay, sa * az, cos5(0.25f * a2)};
+        float qb[4] = {sb * bx, sb * by, sb * bz, cos5(0.25f * b2)};
+        const float dot = qa[0] * qb[0] + qa[1] * qb[1] + qa[2] * qb[2] + qa[3] * qb[3];
+        const float sign = dot < 0.f ? -1.f : 1.f;  // the shorter arc
+        float d2 = 0.f, s2 = 0.f;
+        for (int i = 0; i < 4; ++i) {
+          qb[i] *= sign;
+          d2 += (qa[i] - qb[i]) * (qa[i] - qb[i]);
+          s2 += (qa[i] + qb[i]) * (qa[i] + qb[i]);
+        }
+        // φ = 2·atan(|qa − qb| / |qa + qb|); only φ² is needed, and sin(uφ)/sin φ ∝ u·sinc(uφ) up to
+        // the common 1/sinc φ, which the normalisation below removes.
+        const float r2 = d2 / s2;
+        const float at = atanc6(r2);
+        const float phi2 = 4.f * r2 * at * at;
+        const float u = 1.f - fr;
+        const float up2 = u * u * phi2, tp2 = fr * fr * phi2;
+        const float wa = u * sinc5(up2), wb = fr * sinc5(tp2);
+        const float qx = wa * qa[0] + wb * qb[0], qy = wa * qa[1] + wb * qb[1], qz = wa * qa[2] + wb * qb[2], qw = wa * qa[3] + wb * qb[3];
+        const float k2 = 2.f / (qx * qx + qy * qy + qz * qz + qw * qw);
+        const float R[3][3] = {{1.f - k2 * (qy * qy + qz * qz), k2 * (qx * qy - qz * qw), k2 * (qx * qz + qy * qw)},
+                               {k2 * (qx * qy + qz * qw), 1.f - k2 * (qx * qx + qz * qz), k2 * (qy * qz - qx * qw)},
+                               {k2 * (qx * qz - qy * qw), k2 * (qy * qz + qx * qw), 1.f - k2 * (qx * qx + qy * qy)}};
+        ok[l] = (a2 <= 1.f) & (b2 <= 1.f) & (r2 <= 0.04f) & (up2 <= 0.64f) & (tp2 <= 0.64f);
+        float sv[6];
+        for (int i = 0; i < 6; ++i) sv[i] = p[3 + i][l] + p[12 + i][l];
+        const float S[3][3] = {{sv[0], sv[3], sv[4]}, {sv[3], sv[1], sv[5]}, {sv[4], sv[5], sv[2]}};
+        // D·e = P·(Q·(R·(S·e))) for corners 0 and 1: four mat-vecs each instead of 3×3 products.
+        // The corners' edges sum to zero (Σ_c 2x̂_c − x̂_o1 − x̂_o2 = 0), so corner 2's share is minus
+        // the other two.
+        for (int c = 0; c < 2; ++c) {
+          const float e0 = ed[(3 * c) * L + l], e1 = ed[(3 * c + 1) * L + l], e2 = ed[(3 * c + 2) * L + l];
+          float u[3], v[3], w[3];
+          for (int r = 0; r < 3; ++r) u[r] = S[r][0] * e0 + S[r][1] * e1 + S[r][2] * e2;
+          for (int r = 0; r < 3; ++r) v[r] = R[r][0] * u[0] + R[r][1] * u[1] + R[r][2] * u[2];
+          for (int r = 0; r < 3; ++r)
+            w[r] = vi[r * L + l] * v[0] + vi[(3 + r) * L + l] * v[1] + vi[(6 + r) * L + l] * v[2];  // column-major
+          for (int r = 0; r < 3; ++r) out[3 * c + r][l] = B[3 * r][l] * w[0] + B[3 * r + 1][l] * w[1] + B[3 * r + 2][l] * w[2];
+        }
+        for (int r = 0; r < 3; ++r) out[6 + r][l] = -(out[r][l] + out[3 + r][l]);
+      }
     if (base_ == Base::LbsGradient)
       for (int h = 0; h < L; h += 4)
         lanes_to_rows(&fn[0][h], &fn[1][h], &fn[2][h], lbs_face_normal + lbs_face_stride * (b * L + h), lbs_face_stride);

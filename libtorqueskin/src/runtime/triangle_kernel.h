@@ -56,6 +56,9 @@ class TriangleKernel {
   // What D's base is: the LBS gradient (lbs-relative), the frame node's rotation (paper) or I (rest).
   enum class Base { LbsGradient, FrameRotation, Identity };
   Base base_ = Base::LbsGradient;
+  // Rest-linear: the rotation rows blend linearly with f_r and D = [r]× + S (model/linear_gradient.h),
+  // with the identity base; no quaternion series, so no fallback either.
+  bool linear_ = false;
   // Per block of kLanes triangles, lane-minor: [block][...][lane]. The last block's unused lanes
   // repeat its first triangle and are never written back.
   std::vector<float> coef_;       // [block][e < rank_min + rank_max][9][lane]
