@@ -25,7 +25,8 @@ namespace tsk::gpu {
 constexpr uint32_t kMagic = 0x47'4B'53'54u;  // "TSKG" little-endian
 // 2: LBS normals turned by the torque model's change of the one-ring (kSecRestNormal, kHdrWorkLbs).
 // 3: the rest formulation (kHdrFormulation 2, kSecRestSkinInverse, kPassRestOffset).
-constexpr uint32_t kVersion = 3;
+// 4: the rest-linear formulation (kHdrFormulation 3; a version-3 reader would compose it as "rest").
+constexpr uint32_t kVersion = 4;
 constexpr uint32_t kHeaderWords = 96;
 constexpr uint32_t kWorkgroupSize = 64;
 constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
@@ -37,7 +38,7 @@ enum Header : uint32_t {
   kHdrMagic = 0,
   kHdrVersion,
   kHdrTotalWords,
-  kHdrFormulation,  // 0 LBS-relative, 1 paper, 2 rest
+  kHdrFormulation,  // 0 LBS-relative, 1 paper, 2 rest, 3 rest-linear
   kHdrGltfVertices,
   kHdrWelded,
   kHdrTriangles,
@@ -117,7 +118,7 @@ enum Pass : uint32_t {
   kPassRhs,           // right-hand side (gather), written permuted: z = P b
   kPassForward,       // L z = z: one wide level, or a run of narrow levels in one workgroup
   kPassBackward,      // Lᵀ w = z, likewise; scatters w into the welded positions
-  kPassRestOffset,    // rest formulation: y = LBS + L(q) L(rest)⁻¹ (w − x̂) per free vertex (no dispatch otherwise)
+  kPassRestOffset,    // rest formulations: y = LBS + L(q) L(rest)⁻¹ (w − x̂) per free vertex (no dispatch otherwise)
   kPassNormals,       // per glTF vertex: LBS normal turned by the one-ring's change + scatter
   kPassCount,
 };
@@ -325,7 +326,7 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
     }
     case kPassRestOffset: {
       namespace n = slot::rest_offset;
-      p.count = header[kHdrFormulation] == 2u ? header[kHdrFree] : 0;
+      p.count = header[kHdrFormulation] >= 2u ? header[kHdrFree] : 0;  // rest and rest-linear
       p.sec[n::sec_solve_vertex] = s[kSecSolveVertex];
       p.sec[n::sec_rest] = s[kSecRest];
       p.sec[n::sec_influence_offset] = s[kSecInfluenceOffset];

@@ -6,6 +6,7 @@
 // per-triangle and their intermediates (18 floats) would only round-trip through memory.
 //   y_min = P_min x, y_max = P_max x;  R = slerp(exp(y_min[0:3]), exp(y_max[0:3]), f_r);
 //   S = sym((1 − f_s) y_min[3:9] + f_s y_max[3:9]);  D = base · R · S, base = D_lbs, the frame or I (rest).
+//   rest-linear (model/linear_gradient.h): r = (1 − f_r) y_min[0:3] + f_r y_max[0:3];  D = [r]× + S.
 //
 // Bindings (set 0)                 Push constants / GL uniform block 0 (PassParams)
 //   0 blob  uint[] read              count           active triangles (0 when nothing is free)
@@ -13,7 +14,7 @@
 //                                    work_gradients  3 vec4 (columns of D) per active triangle
 //                                    sec_active, sec_triangle, sec_rest_frame_inverse,
 //                                    sec_predictor_min, sec_predictor_max, sec_triangle_frame,
-//                                    feature_count (F), formulation (0 LBS-relative, 1 paper, 2 rest)
+//                                    feature_count (F), formulation (0 LBS-relative, 1 paper, 2 rest, 3 rest-linear)
 // Dispatch: ceil(active / 64) groups.
 #define TSK_PASS_GRADIENT
 #include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
@@ -67,10 +68,19 @@ void main() {
     ymax[r] = b;
   }
   vec2 blend = work[pc.work_features].xy;  // (f_r, f_s)
-  vec4 q = slerp_shortest(quat_exp(vec3(ymin[0], ymin[1], ymin[2])), quat_exp(vec3(ymax[0], ymax[1], ymax[2])), blend.x);
   float s[6];
   for (uint i = 0u; i < 6u; ++i) s[i] = (1.0 - blend.y) * ymin[3u + i] + blend.y * ymax[3u + i];
   mat3 S = mat3(vec3(s[0], s[3], s[4]), vec3(s[3], s[1], s[5]), vec3(s[4], s[5], s[2]));
+  uint g = pc.work_gradients + 3u * k;
+  if (pc.formulation == 3u) {  // rest-linear: no quaternions; D = S + [r]× (column-major)
+    vec3 r = (1.0 - blend.x) * vec3(ymin[0], ymin[1], ymin[2]) + blend.x * vec3(ymax[0], ymax[1], ymax[2]);
+    mat3 D = S + mat3(vec3(0.0, r.z, -r.y), vec3(-r.z, 0.0, r.x), vec3(r.y, -r.x, 0.0));
+    work[g] = vec4(D[0], 0.0);
+    work[g + 1u] = vec4(D[1], 0.0);
+    work[g + 2u] = vec4(D[2], 0.0);
+    return;
+  }
+  vec4 q = slerp_shortest(quat_exp(vec3(ymin[0], ymin[1], ymin[2])), quat_exp(vec3(ymax[0], ymax[1], ymax[2])), blend.x);
   mat3 base;
   if (pc.formulation == 0u) {
     // D_lbs = [e1, e2, n/√|n|] · V⁻¹ on the skinned triangle (fit/deformation_gradient.h).
@@ -92,7 +102,6 @@ void main() {
     base = mat3(1.0);  // rest: the gradient of the un-skinned shape itself
   }
   mat3 D = base * quat_matrix(q) * S;
-  uint g = pc.work_gradients + 3u * k;
   work[g] = vec4(D[0], 0.0);
   work[g + 1u] = vec4(D[1], 0.0);
   work[g + 2u] = vec4(D[2], 0.0);

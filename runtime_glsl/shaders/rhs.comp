@@ -10,7 +10,7 @@
 //   2 work  vec4[] read/write        work_positions, work_gradients (read); work_solve (write)
 //                                    sec_solve_free, sec_incidence_offset, sec_incidence,
 //                                    sec_active, sec_triangle, sec_area, sec_rest,
-//                                    formulation (2 rest: anchors at x̂)
+//                                    formulation (2 rest, 3 rest-linear: anchors at x̂)
 // Dispatch: ceil(free / 64) groups.
 #define TSK_PASS_RHS
 #include "tsk_prelude.glsl"  // generated from tsk_layout.h: BINDING, workgroup size, pc
@@ -40,7 +40,7 @@ void main() {
     vec3 term = D * (2.0 * rest(v) - rest(o1) - rest(o2));
     // Anchors move to the right-hand side: at the LBS of pass 2, or at rest for the rest formulation
     // (its solve runs in rest space).
-    bool at_rest = pc.formulation == 2u;
+    bool at_rest = pc.formulation >= 2u;  // rest and rest-linear
     if ((free_mask & (1u << c1)) == 0u) term += at_rest ? rest(o1) : work[pc.work_positions + o1].xyz;
     if ((free_mask & (1u << c2)) == 0u) term += at_rest ? rest(o2) : work[pc.work_positions + o2].xyz;
     acc += uintBitsToFloat(blob[pc.sec_area + k]) * term;

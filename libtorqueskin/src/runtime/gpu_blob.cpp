@@ -243,7 +243,7 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   // Rest formulation: per factor position, L_v(rest)⁻¹ of its vertex (fixed by the rig: the shaders
   // only blend L_v(q)), as 3 columns.
   w.begin(kSecRestSkinInverse);
-  if (m.formulation == Formulation::Rest) {
+  if (rest_space(m.formulation)) {
     if (skeleton.size() != skeleton.rest_local.size() || g.inverse_bind.size() != g.joints.size())
       fail("the skeleton does not match the rig; pass the asset's own skeleton");
     for (int j : g.joints)
@@ -266,7 +266,7 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   // Header.
   words[kHdrMagic] = kMagic;
   words[kHdrVersion] = kVersion;
-  words[kHdrFormulation] = paper ? 1u : m.formulation == Formulation::Rest ? 2u : 0u;
+  words[kHdrFormulation] = paper ? 1u : m.formulation == Formulation::Rest ? 2u : m.formulation == Formulation::RestLinear ? 3u : 0u;
   words[kHdrGltfVertices] = nv;
   words[kHdrWelded] = nw;
   words[kHdrTriangles] = nt;
