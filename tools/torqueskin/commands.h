@@ -27,7 +27,7 @@ struct FitArgs {
   std::string output;
   std::string fr_degree = "2";  // 1..3 or "auto"
   std::string fs_degree = "2";
-  std::string formulation = "auto";  // or "lbs-relative", "rest", "paper"
+  std::string formulation = "auto";  // or "lbs-relative", "rest", "rest-linear", "paper"
   double anchor_threshold = 0.003;
   int free_rings = 1;
   double ridge = 1e-2;

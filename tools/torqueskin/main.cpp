@@ -99,9 +99,10 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
       ->add_option("--formulation", fit.formulation,
                    "auto (default: lbs-relative or rest, whichever leave-one-angle-out cross-validation on the examples "
                    "favours), lbs-relative (gradients regressed relative to the LBS gradient), "
-                   "rest (gradients of the un-skinned shapes, solved in rest space and skinned) "
+                   "rest (gradients of the un-skinned shapes, solved in rest space and skinned), "
+                   "rest-linear (as rest, the gradients split and blended linearly) "
                    "or paper (absolute gradients, the paper as written)")
-      ->check(CLI::IsMember({"auto", "lbs-relative", "rest", "paper"}));
+      ->check(CLI::IsMember({"auto", "lbs-relative", "rest", "rest-linear", "paper"}));
   fit_cmd
       ->add_option("--anchor-threshold", fit.anchor_threshold,
                    "Vertices whose LBS error is below this fraction of the largest are anchored to LBS")
@@ -152,8 +153,8 @@ void add_eval_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   eval_cmd->add_option("--fs-degree", eval.fit.fs_degree, "Degree of f_s: 1, 2, 3")->check(CLI::IsMember({"1", "2", "3"}));
   eval_cmd
       ->add_option("--formulation", eval.fit.formulation,
-                   "As for fit: auto (chosen on the training manifest's examples), lbs-relative, rest or paper")
-      ->check(CLI::IsMember({"auto", "lbs-relative", "rest", "paper"}));
+                   "As for fit: auto (chosen on the training manifest's examples), lbs-relative, rest, rest-linear or paper")
+      ->check(CLI::IsMember({"auto", "lbs-relative", "rest", "rest-linear", "paper"}));
   eval_cmd->add_option("--anchor-threshold", eval.fit.anchor_threshold, "As for fit")->check(kFiniteNumber)->check(CLI::Range(0.0, 1.0));
   eval_cmd->add_option("--free-rings", eval.fit.free_rings, "As for fit")->check(CLI::Range(0, 8));
   eval_cmd->add_option("--ridge", eval.fit.ridge, "As for fit")->check(kFiniteNumber)->check(CLI::Range(0.0, 1e3));

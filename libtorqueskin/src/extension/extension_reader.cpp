@@ -164,7 +164,7 @@ bool Reader::header(const json& e, int64_t node) {
   if (props.string(e, ptr, "formulation", true, formulation)) {
     if (!formulation_from_name(formulation, m.formulation)) {
       sink.add("TSK_FORMULATION_UNSUPPORTED", pointer_join(ptr, "formulation"),
-               "formulation is \"" + formulation + "\"; it must be \"lbs-relative\", \"rest\" or \"paper\".");
+               "formulation is \"" + formulation + "\"; it must be \"lbs-relative\", \"rest\", \"rest-linear\" or \"paper\".");
       ok = false;
     }
   } else {

@@ -171,7 +171,7 @@ const std::vector<CodeInfo>& code_table() {
        "Only triangle meshes can carry the extension"},
       {"TSK_VERSION_UNSUPPORTED", E, "The extension's layout version is not one this torqueskin reads (it reads version 1).",
        "Use the torqueskin that wrote the file, or fit again"},
-      {"TSK_FORMULATION_UNSUPPORTED", E, "formulation is not \"lbs-relative\", \"rest\" or \"paper\".", kRefit},
+      {"TSK_FORMULATION_UNSUPPORTED", E, "formulation is not \"lbs-relative\", \"rest\", \"rest-linear\" or \"paper\".", kRefit},
       {"TSK_UNKNOWN_PROPERTY", I, "A property layout version 1 does not define; readers ignore it.",
        "None needed, unless it is a misspelt required property"},
       {"TSK_SKIN_MISMATCH", E, "The extension's skin is not the node's skin.", "The rig was edited after fitting: fit again"},
