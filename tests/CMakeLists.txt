@@ -3,7 +3,7 @@ include(GoogleTest)
 set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_parity_test gpu_render_test lint_test load_guard_test manifest_errors_test pipeline_test
-  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test ridge_regression_test
+  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test
   rotational_regression_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})

@@ -135,10 +135,11 @@ for n in "${NAMES[@]}"; do
   rm -rf "$WORK/$n.out" "$WORK/$n.again" "$WORK/$n.j1"
   mkdir -p "$WORK/$n.out" "$WORK/$n.again" "$WORK/$n.j1"
   rig=$(rig_of "${MANIFEST[$n]}")
-  for variant in "$n.glb" "$n.gltf" "${n}_paper.glb" "${n}_rest.glb"; do
+  for variant in "$n.glb" "$n.gltf" "${n}_paper.glb" "${n}_rest.glb" "${n}_restlin.glb"; do
     opts=()
     [[ $variant == *_paper.glb ]] && opts=(--formulation paper)
     [[ $variant == *_rest.glb ]] && opts=(--formulation rest)
+    [[ $variant == *_restlin.glb ]] && opts=(--formulation rest-linear)
     if fit "$n" "$WORK/$n.out/$variant" "${opts[@]}"; then
       OUTPUTS+=("$WORK/$n.out/$variant")
       OUT_RIG[$WORK/$n.out/$variant]=$rig

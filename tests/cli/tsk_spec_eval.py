@@ -322,7 +322,8 @@ def evaluate(asset, pose_json, torque):
     vinv_flat = asset.read(pred["restFrameInverses"])
     pmin, pmax = asset.read(pred["min"]), asset.read(pred["max"])
     paper = ext["formulation"] == "paper"
-    rest = ext["formulation"] == "rest"
+    linear = ext["formulation"] == "rest-linear"
+    rest = ext["formulation"] == "rest" or linear  # both solve in rest space (steps 6 and 8)
     if paper:
         fnodes = pred["frames"]["nodes"]
         tframe = asset.read(pred["frames"]["triangleFrames"])
@@ -332,8 +333,13 @@ def evaluate(asset, pose_json, torque):
     for k, t in enumerate(active):
         ymin = [sum(pmin[9 * F * k + F * r + i] * x[i] for i in range(F)) for r in range(9)]
         ymax = [sum(pmax[9 * F * k + F * r + i] * x[i] for i in range(F)) for r in range(9)]
-        R = quat_to_mat(slerp_shorter(exp_quat(ymin[0:3]), exp_quat(ymax[0:3]), fr))
         S = sym([(1 - fs) * ymin[3 + i] + fs * ymax[3 + i] for i in range(6)])
+        if linear:  # step 5 for "rest-linear": D = [r]x + S, r blended linearly
+            rx, ry, rz = [(1 - fr) * ymin[i] + fr * ymax[i] for i in range(3)]
+            skew = [[0.0, -rz, ry], [rz, 0.0, -rx], [-ry, rx, 0.0]]
+            D.append([[S[r][c] + skew[r][c] for c in range(3)] for r in range(3)])
+            continue
+        R = quat_to_mat(slerp_shorter(exp_quat(ymin[0:3]), exp_quat(ymax[0:3]), fr))
         if paper:
             B = Q[tframe[k]]
         elif rest:

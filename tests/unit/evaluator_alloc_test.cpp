@@ -29,7 +29,7 @@ TEST(Evaluator, EvaluateDoesNotAllocate) {
   const std::string dir = (fs::temp_directory_path() / ("tsk_alloc_" + std::to_string(::getpid()))).string();
   tsk::synth::write_limb_samples(tsk::synth::Limb::Leg, dir, {});
   const tsk::ExampleSet set = tsk::load_example_set(dir + "/manifest.json");
-  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper, tsk::Formulation::Rest}) {
+  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper, tsk::Formulation::Rest, tsk::Formulation::RestLinear}) {
     tsk::FitOptions opt;
     opt.formulation = formulation;
     const tsk::TorqueModel model = tsk::fit_model(set, opt);

@@ -43,15 +43,17 @@ int run(const std::string& command) { return std::system(command.c_str()); }
 
 // samples/<limb>/manifest.json when shipped, else generated into the scratch dir; fitted there once.
 // "<limb>_paper" fits the paper formulation (absolute gradients in joint frames) instead of the default,
-// "<limb>_rest" the rest formulation (solved in rest space, offsets skinned).
+// "<limb>_rest" the rest formulation (solved in rest space, offsets skinned), "<limb>_restlin" the
+// rest-linear one (the same, with D = [r]× + S).
 const Sample& sample(const std::string& key) {
   static std::map<std::string, std::unique_ptr<Sample>> cache;
   auto& slot = cache[key];
   auto ends_with = [&key](const std::string& tail) {
     return key.size() > tail.size() && key.compare(key.size() - tail.size(), tail.size(), tail) == 0;
   };
-  const std::string formulation = ends_with("_paper") ? "paper" : ends_with("_rest") ? "rest" : "";
-  const std::string name = formulation.empty() ? key : key.substr(0, key.size() - formulation.size() - 1);
+  const std::string formulation = ends_with("_paper") ? "paper" : ends_with("_rest") ? "rest" : ends_with("_restlin") ? "rest-linear" : "";
+  const std::string suffix = formulation == "rest-linear" ? "restlin" : formulation;
+  const std::string name = formulation.empty() ? key : key.substr(0, key.size() - suffix.size() - 1);
   if (slot) return *slot;
   const fs::path scratch = fs::path(TSK_SCRATCH_DIR);
   fs::create_directories(scratch);
@@ -207,7 +209,8 @@ INSTANTIATE_TEST_SUITE_P(Backends, GpuParityPerLevel, ::testing::Values(GpuBacke
 
 INSTANTIATE_TEST_SUITE_P(Samples, GpuParity,
                          ::testing::Combine(::testing::Values(std::string("arm"), std::string("leg"), std::string("arm_paper"),
-                                                              std::string("arm_rest"), std::string("makehuman_arm_rest")),
+                                                              std::string("arm_rest"), std::string("makehuman_arm_rest"),
+                                                              std::string("arm_restlin"), std::string("makehuman_arm_restlin")),
                                             ::testing::Values(GpuBackend::Vulkan, GpuBackend::GL)),
                          [](const auto& info) { return std::get<0>(info.param) + "_" + gpu_backend_name(std::get<1>(info.param)); });
 

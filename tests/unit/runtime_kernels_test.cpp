@@ -134,9 +134,9 @@ TEST(RotationBlend, MatchesTheReferenceFunctions) {
 }
 
 // The eight-lane float32 kernel against its own double reference on every active triangle, both
-// formulations, at the examples' poses and torques beyond the trained range.
+// formulations (rest-linear included), at the examples' poses and torques beyond the trained range.
 TEST(TriangleKernel, LanesMatchTheDoubleReference) {
-  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper, tsk::Formulation::Rest}) {
+  for (auto formulation : {tsk::Formulation::LbsRelative, tsk::Formulation::Paper, tsk::Formulation::Rest, tsk::Formulation::RestLinear}) {
     const Fitted& f = fitted(formulation);
     const tsk::TorqueModel& m = f.model;
     const size_t na = m.active_triangles.size();
