@@ -318,7 +318,7 @@ TEST(LintPipeline, FittedArmIsClean) {
   EXPECT_EQ(o.mime_type, "model/gltf-binary");
   const ojson& t = o.info["TSK_torque_skinning"];
   // The default formulation is chosen per asset (--formulation auto): either served one.
-  EXPECT_TRUE(t["formulation"] == "rest" || t["formulation"] == "lbs-relative") << t["formulation"];
+  EXPECT_TRUE(t["formulation"] == "rest" || t["formulation"] == "rest-linear" || t["formulation"] == "lbs-relative") << t["formulation"];
   EXPECT_GT(t["factor"]["size"].get<int>(), 0);
   EXPECT_LT(t["factor"]["relativeResidual"].get<double>(), 1e-6);
   EXPECT_LT(t["restShape"]["deviation"].get<double>(), t["restShape"]["tolerance"].get<double>());

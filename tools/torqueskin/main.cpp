@@ -97,7 +97,7 @@ void add_fit_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args,
       ->check(CLI::IsMember({"1", "2", "3", "auto"}));
   fit_cmd
       ->add_option("--formulation", fit.formulation,
-                   "auto (default: lbs-relative or rest, whichever leave-one-angle-out cross-validation on the examples "
+                   "auto (default: lbs-relative, rest or rest-linear, whichever leave-one-angle-out cross-validation on the examples "
                    "favours), lbs-relative (gradients regressed relative to the LBS gradient), "
                    "rest (gradients of the un-skinned shapes, solved in rest space and skinned), "
                    "rest-linear (as rest, the gradients split and blended linearly) "

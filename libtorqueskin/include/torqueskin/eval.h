@@ -79,7 +79,8 @@ struct FormulationChoice {
 // groups, or no fold whose training examples reach both torque ends, the first candidate is taken
 // and `notes` says why.
 FormulationChoice choose_formulation(const ExampleSet& set, const FitOptions& options,
-                                     const std::vector<Formulation>& candidates = {Formulation::LbsRelative, Formulation::Rest});
+                                     const std::vector<Formulation>& candidates = {Formulation::LbsRelative, Formulation::Rest,
+                                                                                   Formulation::RestLinear});
 
 // ---- The nine (deg f_r, deg f_s) cells (eval/degree_study.cpp)
 

@@ -1,5 +1,5 @@
-// `--formulation auto` (docs/method.md §11): lbs-relative or rest, chosen by leave-one-angle-out
-// cross-validation on the training examples only. Which one generalises depends on how the examples
+// `--formulation auto` (docs/method.md §11): lbs-relative, rest or rest-linear, chosen by
+// leave-one-angle-out cross-validation on the training examples only. Which one generalises depends on how the examples
 // were made (dual-quaternion or simulated skin favours lbs-relative; sculpted or blendshape-driven
 // corrective shapes favour rest), which a user cannot be expected to know, so the data decides.
 #include <torqueskin/eval.h>
