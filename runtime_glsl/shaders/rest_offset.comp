@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Pass 7 (rest formulation only) — per free vertex, schemas/README.md Evaluation step 8 for "rest"
+// Pass 7 (rest and rest-linear only) — per free vertex, schemas/README.md Evaluation step 8 for "rest"
 // (CPU reference: runtime/rest_offset_skinning.h): the solve gave the rest-space position p; its
 // offset from the rest shape is skinned onto the LBS position,
 //   y = LBS + L(q) · (L(rest)⁻¹ · (p − x̂)),  L(q) = Σ ω (world · inverse_bind)₃ₓ₃ over the vertex's influences,

@@ -213,7 +213,7 @@ void TriangleKernel::run(const double* zmin, const double* zmax, double fr_d, do
         const Mat3& F = frames[frame_[b * L + l]];
         for (int i = 0; i < 9; ++i) B[i][l] = static_cast<float>(F(i / 3, i % 3));
       }
-    } else {
+    } else if (!linear_) {  // rest: the identity (rest-linear reads no base)
       for (int i = 0; i < 9; ++i)
         for (int l = 0; l < L; ++l) B[i][l] = i % 4 == 0 ? 1.f : 0.f;
     }
