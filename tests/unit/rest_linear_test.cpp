@@ -54,8 +54,7 @@ TEST(LinearSplit, RoundTripIsExact) {
 // What the split approximates: a rigid rotation by θ about a is stored exactly (r = sin θ · a,
 // S = I + (cos θ − 1)(I − aaᵀ)), but blending two stored rotations blends the matrices, not the angle:
 // halfway between I and the rotation by θ, a vector across the axis shrinks to cos(θ/2) of its
-// length where the polar split's slerp keeps it. At the 0.2 rad the samples' muscles bend a triangle
-// that is 0.5% of its length; at 1 rad 12%.
+// length where the polar split's slerp keeps it: 0.5% shorter at θ = 0.2 rad, 12% at 1 rad.
 TEST(LinearSplit, RigidRotationIsExactButItsBlendShrinks) {
   const Vec3 a = Vec3(1.0, 2.0, -0.5).normalized();
   for (double theta : {0.2, 1.0}) {
