@@ -1,8 +1,9 @@
 // The linear split of a deformation gradient the rest-linear formulation stores (docs/method.md §12):
 // D = [r]× + S with r the axial vector of the skew part (D − Dᵀ)/2 and S = sym(D). Unlike the polar
 // split (fit/polar.h) it is linear in D, so blending two predictions row by row blends their gradients,
-// and composing needs no exp or slerp. For a rigid rotation by θ, [r]× + S is not a rotation: |r| = sin θ
-// and S = I + (cos θ − 1)(I − aaᵀ), which is exact for any D but makes the blend linear in D, not in θ.
+// and composing needs no exp or slerp. A rigid rotation by θ about a splits into r = sin θ · a and
+// S = I + (cos θ − 1)(I − aaᵀ), exactly; but a blend of two rotations is their matrices' blend, not a
+// rotation (halfway from I to θ it shrinks vectors across a to cos(θ/2)).
 #pragma once
 #include <torqueskin/types.h>
 
