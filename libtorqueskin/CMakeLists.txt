@@ -32,7 +32,7 @@ set(TSK_RUNTIME_SOURCES
   runtime/triangle_kernel.cpp)
 set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
-  fit/alternating_fit.cpp fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
+  fit/alternating_fit.cpp fit/channel_fit.cpp fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
   fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/predictor_pair.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp
   fit/unskinned_shape.cpp fit/write_fitted_asset.cpp)
 set(TSK_LINT_SOURCES

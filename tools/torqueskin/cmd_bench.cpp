@@ -72,14 +72,17 @@ int run_bench(const GlobalArgs& global, const BenchArgs& args) {
     const int distinct = 64;
     const auto poses = benchmark_poses(a, distinct);
     std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
-    const double lo = a.model.torque_min, hi = a.model.torque_max;
+    // Every channel swept together over its range; the torques buffer is allocated once.
+    std::vector<double> torques(a.model.channel_count());
+    torques_at(a.model, 0.0, torques.data());
     // Warm up caches and branch predictors once.
-    ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
+    ev.evaluate(poses[0].data(), torques.data(), torques.size(), pos.data(), nrm.data());
     ev.evaluate_lbs(poses[0].data(), pos.data(), nrm.data());
     ev.evaluate_lbs_welded(poses[0].data(), pos.data(), nrm.data());
     const int reps = args.repetitions;
     auto tsk_frame = [&](int f) {
-      ev.evaluate(poses[f % distinct].data(), lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)), pos.data(), nrm.data());
+      torques_at(a.model, 0.5 + 0.5 * std::sin(0.1 * f), torques.data());
+      ev.evaluate(poses[f % distinct].data(), torques.data(), torques.size(), pos.data(), nrm.data());
     };
     const auto [t_tsk, t_lbs, t_welded] = seconds_per_frame(
         args.frames, reps, tsk_frame, [&](int f) { ev.evaluate_lbs(poses[f % distinct].data(), pos.data(), nrm.data()); },

@@ -42,7 +42,10 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     TorqueModel model = fit_model(set, opt, &report);
     for (const std::string& w : report.warnings) warn(w);
     if (show_progress) std::fprintf(stderr, "\n");
-    if (auto_fr || auto_fs) {
+    if ((auto_fr || auto_fs) && set.several_channels()) {
+      log_line(global, "auto degrees: " + std::to_string(set.channels.size()) +
+                           " torque channels keep degree 2 for every channel (the degree study runs on one channel)");
+    } else if (auto_fr || auto_fs) {
       const DegreeRecommendation r =
           choose_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);
       model = with_blend_degrees(model, report, r.fr, r.fs);
@@ -80,6 +83,9 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
                          " welded vertices, " + std::to_string(report.free) + " free (" + std::to_string(report.anchors) +
                          " anchored to LBS), " + std::to_string(report.active_triangles) + " active triangles, formulation " +
                          formulation_name(opt.formulation));
+    for (size_t k = 0; k < model.channels.size(); ++k)
+      log_line(global, "channel '" + set.channels[k].name + "': " + std::to_string(model.channels[k].triangles.size()) + " of " +
+                           std::to_string(report.active_triangles) + " active triangles");
     log_line(global, "wrote " + args.output);
     return 0;
   } catch (const Error& e) {

@@ -11,6 +11,7 @@
 #include "commands.h"
 #include "exit_status.h"
 #include "log.h"
+#include "torque_option.h"
 #ifdef TSK_HAVE_GPU
 #include <gpu_evaluator.h>  // torqueskin_gpu's public header
 #endif
@@ -19,26 +20,29 @@ namespace tsk::cli {
 
 int run_pose(const GlobalArgs& global, const PoseArgs& args) {
   try {
-    if (!std::isfinite(args.torque)) return report_error("--torque must be a finite number", 2);
     FittedAsset asset = load_fitted_asset(args.model, {args.node});
     for (const auto& w : asset.warnings) warn(w);
     std::vector<std::string> warnings;
     const std::vector<Mat4> local = load_pose(args.pose, asset.skeleton, &warnings);
     for (const auto& w : warnings) warn(w);
     check_output_against_inputs(args.output);  // the model, the pose file and their buffers
-    if (args.torque < asset.model.torque_min || args.torque > asset.model.torque_max)
-      warn("torque " + readable_number(args.torque) + " is outside the trained range [" + readable_number(asset.model.torque_min) + ", " +
-           readable_number(asset.model.torque_max) + "]; the blend functions clamp it");
+    std::vector<std::string> torque_notes;
+    const std::vector<double> torques = resolve_torques(parse_torque_option(args.torque), asset.model, asset.skeleton, torque_notes);
+    for (const auto& w : torque_notes) warn(w);
     std::vector<float> positions(3 * asset.geometry.vertex_count()), normals(positions.size());
     if (args.backend == "cpu") {
       Evaluator evaluator(asset.model, asset.geometry, asset.skeleton);
-      evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+      evaluator.evaluate(local.data(), torques.data(), torques.size(), positions.data(), normals.data());
     } else {
 #ifdef TSK_HAVE_GPU
+      if (asset.model.several_channels())
+        return report_error("--backend " + args.backend + ": the GLSL runtime takes one torque channel; this model has " +
+                                std::to_string(asset.model.channels.size()) + " (use --backend cpu)",
+                            2);
       const GpuBackend backend = args.backend == "vulkan" ? GpuBackend::Vulkan : GpuBackend::GL;
       GpuEvaluator evaluator(backend, asset.model, asset.geometry, asset.skeleton);
       if (global.verbose) log_line(global, "backend: " + evaluator.device_name());
-      evaluator.evaluate(local.data(), args.torque, positions.data(), normals.data());
+      evaluator.evaluate(local.data(), torques[0], positions.data(), normals.data());
 #else
       return report_error("this torqueskin was built without the GLSL runtime (TSK_BUILD_GLSL=OFF or glslc missing); use --backend cpu", 2);
 #endif

@@ -38,7 +38,7 @@ struct FitArgs {
 struct PoseArgs {
   std::string model;
   std::string pose;
-  double torque = 0.0;
+  std::string torque;  // a number, or JOINT=VALUE,... (torque_option.h)
   std::string output;
   std::string backend = "cpu";
   std::string node;  // the node carrying TSK_torque_skinning (name or index); empty: the only one

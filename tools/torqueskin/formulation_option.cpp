@@ -11,6 +11,11 @@ namespace tsk::cli {
 
 Formulation resolve_formulation(const GlobalArgs& global, const ExampleSet& set, const FitOptions& options, const std::string& value) {
   if (value != "auto") return formulation_named(value);
+  if (set.several_channels()) {
+    log_line(global, "formulation auto: " + std::to_string(set.channels.size()) +
+                         " torque channels -> rest-linear (the formulation whose rows combine across channels)");
+    return Formulation::RestLinear;
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const FormulationChoice c = choose_formulation(set, options);
   for (const std::string& note : c.notes) warn("formulation auto: " + note);

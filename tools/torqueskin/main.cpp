@@ -14,6 +14,7 @@
 #include <torqueskin/version.h>
 
 #include "commands.h"
+#include "torque_option.h"
 #include "exit_status.h"
 
 using namespace tsk::cli;
@@ -171,9 +172,12 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")
       ->required()
       ->check(CLI::ExistingFile);
-  pose_cmd->add_option("--torque", pose.torque, "Torque on the model's torque joint, in the manifest's unit")
+  pose_cmd
+      ->add_option("--torque", pose.torque,
+                   "Torque on the model's torque joint, in the manifest's unit; for several channels JOINT=VALUE,JOINT=VALUE "
+                   "(a channel left out takes its minimum)")
       ->required()
-      ->check(kFiniteNumber);
+      ->check(CLI::Validator([](std::string& text) { return tsk::cli::check_torque_option(text); }, "TORQUE"));
   pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")
       ->required()
       ->check(kGltfOutput);

@@ -41,7 +41,12 @@ class Evaluator {
   // local: the local transform of every node of the asset (its rest transforms where not animated).
   // torque: in the model's unit (values outside the trained range are clamped through f_r, f_s).
   // positions, normals: 3 floats per glTF vertex (primitives in order), world space. normals may be null.
+  // One-channel models only (a model with several torque channels throws tsk::Error).
   void evaluate(const Mat4* local, double torque, float* positions, float* normals);
+
+  // One torque per channel (model.channel_count(), in the model's channel order and units); throws
+  // tsk::Error when `count` is not the model's channel count. For one channel, the same as above.
+  void evaluate(const Mat4* local, const double* torques, size_t count, float* positions, float* normals);
 
   // Plain linear blend skinning of every glTF vertex, normals transformed by the blended matrix:
   // the baseline engines run today, for benchmarks and comparisons.

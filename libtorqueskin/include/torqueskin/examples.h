@@ -23,8 +23,16 @@
 namespace tsk {
 
 struct ManifestExample {
-  std::string file;  // resolved against the manifest's folder
-  double torque = 0.0;
+  std::string file;             // resolved against the manifest's folder
+  double torque = 0.0;          // one-channel manifests ("torque": {...})
+  std::vector<double> torques;  // several-channel manifests ("torques": [...]): per channel, in its order
+};
+
+// One torque channel of a several-channel manifest (`"torques": [...]`).
+struct ManifestChannel {
+  std::string joint;  // node name, or a decimal node index; also the key examples name it by
+  std::optional<double> min, max;
+  std::string unit = "N*m";
 };
 
 // The manifest as read (schemas/examples.schema.json).
@@ -35,15 +43,27 @@ struct Manifest {
   std::string torque_joint;  // node name, or a decimal node index
   std::optional<double> torque_min, torque_max;
   std::string unit = "N*m";
+  // `"torques": [...]` with two or more channels; empty for the one-channel `"torque": {...}` form
+  // (a `"torques"` array of one channel is read as that form).
+  std::vector<ManifestChannel> channels;
   std::vector<ManifestExample> examples;
 };
 
 struct Example {
   std::string file;
-  double torque = 0.0;
-  std::vector<Mat4> local;  // per rig node: the example pose (rest where the example lacks the node)
-  std::vector<Vec3> shape;  // per welded vertex: the example's world-space positions
-  std::vector<Vec3> lbs;    // per welded vertex: linear blend skinning at the example pose
+  double torque = 0.0;          // channel 0's
+  std::vector<double> torques;  // per channel (one entry for a one-channel set)
+  std::vector<Mat4> local;      // per rig node: the example pose (rest where the example lacks the node)
+  std::vector<Vec3> shape;      // per welded vertex: the example's world-space positions
+  std::vector<Vec3> lbs;        // per welded vertex: linear blend skinning at the example pose
+};
+
+// A torque channel of an example set: the joint it acts on and its trained range.
+struct TorqueChannelRange {
+  std::string name;  // as the manifest names it (the key of each example's torque object)
+  int node = -1;
+  double min = 0.0, max = 1.0;
+  std::string unit = "N*m";
 };
 
 struct ExampleSet {
@@ -54,13 +74,16 @@ struct ExampleSet {
   std::vector<Triangle> triangles;  // welded, degenerate (zero rest area) ones removed
   std::vector<Vec3> bind;           // per welded vertex: bind-space position (LBS input)
   std::vector<Vec3> rest;           // per welded vertex: the rest shape (LBS at the rest pose)
-  int torque_node = -1;
+  int torque_node = -1;             // channel 0's joint and range
   double torque_min = 0.0, torque_max = 1.0;
+  std::vector<TorqueChannelRange> channels;  // every channel, channel 0 first (one entry for a one-channel set)
   std::vector<Example> examples;
   std::vector<std::string> warnings;
 
-  // Normalised torque τ̂ of example i.
+  // Normalised torque τ̂ of example i (channel 0), and of channel k.
   double tau_hat(size_t i) const;
+  double tau_hat(size_t i, size_t k) const;
+  bool several_channels() const { return channels.size() > 1; }
   double limb_length() const;  // rest bounding-box diagonal, the length scale for reported errors
 };
 

@@ -36,8 +36,25 @@ inline bool rest_space(Formulation f) { return f == Formulation::Rest || f == Fo
 // The formulation named `name` (as formulation_name spells it); false for any other name.
 bool formulation_from_name(const std::string& name, Formulation& out);
 
+// One torque channel of a several-channel model (layout version 2, docs/method.md §13): the joint it
+// acts on, its range and blend polynomials, and its delta predictors B_k on the triangles it affects.
+// A triangle's rows are y = A x + Σ_k [f_r,k(τ̂_k) on rows 0–2, f_s,k(τ̂_k) on rows 3–8] · B_k x,
+// A = predictor_min (every channel at its minimum); only the rest-linear formulation, whose
+// gradient is linear in the rows, takes several channels.
+constexpr int kMaxTorqueChannels = 16;  // the manifest's limit
+
+struct TorqueChannel {
+  int node = -1;
+  std::string unit = "N*m";
+  double min = 0.0, max = 1.0;
+  std::vector<double> rotation_blend, scale_blend;
+  std::vector<uint32_t> triangles;     // positions in active_triangles, ascending: where B_k is not zero
+  std::vector<float> predictor_delta;  // per listed triangle, 9 rows × F features, row-major
+};
+
 struct TorqueModel {
   static constexpr int kVersion = 1;
+  static constexpr int kChannelsVersion = 2;  // the layout with `torques` (several channels)
   Formulation formulation = Formulation::LbsRelative;
 
   // Where the model sits in its asset.
@@ -84,13 +101,24 @@ struct TorqueModel {
   // Predictors for minimum and maximum torque: 9 rows (axis-angle rotation 0–2, scale/shear
   // xx,yy,zz,xy,xz,yz 3–8) × F features per triangle, row-major: [tri][row][feature].
   std::vector<float> predictor_min, predictor_max;
+  // Several channels (empty for a one-channel model, whose channel is torque_node/torque_min/
+  // torque_max/torque_unit with rotation_blend/scale_blend and predictor_min/_max). When set,
+  // predictor_max is empty, torque_node/min/max/unit mirror channels[0] and the blends are unused.
+  std::vector<TorqueChannel> channels;
   // Paper formulation only: per active triangle, the node whose rotation relative to rest is the
   // triangle's frame (an index into frame_nodes; frame_nodes[i] = −1 means the identity).
   std::vector<int> frame_nodes;
   std::vector<uint16_t> triangle_frame;
 
   size_t welded_count() const { return representative.size(); }
+  bool several_channels() const { return !channels.empty(); }
+  size_t channel_count() const { return channels.empty() ? 1 : channels.size(); }
   size_t free_count() const { return free_vertices.size(); }
 };
+
+// Every channel at the same normalised torque τ̂ (0: each at its minimum, 1: at its maximum, exactly),
+// one torque per channel in the model's order: what Evaluator::evaluate takes.
+std::vector<double> torques_at(const TorqueModel& model, double tau_hat);
+void torques_at(const TorqueModel& model, double tau_hat, double* out);  // channel_count() values, no allocation
 
 }  // namespace tsk

@@ -47,6 +47,7 @@ struct Reader {
   int64_t skin = -1;
   const std::vector<int64_t>* skin_joints = nullptr;  // of the extension's skin, when known
   int64_t joints = -1;                                // feature joints, when features/ are valid
+  int64_t layout = 0;                                 // the layout version (1, or 2 with several torque channels)
 
   void unknown_properties(const json& obj, const std::string& p, std::initializer_list<const char*> known) const {
     for (auto it = obj.begin(); it != obj.end(); ++it) {
@@ -54,7 +55,8 @@ struct Reader {
       for (const char* k : known) ok = ok || it.key() == k;
       if (!ok)
         sink.add("TSK_UNKNOWN_PROPERTY", pointer_join(p, it.key()),
-                 "Property '" + it.key() + "' is not part of TSK_torque_skinning layout version 1; readers ignore it.");
+                 "Property '" + it.key() + "' is not part of TSK_torque_skinning layout version " + std::to_string(layout) +
+                     "; readers ignore it.");
     }
   }
 
@@ -136,6 +138,9 @@ struct Reader {
   bool torque(const json& e);
   bool features(const json& e);
   bool blend(const json& e);
+  bool blend_into(const json& obj, const std::string& p0, std::vector<double>& rotation, std::vector<double>& scale);
+  bool torques(const json& e);
+  bool channel_data(const json& e, uint64_t A, int64_t F);
   void surface(const json& e, int64_t node);
   void poisson(const json& e);
   void factor(const json& poisson, const std::string& pp, uint64_t N);
@@ -143,17 +148,22 @@ struct Reader {
   bool frames(const json& pred, const std::string& pp, uint64_t A);
 };
 
-// The layout version: nothing else is read unless it is this torqueskin's.
+// The layout version: nothing else is read unless it is this torqueskin's (1, or 2: several torque channels).
 bool Reader::version(const json& e) {
-  unknown_properties(e, ptr, {"version", "formulation", "skin", "torque", "features", "blend", "surface", "poisson", "predictors"});
   int64_t version = 0;
   if (!props.integer(e, ptr, "version", true, version, std::numeric_limits<int64_t>::min())) return false;
-  if (version != TorqueModel::kVersion) {
+  if (version != TorqueModel::kVersion && version != TorqueModel::kChannelsVersion) {
     sink.add("TSK_VERSION_UNSUPPORTED", pointer_join(ptr, "version"),
-             "Layout version " + std::to_string(version) + " is not supported (this torqueskin reads version " +
-                 std::to_string(TorqueModel::kVersion) + "); nothing else was checked.");
+             "Layout version " + std::to_string(version) + " is not supported (this torqueskin reads versions " +
+                 std::to_string(TorqueModel::kVersion) + " and " + std::to_string(TorqueModel::kChannelsVersion) +
+                 "); nothing else was checked.");
     return false;
   }
+  layout = version;
+  if (layout == TorqueModel::kVersion)
+    unknown_properties(e, ptr, {"version", "formulation", "skin", "torque", "features", "blend", "surface", "poisson", "predictors"});
+  else
+    unknown_properties(e, ptr, {"version", "formulation", "skin", "torques", "features", "surface", "poisson", "predictors"});
   return true;
 }
 
@@ -168,6 +178,12 @@ bool Reader::header(const json& e, int64_t node) {
       ok = false;
     }
   } else {
+    ok = false;
+  }
+  if (ok && layout == TorqueModel::kChannelsVersion && m.formulation != Formulation::RestLinear) {
+    sink.add("TSK_CHANNELS_NEED_REST_LINEAR", pointer_join(ptr, "formulation"),
+             "formulation is \"" + formulation + "\"; layout version 2 (several torque channels) combines the channels' rows linearly, " +
+                 "which only \"rest-linear\" defines.");
     ok = false;
   }
   const int64_t node_mesh = host.node_mesh(node), node_skin = host.node_skin(node);
@@ -310,10 +326,12 @@ bool Reader::features(const json& e) {
 }
 
 // The blend polynomials: 1 to 4 float32 coefficients each.
-bool Reader::blend(const json& e) {
-  const json* blend = props.object(e, ptr, "blend", true);
+bool Reader::blend(const json& e) { return blend_into(e, ptr, m.rotation_blend, m.scale_blend); }
+
+bool Reader::blend_into(const json& obj, const std::string& p0, std::vector<double>& rotation, std::vector<double>& scale) {
+  const json* blend = props.object(obj, p0, "blend", true);
   if (!blend) return false;
-  const std::string bp = pointer_join(ptr, "blend");
+  const std::string bp = pointer_join(p0, "blend");
   unknown_properties(*blend, bp, {"rotation", "scaleShear"});
   bool ok = true;
   for (const char* key : {"rotation", "scaleShear"}) {
@@ -328,7 +346,7 @@ bool Reader::blend(const json& e) {
                "The polynomial has " + std::to_string(coeffs->size()) + " coefficients; it must have 1 to 4 (degree 0 to 3).");
       ok = false;
     }
-    std::vector<double>& out_c = std::string(key) == "rotation" ? m.rotation_blend : m.scale_blend;
+    std::vector<double>& out_c = std::string(key) == "rotation" ? rotation : scale;
     for (size_t i = 0; i < coeffs->size(); ++i) {
       double v;
       if (!props.as_number((*coeffs)[i], pointer_join(p, i), v)) {
@@ -585,12 +603,97 @@ void Reader::factor(const json& poisson, const std::string& pp, uint64_t N) {
   out.factor_ok = fok;
 }
 
+// torques/ (layout version 2): two to kMaxTorqueChannels channels, each a skin joint of its own with
+// its range, unit and blend polynomials (their triangles and delta predictors: channel_data).
+bool Reader::torques(const json& e) {
+  const json* list = props.array(e, ptr, "torques", true);
+  if (!list) return false;
+  const std::string tp = pointer_join(ptr, "torques");
+  bool ok = true;
+  if (list->size() < 2 || list->size() > static_cast<size_t>(kMaxTorqueChannels)) {
+    sink.add("TSK_ARRAY_LENGTH_INVALID", tp,
+             "torques has " + std::to_string(list->size()) + " channels; layout version 2 holds 2 to " +
+                 std::to_string(kMaxTorqueChannels) + " (one channel is layout version 1).");
+    return false;
+  }
+  for (size_t k = 0; k < list->size(); ++k) {
+    const std::string cp = pointer_join(tp, k);
+    const json& c = (*list)[k];
+    if (!c.is_object()) {
+      props.mismatch(c, cp, "object");
+      ok = false;
+      continue;
+    }
+    unknown_properties(c, cp, {"joint", "min", "max", "unit", "blend", "triangles", "predictors"});
+    TorqueChannel ch;
+    int64_t joint;
+    bool cok = props.index(c, cp, "joint", true, host.node_count(), joint);
+    if (cok) {
+      ch.node = static_cast<int>(joint);
+      if (skin_joints && !contains(*skin_joints, joint)) {
+        sink.add("TSK_TORQUE_JOINT_NOT_IN_SKIN", pointer_join(cp, "joint"),
+                 "Node " + std::to_string(joint) + " is not a joint of skin " + std::to_string(skin) + ".");
+        cok = false;
+      }
+      for (size_t j = 0; j < m.channels.size(); ++j)
+        if (m.channels[j].node == ch.node) {
+          sink.add("TSK_CHANNEL_JOINT_DUPLICATE", pointer_join(cp, "joint"),
+                   "Node " + std::to_string(joint) + " is already the joint of torques/" + std::to_string(j) +
+                       "; each joint carries one channel.");
+          cok = false;
+        }
+    }
+    const bool lo = props.number(c, cp, "min", true, ch.min), hi = props.number(c, cp, "max", true, ch.max);
+    if (lo && hi && !(ch.min < ch.max)) {
+      sink.add("TSK_TORQUE_RANGE_EMPTY", cp,
+               "min (" + std::to_string(ch.min) + ") must be smaller than max (" + std::to_string(ch.max) + ").");
+      cok = false;
+    }
+    if (c.contains("unit") && !props.string(c, cp, "unit", false, ch.unit)) cok = false;
+    if (!blend_into(c, cp, ch.rotation_blend, ch.scale_blend)) cok = false;
+    ok = ok && cok && lo && hi;
+    m.channels.push_back(std::move(ch));
+  }
+  if (!m.channels.empty()) {  // the one-channel fields mirror channel 0
+    m.torque_node = m.channels[0].node;
+    m.torque_min = m.channels[0].min;
+    m.torque_max = m.channels[0].max;
+    m.torque_unit = m.channels[0].unit;
+  }
+  return ok;
+}
+
+// Each channel's triangles (strictly ascending positions in poisson/activeTriangles) and its delta
+// predictors (9 × featureCount per listed triangle).
+bool Reader::channel_data(const json& e, uint64_t A, int64_t F) {
+  const json* list = props.array(e, ptr, "torques", false);
+  if (!list || list->size() != m.channels.size()) return false;
+  bool ok = true;
+  for (size_t k = 0; k < list->size(); ++k) {
+    const std::string cp = pointer_join(pointer_join(ptr, "torques"), k);
+    TorqueChannel& ch = m.channels[k];
+    const bool t_ok = uints((*list)[k], cp, "triangles", kUnsignedInt, kAny, "positions in poisson/activeTriangles", ch.triangles) &&
+                      A != kAny && ascending_below(ch.triangles, A, pointer_join(cp, "triangles"), "position in poisson/activeTriangles");
+    if (t_ok && ch.triangles.empty()) {
+      sink.add("EMPTY_ENTITY", pointer_join(cp, "triangles"), "Entity cannot be empty.");
+      ok = false;
+    }
+    const uint64_t per = t_ok && F > 0 ? 9 * static_cast<uint64_t>(F) * ch.triangles.size() : kAny;
+    const bool p_ok = floats((*list)[k], cp, "predictors", "SCALAR", per, "9 x featureCount x #triangles", ch.predictor_delta);
+    ok = ok && t_ok && p_ok;
+  }
+  return ok;
+}
+
 // predictors/: the feature count, the rest frames, the predictor ranges; the paper formulation's frames.
 void Reader::predictors(const json& e) {
   const json* pred = props.object(e, ptr, "predictors", true);
   if (!pred) return;
   const std::string pp = pointer_join(ptr, "predictors");
-  unknown_properties(*pred, pp, {"featureCount", "restFrameInverses", "min", "max", "frames"});
+  if (layout == TorqueModel::kVersion)
+    unknown_properties(*pred, pp, {"featureCount", "restFrameInverses", "min", "max", "frames"});
+  else
+    unknown_properties(*pred, pp, {"featureCount", "restFrameInverses", "min"});
   const uint64_t A = out.poisson_ok || !m.active_triangles.empty() ? m.active_triangles.size() : kAny;
   int64_t F = 0;
   constexpr int64_t terms = TorqueModel::kTermsPerJoint;
@@ -605,7 +708,9 @@ void Reader::predictors(const json& e) {
   const uint64_t per = f_used > 0 && A != kAny ? 9 * static_cast<uint64_t>(f_used) * A : kAny;
   const bool rf_ok = floats(*pred, pp, "restFrameInverses", "MAT3", A, "the count of poisson/activeTriangles", m.rest_frame_inverse);
   const bool mn_ok = floats(*pred, pp, "min", "SCALAR", per, "9 x featureCount x #activeTriangles", m.predictor_min);
-  const bool mx_ok = floats(*pred, pp, "max", "SCALAR", per, "9 x featureCount x #activeTriangles", m.predictor_max);
+  const bool several = layout == TorqueModel::kChannelsVersion;
+  const bool mx_ok = several ? channel_data(e, A, f_used)
+                             : floats(*pred, pp, "max", "SCALAR", per, "9 x featureCount x #activeTriangles", m.predictor_max);
   ok = ok && rf_ok && mn_ok && mx_ok && A != kAny && joints >= 0;
   if (!frames(*pred, pp, A)) ok = false;
   out.predictors_ok = ok;
@@ -722,9 +827,10 @@ ExtensionRead read_extension(const nlohmann::json& e, const std::string& pointer
   }
   if (!r.version(e)) return out;  // nothing else can be read
   const bool header = r.header(e, node);
-  const bool torque = r.torque(e);
+  const bool several = r.layout == TorqueModel::kChannelsVersion;
+  const bool torque = several ? r.torques(e) : r.torque(e);
   const bool features = r.features(e);
-  const bool blend = r.blend(e);
+  const bool blend = several || r.blend(e);
   out.header_ok = header && torque && features && blend;
   r.surface(e, node);
   r.poisson(e);

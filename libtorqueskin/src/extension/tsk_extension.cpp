@@ -19,15 +19,16 @@ std::vector<float> as_floats(const std::vector<double>& v) { return std::vector<
 void write_tsk_extension(ojson& doc, GltfBuilder& b, const TorqueModel& m) {
   const size_t na = m.active_triangles.size();
   ojson ext;
-  ext["version"] = TorqueModel::kVersion;
+  const bool several = m.several_channels();
+  ext["version"] = several ? TorqueModel::kChannelsVersion : TorqueModel::kVersion;
   ext["formulation"] = formulation_name(m.formulation);
   ext["skin"] = m.skin;
-  ext["torque"] = {{"joint", m.torque_node}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
+  if (!several) ext["torque"] = {{"joint", m.torque_node}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
   ojson rest_rotations = ojson::array();
   for (const Quat& q : m.feature_rest_rotation)
     rest_rotations.push_back({static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())});
   ext["features"] = {{"terms", "quadratic"}, {"joints", m.feature_nodes}, {"restRotations", rest_rotations}};
-  ext["blend"] = {{"rotation", as_floats(m.rotation_blend)}, {"scaleShear", as_floats(m.scale_blend)}};
+  if (!several) ext["blend"] = {{"rotation", as_floats(m.rotation_blend)}, {"scaleShear", as_floats(m.scale_blend)}};
 
   std::vector<uint32_t> tris;
   tris.reserve(3 * m.triangles.size());
@@ -51,12 +52,24 @@ void write_tsk_extension(ojson& doc, GltfBuilder& b, const TorqueModel& m) {
   ext["poisson"] = poisson;
   ojson predictors = {{"featureCount", m.feature_count()},
                       {"restFrameInverses", b.add_floats(m.rest_frame_inverse, "MAT3")},
-                      {"min", b.add_floats(m.predictor_min, "SCALAR")},
-                      {"max", b.add_floats(m.predictor_max, "SCALAR")}};
+                      {"min", b.add_floats(m.predictor_min, "SCALAR")}};
+  if (!several) predictors["max"] = b.add_floats(m.predictor_max, "SCALAR");
   if (m.formulation == Formulation::Paper)
     predictors["frames"] = {{"nodes", m.frame_nodes}, {"triangleFrames", b.add_uint16(m.triangle_frame, "SCALAR")}};
   (void)na;
   ext["predictors"] = predictors;
+  if (several) {
+    ojson torques = ojson::array();
+    for (const TorqueChannel& c : m.channels)
+      torques.push_back({{"joint", c.node},
+                         {"min", c.min},
+                         {"max", c.max},
+                         {"unit", c.unit},
+                         {"blend", {{"rotation", as_floats(c.rotation_blend)}, {"scaleShear", as_floats(c.scale_blend)}}},
+                         {"triangles", b.add_uint32(c.triangles, "SCALAR")},
+                         {"predictors", b.add_floats(c.predictor_delta, "SCALAR")}});
+    ext["torques"] = torques;
+  }
 
   ojson& node = doc["nodes"][m.mesh_node];
   node["extensions"][kExtensionName] = ext;

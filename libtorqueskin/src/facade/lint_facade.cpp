@@ -91,15 +91,25 @@ std::string lint_summary_line(const LintResult& r, bool failed) {
   auto it = info.find("TSK_torque_skinning");
   if (!failed && it != info.end() && it->is_object()) {
     const ojson& t = *it;
-    const ojson& tq = t["torque"];
-    const std::string name = tq["jointName"].get<std::string>();
+    // One channel: "torque on node N 'name' in [min, max] unit"; several: each channel the same way.
+    auto channel = [&](const ojson& tq) {
+      const std::string name = tq["jointName"].get<std::string>();
+      return "node " + std::to_string(tq["joint"].get<int>()) + (name.empty() ? "" : " '" + name + "'") + " in [" +
+             number(tq["min"].get<double>()) + ", " + number(tq["max"].get<double>()) + "] " + tq["unit"].get<std::string>();
+    };
+    std::string torque;
+    if (t.contains("torques")) {
+      torque = std::to_string(t["torques"].size()) + " torque channels (";
+      for (size_t k = 0; k < t["torques"].size(); ++k) torque += (k ? "; " : "") + channel(t["torques"][k]);
+      torque += ")";
+    } else {
+      torque = "torque on " + channel(t["torque"]);
+    }
     s += "; " + t["formulation"].get<std::string>() + ", " + plural(t["triangles"].get<size_t>(), "triangle") + " (" +
          std::to_string(t["activeTriangles"].get<size_t>()) + " active), " +
          plural(t["weldedVertices"].get<size_t>(), "welded vertex", "welded vertices") + ", " +
-         plural(t["skinJoints"].get<size_t>(), "joint") + ", torque on node " + std::to_string(tq["joint"].get<int>()) +
-         (name.empty() ? "" : " '" + name + "'") + " in [" + number(tq["min"].get<double>()) + ", " + number(tq["max"].get<double>()) +
-         "] " + tq["unit"].get<std::string>() + ", factor " + std::to_string(t["factor"]["size"].get<size_t>()) + " (" +
-         std::to_string(t["factor"]["nonZeros"].get<size_t>()) + " non-zeros)";
+         plural(t["skinJoints"].get<size_t>(), "joint") + ", " + torque + ", factor " + std::to_string(t["factor"]["size"].get<size_t>()) +
+         " (" + std::to_string(t["factor"]["nonZeros"].get<size_t>()) + " non-zeros)";
     if (t.contains("restShape"))
       s += ", rest shape reproduced to " + number(t["restShape"]["deviation"].get<double>()) + " of the bbox diagonal";
   }

@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <functional>
 
+#include <Eigen/QR>
+
 #include "io/gltf_load.h"
 #include "model/blend_polynomial.h"
 #include "skeleton/pose.h"
@@ -14,6 +16,8 @@
 namespace tsk {
 
 double ExampleSet::tau_hat(size_t i) const { return normalized_torque(examples[i].torque, torque_min, torque_max); }
+
+double ExampleSet::tau_hat(size_t i, size_t k) const { return normalized_torque(examples[i].torques[k], channels[k].min, channels[k].max); }
 
 double ExampleSet::limb_length() const {
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
@@ -75,6 +79,89 @@ int find_mesh_node(const tinygltf::Model& model, const std::string& file, const 
   return skinned[0];
 }
 
+// The manifest's channels as nodes of the rig with their ranges (the range defaults to the examples'
+// own); a channel joint must be a skin joint, and each joint carries one channel.
+void resolve_channels(ExampleSet& set) {
+  const Manifest& m = set.manifest;
+  const bool several = !m.channels.empty();
+  std::vector<ManifestChannel> channels =
+      several ? m.channels : std::vector<ManifestChannel>{{m.torque_joint, m.torque_min, m.torque_max, m.unit}};
+  for (size_t k = 0; k < channels.size(); ++k) {
+    const std::string ptr = several ? "/torques/" + std::to_string(k) : std::string("/torque");
+    TorqueChannelRange c;
+    c.name = channels[k].joint;
+    c.unit = channels[k].unit;
+    c.node = set.skeleton.find(c.name, true);
+    if (c.node < 0)
+      throw Error(m.path + ": " + ptr + "/joint: no node named '" + c.name + "' in the rig " + m.rig +
+                  " (use a node name or a node index)");
+    if (std::find(set.rig.joints.begin(), set.rig.joints.end(), c.node) == set.rig.joints.end())
+      throw Error(m.path + ": " + ptr + "/joint: node " + set.skeleton.label(c.node) + " is not a joint of the mesh's skin");
+    for (size_t j = 0; j < k; ++j)
+      if (set.channels[j].node == c.node)
+        throw Error(m.path + ": " + ptr + "/joint: '" + c.name + "' is the joint of /torques/" + std::to_string(j) + " ('" +
+                    set.channels[j].name + "'); each joint carries one channel (merge them into one)");
+    double lo = 1e300, hi = -1e300;
+    for (const auto& e : m.examples) {
+      const double tau = several ? e.torques[k] : e.torque;
+      lo = std::min(lo, tau);
+      hi = std::max(hi, tau);
+    }
+    c.min = channels[k].min.value_or(lo);
+    c.max = channels[k].max.value_or(hi);
+    if (!(c.min < c.max))
+      throw Error(m.path + ": " + ptr + ": the torque range is empty (min " + std::to_string(c.min) + ", max " + std::to_string(c.max) +
+                  "); the examples need at least two different torques" + (several ? " on channel '" + c.name + "'" : std::string()));
+    set.channels.push_back(c);
+  }
+}
+
+// Every channel is met at its minimum and its maximum by some example (its predictors are anchored there).
+void check_channel_extremes(const ExampleSet& set) {
+  const Manifest& m = set.manifest;
+  for (size_t k = 0; k < set.channels.size(); ++k) {
+    const TorqueChannelRange& c = set.channels[k];
+    const double eps = 1e-9 * (c.max - c.min);
+    bool has_min = false, has_max = false;
+    for (const auto& e : set.examples) {
+      has_min |= std::abs(e.torques[k] - c.min) <= eps;
+      has_max |= std::abs(e.torques[k] - c.max) <= eps;
+    }
+    const std::string which = set.several_channels() ? " on channel '" + c.name + "'" : std::string();
+    if (!has_min)
+      throw Error(m.path + ": no example has the minimum torque " + std::to_string(c.min) + which + "; D_min is trained on those" +
+                  (set.several_channels() ? " (add examples with that channel at its minimum)" : ""));
+    if (!has_max)
+      throw Error(m.path + ": no example has the maximum torque " + std::to_string(c.max) + which + "; D_max is trained on those" +
+                  (set.several_channels() ? " (add examples with that channel at its maximum)" : ""));
+  }
+}
+
+// Channels whose torques vary together over the examples (|correlation| ≥ 0.99, or one constant given
+// the others) cannot have their effects told apart; the fit would split them arbitrarily.
+void check_channels_separable(const ExampleSet& set) {
+  const size_t K = set.channels.size(), n = set.examples.size();
+  MatX T(n, K + 1);
+  for (size_t i = 0; i < n; ++i) {
+    T(i, K) = 1.0;
+    for (size_t k = 0; k < K; ++k) T(i, k) = set.tau_hat(i, k);
+  }
+  for (size_t a = 0; a < K; ++a)
+    for (size_t b = a + 1; b < K; ++b) {
+      const VecX x = T.col(a).array() - T.col(a).mean(), y = T.col(b).array() - T.col(b).mean();
+      const double corr = x.dot(y) / std::sqrt(x.squaredNorm() * y.squaredNorm());
+      if (std::abs(corr) >= 0.99)
+        throw Error(set.manifest.path + ": /examples: channels '" + set.channels[a].name + "' and '" + set.channels[b].name +
+                    "' vary together in every example (correlation " + std::to_string(corr) +
+                    "), so their effects cannot be separated; add examples where one is loaded and the other is not");
+    }
+  Eigen::ColPivHouseholderQR<MatX> qr(T);
+  qr.setThreshold(1e-6);
+  if (qr.rank() < static_cast<Eigen::Index>(K + 1))
+    throw Error(set.manifest.path + ": /examples: one channel's torque is a combination of the others' in every example, so their " +
+                "effects cannot be separated; vary the channels independently (each loaded while the others are not)");
+}
+
 // Loads a glTF the manifest refers to (by its resolved path) into `model`.
 using GltfLoader = std::function<void(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings)>;
 
@@ -120,23 +207,10 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
                            " degenerate (zero-area) triangles ignored, the first is glTF triangle " + std::to_string(first_bad) +
                            " of the mesh");
 
-  set.torque_node = set.skeleton.find(m.torque_joint, true);
-  if (set.torque_node < 0)
-    throw Error(m.path + ": /torque/joint: no node named '" + m.torque_joint + "' in the rig " + m.rig +
-                " (use a node name or a node index)");
-  if (std::find(set.rig.joints.begin(), set.rig.joints.end(), set.torque_node) == set.rig.joints.end())
-    throw Error(m.path + ": /torque/joint: node " + set.skeleton.label(set.torque_node) + " is not a joint of the mesh's skin");
-
-  double lo = 1e300, hi = -1e300;
-  for (const auto& e : m.examples) {
-    lo = std::min(lo, e.torque);
-    hi = std::max(hi, e.torque);
-  }
-  set.torque_min = m.torque_min.value_or(lo);
-  set.torque_max = m.torque_max.value_or(hi);
-  if (!(set.torque_min < set.torque_max))
-    throw Error(m.path + ": /torque: the torque range is empty (min " + std::to_string(set.torque_min) + ", max " +
-                std::to_string(set.torque_max) + "); the examples need at least two different torques");
+  resolve_channels(set);
+  set.torque_node = set.channels[0].node;
+  set.torque_min = set.channels[0].min;
+  set.torque_max = set.channels[0].max;
 
   const std::string mesh_name = rig.nodes[mesh_node].name;
   for (size_t i = 0; i < m.examples.size(); ++i) {
@@ -146,6 +220,7 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     Example e;
     e.file = me.file;
     e.torque = me.torque;
+    e.torques = me.torques.empty() ? std::vector<double>{me.torque} : me.torques;
     e.local = pose_from_asset(ex, me.file, set.skeleton, &set.warnings);
     // The example's mesh node: same name as the rig's, or the node with the same index when unnamed.
     int node = -1;
@@ -167,17 +242,9 @@ ExampleSet build_example_set(Manifest manifest, const GltfLoader& load, bool req
     skin_welded(set, e.local, e.lbs);
     set.examples.push_back(std::move(e));
   }
-  const double eps = 1e-9 * (set.torque_max - set.torque_min);
-  bool has_min = false, has_max = false;
-  for (const auto& e : set.examples) {
-    has_min |= std::abs(e.torque - set.torque_min) <= eps;
-    has_max |= std::abs(e.torque - set.torque_max) <= eps;
-  }
   if (!require_extremes) return set;
-  if (!has_min)
-    throw Error(m.path + ": no example has the minimum torque " + std::to_string(set.torque_min) + "; D_min is trained on those");
-  if (!has_max)
-    throw Error(m.path + ": no example has the maximum torque " + std::to_string(set.torque_max) + "; D_max is trained on those");
+  check_channel_extremes(set);
+  if (set.several_channels()) check_channels_separable(set);
   return set;
 }
 

@@ -12,6 +12,7 @@
 #include "fit/anchors.h"
 #include "fit/blend_polynomial.h"
 #include "fit/alternating_fit.h"
+#include "fit/channel_fit.h"
 #include "fit/example_blend_weights.h"
 #include "model/deformation_gradient.h"
 #include "fit/example_set.h"
@@ -82,6 +83,15 @@ TorqueModel model_from_set(const ExampleSet& set, const FitOptions& opt) {
   model.torque_unit = set.manifest.unit;
   model.torque_min = set.torque_min;
   model.torque_max = set.torque_max;
+  if (set.several_channels())
+    for (const TorqueChannelRange& c : set.channels) {
+      TorqueChannel ch;
+      ch.node = c.node;
+      ch.unit = c.unit;
+      ch.min = c.min;
+      ch.max = c.max;
+      model.channels.push_back(std::move(ch));
+    }
   model.gltf_vertex_count = static_cast<uint32_t>(set.rig.vertex_count());
   model.weld_map = set.weld.weld_map;
   model.representative = set.weld.representative;
@@ -393,6 +403,52 @@ void round_blend_polynomials(TorqueModel& model) {
   for (auto& c : model.scale_blend) c = to_float(c);
 }
 
+// Several channels (docs/method.md §13): the base and delta predictors with per-example, per-channel
+// weights (fit/channel_fit.h), then each channel's blend polynomials.
+void fit_several_channels(const ExampleSet& set, const FitOptions& opt, const MatX& X, const std::vector<GradientSample>& samples,
+                          const std::vector<size_t>& train, int passes, int threads, TorqueModel& model, FitReport* report) {
+  const size_t nt = train.size(), K = set.channels.size();
+  MatX tau_hat(nt, K);
+  for (size_t t = 0; t < nt; ++t)
+    for (size_t k = 0; k < K; ++k) tau_hat(t, k) = set.tau_hat(train[t], k);
+  ChannelFitResult fit;
+  try {
+    fit = fit_channels_alternating({X, samples, nt, tau_hat, passes}, opt, threads, model);
+  } catch (const Error& e) {
+    throw Error(set.manifest.path + ": " + e.what());
+  }
+  model.predictor_max.clear();
+  for (size_t k = 0; k < K; ++k) {
+    std::vector<double> tau(nt), w_r(nt), w_s(nt);
+    for (size_t t = 0; t < nt; ++t) {
+      tau[t] = tau_hat(t, k);
+      w_r[t] = fit.w_r(t, k);
+      w_s[t] = fit.w_s(t, k);
+    }
+    TorqueChannel& c = model.channels[k];
+    try {
+      c.rotation_blend = fit_blend_polynomial(tau, w_r, opt.fr_degree);
+      c.scale_blend = fit_blend_polynomial(tau, w_s, opt.fs_degree);
+    } catch (const Error& e) {
+      throw Error(set.manifest.path + ": channel '" + set.channels[k].name + "': " + e.what());
+    }
+    for (auto& v : c.rotation_blend) v = to_float(v);
+    for (auto& v : c.scale_blend) v = to_float(v);
+    if (report && k == 0) {
+      report->tau_hat = tau;
+      report->w_r = w_r;
+      report->w_s = w_s;
+    }
+  }
+  if (report) {
+    report->objective = fit.objective;
+    if (!fit.converged)
+      report->warnings.push_back(set.manifest.path + ": the several-channel fit stopped after " + std::to_string(fit.objective.size()) +
+                                 " iterations still improving by more than " + std::to_string(kAlternatingTolerance * 100) +
+                                 "% per iteration; the result is the best iterate");
+  }
+}
+
 }  // namespace
 
 TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* report) { return fit_model(set, opt, FitVariant{}, report); }
@@ -400,6 +456,11 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, FitReport* r
 TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVariant& variant, FitReport* report,
                       FitDiagnostics* diagnostics) {
   const int threads = resolve_threads(opt.threads);
+  if (set.several_channels() && opt.formulation != Formulation::RestLinear)
+    throw Error(set.manifest.path + ": /torques: formulation " + formulation_name(opt.formulation) +
+                " does not combine several torque channels; fit with --formulation rest-linear (what auto picks for several channels)");
+  if (set.several_channels() && variant.torque_blind)
+    throw Error(set.manifest.path + ": /torques: the torque-blind comparison is not available for several torque channels");
   StageTimer timer{report, opt};
   const TrainingSplit split = split_training(set, variant);
   const std::vector<size_t>& train = split.train;
@@ -438,6 +499,13 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
   // 5. Per-example blend weights w_r, w_s (the paper Fig. 2), then the blend polynomials.
   std::vector<double> tau_hat(nt), w_r(nt, 0.0), w_s(nt, 0.0);
   for (size_t t = 0; t < nt; ++t) tau_hat[t] = set.tau_hat(train[t]);
+  if (set.several_channels()) {
+    const int passes = variant.max_alternating_passes > 0 ? variant.max_alternating_passes : kAlternatingMaxIterations;
+    fit_several_channels(set, opt, X, samples, train, passes, threads, model, report);
+    timer.done("channel fit");
+    timer.done("polynomials");
+    return model;
+  }
   if (all_examples) {
     const int passes = variant.max_alternating_passes > 0 ? variant.max_alternating_passes : kAlternatingMaxIterations;
     AlternatingFitResult alt;

@@ -86,8 +86,25 @@ ojson model_info(const json& doc, const ExtensionFinding& f, const CoreFacts& fa
   if (m.torque_node >= 0 && static_cast<size_t>(m.torque_node) < facts.node_count)
     if (const json* n = find(doc["nodes"][static_cast<size_t>(m.torque_node)], "name"); n && n->is_string())
       joint_name = n->get<std::string>();
-  t["torque"] = {
-      {"joint", m.torque_node}, {"jointName", joint_name}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
+  auto node_name = [&](int node) {
+    if (node >= 0 && static_cast<size_t>(node) < facts.node_count)
+      if (const json* n = find(doc["nodes"][static_cast<size_t>(node)], "name"); n && n->is_string()) return n->get<std::string>();
+    return std::string();
+  };
+  if (m.several_channels()) {
+    json channels = json::array();
+    for (const TorqueChannel& c : m.channels)
+      channels.push_back({{"joint", c.node},
+                          {"jointName", node_name(c.node)},
+                          {"min", c.min},
+                          {"max", c.max},
+                          {"unit", c.unit},
+                          {"triangles", c.triangles.size()}});
+    t["torques"] = channels;
+  } else {
+    t["torque"] = {
+        {"joint", m.torque_node}, {"jointName", joint_name}, {"min", m.torque_min}, {"max", m.torque_max}, {"unit", m.torque_unit}};
+  }
   t["factor"] = {{"size", m.factor_n}, {"nonZeros", m.factor_values.size()}};
   if (numbers.factor_checked) t["factor"]["relativeResidual"] = numbers.factor_residual;
   if (smoke.ran)

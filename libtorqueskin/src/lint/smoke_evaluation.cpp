@@ -90,7 +90,8 @@ SmokeResult smoke_evaluate(const std::string& bytes, const std::string& name, co
 
     Evaluator evaluator(model, geometry, skeleton);
     std::vector<float> positions(3 * geometry.vertex_count());
-    evaluator.evaluate(skeleton.rest_local.data(), model.torque_min, positions.data(), nullptr);
+    const std::vector<double> lowest = torques_at(model, 0.0), highest = torques_at(model, 1.0);
+    evaluator.evaluate(skeleton.rest_local.data(), lowest.data(), lowest.size(), positions.data(), nullptr);
     r.ran = true;
     r.rest_shape_deviation = max_deviation(evaluator.welded_positions(), model.rest_positions, worst) / diag;
     if (!std::isfinite(r.rest_shape_deviation)) {
@@ -107,7 +108,7 @@ SmokeResult smoke_evaluate(const std::string& bytes, const std::string& name, co
     std::vector<Mat4> local = skeleton.rest_local;
     for (int n : model.feature_nodes)
       local[n].block<3, 3>(0, 0) = rotation_exp(Vec3(0.2, 0.3, 0.9).normalized() * 0.6) * local[n].block<3, 3>(0, 0);
-    evaluator.evaluate(local.data(), model.torque_max, positions.data(), nullptr);
+    evaluator.evaluate(local.data(), highest.data(), highest.size(), positions.data(), nullptr);
     for (size_t k = 0; k < positions.size(); ++k)
       if (!std::isfinite(positions[k])) {
         report.add("TSK_EVALUATION_FAILED", ptr,

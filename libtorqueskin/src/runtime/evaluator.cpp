@@ -32,6 +32,17 @@ struct Evaluator::Impl {
   // Both predictor sets in their shared low-rank bases (predictor_basis.h), and the per-triangle step.
   PredictorBasis basis_min, basis_max;
   std::unique_ptr<TriangleKernel> kernel;
+  // Several channels (model.h TorqueChannel): the kernel above runs the base predictor A (f = 0), and
+  // each channel's delta B_k runs as a kernel of its own triangles with the base set empty, so its
+  // rows come out as f_k · B_k x and its shares add to the same right-hand side (the rest-linear
+  // gradient is linear in the rows).
+  struct ChannelKernel {
+    TorqueModel triangles;  // the channel's triangles as a model of their own (what TriangleKernel reads)
+    PredictorBasis none, basis;
+    std::unique_ptr<TriangleKernel> kernel;
+    std::vector<double> z;
+  };
+  std::vector<ChannelKernel> channel_kernels;
   std::vector<Mat3> rest_world_rotation;  // paper formulation frames
   // Right-hand side (poisson.h's b_f, regrouped): each active triangle k adds D_k·a_k(2x̂_c − x̂_o1 − x̂_o2)
   // to the row of the free vertex at its corner c (the kernel does that); the anchors next to a free
@@ -79,10 +90,11 @@ struct Evaluator::Impl {
     const size_t na = m.active_triangles.size();
     const int F = m.feature_count();
     basis_min = derive_predictor_basis(m.predictor_min, na, F);
-    basis_max = derive_predictor_basis(m.predictor_max, na, F);
+    basis_max = m.several_channels() ? empty_basis(F) : derive_predictor_basis(m.predictor_max, na, F);
     std::vector<int32_t> rhs_row(nw, -1);  // a free vertex's row: its position in the factor order
     for (uint32_t i = 0; i < m.factor_n; ++i) rhs_row[m.free_vertices[m.factor_perm[i]]] = static_cast<int32_t>(i);
     kernel = std::make_unique<TriangleKernel>(m, basis_min, basis_max, rest, rhs_row);
+    for (const TorqueChannel& c : m.channels) build_channel_kernel(c, rest, rhs_row);
     zmin.resize(basis_min.rank);
     zmax.resize(basis_max.rank);
     build_rhs_gather();
@@ -108,6 +120,31 @@ struct Evaluator::Impl {
       rest_offset = std::make_unique<RestOffsetSkinning>(m, g, s);
       free_linear_part.resize(9 * m.free_count());
     }
+  }
+
+  static PredictorBasis empty_basis(int F) {
+    PredictorBasis b;
+    b.features = F;
+    return b;
+  }
+
+  void build_channel_kernel(const TorqueChannel& c, const std::vector<Vec3>& rest, const std::vector<int32_t>& rhs_row) {
+    const TorqueModel& m = model;
+    ChannelKernel ck;
+    ck.triangles.formulation = m.formulation;
+    for (uint32_t t : c.triangles) {
+      ck.triangles.active_triangles.push_back(static_cast<uint32_t>(ck.triangles.triangles.size()));
+      ck.triangles.triangles.push_back(m.triangles[m.active_triangles[t]]);
+      ck.triangles.area.push_back(m.area[t]);
+      ck.triangles.rest_frame_inverse.insert(ck.triangles.rest_frame_inverse.end(), m.rest_frame_inverse.begin() + 9 * t,
+                                             m.rest_frame_inverse.begin() + 9 * (t + 1));
+    }
+    const int F = m.feature_count();
+    ck.none = empty_basis(F);
+    ck.basis = derive_predictor_basis(c.predictor_delta, c.triangles.size(), F);
+    ck.kernel = std::make_unique<TriangleKernel>(ck.triangles, ck.none, ck.basis, rest, rhs_row);
+    ck.z.resize(ck.basis.rank);
+    channel_kernels.push_back(std::move(ck));
   }
 
   // The anchors' terms of the right-hand side, Σ a y_o per factor row, from the packed rows `at`.
@@ -202,6 +239,8 @@ struct Evaluator::Impl {
     anchor_weight.assign(merged.begin(), merged.end());
   }
 
+  void run_frame(const Mat4* local, const double* torques, float* positions, float* normals);
+
   void pose_skeleton(const Mat4* local) {
     compute_world(skeleton, local, world.data());
     for (size_t j = 0; j < rig.joints.size(); ++j) joint[j] = world[rig.joints[j]] * rig.inverse_bind[j];
@@ -225,8 +264,8 @@ const std::vector<Vec3>& Evaluator::welded_positions() const {
 void Evaluator::set_stage_timing(bool on) { impl_->timing = on; }
 const EvaluatorStageTimes& Evaluator::stage_times() const { return impl_->times; }
 
-void Evaluator::evaluate(const Mat4* local, double torque, float* positions, float* normals) {
-  Impl& s = *impl_;
+void Evaluator::Impl::run_frame(const Mat4* local, const double* torques, float* positions, float* normals) {
+  Impl& s = *this;
   const TorqueModel& m = s.model;
   s.y_out_stale = true;
   std::chrono::steady_clock::time_point t0;
@@ -245,15 +284,20 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   s.skin(positions, normals);
   stage(s.times.skinning);
   pose_features(m.feature_nodes, m.feature_rest_rotation, local, s.x.data());
-  const double tau_hat = normalized_torque(torque, m.torque_min, m.torque_max);
-  const double fr = evaluate_blend_polynomial(m.rotation_blend, tau_hat);
-  const double fs = evaluate_blend_polynomial(m.scale_blend, tau_hat);
+  // One channel: its blend. Several: the base kernel at f = 0 (A x), each channel's kernel at its own.
+  double fr = 0.0, fs = 0.0;
+  if (!m.several_channels()) {
+    const double tau_hat = normalized_torque(torques[0], m.torque_min, m.torque_max);
+    fr = evaluate_blend_polynomial(m.rotation_blend, tau_hat);
+    fs = evaluate_blend_polynomial(m.scale_blend, tau_hat);
+  }
   for (size_t i = 0; i < m.frame_nodes.size(); ++i) {
     const int n = m.frame_nodes[i];
     s.frame[i] = n < 0 ? Mat3::Identity() : frame_rotation(s.world[n], s.rest_world_rotation[n]);
   }
   s.basis_min.project(s.x.data(), s.zmin.data());  // the features in each predictor set's basis
   s.basis_max.project(s.x.data(), s.zmax.data());
+  for (ChannelKernel& ck : s.channel_kernels) ck.basis.project(s.x.data(), ck.z.data());
   stage(s.times.features);
   if (m.free_count()) {
     // Right-hand side in factor order: the anchors' terms here (at LBS, or at rest: fixed), then the
@@ -265,6 +309,13 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
     stage(s.times.right_hand_side);
     s.kernel->run(s.zmin.data(), s.zmax.data(), fr, fs, s.y.data(), s.frame.data(), s.packed.data(), s.normal_correction->lbs_face_slots(),
                   NormalCorrection::kFaceStride);
+    for (size_t k = 0; k < s.channel_kernels.size(); ++k) {
+      const TorqueChannel& c = m.channels[k];
+      const double tau_hat = normalized_torque(torques[k], c.min, c.max);
+      s.channel_kernels[k].kernel->run(nullptr, s.channel_kernels[k].z.data(), evaluate_blend_polynomial(c.rotation_blend, tau_hat),
+                                       evaluate_blend_polynomial(c.scale_blend, tau_hat), s.y.data(), s.frame.data(), s.packed.data(),
+                                       nullptr, 0);
+    }
     stage(s.times.triangles);
     s.solver->solve(s.packed.data());
     stage(s.times.solve);
@@ -282,6 +333,20 @@ void Evaluator::evaluate(const Mat4* local, double torque, float* positions, flo
   }
   if (normals) s.normal_correction->run(s.y.data(), s.y_lbs.data(), m.formulation == Formulation::LbsRelative, normals);
   stage(s.times.normals);
+}
+
+void Evaluator::evaluate(const Mat4* local, double torque, float* positions, float* normals) {
+  if (impl_->model.several_channels())
+    throw Error("the model has " + std::to_string(impl_->model.channels.size()) +
+                " torque channels; evaluate it with one torque per channel");
+  impl_->run_frame(local, &torque, positions, normals);
+}
+
+void Evaluator::evaluate(const Mat4* local, const double* torques, size_t count, float* positions, float* normals) {
+  if (count != impl_->model.channel_count())
+    throw Error("the model has " + std::to_string(impl_->model.channel_count()) + " torque channel(s), " + std::to_string(count) +
+                " torques were given");
+  impl_->run_frame(local, torques, positions, normals);
 }
 
 void Evaluator::evaluate_lbs(const Mat4* local, float* positions, float* normals) {

@@ -65,6 +65,9 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   const uint32_t nframe = paper ? static_cast<uint32_t>(m.frame_nodes.size()) : 0u;
   const uint32_t nj = static_cast<uint32_t>(g.joints.size());
   auto fail = [](const std::string& what) { throw Error("GPU blob: " + what); };
+  if (m.several_channels())
+    fail("the model has " + std::to_string(m.channels.size()) +
+         " torque channels (layout version 2); the GLSL runtime takes one channel: evaluate it with the CPU runtime");
   if (g.vertex_count() != nv)
     fail("the model was fitted on a mesh of " + std::to_string(nv) + " vertices, this mesh has " + std::to_string(g.vertex_count()) +
          "; pass the model's own rig");
