@@ -1,0 +1,85 @@
+# Blender side of tests/cli/blender_roundtrip.sh. Run as
+#   blender -b --factory-startup --python blender_roundtrip.py -- ADDON_DIR|none STEP ARGS...
+# ADDON_DIR is the folder holding the add-on package (tools/blender), enabled the way Blender enables any
+# add-on (addon_utils.enable); "none" runs the stock glTF add-on alone. Steps:
+#   import IN.glb OUT.blend [merge]   import (optionally with "Merge Vertices"), save the .blend
+#   export IN.blend OUT.glb           open the .blend, export a .glb
+#   edit IN.blend OUT.blend           open the .blend, move one vertex of the mesh by 1% of its size, save
+#   roundtrip IN.glb OUT.glb [merge]  import and export in one process
+# Exit status 0 on success, 3 when the export raised (its message is printed as "EXPORT FAILED: ..."),
+# 1 on any other failure.
+import os
+import sys
+import traceback
+
+import bpy
+import addon_utils
+
+ADDON = "tsk_torque_skinning"
+
+
+def main(argv):
+    addon_dir, step, args = argv[0], argv[1], argv[2:]
+    if addon_dir != "none":
+        sys.path.insert(0, os.path.abspath(addon_dir))
+        addon_utils.enable(ADDON, default_set=True, handle_error=None)
+        if ADDON not in bpy.context.preferences.addons:
+            print(f"FAIL: add-on {ADDON} from {addon_dir} could not be enabled", file=sys.stderr)
+            return 1
+    else:
+        # The stock importer needs numpy.bool on Debian's numpy 1.24 even without our add-on.
+        import numpy
+        if "bool" not in numpy.__dict__:
+            numpy.bool = bool
+
+    def do_import(path, merge):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        if addon_dir != "none":  # read_factory_settings resets the preferences: enable again
+            addon_utils.enable(ADDON, default_set=True, handle_error=None)
+        bpy.ops.import_scene.gltf(filepath=path, merge_vertices=merge)
+
+    def do_export(path):
+        try:
+            bpy.ops.export_scene.gltf(filepath=path, export_format="GLB")
+        except RuntimeError as e:
+            print("EXPORT FAILED: " + " ".join(str(e).split()), file=sys.stderr)
+            return 3
+        return 0
+
+    def do_open(path):
+        bpy.ops.wm.open_mainfile(filepath=path)
+        if addon_dir != "none":
+            addon_utils.enable(ADDON, default_set=True, handle_error=None)
+
+    merge = len(args) > 2 and args[2] == "merge"
+    if step == "import":
+        do_import(args[0], merge)
+        bpy.ops.wm.save_as_mainfile(filepath=args[1])
+        return 0
+    if step == "export":
+        do_open(args[0])
+        return do_export(args[1])
+    if step == "roundtrip":
+        do_import(args[0], merge)
+        return do_export(args[1])
+    if step == "edit":
+        do_open(args[0])
+        meshes = [o for o in bpy.data.objects if o.type == "MESH"]
+        me = meshes[0].data
+        size = max(meshes[0].dimensions) or 1.0
+        me.vertices[len(me.vertices) // 2].co.x += 0.01 * size
+        me.update()
+        bpy.ops.wm.save_as_mainfile(filepath=args[1])
+        return 0
+    print(f"FAIL: unknown step {step}", file=sys.stderr)
+    return 1
+
+
+try:
+    code = main(sys.argv[sys.argv.index("--") + 1:])
+except Exception:
+    traceback.print_exc()
+    code = 1
+sys.stdout.flush()
+sys.stderr.flush()
+os._exit(code)
