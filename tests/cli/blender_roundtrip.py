@@ -5,7 +5,9 @@
 #   import IN.glb OUT.blend [merge]   import (optionally with "Merge Vertices"), save the .blend
 #   export IN.blend OUT.glb           open the .blend, export a .glb
 #   edit IN.blend OUT.blend           open the .blend, move one vertex of the mesh by 1% of its size, save
-#   roundtrip IN.glb OUT.glb [merge]  import and export in one process
+#   roundtrip IN.glb OUT.glb [merge] [drop]
+#                                     import and export in one process ("drop": the add-on's "On mismatch"
+#                                     scene setting set to "Drop the extension")
 # Exit status 0 on success, 3 when the export raised (its message is printed as "EXPORT FAILED: ..."),
 # 1 on any other failure.
 import os
@@ -14,6 +16,13 @@ import traceback
 
 import bpy
 import addon_utils
+
+try:
+    import numpy  # noqa: F401  (the glTF add-on needs it; Debian's blender package does not pull it in)
+except ImportError:
+    print("FAIL: Blender's Python has no numpy (Debian: apt-get install python3-numpy)", file=sys.stderr)
+    sys.stdout.flush()
+    os._exit(1)
 
 ADDON = "tsk_torque_skinning"
 
@@ -51,7 +60,7 @@ def main(argv):
         if addon_dir != "none":
             addon_utils.enable(ADDON, default_set=True, handle_error=None)
 
-    merge = len(args) > 2 and args[2] == "merge"
+    merge = "merge" in args[2:]
     if step == "import":
         do_import(args[0], merge)
         bpy.ops.wm.save_as_mainfile(filepath=args[1])
@@ -61,6 +70,8 @@ def main(argv):
         return do_export(args[1])
     if step == "roundtrip":
         do_import(args[0], merge)
+        if "drop" in args[2:]:
+            bpy.context.scene.tsk_torque_skinning_on_mismatch = "DROP"
         return do_export(args[1])
     if step == "edit":
         do_open(args[0])

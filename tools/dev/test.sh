@@ -4,6 +4,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 bash tools/dev/setup.sh
+# Blender for tests/cli/blender_roundtrip.sh (the add-on in tools/blender); Debian's blender does not pull in
+# python3-numpy, which its glTF add-on needs. Installed here, so that test must run: TSK_REQUIRE_BLENDER=1.
+for p in blender python3-numpy; do
+  [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" == *"install ok installed"* ]] ||
+    { echo "test: installing blender python3-numpy" >&2; apt-get update -qq; DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender python3-numpy >/dev/null; break; }
+done
+export TSK_REQUIRE_BLENDER=1
 # The cross-check tools, prepared once here so parallel tests do not race to create them.
 if [ ! -x build/tests/pyvenv/bin/python ]; then
   python3 -m venv build/tests/pyvenv
