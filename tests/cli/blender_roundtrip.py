@@ -5,6 +5,8 @@
 #   import IN.glb OUT.blend [merge]   import (optionally with "Merge Vertices"), save the .blend
 #   export IN.blend OUT.glb           open the .blend, export a .glb
 #   edit IN.blend OUT.blend           open the .blend, move one vertex of the mesh by 1% of its size, save
+#   rename-bone IN.blend OUT.blend OLD NEW
+#                                     open the .blend, rename a bone (Blender renames its vertex group), save
 #   roundtrip IN.glb OUT.glb [merge] [drop]
 #                                     import and export in one process ("drop": the add-on's "On mismatch"
 #                                     scene setting set to "Drop the extension")
@@ -80,6 +82,12 @@ def main(argv):
         size = max(meshes[0].dimensions) or 1.0
         me.vertices[len(me.vertices) // 2].co.x += 0.01 * size
         me.update()
+        bpy.ops.wm.save_as_mainfile(filepath=args[1])
+        return 0
+    if step == "rename-bone":  # rename-bone IN.blend OUT.blend OLD NEW
+        do_open(args[0])
+        arma = [o for o in bpy.data.objects if o.type == "ARMATURE"][0]
+        arma.data.bones[args[2]].name = args[3]
         bpy.ops.wm.save_as_mainfile(filepath=args[1])
         return 0
     print(f"FAIL: unknown step {step}", file=sys.stderr)

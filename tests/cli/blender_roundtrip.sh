@@ -17,7 +17,7 @@
 #       the same positions within 1e-6 of the bounding-box diagonal;
 #   (d) import with "Merge Vertices" -> export fails with the add-on's message, and writes no file; with the
 #       add-on's "On mismatch: Drop the extension" it exports, without the extension;
-#   (e) a vertex moved in Blender (a .blend edit) -> export refused;
+#   (e) a vertex moved in Blender (a .blend edit) -> export refused; a referenced bone renamed -> refused;
 #   (f) without the add-on, Blender's export drops the extension (the documented behaviour it fixes).
 # ctest label blender. Without a `blender` command: skipped (exit 77, ctest's SKIP_RETURN_CODE), and a
 # failure instead when TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it, so CI fails).
@@ -110,6 +110,7 @@ fitted_at=$(date +%s.%N)
 echo "== (a) arm: import, save .blend, open it in a new Blender, export"
 if run_blender "$addon" import "$work/arm_fitted.glb" "$work/arm.blend" && run_blender "$addon" export "$work/arm.blend" "$work/arm_blender.glb"; then
   grep -q "extension written back" "$last_log" || fail "no 'extension written back' line in $last_log"
+  echo "ok   $(grep -o "Blender moved the bind positions by at most [^;]*" "$last_log") (the fitted values were put back)"
   checks_of "$work/arm_fitted.glb" "$work/arm_blender.glb" "$arm_pose" "$arm_torque"
 else
   fail "arm import/export with the add-on: $(tail -5 "$last_log")"
@@ -155,6 +156,16 @@ if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*: 1 vertex position(s) differ fr
   fail "export of an edited mesh: exit $rc, expected a refusal naming 1 moved vertex: $(grep -m1 'EXPORT FAILED' "$last_log")"
 else
   echo "ok   refused: $(grep -o "1 vertex position(s) differ[^:]*" "$last_log" | head -1)"
+fi
+
+echo "== (e) a bone renamed in Blender, export"
+run_blender "$addon" rename-bone "$work/arm.blend" "$work/arm_renamed.blend" elbow elbow_renamed || fail "rename step: $(tail -5 "$last_log")"
+run_blender "$addon" export "$work/arm_renamed.blend" "$work/arm_renamed.glb"
+rc=$?
+if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*the skin's joints are \['shoulder', 'elbow_renamed', 'wrist'\], the model was fitted with \['shoulder', 'elbow', 'wrist'\]" "$last_log"; then
+  fail "export after renaming a bone: exit $rc, expected a refusal naming the joints: $(grep -m1 'EXPORT FAILED' "$last_log")"
+else
+  echo "ok   refused: $(grep -o "the skin's joints are [^:]*" "$last_log" | head -1)"
 fi
 
 # --- (f) without the add-on --------------------------------------------------------------------------------------

@@ -234,8 +234,15 @@ def _capture(gltf, idx, pynode, ext):
         "influenceJoints": rec.b64(np.concatenate(joints).astype(np.uint16)),
         "influenceWeights": rec.b64(np.concatenate(weights).astype(np.float32)),
     }
+    def trs(n):
+        return {"matrix": list(n.matrix) if n.matrix is not None and len(n.matrix) == 16 else None,
+                "translation": list(n.translation) if n.translation is not None else None,
+                "rotation": list(n.rotation) if n.rotation is not None else None,
+                "scale": list(n.scale) if n.scale is not None else None}
+
     skin_rec = {
         "joints": [_node_name(gltf, j) for j in skin.joints],
+        "trs": [trs(nodes[j]) for j in skin.joints],
         "ibm": rec.b64(ibm.astype(np.float64)),
         "local": rec.b64(_column_major([local[j] for j in skin.joints])),
         "world": rec.b64(_column_major([world(j) for j in skin.joints])),
@@ -368,6 +375,7 @@ class glTF2ExportUserExtension:
         problems = rec.check_against(record, exported)
         if problems:
             return problems
+        self._restore_fitted(node, record, exported, gltf2_io, BinaryData)
         # Everything matches: fresh accessors (one per stored accessor), renumbered references.
         made = {}
 
@@ -394,6 +402,40 @@ class glTF2ExportUserExtension:
             node.extensions = {}
         node.extensions[rec.EXTENSION] = self.Extension(rec.EXTENSION, extension, required=False)
         return []
+
+
+    @staticmethod
+    def _restore_fitted(node, record, exported, gltf2_io, BinaryData):
+        """The checks passed: what differs is Blender's float32 rounding (its axis conversions and matrix
+        products). Put back the fitted values, bit for bit, so that round trips do not drift: the bind
+        positions, the joints' rest transforms, the inverse bind matrices."""
+        mesh, skin = record["mesh"], record["skin"]
+        v = mesh["vertexCount"]
+        p0 = rec.unb64(mesh["positions"], "<f4", (v, 3))
+        diag = rec.bbox_diagonal(p0.astype(np.float64)) or 1.0
+        drift = float(np.linalg.norm(exported["positions"] - p0, axis=1).max() / diag) if v else 0.0
+        offset = 0
+        for prim in node.mesh.primitives:
+            old = prim.attributes["POSITION"]
+            part = np.ascontiguousarray(p0[offset:offset + old.count])
+            prim.attributes["POSITION"] = gltf2_io.Accessor(
+                buffer_view=BinaryData(part.tobytes(), old.buffer_view.bufferViewTarget), byte_offset=None,
+                component_type=old.component_type, count=old.count, extensions=None, extras=None,
+                max=[float(x) for x in part.max(axis=0)], min=[float(x) for x in part.min(axis=0)],
+                name=old.name, normalized=None, sparse=None, type=old.type)
+            offset += old.count
+        if "trs" in skin:
+            for joint, t in zip(node.skin.joints, skin["trs"]):
+                joint.matrix, joint.translation, joint.rotation, joint.scale = t["matrix"], t["translation"], t["rotation"], t["scale"]
+        if node.skin.inverse_bind_matrices is not None:
+            old = node.skin.inverse_bind_matrices
+            ibm = rec.unb64(skin["ibm"], "<f8").astype("<f4")
+            node.skin.inverse_bind_matrices = gltf2_io.Accessor(
+                buffer_view=BinaryData(ibm.tobytes(), old.buffer_view.bufferViewTarget), byte_offset=None,
+                component_type=old.component_type, count=old.count, extensions=None, extras=None, max=None,
+                min=None, name=old.name, normalized=None, sparse=None, type=old.type)
+        log("INFO", f"node '{node.name}': Blender moved the bind positions by at most {drift:.3g} of the bounding-box "
+            "diagonal; the fitted positions, joint rest transforms and inverse bind matrices were put back")
 
 
 def _weld_map(record):
