@@ -27,6 +27,12 @@ NODES = {("torque", "joint"), ("features", "joints"), ("frames", "nodes")}
 
 def load(path):
     b = open(path, "rb").read()
+    if path.endswith(".gltf"):  # one external buffer, as Blender's "glTF Separate" writes
+        import os
+        j = json.loads(b)
+        uri = j["buffers"][0]["uri"] if j.get("buffers") else None
+        binary = open(os.path.join(os.path.dirname(path), uri), "rb").read() if uri else b""
+        return j, binary
     if b[:4] != b"glTF":
         raise SystemExit(f"FAIL: {path} is not a GLB")
     n = struct.unpack_from("<I", b, 12)[0]

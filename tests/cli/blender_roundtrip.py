@@ -1,7 +1,9 @@
 # Blender side of tests/cli/blender_roundtrip.sh. Run as
 #   blender -b --factory-startup --python blender_roundtrip.py -- ADDON_DIR|none STEP ARGS...
 # ADDON_DIR is the folder holding the add-on package (tools/blender), enabled the way Blender enables any
-# add-on (addon_utils.enable); "none" runs the stock glTF add-on alone. Steps:
+# add-on (addon_utils.enable); "zip:FILE.zip" installs and enables a zip of it through Preferences'
+# operators (into $BLENDER_USER_SCRIPTS); "none" runs the stock glTF add-on alone. An OUT ending in .gltf
+# is exported as .gltf + .bin. Steps:
 #   import IN.glb OUT.blend [merge]   import (optionally with "Merge Vertices"), save the .blend
 #   export IN.blend OUT.glb           open the .blend, export a .glb
 #   edit IN.blend OUT.blend           open the .blend, move one vertex of the mesh by 1% of its size, save
@@ -31,7 +33,12 @@ ADDON = "tsk_torque_skinning"
 
 def main(argv):
     addon_dir, step, args = argv[0], argv[1], argv[2:]
-    if addon_dir != "none":
+    if addon_dir.startswith("zip:"):
+        # Installed the way a user does (Preferences > Add-ons > Install): into BLENDER_USER_SCRIPTS.
+        bpy.ops.preferences.addon_install(filepath=addon_dir[4:])
+        bpy.ops.preferences.addon_enable(module=ADDON)
+        addon_dir = "installed"
+    elif addon_dir != "none":
         sys.path.insert(0, os.path.abspath(addon_dir))
         addon_utils.enable(ADDON, default_set=True, handle_error=None)
         if ADDON not in bpy.context.preferences.addons:
@@ -47,11 +54,13 @@ def main(argv):
         bpy.ops.wm.read_factory_settings(use_empty=True)
         if addon_dir != "none":  # read_factory_settings resets the preferences: enable again
             addon_utils.enable(ADDON, default_set=True, handle_error=None)
+            if ADDON not in bpy.context.preferences.addons:
+                raise RuntimeError(f"add-on {ADDON} is not enabled after read_factory_settings")
         bpy.ops.import_scene.gltf(filepath=path, merge_vertices=merge)
 
     def do_export(path):
         try:
-            bpy.ops.export_scene.gltf(filepath=path, export_format="GLB")
+            bpy.ops.export_scene.gltf(filepath=path, export_format="GLTF_SEPARATE" if path.endswith(".gltf") else "GLB")
         except RuntimeError as e:
             print("EXPORT FAILED: " + " ".join(str(e).split()), file=sys.stderr)
             return 3

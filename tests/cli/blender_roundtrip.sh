@@ -8,7 +8,8 @@
 # predictors.frames too) are fitted, then run through real Blender (headless, factory startup, the add-on
 # enabled from SOURCE_DIR/tools/blender):
 #   (a) arm: import -> save .blend -> (new Blender process) open .blend -> export: the extension survives a
-#       .blend save; leg: import -> export; and the arm's export imported and exported once more;
+#       .blend save; leg: import -> export; the arm's export imported and exported once more; the arm
+#       through the add-on installed from a zip (Blender's Preferences operators), exported as .gltf + .bin;
 #   (b) each export: `torqueskin lint` reports 0 errors and 0 warnings; the Khronos glTF-Validator 0 errors
 #       and no warning but NODE_SKINNED_MESH_NON_ROOT (Blender's exporter parents the skinned mesh to the
 #       armature node, add-on or not); the extension is the fitted one (same values, references naming the same nodes,
@@ -69,7 +70,7 @@ flock -u 9 2>/dev/null || true
 # checks_of FITTED EXPORTED POSE TORQUE: (b) and (c) on one export.
 checks_of() {
   local fitted=$1 out=$2 pose=$3 torque=$4 name
-  name=$(basename "${out%.glb}")
+  name=$(basename "${out%.gl*}")
   [ -f "$out" ] || { fail "$out was not written"; return; }
   python3 "$cmp_py" same-model "$fitted" "$out" || fail "$out: the extension is not the fitted one"
   if "$tsk" lint --fail-on warning "$out" > "$work/$name.lint" 2>&1; then
@@ -126,6 +127,21 @@ if run_blender "$addon" roundtrip "$work/leg_fitted.glb" "$work/leg_blender.glb"
   checks_of "$work/leg_fitted.glb" "$work/leg_blender.glb" "$leg_pose" "$leg_torque"
 else
   fail "leg import/export with the add-on: $(tail -5 "$last_log")"
+fi
+
+echo "== (a) arm through the add-on installed from a zip (Preferences > Install), exported as .gltf + .bin"
+python3 -c 'import sys, zipfile, pathlib
+root = pathlib.Path(sys.argv[1])
+with zipfile.ZipFile(sys.argv[2], "w") as z:
+    for f in sorted((root / "tsk_torque_skinning").rglob("*.py")):
+        z.write(f, f.relative_to(root))' "$addon" "$work/tsk_torque_skinning.zip" || fail "cannot zip the add-on"
+mkdir -p "$work/gltf_out"
+if BLENDER_USER_SCRIPTS="$work/user_scripts" BLENDER_USER_CONFIG="$work/user_config" \
+    run_blender "zip:$work/tsk_torque_skinning.zip" roundtrip "$work/arm_fitted.glb" "$work/gltf_out/arm_blender_separate.gltf"; then
+  [ -f "$work/user_scripts/addons/tsk_torque_skinning/__init__.py" ] || fail "the zip was not installed into BLENDER_USER_SCRIPTS"
+  checks_of "$work/arm_fitted.glb" "$work/gltf_out/arm_blender_separate.gltf" "$arm_pose" "$arm_torque"
+else
+  fail "arm with the zip-installed add-on: $(tail -5 "$last_log")"
 fi
 
 # --- (d), (e) refusals -----------------------------------------------------------------------------------------
