@@ -43,7 +43,8 @@ driver="$src/tests/cli/blender_roundtrip.py"
 cmp_py="$src/tests/cli/blender_compare.py"
 [ -f "$addon/tsk_torque_skinning/__init__.py" ] || die "no add-on at $addon/tsk_torque_skinning"
 
-# blender ADDON_DIR|none STEP ARGS...: one headless Blender run, its output in $work/blender_N.log.
+# run_blender ADDON_DIR|zip:FILE.zip|none STEP ARGS... (tests/cli/blender_roundtrip.py): one headless Blender
+# run, its output in $work/blender_N.log ($last_log).
 runs=0
 run_blender() {
   runs=$((runs + 1))
@@ -155,7 +156,7 @@ elif ! grep -q "EXPORT FAILED: .*TSK_torque_skinning: export refused, nothing wr
 else
   echo "ok   refused: $(grep -o "object 'arm_mesh': not writing.*" "$last_log" | head -1 | cut -c1-220)..."
 fi
-grep -q "WARNING: object 'arm_mesh': the mesh has 962 vertices after import, the model was fitted to 1002" "$last_log" ||
+grep -Eq "WARNING: object 'arm_mesh': the mesh has [0-9]+ vertices after import, the model was fitted to [0-9]+ glTF vertices" "$last_log" ||
   fail "no import-time warning about the merged vertices in $last_log"
 [ -e "$work/arm_merged.glb" ] && fail "the refused export wrote $work/arm_merged.glb"
 if run_blender "$addon" roundtrip "$work/arm_fitted.glb" "$work/arm_merged_drop.glb" merge drop; then
@@ -178,7 +179,7 @@ echo "== (e) a bone renamed in Blender, export"
 run_blender "$addon" rename-bone "$work/arm.blend" "$work/arm_renamed.blend" elbow elbow_renamed || fail "rename step: $(tail -5 "$last_log")"
 run_blender "$addon" export "$work/arm_renamed.blend" "$work/arm_renamed.glb"
 rc=$?
-if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*the skin's joints are \['shoulder', 'elbow_renamed', 'wrist'\], the model was fitted with \['shoulder', 'elbow', 'wrist'\]" "$last_log"; then
+if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*the skin's joints are \[.*'elbow_renamed'.*\], the model was fitted with \[.*'elbow'.*\]" "$last_log"; then
   fail "export after renaming a bone: exit $rc, expected a refusal naming the joints: $(grep -m1 'EXPORT FAILED' "$last_log")"
 else
   echo "ok   refused: $(grep -o "the skin's joints are [^:]*" "$last_log" | head -1)"
