@@ -21,7 +21,6 @@ bl_info = {
     "blender": (3, 4, 0),
     "location": "File > Import/Export > glTF 2.0",
     "description": "Keeps the TSK_torque_skinning extension (torque-integrated skinning) through glTF import and export",
-    "doc_url": "https://example.invalid/torqueskin/tools/blender/README.md",
     "category": "Import-Export",
 }
 
