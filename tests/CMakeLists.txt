@@ -46,6 +46,6 @@ endforeach()
 # TSK_REQUIRE_SHARED_DATA=1 (.ci/run sets it).
 set_tests_properties(cli_real_assets cli_makehuman_sample cli_fit_draco PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)
 # Blender add-on (tools/blender): label blender; skipped (77) without a `blender` command, a failure instead when
-# TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it).
+# TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it) or TSK_REQUIRE_SHARED_DATA=1 (.ci/run).
 add_test(NAME cli_blender_roundtrip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/blender_roundtrip.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_blender_roundtrip)
 set_tests_properties(cli_blender_roundtrip PROPERTIES LABELS blender SKIP_RETURN_CODE 77 TIMEOUT 900)

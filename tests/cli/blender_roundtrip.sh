@@ -21,7 +21,8 @@
 #   (e) a vertex moved in Blender (a .blend edit) -> export refused; a referenced bone renamed -> refused;
 #   (f) without the add-on, Blender's export drops the extension (the documented behaviour it fixes).
 # ctest label blender. Without a `blender` command: skipped (exit 77, ctest's SKIP_RETURN_CODE), and a
-# failure instead when TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it, so CI fails).
+# failure instead when TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it) or, when that
+# is unset, TSK_REQUIRE_SHARED_DATA=1 (set by .ci/run): CI fails rather than skips.
 set -u -o pipefail
 export PYTHONDONTWRITEBYTECODE=1  # no __pycache__ in the source tree
 tsk="$1"; src="$2"; work="$3"
@@ -33,7 +34,9 @@ started=$(date +%s.%N)
 
 BLENDER=${BLENDER:-blender}
 if ! command -v "$BLENDER" >/dev/null; then
-  [ "${TSK_REQUIRE_BLENDER:-0}" = 1 ] && die "no '$BLENDER' command, and TSK_REQUIRE_BLENDER=1 requires it (Debian: apt-get install blender python3-numpy; tools/dev/test.sh does)"
+  # CI: tools/dev/test.sh sets TSK_REQUIRE_BLENDER=1; .ci/run's TSK_REQUIRE_SHARED_DATA=1 implies it too.
+  [ "${TSK_REQUIRE_BLENDER:-${TSK_REQUIRE_SHARED_DATA:-0}}" = 1 ] &&
+    die "no '$BLENDER' command, and TSK_REQUIRE_BLENDER=1 (or TSK_REQUIRE_SHARED_DATA=1, as CI sets) requires it (Debian: apt-get install blender python3-numpy; tools/dev/test.sh does)"
   echo "SKIP: no '$BLENDER' command (Debian: apt-get install blender python3-numpy)"
   exit 77
 fi
