@@ -149,6 +149,23 @@ DegreeStudy run_degree_study(const ExampleSet& set, const ExampleSet* heldout, S
 // Throws tsk::Error naming the held-out manifest, what differs and what to do (eval/heldout_rig.cpp).
 void check_heldout_rig(const ExampleSet& training, const ExampleSet& heldout);
 
+// ---- Several torque channels (docs/method.md §13)
+struct ChannelSeparation {
+  std::string name;      // the channel, as the manifest names it
+  size_t triangles = 0;  // its triangles (of the active ones)
+  double peak = 0.0;     // largest displacement of the channel alone at its maximum, over the test poses
+  double outside = 0.0;  // the same on the welded vertices its triangles do not touch
+};
+struct ChannelStudy {
+  size_t training_examples = 0, test_examples = 0, active_triangles = 0;
+  double lbs_mse = 0.0, model_mse = 0.0, correctives_mse = 0.0;  // per welded vertex and test example
+  std::vector<ChannelSeparation> separation;
+};
+// Fits `set` on every example and measures on `heldout` (in-sample when null): the model, pose-space
+// correctives with every channel's torque as an input, LBS; and each channel's separability.
+// Throws tsk::Error naming the manifest when the held-out set's rig or channels differ.
+ChannelStudy run_channel_study(const ExampleSet& set, const ExampleSet* heldout, const FitOptions& options);
+
 // ---- Paired per-vertex comparisons (eval/paired_comparison.cpp), `eval --paired`
 //
 // Every cell and baseline against the best cell (the lowest mean of the nine), paired on the units of

@@ -70,7 +70,7 @@ std::vector<MethodErrors> baseline_errors(const ExampleSet& fit_set, const std::
   for (size_t i : test) {
     const Example& e = test_set.examples[i];
     const double tau_hat = normalized_torque(e.torque, fit_set.torque_min, fit_set.torque_max);
-    evaluate_pose_space_baseline(psd, fit_set, e.local, tau_hat, y);
+    evaluate_pose_space_baseline(psd, fit_set, e.local, &tau_hat, y);
     psd_err.squared.push_back(squared_errors(y, e));
     lbs_err.squared.push_back(squared_errors(e.lbs, e));
   }

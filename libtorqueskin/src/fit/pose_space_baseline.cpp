@@ -12,13 +12,13 @@ namespace tsk {
 
 namespace {
 
-// Inputs [θ̃…; τ̂; 1] and the blended skinning matrix of every welded vertex at a pose.
-VecX inputs_of(const PoseSpaceBaseline& b, const std::vector<Mat4>& local, double tau_hat) {
+// Inputs [θ̃…; τ̂_1 … τ̂_K; 1] and the blended skinning matrix of every welded vertex at a pose.
+VecX inputs_of(const PoseSpaceBaseline& b, const std::vector<Mat4>& local, const double* tau_hat) {
   VecX z(b.inputs);
   std::vector<double> x(TorqueModel::kTermsPerJoint * b.feature_nodes.size() + 1);
   pose_features(b.feature_nodes, b.feature_rest_rotation, local.data(), x.data());
   for (size_t i = 0; i + 1 < x.size(); ++i) z[i] = x[i];
-  z[b.inputs - 2] = tau_hat;
+  for (int k = 0; k < b.channels; ++k) z[b.inputs - 1 - b.channels + k] = tau_hat[k];
   z[b.inputs - 1] = 1.0;
   return z;
 }
@@ -42,7 +42,8 @@ PoseSpaceBaseline fit_pose_space_baseline(const ExampleSet& set, const std::vect
   PoseSpaceBaseline b;
   b.feature_nodes = moving_joints(set);
   for (int j : b.feature_nodes) b.feature_rest_rotation.push_back(Quat(rotation_part(set.skeleton.rest_local[j])).normalized());
-  b.inputs = TorqueModel::kTermsPerJoint * static_cast<int>(b.feature_nodes.size()) + 2;
+  b.channels = static_cast<int>(set.channels.size());
+  b.inputs = TorqueModel::kTermsPerJoint * static_cast<int>(b.feature_nodes.size()) + b.channels + 1;
   const size_t nv = set.weld.size(), nt = training.size();
   MatX Z(nt, b.inputs);
   // Rest-space targets: δ = M⁻¹ (y − LBS), M the vertex's blended 3×3.
@@ -50,7 +51,9 @@ PoseSpaceBaseline fit_pose_space_baseline(const ExampleSet& set, const std::vect
   std::vector<Eigen::Matrix<double, 3, 4>> M;
   for (size_t t = 0; t < nt; ++t) {
     const Example& e = set.examples[training[t]];
-    Z.row(t) = inputs_of(b, e.local, set.tau_hat(training[t])).transpose();
+    std::vector<double> tau(set.channels.size());
+    for (size_t k = 0; k < tau.size(); ++k) tau[k] = set.tau_hat(training[t], k);
+    Z.row(t) = inputs_of(b, e.local, tau.data()).transpose();
     blended_matrices(set, e.local, M);
     for (size_t v = 0; v < nv; ++v) delta[t][v] = M[v].leftCols<3>().inverse() * (e.shape[v] - e.lbs[v]);
   }
@@ -65,7 +68,7 @@ PoseSpaceBaseline fit_pose_space_baseline(const ExampleSet& set, const std::vect
   return b;
 }
 
-void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, double tau_hat,
+void evaluate_pose_space_baseline(const PoseSpaceBaseline& b, const ExampleSet& set, const std::vector<Mat4>& local, const double* tau_hat,
                                   std::vector<Vec3>& out) {
   const VecX z = inputs_of(b, local, tau_hat);
   std::vector<Eigen::Matrix<double, 3, 4>> M;
