@@ -34,7 +34,7 @@ if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
 endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
-  check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs input_registration
+  check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
   silent_wrong stats_vs_statsmodels
   synth_reproducible twist_sample uri_confinement)

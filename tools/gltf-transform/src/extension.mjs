@@ -1,0 +1,562 @@
+// TSK_torque_skinning for glTF-Transform (https://gltf-transform.dev), as a factory over the
+// `@gltf-transform/core` module it must extend.
+//
+// Why a factory: glTF-Transform recognises extension properties with `instanceof` against its own
+// classes (Extension's listener, Property.copy, the writer). A class that extends another copy of
+// `@gltf-transform/core` (the dual-package hazard: the CLI's copy and the one beside this package)
+// reads fine but is never listed, cloned or written. `createTorqueSkinning(core)` builds the classes
+// on the very module object the caller passes: the config (gltf-transform.config.mjs) passes the
+// CLI's own core, found by ./resolve.mjs; API users get them bound to their core through ../index.mjs.
+//
+// What it does:
+// - read: the extension object of every node becomes a `TorqueSkinning` property on that node. Its
+//   accessors, its skin and its nodes are held as graph references (accessors with usage 'OTHER'), so
+//   `prune` keeps them and every command that renumbers (prune, dedup, partition, ...) renumbers them.
+// - It snapshots what the model was fitted on (schemas/README.md, "Rest pose"; torqueskin checks the
+//   same at load, libtorqueskin/src/extension/mesh_consistency.cpp): per primitive in order its mode,
+//   POSITION, JOINTS_n, WEIGHTS_n, indices and morph-target POSITIONs; the default morph weights; the
+//   skin's joints and inverse bind matrices; the local transform and the parent of every skin joint,
+//   their ancestors and the nodes the extension names.
+// - write: before anything is encoded, each snapshot is compared with the document as the commands
+//   left it. A command that changed it (weld, reorder, simplify, quantize, flatten, join, draco...) is
+//   refused with an error naming what changed: glTF-Transform's transforms remap primitive attributes,
+//   never a third-party extension's data, so the model would be stale. One change is repaired instead:
+//   a pure renumbering of the glTF vertices that keeps every triangle (what `weld` does to a mesh with
+//   no duplicate vertices, or with exact duplicates): the weld map and the representatives follow it.
+// - Accessors are written dense (the spec forbids `sparse`), in their own buffer views with no target
+//   and no byteStride; one that a command made shared with mesh data (dedup) is split off again.
+
+export const TSK_TORQUE_SKINNING = 'TSK_torque_skinning';
+
+// The fields of layout version 1 that hold accessor indices (schemas/README.md).
+const ACCESSOR_FIELDS = [
+  ['surface', 'weldMap'],
+  ['surface', 'representatives'],
+  ['surface', 'restPositions'],
+  ['surface', 'triangles'],
+  ['poisson', 'freeVertices'],
+  ['poisson', 'activeTriangles'],
+  ['poisson', 'areas'],
+  ['poisson', 'incidenceOffsets'],
+  ['poisson', 'incidenceTriangles'],
+  ['poisson', 'incidenceCorners'],
+  ['poisson', 'factor', 'permutation'],
+  ['poisson', 'factor', 'columnPointers'],
+  ['poisson', 'factor', 'rowIndices'],
+  ['poisson', 'factor', 'values'],
+  ['predictors', 'restFrameInverses'],
+  ['predictors', 'min'],
+  ['predictors', 'max'],
+  ['predictors', 'frames', 'triangleFrames'],
+];
+
+// The properties of layout version 1, per object. Anything else is an addition this plugin does not
+// know: it may hold accessor or node indices it cannot renumber, so it is dropped with a warning
+// (every addition is optional by the spec's versioning rule, so the rest stays a valid model).
+const KNOWN = {
+  '': ['version', 'formulation', 'skin', 'torque', 'features', 'blend', 'surface', 'poisson', 'predictors', 'extras'],
+  torque: ['joint', 'min', 'max', 'unit', 'extras'],
+  features: ['terms', 'joints', 'restRotations', 'extras'],
+  blend: ['rotation', 'scaleShear', 'extras'],
+  surface: ['vertexCount', 'weldMap', 'representatives', 'restPositions', 'triangles', 'extras'],
+  poisson: ['freeVertices', 'activeTriangles', 'areas', 'incidenceOffsets', 'incidenceTriangles', 'incidenceCorners', 'factor', 'extras'],
+  'poisson/factor': ['size', 'permutation', 'columnPointers', 'rowIndices', 'values', 'extras'],
+  predictors: ['featureCount', 'restFrameInverses', 'min', 'max', 'frames', 'extras'],
+  'predictors/frames': ['nodes', 'triangleFrames', 'extras'],
+};
+
+export const REATTACH_HINT =
+  'Run the command without the TSK_torque_skinning config (it then drops the extension) and re-attach the model: ' +
+  '`torqueskin reattach OUT.glb --model FITTED.glb -o FIXED.glb`; or leave this command out of the pipeline for this asset.';
+
+const getPath = (obj, path) => path.reduce((o, k) => (o == null ? undefined : o[k]), obj);
+function setPath(obj, path, value) {
+  let o = obj;
+  for (const k of path.slice(0, -1)) o = o[k];
+  o[path[path.length - 1]] = value;
+}
+
+function dropUnknown(def, logger) {
+  const dropped = [];
+  for (const [where, keys] of Object.entries(KNOWN)) {
+    const obj = where === '' ? def : getPath(def, where.split('/'));
+    if (!obj || typeof obj !== 'object' || Array.isArray(obj)) continue;
+    for (const key of Object.keys(obj)) {
+      if (!keys.includes(key)) {
+        dropped.push((where ? `${where}/` : '') + key);
+        delete obj[key];
+      }
+    }
+  }
+  if (dropped.length)
+    logger.warn(`${TSK_TORQUE_SKINNING}: dropping properties this plugin does not know (they may hold indices it cannot renumber): ${dropped.join(', ')}.`);
+}
+
+// --- Snapshots -------------------------------------------------------------------------------------
+
+function accessorState(accessor) {
+  if (!accessor) return null;
+  const array = accessor.getArray();
+  return {
+    type: accessor.getType(),
+    componentType: accessor.getComponentType(),
+    normalized: accessor.getNormalized(),
+    count: accessor.getCount(),
+    array: array ? array.slice() : null,
+  };
+}
+
+function sameArray(a, b) {
+  if (a === b) return true;
+  if (!a || !b || a.length !== b.length) return false;
+  for (let i = 0; i < a.length; ++i) if (a[i] !== b[i] && !(Number.isNaN(a[i]) && Number.isNaN(b[i]))) return false;
+  return true;
+}
+
+// Returns null when equal, else a short description of the first difference.
+function diffAccessor(before, after) {
+  if (!before && !after) return null;
+  if (!before) return 'added';
+  if (!after) return 'removed';
+  if (before.count !== after.count) return `count ${before.count} → ${after.count}`;
+  if (before.type !== after.type || before.componentType !== after.componentType || before.normalized !== after.normalized)
+    return `storage ${before.type}/${before.componentType}${before.normalized ? '/normalized' : ''} → ${after.type}/${after.componentType}${
+      after.normalized ? '/normalized' : ''
+    } (quantized)`;
+  if (!sameArray(before.array, after.array)) {
+    const width = before.array.length / Math.max(before.count, 1);
+    let i = 0;
+    while (i < before.array.length && before.array[i] === after.array[i]) ++i;
+    return `values changed (first at element ${Math.floor(i / width)})`;
+  }
+  return null;
+}
+
+const skinningSemantics = (prim) => prim.listSemantics().filter((s) => s === 'POSITION' || /^(JOINTS|WEIGHTS)_\d+$/.test(s)).sort();
+
+function primitiveState(prim) {
+  const attributes = {};
+  for (const semantic of skinningSemantics(prim)) attributes[semantic] = accessorState(prim.getAttribute(semantic));
+  return {
+    mode: prim.getMode(),
+    attributes,
+    indices: accessorState(prim.getIndices()),
+    targets: prim.listTargets().map((t) => accessorState(t.getAttribute('POSITION'))),
+  };
+}
+
+function nodeState(node) {
+  return {
+    node,
+    name: node.getName(),
+    translation: node.getTranslation().slice(),
+    rotation: node.getRotation().slice(),
+    scale: node.getScale().slice(),
+    parent: node.getParentNode(),
+  };
+}
+
+class Snapshot {
+  constructor(node, extraNodes) {
+    const mesh = node.getMesh();
+    const skin = node.getSkin();
+    this.meshName = mesh ? mesh.getName() : '';
+    this.primitives = mesh ? mesh.listPrimitives().map(primitiveState) : [];
+    this.weights = (node.getWeights().length ? node.getWeights() : mesh ? mesh.getWeights() : []).slice();
+    this.joints = skin ? skin.listJoints().slice() : [];
+    this.ibm = skin ? accessorState(skin.getInverseBindMatrices()) : null;
+    const nodes = new Set(extraNodes);
+    for (const joint of this.joints) for (let n = joint; n; n = n.getParentNode()) nodes.add(n);
+    this.nodes = Array.from(nodes).map(nodeState);
+  }
+
+  // Differences between this snapshot and the node as it is now: [{what, permutation}] where
+  // permutation is true for a change that renumbered the vertices only (see vertexRenumbering).
+  diff(node) {
+    const changes = [];
+    const mesh = node.getMesh();
+    const meshLabel = `mesh '${this.meshName || (mesh && mesh.getName()) || '?'}'`;
+    const prims = mesh ? mesh.listPrimitives() : [];
+    if (prims.length !== this.primitives.length) {
+      changes.push(`${meshLabel}: ${this.primitives.length} primitive(s) → ${prims.length} (primitives joined, split or removed)`);
+    } else {
+      prims.forEach((prim, p) => {
+        const before = this.primitives[p];
+        const after = primitiveState(prim);
+        const label = `${meshLabel} primitive ${p}`;
+        if (before.mode !== after.mode) changes.push(`${label}: mode ${before.mode} → ${after.mode}`);
+        const semantics = new Set([...Object.keys(before.attributes), ...Object.keys(after.attributes)]);
+        for (const s of semantics) {
+          const d = diffAccessor(before.attributes[s], after.attributes[s]);
+          if (d) changes.push(`${label}: ${s} ${d}`);
+        }
+        const d = diffAccessor(before.indices, after.indices);
+        if (d) changes.push(`${label}: indices ${d}`);
+        if (before.targets.length !== after.targets.length)
+          changes.push(`${label}: ${before.targets.length} morph target(s) → ${after.targets.length}`);
+        else
+          before.targets.forEach((t, i) => {
+            const dt = diffAccessor(t, after.targets[i]);
+            if (dt) changes.push(`${label}: morph target ${i} POSITION ${dt}`);
+          });
+      });
+    }
+    const weights = node.getWeights().length ? node.getWeights() : mesh ? mesh.getWeights() : [];
+    if (!sameArray(this.weights, weights)) changes.push(`${meshLabel}: default morph weights changed`);
+    const skin = node.getSkin();
+    const joints = skin ? skin.listJoints() : [];
+    if (joints.length !== this.joints.length || joints.some((j, i) => j !== this.joints[i]))
+      changes.push(`skin: joints changed (${this.joints.length} → ${joints.length}, or reordered)`);
+    const dIbm = diffAccessor(this.ibm, skin ? accessorState(skin.getInverseBindMatrices()) : null);
+    if (dIbm) changes.push(`skin: inverse bind matrices ${dIbm}`);
+    for (const s of this.nodes) {
+      const label = `node '${s.name || '?'}'`;
+      if (s.node.isDisposed()) {
+        changes.push(`${label}: removed`);
+        continue;
+      }
+      if (!sameArray(s.translation, s.node.getTranslation()) || !sameArray(s.rotation, s.node.getRotation()) || !sameArray(s.scale, s.node.getScale()))
+        changes.push(`${label}: rest transform changed`);
+      if (s.parent !== s.node.getParentNode()) changes.push(`${label}: parent changed (hierarchy flattened or edited)`);
+    }
+    return changes;
+  }
+
+  // When the only change is a renumbering of glTF vertices (per primitive: same triangles in the same
+  // order and winding, each new vertex carrying exactly the POSITION/JOINTS/WEIGHTS of the old one it
+  // replaces, mode TRIANGLES, no morph targets), returns newToOld: Uint32Array over the new vertices
+  // (mesh numbering, primitives in order) → an old vertex; else null.
+  vertexRenumbering(node) {
+    const mesh = node.getMesh();
+    const prims = mesh ? mesh.listPrimitives() : [];
+    if (prims.length !== this.primitives.length) return null;
+    const maps = [];
+    let oldOffset = 0;
+    for (let p = 0; p < prims.length; ++p) {
+      const before = this.primitives[p];
+      const after = primitiveState(prims[p]);
+      if (before.mode !== 4 || after.mode !== 4 || before.targets.length || after.targets.length) return null;
+      const semantics = Object.keys(before.attributes);
+      if (semantics.join() !== Object.keys(after.attributes).join()) return null;
+      for (const s of semantics) {
+        const b = before.attributes[s], a = after.attributes[s];
+        if (b.type !== a.type || b.componentType !== a.componentType || b.normalized !== a.normalized) return null;
+      }
+      const oldCount = before.attributes.POSITION.count, newCount = after.attributes.POSITION.count;
+      const oldIdx = before.indices ? before.indices.array : Uint32Array.from({ length: oldCount }, (_, i) => i);
+      const newIdx = after.indices ? after.indices.array : Uint32Array.from({ length: newCount }, (_, i) => i);
+      if (oldIdx.length !== newIdx.length) return null;
+      const newToOld = new Int32Array(newCount).fill(-1);
+      for (let i = 0; i < newIdx.length; ++i) {
+        const n = newIdx[i], o = oldIdx[i];
+        if (n >= newCount || o >= oldCount) return null;
+        if (newToOld[n] === -1) {
+          for (const s of semantics) {
+            const b = before.attributes[s], a = after.attributes[s];
+            const w = b.array.length / b.count;
+            for (let k = 0; k < w; ++k) if (b.array[o * w + k] !== a.array[n * w + k]) return null;
+          }
+          newToOld[n] = o;
+        } else if (newToOld[n] !== o) {
+          // The new vertex stands for two old ones: fine only if those are exact duplicates.
+          for (const s of semantics) {
+            const b = before.attributes[s];
+            const w = b.array.length / b.count;
+            for (let k = 0; k < w; ++k) if (b.array[o * w + k] !== b.array[newToOld[n] * w + k]) return null;
+          }
+        }
+      }
+      if (newToOld.includes(-1)) return null; // a vertex no triangle uses: not a renumbering we can follow
+      maps.push(Array.from(newToOld, (o) => o + oldOffset));
+      oldOffset += oldCount;
+    }
+    return Uint32Array.from(maps.flat());
+  }
+}
+
+// --- The classes -----------------------------------------------------------------------------------
+
+export function createTorqueSkinning(core) {
+  const { Extension, ExtensionProperty, PropertyType } = core;
+  const RefMap = core.RefMap;
+  if (!Extension || !ExtensionProperty || !RefMap) throw new Error(`${TSK_TORQUE_SKINNING}: the module passed is not @gltf-transform/core 4.x`);
+
+  // The extension object of one node. `def` holds its JSON with the indices as read; the references
+  // (accessors, skin, nodes) replace them at write.
+  class TorqueSkinning extends ExtensionProperty {
+    static EXTENSION_NAME = TSK_TORQUE_SKINNING;
+
+    init() {
+      this.extensionName = TSK_TORQUE_SKINNING;
+      this.propertyType = 'TorqueSkinning';
+      this.parentTypes = [PropertyType.NODE];
+    }
+
+    getDefaults() {
+      return Object.assign(super.getDefaults(), {
+        def: {},
+        snapshot: null,
+        skin: null,
+        accessors: new RefMap(),
+        nodes: new RefMap(),
+      });
+    }
+
+    /** The extension JSON as read (indices as in the source file; use the getters for references). */
+    getDefinition() {
+      return this.get('def');
+    }
+    setDefinition(def) {
+      return this.set('def', def);
+    }
+    getSkin() {
+      return this.getRef('skin');
+    }
+    setSkin(skin) {
+      return this.setRef('skin', skin);
+    }
+    /** key: the field's path, e.g. 'surface/weldMap'. */
+    getAccessor(key) {
+      return this.getRefMap('accessors', key);
+    }
+    setAccessor(key, accessor) {
+      return this.setRefMap('accessors', key, accessor, { usage: 'OTHER' });
+    }
+    listAccessorKeys() {
+      return this.listRefMapKeys('accessors');
+    }
+    /** key: 'torque/joint', 'features/joints/<i>' or 'predictors/frames/nodes/<i>'. */
+    getNodeRef(key) {
+      return this.getRefMap('nodes', key);
+    }
+    setNodeRef(key, node) {
+      return this.setRefMap('nodes', key, node);
+    }
+    listNodeKeys() {
+      return this.listRefMapKeys('nodes');
+    }
+    getSnapshot() {
+      return this.get('snapshot');
+    }
+    setSnapshot(snapshot) {
+      return this.set('snapshot', snapshot);
+    }
+  }
+
+  class TSKTorqueSkinning extends Extension {
+    static EXTENSION_NAME = TSK_TORQUE_SKINNING;
+    extensionName = TSK_TORQUE_SKINNING;
+    prewriteTypes = [PropertyType.ACCESSOR];
+    // The writer calls install() for each write dependency before any extension's prewrite: the
+    // checks run there, before EXT_meshopt_compression or KHR_draco_mesh_compression (whose names
+    // sort first) encode anything. The value passed is unused.
+    writeDependencies = ['tsk.torque_skinning.check'];
+    _skipStaleCheck = false;
+    _checkedThisWrite = false;
+
+    createTorqueSkinning() {
+      return new TorqueSkinning(this.document.getGraph());
+    }
+
+    /**
+     * TEST ONLY: writes the extension even when the mesh it was fitted on changed, so that tests can
+     * make stale assets (which torqueskin must then refuse). Never use it in a pipeline.
+     */
+    setTestOnlySkipStaleCheck(skip) {
+      this._skipStaleCheck = !!skip;
+      return this;
+    }
+
+    install(key, _dependency) {
+      if (key === this.writeDependencies[0]) {
+        this._beforeWrite();
+        this._checkedThisWrite = true;
+      }
+      return this;
+    }
+
+    read(context) {
+      const logger = this.document.getLogger();
+      const json = context.jsonDoc.json;
+      (json.nodes || []).forEach((nodeDef, nodeIndex) => {
+        const src = nodeDef.extensions && nodeDef.extensions[TSK_TORQUE_SKINNING];
+        if (!src) return;
+        const where = `/nodes/${nodeIndex}/extensions/${TSK_TORQUE_SKINNING}`;
+        if (src.version !== 1) {
+          logger.warn(`${TSK_TORQUE_SKINNING}: ${where}: layout version ${src.version} is not supported by this plugin; the extension is dropped.`);
+          return;
+        }
+        const def = JSON.parse(JSON.stringify(src));
+        dropUnknown(def, logger);
+        const prop = this.createTorqueSkinning();
+        const accessorAt = (i, what) => {
+          const a = Number.isInteger(i) ? context.accessors[i] : undefined;
+          if (!a) throw new Error(`${TSK_TORQUE_SKINNING}: ${where}/${what}: ${i} is not an accessor index.`);
+          return a;
+        };
+        const nodeAt = (i, what) => {
+          const n = Number.isInteger(i) ? context.nodes[i] : undefined;
+          if (!n) throw new Error(`${TSK_TORQUE_SKINNING}: ${where}/${what}: ${i} is not a node index.`);
+          return n;
+        };
+        for (const path of ACCESSOR_FIELDS) {
+          const i = getPath(def, path);
+          if (i === undefined) continue;
+          prop.setAccessor(path.join('/'), accessorAt(i, path.join('/')));
+        }
+        const skin = Number.isInteger(def.skin) ? context.skins[def.skin] : undefined;
+        if (!skin) throw new Error(`${TSK_TORQUE_SKINNING}: ${where}/skin: ${def.skin} is not a skin index.`);
+        prop.setSkin(skin);
+        const named = [];
+        if (def.torque && def.torque.joint !== undefined) named.push(prop.setNodeRef('torque/joint', nodeAt(def.torque.joint, 'torque/joint')).getNodeRef('torque/joint'));
+        ((def.features && def.features.joints) || []).forEach((j, k) => {
+          named.push(prop.setNodeRef(`features/joints/${k}`, nodeAt(j, `features/joints/${k}`)).getNodeRef(`features/joints/${k}`));
+        });
+        const frameNodes = getPath(def, ['predictors', 'frames', 'nodes']) || [];
+        frameNodes.forEach((j, k) => {
+          if (j === -1) return;
+          named.push(prop.setNodeRef(`predictors/frames/nodes/${k}`, nodeAt(j, `predictors/frames/nodes/${k}`)).getNodeRef(`predictors/frames/nodes/${k}`));
+        });
+        prop.setDefinition(def);
+        const node = context.nodes[nodeIndex];
+        prop.setSnapshot(new Snapshot(node, named));
+        node.setExtension(TSK_TORQUE_SKINNING, prop);
+      });
+      return this;
+    }
+
+    // The nodes carrying one of our properties, with it.
+    _carriers() {
+      const out = [];
+      for (const prop of this.properties) {
+        for (const parent of prop.listParents()) {
+          if (parent.propertyType === PropertyType.NODE && parent.getExtension(TSK_TORQUE_SKINNING) === prop) out.push([parent, prop]);
+        }
+      }
+      return out;
+    }
+
+    _beforeWrite() {
+      const logger = this.document.getLogger();
+      const root = this.document.getRoot();
+      const draco = root.listExtensionsUsed().some((e) => e.extensionName === 'KHR_draco_mesh_compression');
+      for (const [node, prop] of this._carriers()) {
+        const label = `node '${node.getName() || '?'}'`;
+        const snapshot = prop.getSnapshot();
+        const problems = [];
+        const skinProblems = [];
+        if (prop.getSkin() !== node.getSkin()) {
+          skinProblems.push('the node no longer uses the skin the model was fitted with (a command replaced it)');
+          if (this._skipStaleCheck && node.getSkin()) prop.setSkin(node.getSkin()); // TEST ONLY: a stale model on the new skin
+        }
+        let repaired = false;
+        if (snapshot) {
+          const changes = snapshot.diff(node);
+          const onlyVertexData = changes.length > 0 && changes.every((c) => / primitive \d+: (POSITION|JOINTS_\d+|WEIGHTS_\d+|indices) /.test(c));
+          const renumbering = onlyVertexData ? snapshot.vertexRenumbering(node) : null;
+          if (renumbering && !this._skipStaleCheck) {
+            this._followRenumbering(node, prop, renumbering, label);
+            repaired = true;
+          } else {
+            problems.push(...changes);
+          }
+        }
+        problems.push(...skinProblems);
+        if (draco)
+          problems.push(
+            'KHR_draco_mesh_compression: the Draco encoder reorders the vertices and quantizes the positions of the mesh the model was fitted on',
+          );
+        if (problems.length && !this._skipStaleCheck) {
+          throw new Error(
+            `${TSK_TORQUE_SKINNING}: refusing to write ${label}: the model was fitted on the mesh and skeleton as they were read, and this ` +
+              `command changed them, so the torque-skinning model would be stale (torqueskin refuses such an asset):\n  - ${problems
+                .slice(0, 8)
+                .join('\n  - ')}${problems.length > 8 ? `\n  - ... (${problems.length - 8} more)` : ''}\n${REATTACH_HINT}`,
+          );
+        }
+        if (problems.length) logger.warn(`${TSK_TORQUE_SKINNING}: TEST ONLY: writing a stale model on ${label} (${problems[0]}).`);
+        if (repaired) logger.info(`${TSK_TORQUE_SKINNING}: ${label}: the vertices were renumbered; the weld map and representatives follow.`);
+        this._prepareAccessors(prop);
+      }
+    }
+
+    // Dense accessors, none shared with mesh (or any non-extension) data.
+    _prepareAccessors(prop) {
+      for (const key of prop.listAccessorKeys()) {
+        let accessor = prop.getAccessor(key);
+        const foreign = accessor.listParents().some((p) => p.propertyType !== PropertyType.ROOT && p.propertyType !== 'TorqueSkinning');
+        if (foreign) {
+          accessor = accessor.clone();
+          prop.setAccessor(key, accessor);
+        }
+        if (accessor.getSparse()) accessor.setSparse(false);
+        if (accessor.getNormalized()) accessor.setNormalized(false);
+      }
+    }
+
+    // newToOld: new glTF vertex → old glTF vertex (mesh numbering). The welded surface, triangles and
+    // everything after it are unchanged: only weldMap (count V) and representatives (< V) follow.
+    _followRenumbering(node, prop, newToOld, label) {
+      const weldMapOld = prop.getAccessor('surface/weldMap');
+      const repsOld = prop.getAccessor('surface/representatives');
+      if (!weldMapOld || !repsOld) throw new Error(`${TSK_TORQUE_SKINNING}: ${label}: no weld map to renumber`);
+      const weld = weldMapOld.getArray();
+      const reps = repsOld.getArray();
+      const W = reps.length;
+      const newWeld = new Uint32Array(newToOld.length);
+      const oldToNew = new Map();
+      for (let v = 0; v < newToOld.length; ++v) {
+        newWeld[v] = weld[newToOld[v]];
+        if (!oldToNew.has(newToOld[v])) oldToNew.set(newToOld[v], v);
+      }
+      const newReps = new Uint32Array(W);
+      const firstOfWelded = new Int32Array(W).fill(-1);
+      for (let v = 0; v < newWeld.length; ++v) if (firstOfWelded[newWeld[v]] === -1) firstOfWelded[newWeld[v]] = v;
+      for (let w = 0; w < W; ++w) {
+        // The old representative's new vertex; where it was merged away, any new vertex of the same
+        // welded vertex (it carries the same position and influences, the weld being exact).
+        const v = oldToNew.has(reps[w]) ? oldToNew.get(reps[w]) : firstOfWelded[w];
+        if (v < 0) throw new Error(`${TSK_TORQUE_SKINNING}: ${label}: welded vertex ${w} lost all its glTF vertices. ${REATTACH_HINT}`);
+        newReps[w] = v;
+      }
+      const buffer = weldMapOld.getBuffer();
+      prop.setAccessor('surface/weldMap', this.document.createAccessor(weldMapOld.getName()).setType('SCALAR').setArray(newWeld).setBuffer(buffer));
+      prop.setAccessor('surface/representatives', this.document.createAccessor(repsOld.getName()).setType('SCALAR').setArray(newReps).setBuffer(buffer));
+      for (const old of [weldMapOld, repsOld]) if (old.listParents().every((p) => p.propertyType === PropertyType.ROOT)) old.dispose();
+      prop.setSnapshot(new Snapshot(node, prop.getSnapshot().nodes.map((s) => s.node)));
+    }
+
+    prewrite(_context, _propertyType) {
+      // install() ran the checks; a writer that did not call it still gets them here.
+      if (!this._checkedThisWrite) this._beforeWrite();
+      this._checkedThisWrite = false;
+      return this;
+    }
+
+    write(context) {
+      const json = context.jsonDoc.json;
+      for (const [node, prop] of this._carriers()) {
+        const nodeIndex = context.nodeIndexMap.get(node);
+        if (nodeIndex === undefined) continue;
+        const def = JSON.parse(JSON.stringify(prop.getDefinition()));
+        for (const key of prop.listAccessorKeys()) {
+          const index = context.accessorIndexMap.get(prop.getAccessor(key));
+          if (index === undefined) throw new Error(`${TSK_TORQUE_SKINNING}: accessor ${key} was not written`);
+          setPath(def, key.split('/'), index);
+        }
+        def.skin = context.skinIndexMap.get(prop.getSkin());
+        for (const key of prop.listNodeKeys()) {
+          const index = context.nodeIndexMap.get(prop.getNodeRef(key));
+          if (index === undefined) throw new Error(`${TSK_TORQUE_SKINNING}: node ${key} was not written`);
+          setPath(def, key.split('/'), index);
+        }
+        const nodeDef = json.nodes[nodeIndex];
+        nodeDef.extensions = nodeDef.extensions || {};
+        nodeDef.extensions[TSK_TORQUE_SKINNING] = def;
+      }
+      return this;
+    }
+  }
+
+  return { TSKTorqueSkinning, TorqueSkinning };
+}
