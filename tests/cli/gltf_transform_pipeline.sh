@@ -34,8 +34,8 @@ PLUGIN="$SRC/tools/gltf-transform"
 CONFIG="$PLUGIN/gltf-transform.config.mjs"
 GT="$NPMDIR/node_modules/.bin/gltf-transform"
 # Kept: the model survives and is valid. Refused: the command changes what the model was fitted on.
-KEPT="copy dedup prune resample weld"
-REFUSED="reorder draco meshopt optimize"
+KEPT="copy dedup prune resample weld reorder"
+REFUSED="draco meshopt optimize"
 
 FAILURES=0
 fail() {

@@ -20,9 +20,9 @@
 // - write: before anything is encoded, each snapshot is compared with the document as the commands
 //   left it. A command that changed it (weld, reorder, simplify, quantize, flatten, join, draco...) is
 //   refused with an error naming what changed: glTF-Transform's transforms remap primitive attributes,
-//   never a third-party extension's data, so the model would be stale. One change is repaired instead:
-//   a pure renumbering of the glTF vertices that keeps every triangle (what `weld` does to a mesh with
-//   no duplicate vertices, or with exact duplicates): the weld map and the representatives follow it.
+//   never a third-party extension's data, so the model would be stale. A pure permutation is followed
+//   instead (findPermutation, _followPermutation): vertices renumbered, exact duplicates merged,
+//   triangles reordered with their corners in order (what `weld` and `reorder` do).
 // - Accessors are written dense (the spec forbids `sparse`), in their own buffer views with no target
 //   and no byteStride; one that a command made shared with mesh data (dedup) is split off again.
 
@@ -170,8 +170,7 @@ class Snapshot {
     this.nodes = Array.from(nodes).map(nodeState);
   }
 
-  // Differences between this snapshot and the node as it is now: [{what, permutation}] where
-  // permutation is true for a change that renumbered the vertices only (see vertexRenumbering).
+  // Differences between this snapshot and the node as it is now, one line each.
   diff(node) {
     const changes = [];
     const mesh = node.getMesh();
@@ -222,56 +221,90 @@ class Snapshot {
     return changes;
   }
 
-  // When the only change is a renumbering of glTF vertices (per primitive: same triangles in the same
-  // order and winding, each new vertex carrying exactly the POSITION/JOINTS/WEIGHTS of the old one it
-  // replaces, mode TRIANGLES, no morph targets), returns newToOld: Uint32Array over the new vertices
-  // (mesh numbering, primitives in order) → an old vertex; else null.
-  vertexRenumbering(node) {
-    const mesh = node.getMesh();
-    const prims = mesh ? mesh.listPrimitives() : [];
-    if (prims.length !== this.primitives.length) return null;
-    const maps = [];
-    let oldOffset = 0;
-    for (let p = 0; p < prims.length; ++p) {
-      const before = this.primitives[p];
-      const after = primitiveState(prims[p]);
-      if (before.mode !== 4 || after.mode !== 4 || before.targets.length || after.targets.length) return null;
-      const semantics = Object.keys(before.attributes);
-      if (semantics.join() !== Object.keys(after.attributes).join()) return null;
-      for (const s of semantics) {
-        const b = before.attributes[s], a = after.attributes[s];
-        if (b.type !== a.type || b.componentType !== a.componentType || b.normalized !== a.normalized) return null;
-      }
-      const oldCount = before.attributes.POSITION.count, newCount = after.attributes.POSITION.count;
-      const oldIdx = before.indices ? before.indices.array : Uint32Array.from({ length: oldCount }, (_, i) => i);
-      const newIdx = after.indices ? after.indices.array : Uint32Array.from({ length: newCount }, (_, i) => i);
-      if (oldIdx.length !== newIdx.length) return null;
-      const newToOld = new Int32Array(newCount).fill(-1);
-      for (let i = 0; i < newIdx.length; ++i) {
-        const n = newIdx[i], o = oldIdx[i];
-        if (n >= newCount || o >= oldCount) return null;
-        if (newToOld[n] === -1) {
-          for (const s of semantics) {
-            const b = before.attributes[s], a = after.attributes[s];
-            const w = b.array.length / b.count;
-            for (let k = 0; k < w; ++k) if (b.array[o * w + k] !== a.array[n * w + k]) return null;
-          }
-          newToOld[n] = o;
-        } else if (newToOld[n] !== o) {
-          // The new vertex stands for two old ones: fine only if those are exact duplicates.
-          for (const s of semantics) {
-            const b = before.attributes[s];
-            const w = b.array.length / b.count;
-            for (let k = 0; k < w; ++k) if (b.array[o * w + k] !== b.array[newToOld[n] * w + k]) return null;
-          }
-        }
-      }
-      if (newToOld.includes(-1)) return null; // a vertex no triangle uses: not a renumbering we can follow
-      maps.push(Array.from(newToOld, (o) => o + oldOffset));
-      oldOffset += oldCount;
+}
+
+// --- Permutations a command may make, and how the model follows them ----------------------------
+
+const vertexKey = (state, semantics, v) =>
+  semantics
+    .map((s) => {
+      const a = state.attributes[s];
+      const w = a.array.length / a.count;
+      return Array.prototype.join.call(a.array.subarray(v * w, v * w + w), ',');
+    })
+    .join('|');
+
+// When the mesh differs from the snapshot only by a renumbering of its glTF vertices (exact duplicates
+// may merge) and a reordering of its triangles (corners in the same order), returns
+// { weldMap, representatives, perm } for the model: perm[t'] = the old welded triangle of new welded
+// triangle t', or null when the triangles kept their order. Else null. A glTF vertex is identified by
+// its POSITION, JOINTS_n and WEIGHTS_n (what the model reads of it); vertices alike in these are one
+// welded vertex in the model, or the answer is null.
+function findPermutation(snapshot, node, model) {
+  const mesh = node.getMesh();
+  const prims = mesh ? mesh.listPrimitives() : [];
+  if (prims.length !== snapshot.primitives.length || !model.weld || !model.reps || !model.tris) return null;
+  const oldKeys = [], newKeys = [], newCorners = [];
+  for (let p = 0; p < prims.length; ++p) {
+    const before = snapshot.primitives[p];
+    const after = primitiveState(prims[p]);
+    if (before.mode !== 4 || after.mode !== 4 || before.targets.length || after.targets.length) return null;
+    const semantics = Object.keys(before.attributes);
+    if (semantics.join() !== Object.keys(after.attributes).join() || !before.attributes.POSITION) return null;
+    for (const sem of semantics) {
+      const b = before.attributes[sem], a = after.attributes[sem];
+      if (b.type !== a.type || b.componentType !== a.componentType || b.normalized !== a.normalized) return null;
     }
-    return Uint32Array.from(maps.flat());
+    const offset = newKeys.length;
+    for (let v = 0; v < before.attributes.POSITION.count; ++v) oldKeys.push(vertexKey(before, semantics, v));
+    const n = after.attributes.POSITION.count;
+    for (let v = 0; v < n; ++v) newKeys.push(vertexKey(after, semantics, v));
+    const idx = after.indices ? after.indices.array : Uint32Array.from({ length: n }, (_, i) => i);
+    if (idx.length % 3) return null;
+    for (const i of idx) {
+      if (i >= n) return null;
+      newCorners.push(offset + i);
+    }
   }
+  const { weld, reps, tris } = model;
+  if (oldKeys.length !== weld.length) return null;
+  const keyToWelded = new Map();
+  for (let v = 0; v < oldKeys.length; ++v) {
+    const w = keyToWelded.get(oldKeys[v]);
+    if (w !== undefined && w !== weld[v]) return null;
+    keyToWelded.set(oldKeys[v], weld[v]);
+  }
+  const weldMap = new Uint32Array(newKeys.length);
+  const keyToNew = new Map();
+  for (let v = 0; v < newKeys.length; ++v) {
+    const w = keyToWelded.get(newKeys[v]);
+    if (w === undefined) return null; // a vertex the model does not know
+    weldMap[v] = w;
+    if (!keyToNew.has(newKeys[v])) keyToNew.set(newKeys[v], v);
+  }
+  const representatives = new Uint32Array(reps.length);
+  for (let w = 0; w < reps.length; ++w) {
+    const v = keyToNew.get(oldKeys[reps[w]]);
+    if (v === undefined) return null; // the representative's vertex is gone
+    representatives[w] = v;
+  }
+  const oldTris = new Map();
+  for (let t = 0; t * 3 < tris.length; ++t) {
+    const key = `${tris[3 * t]},${tris[3 * t + 1]},${tris[3 * t + 2]}`;
+    if (!oldTris.has(key)) oldTris.set(key, []);
+    oldTris.get(key).push(t);
+  }
+  for (const list of oldTris.values()) list.reverse(); // pop() takes them in order
+  const perm = [];
+  for (let i = 0; i < newCorners.length; i += 3) {
+    const a = weldMap[newCorners[i]], b = weldMap[newCorners[i + 1]], c = weldMap[newCorners[i + 2]];
+    if (a === b || b === c || a === c) continue; // collapsed by the weld, as torqueskin skips it
+    const list = oldTris.get(`${a},${b},${c}`);
+    if (!list || !list.length) return null; // a new triangle, or corners rotated
+    perm.push(list.pop());
+  }
+  if (perm.length * 3 !== tris.length) return null;
+  return { weldMap, representatives, perm: perm.every((t, i) => t === i) ? null : Uint32Array.from(perm) };
 }
 
 // --- The classes -----------------------------------------------------------------------------------
@@ -453,10 +486,10 @@ export function createTorqueSkinning(core) {
         if (snapshot) {
           const changes = snapshot.diff(node);
           const onlyVertexData = changes.length > 0 && changes.every((c) => / primitive \d+: (POSITION|JOINTS_\d+|WEIGHTS_\d+|indices) /.test(c));
-          const renumbering = onlyVertexData ? snapshot.vertexRenumbering(node) : null;
-          if (renumbering && !this._skipStaleCheck) {
-            this._followRenumbering(node, prop, renumbering, label);
-            repaired = true;
+          const permutation = onlyVertexData && !this._skipStaleCheck ? findPermutation(snapshot, node, this._modelArrays(prop)) : null;
+          if (permutation) {
+            this._followPermutation(node, prop, permutation);
+            repaired = permutation.perm ? 'the vertices were renumbered and the triangles reordered' : 'the vertices were renumbered';
           } else {
             problems.push(...changes);
           }
@@ -475,7 +508,7 @@ export function createTorqueSkinning(core) {
           );
         }
         if (problems.length) logger.warn(`${TSK_TORQUE_SKINNING}: TEST ONLY: writing a stale model on ${label} (${problems[0]}).`);
-        if (repaired) logger.info(`${TSK_TORQUE_SKINNING}: ${label}: the vertices were renumbered; the weld map and representatives follow.`);
+        if (repaired) logger.info(`${TSK_TORQUE_SKINNING}: ${label}: ${repaired}; the model follows (weld map, representatives${repaired.includes('triangles') ? ', triangles and the per-triangle data' : ''}).`);
         this._prepareAccessors(prop);
       }
     }
@@ -494,35 +527,77 @@ export function createTorqueSkinning(core) {
       }
     }
 
-    // newToOld: new glTF vertex → old glTF vertex (mesh numbering). The welded surface, triangles and
-    // everything after it are unchanged: only weldMap (count V) and representatives (< V) follow.
-    _followRenumbering(node, prop, newToOld, label) {
-      const weldMapOld = prop.getAccessor('surface/weldMap');
-      const repsOld = prop.getAccessor('surface/representatives');
-      if (!weldMapOld || !repsOld) throw new Error(`${TSK_TORQUE_SKINNING}: ${label}: no weld map to renumber`);
-      const weld = weldMapOld.getArray();
-      const reps = repsOld.getArray();
-      const W = reps.length;
-      const newWeld = new Uint32Array(newToOld.length);
-      const oldToNew = new Map();
-      for (let v = 0; v < newToOld.length; ++v) {
-        newWeld[v] = weld[newToOld[v]];
-        if (!oldToNew.has(newToOld[v])) oldToNew.set(newToOld[v], v);
+    _modelArrays(prop) {
+      const get = (k) => (prop.getAccessor(k) ? prop.getAccessor(k).getArray() : null);
+      return { weld: get('surface/weldMap'), reps: get('surface/representatives'), tris: get('surface/triangles') };
+    }
+
+    // Replaces the accessor at key by a new one holding array (same type, buffer, name).
+    _replaceArray(prop, key, array) {
+      const old = prop.getAccessor(key);
+      const fresh = this.document.createAccessor(old.getName()).setType(old.getType()).setArray(array).setBuffer(old.getBuffer());
+      prop.setAccessor(key, fresh);
+      if (old.listParents().every((p) => p.propertyType === PropertyType.ROOT)) old.dispose();
+    }
+
+    // The welded surface is unchanged, so are the free vertices, the factor and the rest shape. The
+    // weld map and the representatives follow the new vertex numbers; with perm, the welded triangles
+    // take the mesh's new order, the active triangles (ascending) and everything indexed by them
+    // (areas, restFrameInverses, min, max, triangleFrames, incidences) follow. The right-hand side
+    // then sums each free vertex's incidences in another order: the posed result may differ in the
+    // last bits (the test measures it).
+    _followPermutation(node, prop, { weldMap, representatives, perm }) {
+      this._replaceArray(prop, 'surface/weldMap', weldMap);
+      this._replaceArray(prop, 'surface/representatives', representatives);
+      if (perm) {
+        const arr = (k) => prop.getAccessor(k).getArray();
+        const tris = arr('surface/triangles');
+        const active = arr('poisson/activeTriangles');
+        const T = perm.length;
+        const oldActive = new Int32Array(T).fill(-1);
+        active.forEach((t, k) => (oldActive[t] = k));
+        const newTris = new tris.constructor(tris.length);
+        const newActive = [], sigma = [];
+        for (let t = 0; t < T; ++t) {
+          for (let c = 0; c < 3; ++c) newTris[3 * t + c] = tris[3 * perm[t] + c];
+          const k = oldActive[perm[t]];
+          if (k >= 0) {
+            newActive.push(t);
+            sigma.push(k);
+          }
+        }
+        const sigmaInv = new Uint32Array(active.length);
+        sigma.forEach((k, k2) => (sigmaInv[k] = k2));
+        const gather = (key, width) => {
+          if (!prop.getAccessor(key)) return;
+          const src = arr(key);
+          const dst = new src.constructor(src.length);
+          for (let k2 = 0; k2 < sigma.length; ++k2) dst.set(src.subarray(sigma[k2] * width, sigma[k2] * width + width), k2 * width);
+          this._replaceArray(prop, key, dst);
+        };
+        const F = prop.getDefinition().predictors.featureCount;
+        this._replaceArray(prop, 'surface/triangles', newTris);
+        this._replaceArray(prop, 'poisson/activeTriangles', Uint32Array.from(newActive));
+        gather('poisson/areas', 1);
+        gather('predictors/restFrameInverses', 9);
+        gather('predictors/min', 9 * F);
+        gather('predictors/max', 9 * F);
+        gather('predictors/frames/triangleFrames', 1);
+        // Each free vertex's incidences, renumbered and in ascending triangle order (torqueskin's
+        // reader requires that order).
+        const offsets = arr('poisson/incidenceOffsets');
+        const incTri = arr('poisson/incidenceTriangles').map((k) => sigmaInv[k]);
+        const incCorner = arr('poisson/incidenceCorners').slice();
+        for (let f = 0; f + 1 < offsets.length; ++f) {
+          const lo = offsets[f], hi = offsets[f + 1];
+          const order = Array.from({ length: hi - lo }, (_, i) => lo + i).sort((x, y) => incTri[x] - incTri[y] || incCorner[x] - incCorner[y]);
+          const t = order.map((i) => incTri[i]), c = order.map((i) => incCorner[i]);
+          incTri.set(t, lo);
+          incCorner.set(c, lo);
+        }
+        this._replaceArray(prop, 'poisson/incidenceTriangles', incTri);
+        this._replaceArray(prop, 'poisson/incidenceCorners', incCorner);
       }
-      const newReps = new Uint32Array(W);
-      const firstOfWelded = new Int32Array(W).fill(-1);
-      for (let v = 0; v < newWeld.length; ++v) if (firstOfWelded[newWeld[v]] === -1) firstOfWelded[newWeld[v]] = v;
-      for (let w = 0; w < W; ++w) {
-        // The old representative's new vertex; where it was merged away, any new vertex of the same
-        // welded vertex (it carries the same position and influences, the weld being exact).
-        const v = oldToNew.has(reps[w]) ? oldToNew.get(reps[w]) : firstOfWelded[w];
-        if (v < 0) throw new Error(`${TSK_TORQUE_SKINNING}: ${label}: welded vertex ${w} lost all its glTF vertices. ${REATTACH_HINT}`);
-        newReps[w] = v;
-      }
-      const buffer = weldMapOld.getBuffer();
-      prop.setAccessor('surface/weldMap', this.document.createAccessor(weldMapOld.getName()).setType('SCALAR').setArray(newWeld).setBuffer(buffer));
-      prop.setAccessor('surface/representatives', this.document.createAccessor(repsOld.getName()).setType('SCALAR').setArray(newReps).setBuffer(buffer));
-      for (const old of [weldMapOld, repsOld]) if (old.listParents().every((p) => p.propertyType === PropertyType.ROOT)) old.dispose();
       prop.setSnapshot(new Snapshot(node, prop.getSnapshot().nodes.map((s) => s.node)));
     }
 
