@@ -34,7 +34,7 @@ PLUGIN="$SRC/tools/gltf-transform"
 CONFIG="$PLUGIN/gltf-transform.config.mjs"
 GT="$NPMDIR/node_modules/.bin/gltf-transform"
 # Kept: the model survives and is valid. Refused: the command changes what the model was fitted on.
-KEPT="copy dedup prune resample weld reorder"
+KEPT="copy dedup prune resample weld reorder unweld sparse"
 REFUSED="draco meshopt optimize"
 
 FAILURES=0
@@ -55,7 +55,7 @@ installed=$(node -e "try{console.log(require('$NPMDIR/node_modules/@gltf-transfo
 if [ "$installed" != "$CLI_VERSION" ] || [ ! -d "$NPMDIR/node_modules/gltf-validator" ]; then
   echo "installing @gltf-transform/cli@$CLI_VERSION into $NPMDIR"
   mkdir -p "$NPMDIR"
-  npm install --prefix "$NPMDIR" --no-audit --no-fund --silent "@gltf-transform/cli@$CLI_VERSION" "gltf-validator@$VALIDATOR_VERSION" ||
+  npm install --prefix "$NPMDIR" --no-audit --no-fund --silent --save-exact "@gltf-transform/cli@$CLI_VERSION" "gltf-validator@$VALIDATOR_VERSION" ||
     die "npm install @gltf-transform/cli@$CLI_VERSION failed (is the npm registry reachable?)"
 fi
 flock -u 9 2>/dev/null || true

@@ -16,6 +16,6 @@ if [ ! -d build/tests/npm/node_modules/gltf-validator ]; then
 fi
 # glTF-Transform's CLI, pinned, for tests/cli/gltf_transform_pipeline.sh (with the plugin in tools/gltf-transform/).
 if [ "$(node -p "try { require('./build/tests/npm/node_modules/@gltf-transform/cli/package.json').version } catch (e) { '' }")" != 4.5.1 ]; then
-  npm install --prefix build/tests/npm --no-audit --no-fund --silent @gltf-transform/cli@4.5.1 gltf-validator@2.0.0-dev.3.10
+  npm install --prefix build/tests/npm --no-audit --no-fund --silent --save-exact @gltf-transform/cli@4.5.1 gltf-validator@2.0.0-dev.3.10
 fi
 ctest --test-dir build --output-on-failure -j 2
