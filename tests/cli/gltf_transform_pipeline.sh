@@ -60,8 +60,9 @@ if [ "$installed" != "$CLI_VERSION" ] || [ ! -d "$NPMDIR/node_modules/gltf-valid
 fi
 flock -u 9 2>/dev/null || true
 echo "node $(node --version), $("$GT" --version 2>/dev/null | tail -1 | sed 's/^/gltf-transform /')"
-# The plugin must build its classes on the CLI's own core (src/resolve.mjs).
-export GLTF_TRANSFORM_CLI="$NPMDIR/node_modules/@gltf-transform/cli"
+# The plugin builds its classes on the CLI's own core (src/resolve.mjs): for the CLI runs it finds it
+# from the running script, as for a user; the API script below is told where the CLI is.
+unset GLTF_TRANSFORM_CLI
 
 now() { date +%s%N; }
 
@@ -131,7 +132,7 @@ PY
 
   # Stale assets: the extension kept, the mesh changed. torqueskin must refuse every one.
   mkdir -p "$w/stale"
-  node "$HERE/gltf_transform_make_stale.mjs" "$PLUGIN" "$w/fitted.glb" "$w/stale" >"$w/stale.txt" 2>"$w/stale.log" ||
+  GLTF_TRANSFORM_CLI="$NPMDIR/node_modules/@gltf-transform/cli" node "$HERE/gltf_transform_make_stale.mjs" "$PLUGIN" "$w/fitted.glb" "$w/stale" >"$w/stale.txt" 2>"$w/stale.log" ||
     { fail "$sample: making stale assets: $(tail -5 "$w/stale.log")"; continue; }
   while read -r _ name what; do
     f="$w/stale/stale_$name.glb"
