@@ -1,10 +1,11 @@
 // TSK_torque_skinning for glTF-Transform (https://gltf-transform.dev), as a factory over the
 // `@gltf-transform/core` module it must extend.
 //
-// Why a factory: glTF-Transform recognises extension properties with `instanceof` against its own
-// classes (Extension's listener, Property.copy, the writer). A class that extends another copy of
-// `@gltf-transform/core` (the dual-package hazard: the CLI's copy and the one beside this package)
-// reads fine but is never listed, cloned or written. `createTorqueSkinning(core)` builds the classes
+// Why a factory: glTF-Transform tests `instanceof` against its own classes (the Extension's property
+// listener, Root's child lists, Property.copy/equals, prune's attribute scan). Classes that extend
+// another copy of `@gltf-transform/core` (the dual-package hazard: the CLI's copy and the one beside
+// this package) depend on every such check meeting only their own copy's classes, which nothing
+// guarantees. `createTorqueSkinning(core)` builds the classes
 // on the very module object the caller passes: the config (gltf-transform.config.mjs) passes the
 // CLI's own core, found by ./resolve.mjs; API users get them bound to their core through ../index.mjs.
 //
