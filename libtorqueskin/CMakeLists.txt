@@ -45,6 +45,7 @@ set(TSK_TOOLS_SOURCES
   eval/formulation_choice.cpp eval/heldout_rig.cpp eval/method_comparison.cpp eval/paired_comparison.cpp eval/study_folds.cpp
   stats/anova.cpp stats/f_distribution.cpp stats/paired_t_test.cpp stats/samples_csv.cpp stats/scheffe.cpp
   synth/dual_quaternion_skinning.cpp synth/limb_mesh.cpp synth/limb_samples.cpp synth/makehuman_sample.cpp
+  synth/makehuman_body_sample.cpp synth/makehuman_gltf.cpp synth/makehuman_rig.cpp synth/channel_design.cpp
   synth/muscle_model.cpp synth/rig_samples.cpp synth/sample_files.cpp synth/twist_sample.cpp
   skeleton/asset_inspection.cpp)
 

@@ -37,6 +37,7 @@ set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs input_registration
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
   silent_wrong stats_vs_statsmodels
+  makehuman_body_sample
   synth_reproducible twist_sample uri_confinement)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
@@ -45,3 +46,4 @@ endforeach()
 # shared-data; each says it skipped when the folder is missing (exit 77), and fails instead when
 # TSK_REQUIRE_SHARED_DATA=1 (.ci/run sets it).
 set_tests_properties(cli_real_assets cli_makehuman_sample cli_fit_draco PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)
+set_tests_properties(cli_makehuman_body_sample PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)

@@ -2,6 +2,8 @@
 // manifests); the generator and the file contract are in libtorqueskin/src/synth and samples/README.md.
 // `torqueskin synth --from RIG [--joint J] [--mesh M] -o DIR`: the same muscle model on a joint of any
 // skinned glTF (synth/rig_samples.h); the manifests reference RIG itself.
+// `torqueskin synth makehuman [--body] --data DIR -o OUT`: the MakeHuman body, one arm or (--body) the
+// whole body with eight torque channels (synth/makehuman_sample.h, synth/makehuman_body_sample.h).
 #include <torqueskin/synth.h>
 #include <torqueskin/types.h>
 
@@ -113,6 +115,42 @@ int run_makehuman(const GlobalArgs& global, const SynthArgs& args) {
   return 0;
 }
 
+// `synth makehuman --body --data DIR`: the whole body, eight torque channels in every example.
+int run_makehuman_body(const GlobalArgs& global, const SynthArgs& args) {
+  if (args.rings || args.segments || !args.joint.empty() || !args.mesh.empty() || args.max_angle != 0 || args.angles || args.torques)
+    return report_error("synth makehuman --body: only --data applies", 2);
+  if (args.data.empty()) return report_error("synth makehuman --body: give the MakeHuman_MPFB2 data folder with --data", 2);
+  synth::MakehumanBodyOptions o;
+  o.data = args.data;
+  const synth::MakehumanBodyResult r = synth::write_makehuman_body_sample(args.output_dir, o);
+  const std::string& d = r.dir;
+  char line[512];
+  std::snprintf(line, sizeof line, "wrote %s/rig.glb (%d vertices, %d triangles, %d joints, up to %d influences)", d.c_str(), r.vertices,
+                r.triangles, r.joints, r.max_influences);
+  log_line(global, line);
+  for (const auto& c : r.channels) {
+    std::string targets;
+    for (const auto& t : c.targets) {
+      std::snprintf(line, sizeof line, "%s%s (%d vertices, up to %.1f mm)", targets.empty() ? "" : " + ", t.file.c_str(), t.vertices,
+                    1e3 * t.max_offset);
+      targets += line;
+    }
+    std::snprintf(line, sizeof line, "channel %s: %s %g..%g deg (rest %.1f), torque %g..%g N*m; %d vertices: %s", c.joint.c_str(),
+                  c.motion.c_str(), c.angle_min_deg, c.angle_max_deg, c.rest_angle_deg, c.torque_min, c.torque_max, c.region_vertices,
+                  targets.c_str());
+    log_line(global, line);
+  }
+  for (const auto& ov : r.overlaps)
+    log_line(global, "overlap " + ov.a + " / " + ov.b + ": " + std::to_string(ov.vertices) + " vertices in both regions");
+  std::snprintf(line, sizeof line,
+                "design: max |corr| between channels' torques %.3f (training), %.3f (held-out); over all angle and torque columns %.3f; "
+                "largest skin change %.1f mm",
+                r.max_torque_correlation, r.max_heldout_torque_correlation, r.max_design_correlation, 1e3 * r.max_skin_change);
+  log_line(global, line);
+  log_manifests(global, d, " (" + std::to_string(r.channels.size()) + " torque channels)", r.examples, r.heldout);
+  return 0;
+}
+
 // A size below what the generator can build is a bad option (exit 2, before any file is written),
 // not bad input; 0 keeps the sample's default.
 int check_limb_sizes(const SynthArgs& args) {
@@ -154,15 +192,17 @@ int run_synth(const GlobalArgs& global, const SynthArgs& args) {
     check_output_folder(args.output_dir, args.force);
     if (args.what == "makehuman") {
       if (!args.from.empty()) return report_error("synth: give either makehuman or --from RIG, not both", 2);
-      rc = run_makehuman(global, args);
+      rc = args.body ? run_makehuman_body(global, args) : run_makehuman(global, args);
     } else if (!args.from.empty()) {
       if (!args.what.empty()) return report_error("synth: give either a limb (arm, leg, twist) or --from RIG, not both", 2);
+      if (args.body) return report_error("synth: --body applies only to makehuman", 2);
       rc = run_from_rig(global, args);
     } else {
       if (args.what.empty()) return report_error("synth: name a limb (arm, leg or twist) or give --from RIG", 2);
       if (!args.joint.empty() || !args.mesh.empty() || args.max_angle != 0)
         return report_error("synth: --joint, --mesh and --max-angle need --from RIG", 2);
       if (!args.data.empty()) return report_error("synth: --data applies only to makehuman", 2);
+      if (args.body) return report_error("synth: --body applies only to makehuman", 2);
       rc = run_limb(global, args);
     }
     if (global.verbose) {

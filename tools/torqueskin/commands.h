@@ -65,6 +65,7 @@ struct SynthArgs {
   std::string mesh;      // --mesh NAME (with --from; the skinned mesh node)
   double max_angle = 0;  // --max-angle DEG (with --from; 0 = 90)
   std::string data;      // --data DIR (with makehuman: the MakeHuman_MPFB2 folder)
+  bool body = false;     // --body (with makehuman: the whole-body, multi-channel sample)
   bool force = false;    // --force: write into a folder that already holds files
 };
 

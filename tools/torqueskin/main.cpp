@@ -216,6 +216,7 @@ void add_synth_command(CLI::App& app, const GlobalArgs& global, CommandArgs& arg
   synth_cmd->add_option("-o,--output", synth.output_dir, "Output folder (created; refused when it holds files, unless --force)")
       ->required()
       ->check(kNonEmpty);
+  synth_cmd->add_flag("--body", synth.body, "With makehuman: the whole body, shoulders, elbows, knees and ankles under torque together");
   synth_cmd->add_flag("--force", synth.force, "Write into an output folder that already holds files (replacing a sample's files there)");
   synth_cmd->add_option("--rings", synth.rings, "Rings along the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));
   synth_cmd->add_option("--segments", synth.segments, "Vertices around the limb (0 = the shipped sample's)")->check(CLI::Range(0, 100000));

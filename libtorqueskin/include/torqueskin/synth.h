@@ -1,6 +1,6 @@
 // Sample example sets (`torqueskin synth`): rigs and examples whose ground truth is the project's
 // muscle model, written as the files `fit` and `eval` read (a manifest, the rig, examples/NNN.glb,
-// heldout.json, heldout/NNN.glb; samples/README.md). Three sources:
+// heldout.json, heldout/NNN.glb; samples/README.md). Four sources (the fourth, the whole MakeHuman body, in section 4 below):
 //
 // 1. The sample limbs (arm, leg): their definitions, posing, and the files the fitter
 // reads (rig.glb, examples/NNN.glb, manifest.json, heldout/NNN.glb, heldout.json). The file contract
@@ -136,5 +136,61 @@ struct MakehumanResult {
 // (upperarm_r turned 30° / 60° beyond rest) and copies LICENSE.md / NOTICE.md. Deterministic: the bytes depend only on the inputs and options.
 // Throws tsk::Error naming the file and what is wrong.
 MakehumanResult write_makehuman_sample(const std::string& dir, const MakehumanOptions& options);
+
+// ---- 4. The MakeHuman whole body (`synth makehuman --body`; samples/makehuman_body/README.md)
+//
+// The same body, rig and weights, with eight torque channels posed and loaded together in every
+// example: shoulders (upperarm_l/_r), elbows (lowerarm_l/_r), knees (calf_l/_r) and ankles
+// (foot_l/_r). Each channel drives the artist muscle targets of targets/arms and targets/legs that
+// span its joint (the upper-arm-shoulder target the shoulder, the upper-arm and lower-arm targets the
+// elbow, the upper-leg target the knee, the lower-leg target the ankle) through the muscle model of
+// its limb (muscle_model.h: the arm's for shoulder and elbow, the leg's for knee and ankle). The
+// examples' angles and torques are a decorrelated Latin hypercube (synth/channel_design.h). The
+// manifests are multi-channel: "torques" lists the channels, each example's "torque" names a value
+// for every one.
+
+struct MakehumanBodyOptions {
+  std::string data;  // the MakeHuman_MPFB2 folder
+  int examples = 0;  // training examples, 0 = 60
+  int heldout = 0;   // held-out examples, 0 = 20
+};
+
+struct MakehumanBodyTarget {
+  std::string file;       // relative to the data folder
+  int vertices = 0;       // body vertices it moves
+  double max_offset = 0;  // m, at full strength
+};
+
+struct MakehumanBodyChannel {
+  std::string joint;   // the torque joint: the bone whose head is the joint
+  std::string motion;  // e.g. "elbow flexion"
+  double angle_min_deg = 0, angle_max_deg = 0, rest_angle_deg = 0;
+  double torque_min = 0, torque_max = 0;  // N*m
+  std::vector<MakehumanBodyTarget> targets;
+  int region_vertices = 0;  // body vertices any of its targets moves
+};
+
+struct MakehumanBodyOverlap {
+  std::string a, b;  // two channels' joints
+  int vertices = 0;  // body vertices both regions share
+};
+
+struct MakehumanBodyResult {
+  std::string dir;
+  int vertices = 0, triangles = 0, joints = 0, max_influences = 0;
+  std::vector<MakehumanBodyChannel> channels;
+  std::vector<MakehumanBodyOverlap> overlaps;  // the channel pairs whose regions share vertices
+  double max_torque_correlation = 0;           // largest |corr| between two channels' torques, training examples
+  double max_design_correlation = 0;           // the same over all angle and torque columns, training examples
+  double max_heldout_torque_correlation = 0;   // the torques' largest |corr| over the held-out examples
+  double max_skin_change = 0;                  // m, largest |example − rest| over all examples
+  int examples = 0, heldout = 0;
+  std::vector<std::string> copied;  // licence files copied into dir
+};
+
+// Writes dir/rig.glb, dir/examples/NNN.glb, dir/heldout/NNN.glb, dir/manifest.json, dir/heldout.json
+// and copies LICENSE.md / NOTICE.md. Deterministic: the bytes depend only on the inputs and options.
+// Throws tsk::Error naming the file and what is wrong.
+MakehumanBodyResult write_makehuman_body_sample(const std::string& dir, const MakehumanBodyOptions& options);
 
 }  // namespace tsk::synth
