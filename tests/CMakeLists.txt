@@ -5,6 +5,7 @@ set(TSK_UNIT_TESTS
   evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test
   rotational_regression_test
+  channel_design_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)

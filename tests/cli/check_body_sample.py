@@ -271,8 +271,11 @@ for name, m in manifests.items():
                 turn = qangle_deg(qmul(tuple(en[i]["rotation"]), qconj(tuple(nodes[i]["rotation"]))))
                 check(abs(turn - ang) < 1e-3, f"{e['file']}: {j}: turned {turn:.4f} deg beyond rest, extras say {ang}")
                 axis, sign = kind_dir[j.split("_")[0]]
-                child = nodes[i]["children"][0]
-                moved = (w[child][1][axis] - rest_world[child][1][axis]) * sign
+                # The child's head seen from the joint, in the frame the parent has at rest (a turn of the
+                # parent, such as the knee's for the ankle, taken out).
+                child, pj = nodes[i]["children"][0], parent[i]
+                rel = lambda ww: qrot(qconj(ww[pj][0]), tuple(c - j for c, j in zip(ww[child][1], ww[i][1])))  # noqa: E731
+                moved = (qrot(rest_world[pj][0], rel(w))[axis] - qrot(rest_world[pj][0], rel(rest_world))[axis]) * sign
                 check(ang < 1 or moved > 0, f"{e['file']}: {j}: turned {ang} deg the wrong way ({moved:+.4f} m)")
         pos = a.read(p["attributes"]["POSITION"])
         bad = [v for v in still if pos[3 * v:3 * v + 3] != rest[3 * v:3 * v + 3]]

@@ -67,7 +67,8 @@ else
 fi
 
 # ---- MULTI-CHANNEL FIT: runs once `torqueskin fit` reads the "torques" list (the lead's multi-channel
-# model). Until then fit refuses the manifest, and the block notes that it skipped.
+# model). Until then fit refuses the manifest's top level ("/torque: required" or "/torques: unknown"),
+# and the block notes that it skipped; any other fit failure fails the test.
 if "$tsk" -q fit "$sample/manifest.json" -o "$work/fit.glb" 2>"$work/fit.txt"; then
   "$tsk" eval "$sample/manifest.json" --heldout "$sample/heldout.json" --format json >"$work/eval.json" 2>"$work/eval.txt" ||
     fail "eval --heldout: $(cat "$work/eval.txt")"
@@ -81,7 +82,7 @@ assert best < 0.1, f"best held-out MSE / LBS = {best}"
 PY
   "$tsk" lint "$work/fit.glb" >"$work/lint.txt" 2>&1 || fail "lint: $(tail -5 "$work/lint.txt")"
   echo "multi-channel fit: fitted, evaluated on heldout.json, linted"
-elif grep -qiE 'torques|/torque\b|multi' "$work/fit.txt"; then
+elif grep -qE 'manifest\.json: /torques?(/[0-9]+)?(/torque)?: (required|unknown|unexpected)' "$work/fit.txt"; then
   echo "NOTE: fit does not read multi-channel manifests yet; fit block skipped ($(head -1 "$work/fit.txt"))"
 else
   fail "fit failed for another reason than the multi-channel manifest: $(cat "$work/fit.txt")"
