@@ -38,6 +38,13 @@ rc=$?
 "$tsk" -q synth makehuman --body --data "$data" -o "$work/b" --force || fail "synth makehuman --body --force"
 same_tree "$work/a" "$work/b" || fail "synth --force over the same sample changed it"
 echo "deterministic: two runs and a --force rewrite are byte-identical"
+# The files read under --data are inputs: -o the data folder itself is refused before anything is written.
+cp -r "$data" "$work/mh_data"
+"$tsk" -q synth makehuman --body --data "$work/mh_data" -o "$work/mh_data" --force 2>"$work/input.txt"
+rc=$?
+[ "$rc" = 2 ] && grep -q "is an input" "$work/input.txt" || fail "synth --body -o DATA: exit $rc, $(cat "$work/input.txt")"
+[ ! -e "$work/mh_data/rig.glb" ] && [ ! -e "$work/mh_data/manifest.json" ] || fail "synth --body -o DATA wrote into the data folder"
+diff -r "$data" "$work/mh_data" >/dev/null || fail "synth --body -o DATA changed the data folder"
 # --body belongs to makehuman.
 "$tsk" -q synth arm --body -o "$work/c" 2>/dev/null && fail "synth arm --body was accepted"
 
