@@ -7,7 +7,8 @@ reading of the files (tsk_gltf, gzip), independent of torqueskin's C++:
   unit}], examples [{file, torque: {joint: value for every channel}}]; >= 6 channels on real rig joints,
   >= 60 training and >= 20 held-out examples, every value within its channel's range;
 - every channel meets its minimum and its maximum in training; the largest |correlation| between two
-  channels' torques is below 0.3 (training and held-out); no held-out torque vector is a training one;
+  channels' torques is below 0.3 (training and held-out); no held-out angle or torque of a channel
+  equals a training one; the manifests' numbers have at most two decimals;
 - each example: the rig's node names and translations, an unskinned mesh `body` with the rig's vertex
   count, asset.extras naming the manifest's torques; each channel's joint turned as its angle says
   (the elbows: the world angle between upperarm and lowerarm; the others: the turn beyond rest, in
@@ -117,10 +118,13 @@ rest_world = world(nodes)
 # --- the manifests
 manifests = {}
 for name in ("manifest.json", "heldout.json"):
+    text = open(os.path.join(sample, name)).read()
     try:
-        m = json.load(open(os.path.join(sample, name)))
+        m = json.loads(text)
     except ValueError as e:
         fail(f"{name} is not JSON: {e}")
+    long_number = re.search(r"[0-9]+\.[0-9]{3,}", text)
+    check(not long_number, f"{name}: {long_number and long_number.group(0)}: torques are written to 0.01 N*m")
     check(list(m.keys()) == ["rig", "mesh", "torques", "examples"], f"{name}: keys {list(m.keys())}")
     check(m["rig"] == "rig.glb" and m["mesh"] == "body", f"{name}: rig/mesh {m['rig']}, {m['mesh']}")
     manifests[name] = m
@@ -173,7 +177,7 @@ for e in held["examples"]:
 for j in cj:
     tv = {e["torque"][j] for e in train["examples"]}
     check(not any(e["torque"][j] in tv for e in held["examples"]), f"{j}: a held-out torque equals a training one")
-print("held-out: no torque of any channel equals a training one")
+print("held-out: no torque of any channel equals a training one (angles: checked below)")
 
 # --- the targets, read here: which body vertices each channel's muscle targets move
 targets = {}
@@ -183,12 +187,14 @@ for line in log.splitlines():
         targets[m.group(1)] = (int(m.group(2)), re.findall(r"(targets/\S+\.target\.gz) \((\d+) vertices", m.group(3)))
 check(sorted(targets) == sorted(cj), f"synth logged channels {sorted(targets)}, the manifest has {sorted(cj)}")
 region = {}
+target_offsets = {}  # channel -> {vertex: summed offset of its targets at full strength, m}
 for j in cj:
     logged_region, files = targets[j]
     check(files, f"{j}: no target logged")
     reg = set()
     for f, count in files:
         moved, lines = set(), 0
+        offsets = target_offsets.setdefault(j, {})
         with gzip.open(os.path.join(data, f), "rt") as g:
             for line in g:
                 p = line.split()
@@ -198,6 +204,9 @@ for j in cj:
                 lines += v < nv
                 if v < nv and any(float(x) != 0.0 for x in p[1:4]):
                     moved.add(v)
+                    o = offsets.setdefault(v, [0.0, 0.0, 0.0])
+                    for k in range(3):
+                        o[k] += 0.1 * float(p[1 + k])  # decimetres -> m; a channel's targets add
         check(lines == int(count), f"{f}: {lines} body vertices here, synth says {count}")
         reg |= moved
     check(len(reg) == logged_region, f"{j}: region of {len(reg)} vertices here, synth says {logged_region}")
@@ -247,6 +256,7 @@ check(len(still) > 1000, f"only {len(still)} vertices are outside every moving p
 
 kind_dir = {"upperarm": (2, +1), "calf": (2, -1), "foot": (1, -1)}  # (world axis, sign) the child's head moves along
 checked = 0
+angles = {name: {j: set() for j in cj} for name in manifests}
 for name, m in manifests.items():
     for e in m["examples"]:
         a = tsk_gltf.Asset(os.path.join(sample, e["file"]))
@@ -264,6 +274,7 @@ for name, m in manifests.items():
             check(ex[j]["torque"] == e["torque"][j], f"{e['file']}: {j}: extras torque {ex[j]['torque']} != manifest {e['torque'][j]}")
             i = idx[j]
             ang = ex[j]["angle_deg"]
+            angles[name][j].add(ang)
             if j.startswith("lowerarm"):
                 got = angle_deg(qrot(w[parent[i]][0], (0, 1, 0)), qrot(w[i][0], (0, 1, 0)))
                 check(abs(got - ang) < 1e-3, f"{e['file']}: {j}: elbow angle {got:.4f} deg, extras say {ang}")
@@ -281,4 +292,46 @@ for name, m in manifests.items():
         bad = [v for v in still if pos[3 * v:3 * v + 3] != rest[3 * v:3 * v + 3]]
         check(not bad, f"{e['file']}: {len(bad)} vertices outside every moving part moved (first {bad[:3]})")
         checked += 1
+for j in cj:
+    check(not angles["manifest.json"][j] & angles["heldout.json"][j], f"{j}: a held-out angle equals a training one")
+
+# --- the ground truth, recomputed here for three examples: y = DQS(rest + sum_c bulge_c * targets_c), with
+# the skin transforms world(pose) * world(rest)^-1 of the examples' own nodes.
+def dq_of(r, t):
+    return r, tuple(0.5 * c for c in qmul((t[0], t[1], t[2], 0.0), r))
+
+
+inv_rest = {i: (qconj(r), qrot(qconj(r), tuple(-c for c in t))) for i, (r, t) in rest_world.items()}
+worst = 0.0
+for f in ("examples/000.glb", "examples/031.glb", "heldout/007.glb"):
+    a = tsk_gltf.Asset(os.path.join(sample, f))
+    w = world(a.json["nodes"])
+    ex = a.json["asset"]["extras"]["channels"]
+    dq = {}
+    for i in set(skin_joints):
+        r0, t0 = inv_rest[i]
+        r1, t1 = w[i]
+        dq[i] = dq_of(qmul(r1, r0), tuple(a_ + b_ for a_, b_ in zip(qrot(r1, t0), t1)))
+    pos = a.read(a.json["meshes"][0]["primitives"][0]["attributes"]["POSITION"])
+    for v in range(nv):
+        x = list(rest[3 * v:3 * v + 3])
+        for j in cj:
+            o = target_offsets[j].get(v)
+            if o:
+                x = [x[k] + ex[j]["bulge"] * o[k] for k in range(3)]
+        infl = [(ws[4 * v + k], skin_joints[js[4 * v + k]]) for js, ws in zip(joints, weights) for k in range(4) if ws[4 * v + k] > 0]
+        pivot = max(infl)[1]
+        real, dual = [0.0] * 4, [0.0] * 4
+        for wt, i in infl:
+            r, d = dq[i]
+            sgn = 1.0 if sum(a_ * b_ for a_, b_ in zip(r, dq[pivot][0])) >= 0 else -1.0
+            real = [real[k] + sgn * wt * r[k] for k in range(4)]
+            dual = [dual[k] + sgn * wt * d[k] for k in range(4)]
+        n = math.sqrt(sum(c * c for c in real))
+        real, dual = tuple(c / n for c in real), tuple(c / n for c in dual)
+        t = qmul(dual, qconj(real))
+        y = [c + 2.0 * tt for c, tt in zip(qrot(real, x), t[:3])]
+        worst = max(worst, max(abs(y[k] - pos[3 * v + k]) for k in range(3)))
+check(worst < 2e-5, f"examples differ from DQS(rest + bulge * targets) recomputed here by up to {worst:.3g} m")
+print(f"ground truth: 3 examples recomputed here (DQS of rest + bulge x targets) to within {worst:.2g} m")
 print(f"{checked} example files: rig nodes, poses as their angles say, {len(still)} vertices outside every moving part exactly at rest")

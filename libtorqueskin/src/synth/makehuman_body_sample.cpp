@@ -163,7 +163,8 @@ struct BodyExample {
   std::vector<double> angle, torque;
 };
 
-double round_to(double v, double step) { return std::round(v / step) * step; }
+// To 0.01: the double nearest the two-decimal value (an integer over 100), so that it prints as such.
+double round_cents(double v) { return std::round(v * 100.0) / 100.0; }
 
 // `rows` examples from a decorrelated Latin hypercube over 2 columns per channel (angle, torque).
 // Training levels k / (n − 1) of each range (so each column meets its minimum and maximum); held-out
@@ -184,8 +185,8 @@ std::vector<BodyExample> plan_examples(const std::vector<Channel>& channels, int
         const int k = design[size_t(col)][size_t(i)];
         return heldout ? (k + 0.5) / rows : double(k) / (rows - 1);
       };
-      e.angle.push_back(round_to(ch.angle_min_deg + level(2 * c) * (ch.angle_max_deg - ch.angle_min_deg), 0.01));
-      e.torque.push_back(round_to(ch.torque_min + level(2 * c + 1) * (ch.torque_max - ch.torque_min), 0.01));
+      e.angle.push_back(round_cents(ch.angle_min_deg + level(2 * c) * (ch.angle_max_deg - ch.angle_min_deg)));
+      e.torque.push_back(round_cents(ch.torque_min + level(2 * c + 1) * (ch.torque_max - ch.torque_min)));
     }
   }
   return out;
