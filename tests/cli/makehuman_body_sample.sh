@@ -84,6 +84,8 @@ import json, sys
 j = json.load(open(sys.argv[1]))
 for m in j["methods"]:
     print(f"  {m['method']:<28} held-out MSE / LBS = {m['ratio_to_lbs']:.4g}")
+# Provisional bound (no multi-channel fit measured yet): tighten it, and name the torque model's row as
+# makehuman_sample.sh does, once the multi-channel eval's figures are in the README.
 best = min(m["ratio_to_lbs"] for m in j["methods"] if m["method"] not in ("LBS",))
 assert best < 0.1, f"best held-out MSE / LBS = {best}"
 PY
