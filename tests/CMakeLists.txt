@@ -5,6 +5,7 @@ set(TSK_UNIT_TESTS
   evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
   rotational_regression_test
+  channel_design_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)
@@ -38,6 +39,7 @@ set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
   silent_wrong stats_vs_statsmodels
+  makehuman_body_sample
   synth_reproducible twist_sample uri_confinement)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
@@ -50,3 +52,4 @@ set_tests_properties(cli_real_assets cli_makehuman_sample cli_fit_draco PROPERTI
 # TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it) or TSK_REQUIRE_SHARED_DATA=1 (.ci/run).
 add_test(NAME cli_blender_roundtrip COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/blender_roundtrip.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_blender_roundtrip)
 set_tests_properties(cli_blender_roundtrip PROPERTIES LABELS blender SKIP_RETURN_CODE 77 TIMEOUT 900)
+set_tests_properties(cli_makehuman_body_sample PROPERTIES LABELS shared-data SKIP_RETURN_CODE 77)
