@@ -76,7 +76,8 @@ ext_required.glb|1|TSK_EXTENSION_REQUIRED|--fail-on warning
 ext_misplaced.glb|1|UNEXPECTED_EXTENSION_OBJECT|
 ext_not_object.glb|1|TYPE_MISMATCH|
 ext_unknown_property.glb|0|TSK_UNKNOWN_PROPERTY|
-ext_version_2.glb|1|TSK_VERSION_UNSUPPORTED|
+ext_version_3.glb|1|TSK_VERSION_UNSUPPORTED|
+ext_version_2_without_torques.glb|1|UNDEFINED_PROPERTY|
 ext_formulation_unknown.glb|1|TSK_FORMULATION_UNSUPPORTED|
 ext_terms_unknown.glb|1|TSK_FEATURE_TERMS_UNSUPPORTED|
 ext_deleted_surface.glb|1|UNDEFINED_PROPERTY|

@@ -380,7 +380,14 @@ def _(a):
     return a.glb()
 
 
-@case("ext_version_2")
+@case("ext_version_3")
+def _(a):
+    a.ext["version"] = 3
+    return a.glb()
+
+
+# Layout version 2 (several torque channels) on a one-channel object: its `torques` is missing.
+@case("ext_version_2_without_torques")
 def _(a):
     a.ext["version"] = 2
     return a.glb()

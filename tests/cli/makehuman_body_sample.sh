@@ -73,27 +73,26 @@ else
   echo "NOTE: no gltf-validator in $npm (cli_schema_and_validator installs it): validation skipped"
 fi
 
-# ---- MULTI-CHANNEL FIT: runs once `torqueskin fit` reads the "torques" list (the lead's multi-channel
-# model). Until then fit refuses the manifest's top level ("/torque: required" or "/torques: unknown"),
-# and the block notes that it skipped; any other fit failure fails the test.
-if "$tsk" -q fit "$sample/manifest.json" -o "$work/fit.glb" 2>"$work/fit.txt"; then
-  "$tsk" eval "$sample/manifest.json" --heldout "$sample/heldout.json" --format json >"$work/eval.json" 2>"$work/eval.txt" ||
-    fail "eval --heldout: $(cat "$work/eval.txt")"
-  python3 - "$work/eval.json" <<'PY' || fail "held-out error"
+# ---- The several-channel fit (docs/method.md §13): fit, lint, and eval on heldout.json: the torque
+# model's held-out MSE / LBS (issue target 0.005), beside pose-space correctives, and each channel's
+# separability, printed for the log.
+t0=$(date +%s.%N)
+"$tsk" -q fit "$sample/manifest.json" -o "$work/fit.glb" 2>"$work/fit.txt" || fail "fit: $(cat "$work/fit.txt")"
+t1=$(date +%s.%N)
+"$tsk" lint "$work/fit.glb" >"$work/lint.txt" 2>&1 || fail "lint: $(tail -5 "$work/lint.txt")"
+t2=$(date +%s.%N)
+python3 -c "import sys; a, b, c = map(float, sys.argv[1:]); print(f'fit {b - a:.1f} s, lint {c - b:.1f} s (wall, at this machine\'s load)')" "$t0" "$t1" "$t2"
+"$tsk" -q eval "$sample/manifest.json" --heldout "$sample/heldout.json" --format json >"$work/eval.json" 2>"$work/eval.txt" ||
+  fail "eval --heldout: $(cat "$work/eval.txt")"
+python3 - "$work/eval.json" <<'PY' || fail "held-out error"
 import json, sys
 j = json.load(open(sys.argv[1]))
-for m in j["methods"]:
-    print(f"  {m['method']:<28} held-out MSE / LBS = {m['ratio_to_lbs']:.4g}")
-# Provisional bound (no multi-channel fit measured yet): tighten it, and name the torque model's row as
-# makehuman_sample.sh does, once the multi-channel eval's figures are in the README.
-best = min(m["ratio_to_lbs"] for m in j["methods"] if m["method"] not in ("LBS",))
-assert best < 0.1, f"best held-out MSE / LBS = {best}"
+r = j["mse_over_lbs"]
+print(f"  held-out MSE / LBS: torque model {r['torque_model']:.4g}, pose-space correctives {r['pose_space_correctives']:.4g}")
+for s in j["separation"]:
+    print(f"  {s['channel']:<12} {s['triangles']:5d} triangles, alone at max: outside its triangles {100 * s['outside_over_peak']:.2f}% of its peak")
+assert len(j["separation"]) == 8, "eight channels"
+assert r["torque_model"] <= 0.005, f"torque model held-out MSE / LBS {r['torque_model']} above 0.005"
+assert all(s["peak"] > 0 for s in j["separation"]), "a channel that moves nothing"
 PY
-  "$tsk" lint "$work/fit.glb" >"$work/lint.txt" 2>&1 || fail "lint: $(tail -5 "$work/lint.txt")"
-  echo "multi-channel fit: fitted, evaluated on heldout.json, linted"
-elif grep -qE 'manifest\.json: /torques?(/[0-9]+)?(/torque)?: (required|unknown|unexpected)' "$work/fit.txt"; then
-  echo "NOTE: fit does not read multi-channel manifests yet; fit block skipped ($(head -1 "$work/fit.txt"))"
-else
-  fail "fit failed for another reason than the multi-channel manifest: $(cat "$work/fit.txt")"
-fi
 echo "PASS"

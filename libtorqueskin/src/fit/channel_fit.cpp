@@ -107,7 +107,7 @@ std::vector<std::vector<uint32_t>> channel_regions(const ChannelFitInput& in, co
       significant[t * K + k] = n > cols ? e2 >= kChannelSignificance * sigma2 * inverse(row, row) : 1;
     }
   });
-  // Active triangles sharing a vertex, for the one-ring growth.
+  // Active triangles sharing a vertex, for the rings' growth.
   std::vector<std::vector<uint32_t>> at_vertex(m.welded_count());
   for (size_t t = 0; t < na; ++t)
     for (uint32_t v : m.triangles[m.active_triangles[t]]) at_vertex[v].push_back(static_cast<uint32_t>(t));
@@ -117,10 +117,15 @@ std::vector<std::vector<uint32_t>> channel_regions(const ChannelFitInput& in, co
     for (size_t t = 0; t < na; ++t)
       if (significant[t * K + k]) peak = std::max(peak, effect[t * K + k]);
     std::vector<uint8_t> grown(na, 0);
-    for (size_t t = 0; t < na; ++t)
-      if (peak > 0.0 && significant[t * K + k] && effect[t * K + k] >= kChannelRegionFraction * peak)
-        for (uint32_t v : m.triangles[m.active_triangles[t]])
-          for (uint32_t u : at_vertex[v]) grown[u] = 1;
+    for (size_t t = 0; t < na; ++t) grown[t] = peak > 0.0 && significant[t * K + k] && effect[t * K + k] >= kChannelRegionFraction * peak;
+    for (int ring = 0; ring < kChannelRegionRings; ++ring) {
+      std::vector<uint8_t> next = grown;
+      for (size_t t = 0; t < na; ++t)
+        if (grown[t])
+          for (uint32_t v : m.triangles[m.active_triangles[t]])
+            for (uint32_t u : at_vertex[v]) next[u] = 1;
+      grown.swap(next);
+    }
     for (size_t t = 0; t < na; ++t)
       if (grown[t]) regions[k].push_back(static_cast<uint32_t>(t));
   }
