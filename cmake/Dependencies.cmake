@@ -3,6 +3,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Ceres REQUIRED)            # also brings SuiteSparse::CHOLMOD
 find_package(draco REQUIRED)
+find_package(meshoptimizer REQUIRED)  # libmeshoptimizer-dev: EXT_meshopt_compression decoding
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)

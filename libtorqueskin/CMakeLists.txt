@@ -24,6 +24,7 @@ set(TSK_RUNTIME_SOURCES
   skeleton/mesh_geometry.cpp skeleton/morph_weights.cpp skeleton/pose.cpp skeleton/pose_file.cpp skeleton/skeleton.cpp
   io/accessor.cpp io/asset_document.cpp io/embed_images.cpp io/gltf_guard.cpp io/gltf_inputs.cpp io/gltf_load.cpp io/gltf_pair_output.cpp io/input_identity.cpp io/distinct_outputs.cpp io/finite_output.cpp io/output_file.cpp io/posed_mesh_writer.cpp
   io/temp_file_registry.cpp io/tinygltf_impl.cpp
+  io/meshopt_asset.cpp io/meshopt_decode.cpp
   util/gltf_builder.cpp
   issues/codes.cpp issues/issue_sink.cpp issues/json_props.cpp
   extension/extension_reader.cpp extension/mesh_consistency.cpp extension/tsk_extension.cpp
@@ -70,6 +71,7 @@ tsk_add_library(torqueskin_runtime runtime ${TSK_RUNTIME_SOURCES})
 target_link_libraries(torqueskin_runtime
   PUBLIC Eigen3::Eigen
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> draco::draco_static)
+target_link_libraries(torqueskin_runtime PRIVATE meshoptimizer::meshoptimizer)  # EXT_meshopt_compression input (io/meshopt_decode.cpp)
 
 tsk_add_library(torqueskin_fit fit ${TSK_FIT_SOURCES})
 target_link_libraries(torqueskin_fit PUBLIC torqueskin_runtime

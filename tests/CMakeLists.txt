@@ -2,7 +2,7 @@
 include(GoogleTest)
 set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
-  evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
+  evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test meshopt_input_test morph_weights_test pipeline_test
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test
   rotational_regression_test
   runtime_kernels_test stats_test synth_test)
@@ -21,6 +21,8 @@ foreach(test_name ${TSK_UNIT_TESTS})
     gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+# The meshopt tests encode their inputs with the library the loader decodes with.
+target_link_libraries(meshopt_input_test PRIVATE meshoptimizer::meshoptimizer)
 # The GPU parity test needs the GLSL runtime's library; without it, it builds as a skip.
 if(TARGET gpu_parity_test AND TARGET torqueskin_gpu)
   target_link_libraries(gpu_parity_test PRIVATE torqueskin_gpu)
@@ -37,7 +39,8 @@ set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs input_registration
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
   silent_wrong stats_vs_statsmodels
-  synth_reproducible twist_sample uri_confinement)
+  synth_reproducible twist_sample uri_confinement
+  meshopt_input)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()

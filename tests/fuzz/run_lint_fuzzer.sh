@@ -19,6 +19,11 @@ if [ ! -f "$work/seeds/valid.glb" ]; then
   "$bin" --quiet fit "$work/arm/manifest.json" -o "$work/valid.glb"
   python3 "$src/tests/cli/make_lint_corpus.py" "$work/valid.glb" "$work/seeds" > /dev/null
   cp "$work/valid.glb" "$work/seeds/valid.glb"
+  # Its EXT_meshopt_compression copy, when tests/cli/meshopt_input.sh's npm tools are installed.
+  npm_dir="${LINT_FUZZ_NPM:-$src/build/tests/npm}"
+  if [ -d "$npm_dir/node_modules/meshoptimizer" ]; then
+    node "$src/tests/cli/meshopt_pack_views.mjs" --modules "$npm_dir" "$work/valid.glb" "$work/seeds/valid_meshopt.glb" || true
+  fi
 fi
 # More seeds (e.g. a Draco-compressed fit: LINT_FUZZ_EXTRA_SEEDS="a.glb b.glb").
 for seed in ${LINT_FUZZ_EXTRA_SEEDS:-}; do cp "$seed" "$work/seeds/"; done

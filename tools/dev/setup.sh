@@ -11,6 +11,7 @@ PACKAGES=(
   glslc glslang-tools spirv-tools mesa-vulkan-drivers libvulkan-dev
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libembree-dev libopenimageio-dev openimageio-tools
+  libmeshoptimizer-dev
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

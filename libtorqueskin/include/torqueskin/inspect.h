@@ -28,7 +28,11 @@ struct InspectedMesh {
   std::vector<double> morph_weights;  // the defaults applied (node's, else the mesh's)
   size_t vertices = 0, welded_vertices = 0, triangles = 0, welded_triangles = 0, collapsed_triangles = 0;
   double weld_tolerance = 0;  // absolute, in the mesh's units
-  size_t joint_sets = 0;      // JOINTS_n / WEIGHTS_n pairs
+  // World-space bounding box of the rest pose as the commands see it (skinned: skinned at the rest
+  // pose, else moved by the node's world transform), so quantized data and its dequantizing node
+  // transform or inverse bind matrices are checked together. Empty when the mesh has no vertices.
+  std::vector<double> rest_min, rest_max;
+  size_t joint_sets = 0;  // JOINTS_n / WEIGHTS_n pairs
   size_t max_influences = 0;
   double mean_influences = 0;
   std::vector<size_t> influence_histogram;  // [k] = vertices with k non-zero weights

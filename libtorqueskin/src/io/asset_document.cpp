@@ -3,6 +3,8 @@
 #include "io/embed_images.h"
 #include "io/gltf_guard.h"
 #include "io/gltf_pair_output.h"
+#include "io/meshopt_asset.h"
+#include "io/meshopt_decode.h"
 #include "util/json_message.h"
 
 #include <torqueskin/types.h>
@@ -103,6 +105,7 @@ AssetDocument load_asset_document(const std::string& path) {
   std::vector<size_t> base;
   if (doc.json.contains("buffers")) {
     const ojson& buffers = doc.json["buffers"];
+    std::vector<std::string> datas;
     for (size_t i = 0; i < buffers.size(); ++i) {
       std::string data;
       const std::string what = path + ": /buffers/" + std::to_string(i);
@@ -118,6 +121,9 @@ AssetDocument load_asset_document(const std::string& path) {
         }
       } else if (i == 0 && has_glb_bin) {
         data = glb_bin;
+      } else if (is_meshopt_fallback_buffer(buffers[i])) {
+        datas.emplace_back();  // no bytes: its views are decoded below
+        continue;
       } else {
         throw Error(what + ": has no uri and is not the GLB binary chunk");
       }
@@ -125,6 +131,11 @@ AssetDocument load_asset_document(const std::string& path) {
       if (data.size() < len)
         throw Error(what + ": byteLength is " + std::to_string(len) + " but only " + std::to_string(data.size()) + " bytes are there");
       data.resize(len);
+      datas.push_back(std::move(data));
+    }
+    // An output written from this document is uncompressed (it may still be quantized).
+    if (uses_meshopt(doc.json)) decode_meshopt_buffers(doc.json, datas, path, true);
+    for (const std::string& data : datas) {
       while (doc.bin.size() % 16 != 0) doc.bin.push_back(0);
       base.push_back(doc.bin.size());
       doc.bin.insert(doc.bin.end(), data.begin(), data.end());

@@ -5,6 +5,7 @@
 #include <tiny_gltf.h>
 
 #include "io/gltf_guard.h"
+#include "io/meshopt_asset.h"
 #include "util/json_message.h"
 
 #include <filesystem>
@@ -90,6 +91,9 @@ void repair_draco_decoding(tinygltf::Model& model, const std::string& path) {
 
 namespace {
 
+// External buffers for the meshopt decoder (io/meshopt_asset.h): uri, "NAME: /buffers/i/uri" -> bytes.
+using UriReader = std::function<std::string(const std::string&, const std::string&)>;
+
 // tinygltf's own file access on disk, hardened like the rest (io/gltf_guard.h): only regular files,
 // size known first, nothing outside the asset's folder unless external URIs are allowed. Buffers are
 // checked before tinygltf runs; images (read by tinygltf, never decoded) that fail here only lose
@@ -119,11 +123,19 @@ bool disk_read(std::vector<unsigned char>* out, std::string* err, const std::str
   }
 }
 bool disk_no_write(std::string*, const std::string&, const std::vector<unsigned char>&, void*) { return false; }
+UriReader disk_uri_reader(const std::string& dir) {
+  return [dir](const std::string& uri, const std::string& where) {
+    return read_regular_file(resolve_external_uri(uri, dir, where, true), where + ": file not found ('" + uri + "')");
+  };
+}
 
-// The one path into tinygltf: `bytes` have passed check_gltf_bytes.
-void parse_checked(const std::string& bytes, const std::string& name, const std::string& dir, tinygltf::Model& model,
-                   std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs) {
-  if (bytes.size() > 0xFFFFFFFFull) throw Error(name + ": is larger than 4 GiB, more than glTF loaders read");
+// The one path into tinygltf: `bytes` have passed check_gltf_bytes. An EXT_meshopt_compression
+// asset is decoded into a plain GLB first (tinygltf would refuse its uri-less fallback buffer).
+void parse_checked(const std::string& original, const std::string& name, const std::string& dir, tinygltf::Model& model,
+                   std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs, const UriReader& read_uri) {
+  if (original.size() > 0xFFFFFFFFull) throw Error(name + ": is larger than 4 GiB, more than glTF loaders read");
+  const std::optional<std::string> decoded = decode_meshopt_glb(original, name, read_uri);
+  const std::string& bytes = decoded ? *decoded : original;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(keep_image_undecoded, nullptr);
   loader.SetStoreOriginalJSONForExtrasAndExtensions(false);
@@ -152,7 +164,8 @@ void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std:
   const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash);
   check_gltf_bytes(bytes, path, dir, disk_guard_source());
   DiskFs disk{dir};
-  parse_checked(bytes, path, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk});
+  parse_checked(bytes, path, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk},
+                disk_uri_reader(dir));
 }
 
 namespace {
@@ -202,8 +215,13 @@ void load_gltf_from_memory(const std::string& bytes, const std::string& name, co
       return true;
     };
     check_gltf_bytes(bytes, name, base_dir, source);
+    const UriReader read_uri = [&fs, &base_dir](const std::string& uri, const std::string& where) {
+      const auto& b = fs.get(resolve_external_uri(uri, base_dir, where, false));
+      if (!b) throw Error(where + ": the file '" + uri + "' cannot be read");
+      return *b;
+    };
     parse_checked(bytes, name, base_dir, model, warnings,
-                  tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs});
+                  tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs}, read_uri);
     return;
   }
   std::string dir = base_dir;
@@ -212,7 +230,8 @@ void load_gltf_from_memory(const std::string& bytes, const std::string& name, co
   if (!ec) dir = abs_dir;
   check_gltf_bytes(bytes, name, dir, disk_guard_source());
   DiskFs disk{dir};
-  parse_checked(bytes, name, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk});
+  parse_checked(bytes, name, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk},
+                disk_uri_reader(dir));
 }
 
 }  // namespace tsk

@@ -162,6 +162,11 @@ const std::vector<CodeInfo>& code_table() {
        "Re-encode the mesh with a current Draco encoder (or export it uncompressed)"},
       {"TSK_DRACO_NOT_CHECKED", I, "A primitive is Draco-compressed: its vertex data was not checked byte by byte (the loader decodes it).",
        "None needed; lint the uncompressed asset for a full check"},
+      {"TSK_MESHOPT_INVALID", E,
+       "An EXT_meshopt_compression bufferView that the loaders cannot decode: it breaks the extension's rules (mode, filter, "
+       "byteStride, count x byteStride = byteLength), its compressed bytes are not there, its bitstream does not decode, or a plain "
+       "view reads a fallback buffer that has no data.",
+       "Compress the asset again with a current encoder (gltfpack -cc, gltf-transform meshopt) or export it uncompressed"},
       // The extension: placement and schema.
       {"TSK_EXTENSION_MISSING", E, "No node carries TSK_torque_skinning: this is not a fitted asset.",
        "Run `torqueskin fit` (use --override TSK_EXTENSION_MISSING=info to lint plain rigs)"},

@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "io/accessor.h"
+#include "io/meshopt_decode.h"
 #include "lint/resource_uris.h"
 #include "util/gltf_builder.h"
 
@@ -93,6 +94,10 @@ void GltfData::load_buffers(const json& doc, const Container& c, const std::stri
     const bool has_uri = props_.string(b, ptr, "uri", false, uri);
     if (!has_uri && b.contains("uri")) continue;  // mistyped: reported
     std::string_view data;
+    if (!has_uri && (i != 0 || !c.is_glb) && is_meshopt_fallback_buffer(b)) {
+      buf.fallback = true;  // no bytes of its own: its views are decoded (load_views), as the validator allows
+      continue;
+    }
     if (!has_uri) {
       if (i != 0 || !c.is_glb) {
         report_.add(i == 0 ? "BUFFER_MISSING_GLB_DATA" : "BUFFER_NON_FIRST_GLB", ptr,
@@ -210,12 +215,62 @@ void GltfData::load_views(const json& doc) {
                   "BufferView does not fit buffer (" + std::to_string(buffer) + ") byteLength (" + std::to_string(buf.byte_length) + ").");
       continue;
     }
+    if (has_meshopt_extension(v)) {
+      decode_meshopt(v, ptr, view);
+      continue;
+    }
+    if (buf.fallback) {
+      report_.add("TSK_MESHOPT_INVALID", pointer_join(ptr, "buffer"),
+                  "The bufferView is not compressed but its buffer " + std::to_string(buffer) +
+                      " is an EXT_meshopt_compression fallback buffer without data.");
+      continue;
+    }
     view.ok = buf.loaded;
     if (buf.loaded && view.offset + view.length <= buf.data.size())
       view.data = buf.data.substr(static_cast<size_t>(view.offset), static_cast<size_t>(view.length));
     else
       view.ok = false;  // the buffer's data is short: reported on the buffer
   }
+}
+
+void GltfData::decode_meshopt(const json& v, const std::string& ptr, View& view) {
+  MeshoptView mv;
+  MeshoptProblem problem;
+  if (!read_meshopt_view(v, buffers_.size(), mv, problem)) {
+    report_.add("TSK_MESHOPT_INVALID", ptr + problem.pointer, problem.message + ".");
+    return;
+  }
+  const std::string ext = pointer_join(pointer_join(ptr, "extensions"), kMeshoptExtension);
+  const Buffer& source = buffers_[static_cast<size_t>(mv.buffer)];
+  if (source.fallback) {
+    report_.add("TSK_MESHOPT_INVALID", pointer_join(ext, "buffer"),
+                "Compressed data comes from buffer " + std::to_string(mv.buffer) + ", a fallback buffer.");
+    return;
+  }
+  if (!source.loaded) return;  // reported on the buffer
+  if (mv.byte_offset > source.data.size() || mv.byte_length > source.data.size() - mv.byte_offset) {
+    report_.add("TSK_MESHOPT_INVALID", pointer_join(ext, "byteLength"),
+                "The compressed bytes (byteOffset " + std::to_string(mv.byte_offset) + ", byteLength " + std::to_string(mv.byte_length) +
+                    ") do not fit buffer " + std::to_string(mv.buffer) + " (" + std::to_string(source.data.size()) + " bytes).");
+    return;
+  }
+  // Overlapping views could each expand the same bytes: bound the sum as the loader does.
+  meshopt_decoded_ += mv.decoded_size();
+  if (meshopt_decoded_ > kMeshoptMaxExpansion * std::max<uint64_t>(buffer_bytes_, 1)) {
+    report_.add("TSK_MESHOPT_INVALID", pointer_join(ext, "count"),
+                "The compressed views decode to more than " + std::to_string(kMeshoptMaxExpansion) + " times the asset's " +
+                    std::to_string(buffer_bytes_) + " bytes of buffers; no valid meshopt data expands that much.");
+    return;
+  }
+  auto owned = std::make_unique<std::string>(static_cast<size_t>(mv.decoded_size()), '\0');
+  if (!decode_meshopt_view(mv, reinterpret_cast<const unsigned char*>(source.data.data()) + mv.byte_offset,
+                           reinterpret_cast<unsigned char*>(owned->data()), problem)) {
+    report_.add("TSK_MESHOPT_INVALID", ptr + problem.pointer, problem.message + ".");
+    return;
+  }
+  view.data = *owned;
+  view.ok = true;
+  owned_.push_back(std::move(owned));
 }
 
 void GltfData::load_accessors(const json& doc) {

@@ -60,6 +60,7 @@ class GltfData {
  private:
   struct Buffer {
     bool loaded = false;
+    bool fallback = false;  // an EXT_meshopt_compression fallback buffer without data
     uint64_t byte_length = 0;
     std::string_view data;  // the bytes that are there (may be shorter than byte_length)
   };
@@ -71,6 +72,8 @@ class GltfData {
   };
   void load_buffers(const json& doc, const Container& c, const std::string& base_dir, bool allow_external);
   void load_views(const json& doc);
+  // An EXT_meshopt_compression view (io/meshopt_decode.h): checked, decoded into owned_ (TSK_MESHOPT_INVALID otherwise).
+  void decode_meshopt(const json& v, const std::string& ptr, View& view);
   void load_accessors(const json& doc);
   // One accessor: its fields, layout, place in its bufferView and sparse substitution; usable when all hold.
   void load_accessor(const json& j, const std::string& ptr, AccessorDesc& a);
@@ -91,6 +94,7 @@ class GltfData {
   std::vector<View> views_;
   std::vector<AccessorDesc> accessors_;
   uint64_t buffer_bytes_ = 0;
+  uint64_t meshopt_decoded_ = 0;  // bytes decoded so far, bounded by kMeshoptMaxExpansion × buffer_bytes_
 };
 
 }  // namespace tsk::lint

@@ -82,6 +82,20 @@ void inspect_mesh(const tinygltf::Model& model, const Skeleton& sk, int node, co
     }
     m.weld_tolerance = g.positions.empty() ? 0.0 : 1e-6 * (hi - lo).norm();  // weld_vertices' default
   }
+  {
+    std::vector<Mat4> world;
+    compute_world(sk, sk.rest_local, world);
+    const std::vector<Vec3> rest = world_positions(g, sk, world);
+    if (!rest.empty()) {
+      Vec3 lo = rest[0], hi = rest[0];
+      for (const Vec3& p : rest) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      m.rest_min = {lo.x(), lo.y(), lo.z()};
+      m.rest_max = {hi.x(), hi.y(), hi.z()};
+    }
+  }
   if (m.non_indexed_primitives && m.welded_vertices < m.vertices)
     warnings.push_back(file + ": mesh node " + m.label + ": non-indexed geometry, " + std::to_string(m.vertices) +
                        " vertices welded by position into " + std::to_string(m.welded_vertices));
@@ -206,6 +220,7 @@ nlohmann::ordered_json inspection_json(const AssetInspection& a) {
     o["vertices"] = m.vertices;
     o["welded_vertices"] = m.welded_vertices;
     o["weld_tolerance"] = m.weld_tolerance;
+    o["rest_bounds"] = {{"min", m.rest_min}, {"max", m.rest_max}};
     o["triangles"] = m.triangles;
     o["welded_triangles"] = m.welded_triangles;
     o["collapsed_triangles"] = m.collapsed_triangles;
