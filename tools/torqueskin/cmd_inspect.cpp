@@ -43,6 +43,9 @@ void print_text(const AssetInspection& a) {
     }
     std::printf("    vertices: %zu glTF, %zu after welding (tolerance %.3g); triangles: %zu, %zu welded, %zu collapsed\n", m.vertices,
                 m.welded_vertices, m.weld_tolerance, m.triangles, m.welded_triangles, m.collapsed_triangles);
+    if (m.rest_min.size() == 3 && m.rest_max.size() == 3)
+      std::printf("    rest pose bounds (world): [%.6g, %.6g, %.6g] .. [%.6g, %.6g, %.6g]\n", m.rest_min[0], m.rest_min[1], m.rest_min[2],
+                  m.rest_max[0], m.rest_max[1], m.rest_max[2]);
     if (m.skin < 0) continue;
     std::string hist;
     for (size_t k = 1; k < m.influence_histogram.size(); ++k)

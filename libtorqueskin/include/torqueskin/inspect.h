@@ -28,17 +28,17 @@ struct InspectedMesh {
   std::vector<double> morph_weights;  // the defaults applied (node's, else the mesh's)
   size_t vertices = 0, welded_vertices = 0, triangles = 0, welded_triangles = 0, collapsed_triangles = 0;
   double weld_tolerance = 0;  // absolute, in the mesh's units
-  // World-space bounding box of the rest pose as the commands see it (skinned: skinned at the rest
-  // pose, else moved by the node's world transform), so quantized data and its dequantizing node
-  // transform or inverse bind matrices are checked together. Empty when the mesh has no vertices.
-  std::vector<double> rest_min, rest_max;
-  size_t joint_sets = 0;  // JOINTS_n / WEIGHTS_n pairs
+  size_t joint_sets = 0;      // JOINTS_n / WEIGHTS_n pairs
   size_t max_influences = 0;
   double mean_influences = 0;
   std::vector<size_t> influence_histogram;  // [k] = vertices with k non-zero weights
   size_t renormalized_vertices = 0;
   std::vector<std::string> quantized_attributes;  // non-float attributes (KHR_mesh_quantization)
   std::vector<std::string> attributes;
+  // World-space bounding box of the rest pose as the commands see it (skinned: skinned at the rest
+  // pose, else moved by the node's world transform), so quantized data and its dequantizing node
+  // transform or inverse bind matrices are checked together. Empty when the mesh has no vertices.
+  std::vector<double> rest_min, rest_max;
   std::vector<InspectedJoint> joints;  // of its skin
   std::string error;                   // non-empty when the mesh could not be read
 };
