@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <tiny_gltf.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -207,10 +208,17 @@ TEST(MeshoptDecode, TrianglesAndIndicesRoundTripAtBothStrides) {
       std::vector<unsigned char> out(idx.size() * stride);
       tsk::MeshoptProblem problem;
       ASSERT_TRUE(tsk::decode_meshopt_view(mv, enc.data(), out.data(), problem)) << problem.message;
-      for (size_t i = 0; i < idx.size(); ++i) {
-        uint32_t x = 0;
-        std::memcpy(&x, out.data() + i * stride, stride);
-        ASSERT_EQ(x, idx[i]) << "index " << i << " stride " << stride;
+      std::vector<uint32_t> got(idx.size());
+      for (size_t i = 0; i < idx.size(); ++i) std::memcpy(&got[i], out.data() + i * stride, stride);  // little-endian
+      for (size_t i = 0; i < idx.size(); i += triangles ? 3 : 1) {
+        if (!triangles) {
+          ASSERT_EQ(got[i], idx[i]) << "index " << i << " stride " << stride;
+          continue;
+        }
+        // The triangle codec keeps each triangle and its winding, not always its first corner.
+        std::array<uint32_t, 3> want{idx[i], idx[i + 1], idx[i + 2]}, tri{got[i], got[i + 1], got[i + 2]};
+        for (int r = 0; r < 3 && tri != want; ++r) tri = {tri[1], tri[2], tri[0]};
+        ASSERT_EQ(tri, want) << "triangle " << i / 3 << " stride " << stride;
       }
     }
 }
@@ -328,7 +336,14 @@ TEST(MeshoptLoader, CompressedRigIsTheSameMesh) {
   for (size_t i = 0; i < ga.positions.size(); ++i) ASSERT_EQ(ga.positions[i], gb.positions[i]) << "vertex " << i;
   ASSERT_EQ(ga.normals.size(), gb.normals.size());
   for (size_t i = 0; i < ga.normals.size(); ++i) ASSERT_EQ(ga.normals[i], gb.normals[i]) << "normal " << i;
-  EXPECT_EQ(ga.triangles, gb.triangles);
+  // The TRIANGLES codec keeps each triangle and its winding but may rotate its corners.
+  ASSERT_EQ(ga.triangles.size(), gb.triangles.size());
+  for (size_t t = 0; t < ga.triangles.size(); ++t) {
+    const auto& x = ga.triangles[t];
+    auto y = gb.triangles[t];
+    for (int r = 0; r < 3 && y != x; ++r) y = {y[1], y[2], y[0]};
+    ASSERT_EQ(x, y) << "triangle " << t;
+  }
   EXPECT_EQ(ga.influence_joint, gb.influence_joint);
   EXPECT_EQ(ga.influence_weight, gb.influence_weight);
   for (size_t j = 0; j < ga.inverse_bind.size(); ++j) EXPECT_EQ(ga.inverse_bind[j], gb.inverse_bind[j]);
@@ -350,6 +365,7 @@ TEST(MeshoptLoader, CompressedRigIsTheSameMesh) {
     const auto& dv = doc.json["bufferViews"][i];
     const size_t len = pv["byteLength"].get<size_t>();
     ASSERT_EQ(dv["byteLength"].get<size_t>(), len);
+    if (pv.value("target", 0) == 34963) continue;  // triangles rotated, compared above
     EXPECT_EQ(0, std::memcmp(doc.bin.data() + dv["byteOffset"].get<size_t>(), plain_bin.data() + pv.value("byteOffset", size_t(0)), len))
         << "bufferView " << i;
   }

@@ -68,7 +68,10 @@ void check_triangles_against_mesh(const TorqueModel& m, const MeshGeometry& g, c
     if (tri[0] >= m.weld_map.size() || tri[1] >= m.weld_map.size() || tri[2] >= m.weld_map.size()) break;  // the reader's to report
     const Triangle welded{m.weld_map[tri[0]], m.weld_map[tri[1]], m.weld_map[tri[2]]};
     if (welded[0] == welded[1] || welded[1] == welded[2] || welded[0] == welded[2]) continue;  // collapsed by the weld
-    if (k >= m.triangles.size() || m.triangles[k] != welded) {
+    // A cyclic rotation is the same triangle with the same winding: meshopt's TRIANGLES codec
+    // (EXT_meshopt_compression) rotates triangles, and nothing reads the glTF corners' order.
+    const Triangle r1{welded[1], welded[2], welded[0]}, r2{welded[2], welded[0], welded[1]};
+    if (k >= m.triangles.size() || (m.triangles[k] != welded && m.triangles[k] != r1 && m.triangles[k] != r2)) {
       sink.add("TSK_TRIANGLES_MISMATCH", pointer + "/surface/triangles",
                "glTF triangle " + std::to_string(t) + " of the mesh, welded, is not the extension's triangle " + std::to_string(k) +
                    "; the mesh's indices were edited after fitting.");
