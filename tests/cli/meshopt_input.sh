@@ -116,6 +116,13 @@ PY
   done
 done
 
+# KHR_meshopt_compression (bitstream version 1) is newer than Debian's decoder: a clear refusal.
+"$gltfpack" -i "$arm/rig.glb" -o "$work/a/rig_khr.glb" -cc -ce khr > /dev/null || fail "gltfpack -ce khr"
+out=$("$tsk" inspect "$work/a/rig_khr.glb" 2>&1)
+rc=$?
+[ "$rc" = 1 ] && echo "$out" | grep -q "/bufferViews/0/extensions/KHR_meshopt_compression: KHR_meshopt_compression is not read" ||
+  fail "inspect of a KHR_meshopt_compression file (exit $rc): $out"
+
 # --- (b)/(c) fit on compressed rig and examples -----------------------------------------------------------
 # copy_manifest DIR COMPRESSOR: DIR/manifest.json beside compressed copies of the rig and examples.
 copy_manifest() {

@@ -163,9 +163,20 @@ std::optional<std::string> decode_meshopt_glb(const std::string& bytes, const st
       at += 8 + len;
     }
   }
-  if (json_text.find(kMeshoptExtension) == std::string_view::npos) return std::nullopt;
+  constexpr const char* kKhr = "KHR_meshopt_compression";
+  if (json_text.find(kMeshoptExtension) == std::string_view::npos && json_text.find(kKhr) == std::string_view::npos) return std::nullopt;
   ojson doc = ojson::parse(json_text.begin(), json_text.end(), nullptr, false);
-  if (doc.is_discarded() || !uses_meshopt(doc)) return std::nullopt;
+  if (doc.is_discarded()) return std::nullopt;
+  // Its bitstream version 1 and COLOR filter are newer than Debian's library: say so, not "bad buffer".
+  if (doc.contains("bufferViews") && doc["bufferViews"].is_array())
+    for (size_t i = 0; i < doc["bufferViews"].size(); ++i) {
+      const ojson& v = doc["bufferViews"][i];
+      if (v.is_object() && v.contains("extensions") && v["extensions"].is_object() && v["extensions"].contains(kKhr))
+        throw Error(file + "/bufferViews/" + std::to_string(i) + "/extensions/" + kKhr + ": " + kKhr +
+                    " is not read (libmeshoptimizer 0.18 decodes EXT_meshopt_compression only); compress with "
+                    "`gltfpack -cc -ce ext` or `gltf-transform meshopt` instead");
+    }
+  if (!uses_meshopt(doc)) return std::nullopt;
   std::vector<std::string> buffers;
   if (doc.contains("buffers") && doc["buffers"].is_array()) {
     const ojson& jb = doc["buffers"];
