@@ -35,6 +35,10 @@ struct InspectedMesh {
   size_t renormalized_vertices = 0;
   std::vector<std::string> quantized_attributes;  // non-float attributes (KHR_mesh_quantization)
   std::vector<std::string> attributes;
+  // World-space bounding box of the rest pose as the commands see it (skinned: skinned at the rest
+  // pose, else moved by the node's world transform), so quantized data and its dequantizing node
+  // transform or inverse bind matrices are checked together. Empty when the mesh has no vertices.
+  std::vector<double> rest_min, rest_max;
   std::vector<InspectedJoint> joints;  // of its skin
   std::string error;                   // non-empty when the mesh could not be read
 };
