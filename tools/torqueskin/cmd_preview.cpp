@@ -124,6 +124,9 @@ std::string torque_label(double t, const std::string& unit) {
 
 int preview(const Options& o) {
   const FittedAsset asset = load_fitted_asset(o.model);
+  if (asset.model.several_channels())
+    throw Error(o.model + ": the model has " + std::to_string(asset.model.channels.size()) +
+                " torque channels; preview draws one-channel models so far (pose it with `torqueskin pose --torque JOINT=T,...`)");
   std::vector<std::string> warnings = asset.warnings;
   const TextStyle style{12, o.builtin_font};
   Evaluator ev(asset.model, asset.geometry, asset.skeleton);
