@@ -34,7 +34,9 @@ set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
   fit/alternating_fit.cpp fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp
   fit/poisson.cpp fit/polar.cpp fit/pose_space_baseline.cpp fit/predictor_pair.cpp fit/ridge_regression.cpp fit/rotational_regression.cpp
-  fit/unskinned_shape.cpp fit/write_fitted_asset.cpp)
+  fit/unskinned_shape.cpp fit/write_fitted_asset.cpp
+  reattach/carry_over.cpp reattach/node_mapping.cpp reattach/position_match.cpp reattach/quantization.cpp reattach/reattach.cpp
+  reattach/triangle_match.cpp)
 set(TSK_LINT_SOURCES
   lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/resource_uris.cpp

@@ -3,7 +3,7 @@ include(GoogleTest)
 set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
-  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test
+  output_safety_test poisson_test polar_test public_api_test reattach_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test
   rotational_regression_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
@@ -35,7 +35,7 @@ endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gpu_pose hostile_inputs input_registration
-  install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets schema_and_validator
+  install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets reattach schema_and_validator
   silent_wrong stats_vs_statsmodels
   synth_reproducible twist_sample uri_confinement)
 foreach(test_name ${TSK_CLI_TESTS})

@@ -89,6 +89,8 @@ for p in nope.glb fifo.glb folder.glb; do
   expect 2 "$p" "$bin" -q pose "$p" --pose "$pose" --torque 1 -o out.glb
   expect 2 "$p" "$bin" -q pose model.glb --pose "$p" --torque 1 -o out.glb
   expect 2 "$p" "$bin" -q synth --from "$p" -o "synth_$p"
+  expect 2 "$p" "$bin" -q reattach "$p" --model model.glb -o out.glb
+  expect 2 "$p" "$bin" -q reattach model.glb --model "$p" -o out.glb
   [ "$have_preview" = 0 ] || expect 2 "$p" "$bin" preview "$p" -o out.png
 done
 for p in nope.json fifo.json folder.json; do
@@ -110,6 +112,10 @@ expect 1 garbage.glb "$bin" bench garbage.glb
 expect 1 garbage.glb "$bin" -q pose garbage.glb --pose "$pose" --torque 1 -o out.glb
 expect 1 garbage.glb "$bin" -q pose model.glb --pose garbage.glb --torque 1 -o out.glb
 expect 1 garbage.glb "$bin" -q synth --from garbage.glb -o synth_garbage
+expect 1 garbage.glb "$bin" -q reattach garbage.glb --model model.glb -o out.glb
+expect 1 garbage.glb "$bin" -q reattach model.glb --model garbage.glb -o out.glb
+# A rig without the extension where the fitted model belongs.
+expect 1 rig.glb "$bin" -q reattach model.glb --model arm/rig.glb -o out.glb
 [ "$have_preview" = 0 ] || expect 1 garbage.glb "$bin" preview garbage.glb -o out.png
 # A glTF or a CSV where the manifest belongs, too.
 for p in garbage.json torque_1e400.json torque_string.json file_number.json deep.json model.glb errors.csv; do
@@ -129,12 +135,16 @@ for v in nan inf -inf 1e400 "" abc; do
   expect 2 --ridge "${fit[@]}" arm/manifest.json --ridge "$v" -o out.glb
   expect 2 --anchor-threshold "${fit[@]}" arm/manifest.json --anchor-threshold "$v" -o out.glb
   expect 2 --max-angle "$bin" -q synth --from arm/rig.glb --max-angle "$v" -o synth_angle
+  expect 2 --tolerance "$bin" -q reattach model.glb --model model.glb --tolerance "$v" -o out.glb
   [ "$have_preview" = 0 ] || expect 2 --tint-scale "$bin" preview model.glb --tint-scale "$v" -o out.png
 done
 for o in out.obj "" . no_such_folder/out.glb out; do
   expect 2 --output "${fit[@]}" arm/manifest.json -o "$o"
   expect 2 --output "$bin" -q pose model.glb --pose "$pose" --torque 1 -o "$o"
+  expect 2 --output "$bin" -q reattach model.glb --model model.glb -o "$o"
 done
+# reattach never writes over an input.
+expect 2 "model.glb" "$bin" -q reattach model.glb --model model.glb -o model.glb
 expect 2 "must end in .glb or .gltf" "${fit[@]}" arm/manifest.json -o out.obj
 expect 2 --output "$bin" lint model.glb -o ""
 expect 2 --csv "${eval[@]}" arm/manifest.json --csv ""

@@ -114,6 +114,17 @@ struct InspectArgs {
   std::string mesh;             // only this skinned mesh node
 };
 
+// `torqueskin reattach OPTIMIZED --model FITTED -o OUT`: the fitted model carried over to a copy of
+// its asset that another tool rewrote (reordered, re-split, quantized, compressed) and that lost the
+// extension.
+struct ReattachArgs {
+  std::string optimized;
+  std::string model;
+  std::string output;
+  std::string node;        // the node of --model carrying TSK_torque_skinning (name or index); empty: the only one
+  double tolerance = 0.0;  // world units; 0 = derived from the quantization
+};
+
 int run_inspect(const GlobalArgs&, const InspectArgs&);
 int run_fit(const GlobalArgs&, const FitArgs&);
 int run_eval(const GlobalArgs&, const EvalArgs&);
@@ -123,5 +134,6 @@ int run_synth(const GlobalArgs&, const SynthArgs&);
 int run_stats(const GlobalArgs&, const StatsArgs&);
 int run_preview(const GlobalArgs&, const PreviewArgs&);
 int run_lint(const GlobalArgs&, const LintArgs&);
+int run_reattach(const GlobalArgs&, const ReattachArgs&);
 
 }  // namespace tsk::cli

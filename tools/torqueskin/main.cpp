@@ -31,6 +31,7 @@ struct CommandArgs {
   LintArgs lint;
   InspectArgs inspect;
   PreviewArgs preview;
+  ReattachArgs reattach;
 };
 
 // Numeric options are checked as text before CLI11 converts them: CLI::Range lets NaN through, and an
@@ -184,6 +185,28 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   pose_cmd->callback([&] { rc = run_pose(global, pose); });
 }
 
+// `reattach`: a fitted model carried over to an optimized copy of its asset.
+void add_reattach_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  ReattachArgs& r = args.reattach;
+  auto* cmd = app.add_subcommand("reattach",
+                                 "Carry a fitted model over to a copy of its asset that another tool optimized (gltfpack, glTF-Transform, "
+                                 "Blender) and that lost TSK_torque_skinning; matches vertices by position, joints by name");
+  cmd->add_option("optimized", r.optimized, "The rewritten asset (.glb/.gltf; quantized or Draco-compressed is fine)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--model", r.model, "The fitted asset the optimized one was made from (carries TSK_torque_skinning)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("-o,--output", r.output, "The optimized asset with the extension, as .glb/.gltf")->required()->check(kGltfOutput);
+  cmd->add_option("--node", r.node, "The node of --model carrying TSK_torque_skinning, by name or index (needed when several do)");
+  cmd->add_option("--tolerance", r.tolerance,
+                  "Match distance in the skinned (world) space; default: half a quantization step through the joint matrices, plus "
+                  "1e-5 x the bounding-box diagonal")
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(0.0, 1e30));
+  cmd->callback([&] { rc = run_reattach(global, r); });
+}
+
 // `bench`: per-frame evaluation time against LBS.
 void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   BenchArgs& bench = args.bench;
@@ -305,7 +328,7 @@ int main(int argc, char** argv) {
 
   CommandArgs args;
   for (auto* add_command : {add_fit_command, add_eval_command, add_pose_command, add_bench_command, add_synth_command, add_stats_command,
-                            add_lint_command, add_inspect_command, add_preview_command})
+                            add_lint_command, add_inspect_command, add_preview_command, add_reattach_command})
     add_command(app, global, args, rc);
 
   try {

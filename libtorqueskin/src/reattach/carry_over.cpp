@@ -1,0 +1,74 @@
+#include "reattach/carry_over.h"
+
+#include <algorithm>
+
+#include "fit/poisson.h"
+#include "model/deformation_gradient.h"
+
+namespace tsk {
+
+namespace {
+
+float to_float(double v) { return static_cast<float>(v); }
+
+}  // namespace
+
+TorqueModel carry_over_model(const TorqueModel& old, const SurfaceCorrespondence& s) {
+  const size_t W = old.welded_count();
+  const int F = old.feature_count();
+  TorqueModel m = old;
+  m.gltf_vertex_count = static_cast<uint32_t>(s.weld_map.size());
+  m.weld_map = s.weld_map;
+  m.representative = s.representative;
+  m.triangles = s.triangles;
+  // The rest shape as the asset stores it (float32); everything below is computed from the rounded one.
+  std::vector<Vec3> rest(W);
+  for (size_t w = 0; w < W; ++w)
+    for (int c = 0; c < 3; ++c) {
+      m.rest_positions[3 * w + c] = to_float(s.rest[w][c]);
+      rest[w][c] = m.rest_positions[3 * w + c];
+    }
+  std::vector<uint8_t> anchor(W, 1);
+  for (uint32_t f : old.free_vertices) anchor[f] = 0;
+  const PoissonSystem sys = build_poisson_system(m.triangles, rest, anchor);
+  if (sys.free_vertices != old.free_vertices || sys.active_triangles.size() != old.active_triangles.size())
+    throw Error("the rewritten mesh's triangles give another free region than the model's (" + std::to_string(sys.active_triangles.size()) +
+                " active triangles, the model has " + std::to_string(old.active_triangles.size()) + ")");
+  const CholeskyFactor<float> f32 = to_float_factor(sys.factor);
+  m.active_triangles = sys.active_triangles;
+  m.incidence_offset = sys.incidence_offset;
+  m.incidence_triangle = sys.incidence_triangle;
+  m.incidence_corner = sys.incidence_corner;
+  m.factor_n = f32.n;
+  m.factor_perm = f32.perm;
+  m.factor_col_ptr = f32.col_ptr;
+  m.factor_row_index = f32.row_index;
+  m.factor_values = f32.values;
+  const size_t A = sys.active_triangles.size();
+  m.area.resize(A);
+  m.rest_frame_inverse.assign(9 * A, 0.f);
+  const size_t block = 9 * static_cast<size_t>(F);
+  const bool paper = !old.triangle_frame.empty();
+  for (size_t k = 0; k < A; ++k) {
+    const uint32_t t = sys.active_triangles[k];
+    const uint32_t t_old = s.model_triangle[t];
+    const auto it = std::lower_bound(old.active_triangles.begin(), old.active_triangles.end(), t_old);
+    if (it == old.active_triangles.end() || *it != t_old)
+      throw Error("triangle " + std::to_string(t) + " is active in the rewritten mesh but its model triangle " + std::to_string(t_old) +
+                  " is not");
+    const size_t k_old = static_cast<size_t>(it - old.active_triangles.begin());
+    m.area[k] = to_float(sys.area[k]);
+    const Triangle& tri = m.triangles[t];
+    const Mat3 vinv = triangle_frame(rest[tri[0]], rest[tri[1]], rest[tri[2]]).inverse();
+    for (int col = 0; col < 3; ++col)
+      for (int r = 0; r < 3; ++r) m.rest_frame_inverse[9 * k + 3 * col + r] = to_float(vinv(r, col));
+    std::copy_n(old.predictor_min.begin() + static_cast<std::ptrdiff_t>(block * k_old), block,
+                m.predictor_min.begin() + static_cast<std::ptrdiff_t>(block * k));
+    std::copy_n(old.predictor_max.begin() + static_cast<std::ptrdiff_t>(block * k_old), block,
+                m.predictor_max.begin() + static_cast<std::ptrdiff_t>(block * k));
+    if (paper) m.triangle_frame[k] = old.triangle_frame[k_old];
+  }
+  return m;
+}
+
+}  // namespace tsk

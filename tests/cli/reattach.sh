@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# `torqueskin reattach` on samples/arm's fitted asset after real optimisers rewrote it (issue 16):
+# gltfpack (default quantization and -noq) and glTF-Transform (weld, reorder, draco, optimize without
+# simplification, with and without quantization) drop TSK_torque_skinning; reattach must carry it over so
+# that (a) `torqueskin lint` finds nothing (--fail-on warning), (b) the Khronos glTF-Validator reports
+# 0 errors and 0 warnings, (c) the re-attached asset posed at an example pose and mid torque is within
+# 1e-4 of the bounding-box diagonal of the fitted asset posed alike (vertices paired by position, the
+# two posed at rest). glTF-Transform's `optimize` with its default simplification must be refused with
+# counts. Also: renamed joints refused, the output never over an input, bytes deterministic.
+# Tools: npm gltfpack and @gltf-transform/cli in SCRATCH_DIR/../npm (installed there when missing, as
+# tools/dev/test.sh does), the validator as schema_and_validator.sh; numpy from the tests' venv.
+# Usage: reattach.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
+set -uo pipefail
+
+# shellcheck source=cli_test_common.sh
+source "${BASH_SOURCE%/*}/cli_test_common.sh"
+here="$src/tests/cli"
+cd "$scratch" || exit 1
+npm_dir=$(cd "$scratch/.." && pwd)/npm
+if [ ! -x "$npm_dir/node_modules/.bin/gltfpack" ] || [ ! -x "$npm_dir/node_modules/.bin/gltf-transform" ] ||
+  [ ! -d "$npm_dir/node_modules/gltf-validator" ]; then
+  mkdir -p "$npm_dir"
+  npm install --prefix "$npm_dir" --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10 gltfpack@1.3.0 @gltf-transform/cli@4.5.1 ||
+    { echo "FAIL: npm install of gltfpack / @gltf-transform/cli failed (is the registry reachable?)" >&2; exit 1; }
+fi
+gltfpack="$npm_dir/node_modules/.bin/gltfpack"
+gt="$npm_dir/node_modules/.bin/gltf-transform"
+python=python3
+[ -x "$scratch/../pyvenv/bin/python" ] && python="$scratch/../pyvenv/bin/python"
+"$python" -c 'import numpy' 2> /dev/null || { echo "FAIL: numpy is missing (tools/dev/test.sh makes build/tests/pyvenv)" >&2; exit 1; }
+
+"$bin" -q fit "$src/samples/arm/manifest.json" -o fitted.glb || { echo "FAIL: fit samples/arm" >&2; exit 1; }
+pose="$src/samples/arm/examples/007.glb"
+"$bin" -q pose fitted.glb --pose fitted.glb --torque 0 -o ref_rest.glb || { echo "FAIL: pose at rest" >&2; exit 1; }
+"$bin" -q pose fitted.glb --pose "$pose" --torque 20 -o ref_posed.glb || { echo "FAIL: pose" >&2; exit 1; }
+
+# check CASE: reattach CASE.glb, lint it, validate it, pose it and compare.
+check() {
+  local name=$1 out
+  checked=$((checked + 1))
+  if ! out=$("$bin" reattach "$name.glb" --model fitted.glb -o "re_$name.glb" 2>&1); then
+    fail "$name: reattach: $out"
+    return
+  fi
+  echo "$name: $(grep -E 'POSITION|matched|kept' <<< "$out" | tr '\n' ' ')"
+  "$bin" lint --fail-on warning "re_$name.glb" > "lint_$name.txt" 2>&1 || { fail "$name: lint: $(head -5 "lint_$name.txt")"; }
+  node "$here/run_gltf_validator.mjs" --modules "$npm_dir" "re_$name.glb" > "validator_$name.txt" 2>&1 ||
+    fail "$name: glTF-Validator: $(tail -5 "validator_$name.txt")"
+  "$bin" -q pose "re_$name.glb" --pose fitted.glb --torque 0 -o "rest_$name.glb" || { fail "$name: pose at rest"; return; }
+  "$bin" -q pose "re_$name.glb" --pose "$pose" --torque 20 -o "posed_$name.glb" || { fail "$name: pose"; return; }
+  "$python" "$here/compare_posed_by_position.py" ref_rest.glb "rest_$name.glb" ref_posed.glb "posed_$name.glb" 1e-4 > "compare_$name.txt" ||
+    fail "$name: posed result differs: $(cat "compare_$name.txt")"
+  echo "  $(cat "compare_$name.txt")"
+}
+
+# The rewrites (each tool's defaults unless named).
+"$gltfpack" -i fitted.glb -o gltfpack.glb > /dev/null 2>&1 || fail "gltfpack"
+"$gltfpack" -i fitted.glb -o gltfpack_noq.glb -noq > /dev/null 2>&1 || fail "gltfpack -noq"
+"$gt" weld fitted.glb weld.glb > /dev/null 2>&1 || fail "gltf-transform weld"
+"$gt" reorder fitted.glb reorder.glb > /dev/null 2>&1 || fail "gltf-transform reorder"
+"$gt" draco fitted.glb draco.glb > /dev/null 2>&1 || fail "gltf-transform draco"
+"$gt" optimize fitted.glb optimize_nosimplify.glb --simplify false --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
+"$gt" optimize fitted.glb optimize_quantize.glb --simplify false --compress quantize > /dev/null 2>&1 || fail "gltf-transform optimize"
+"$gt" optimize fitted.glb optimize_simplify.glb --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
+# The identity: the fitted asset itself.
+cp fitted.glb identity.glb
+for name in identity gltfpack gltfpack_noq weld reorder draco optimize_nosimplify optimize_quantize; do check "$name"; done
+
+# Each rewrite lost the extension (else the test proves nothing).
+for name in gltfpack weld draco optimize_quantize; do
+  grep -qa TSK_torque_skinning "$name.glb" && fail "$name.glb still carries the extension"
+done
+# Draco kept, quantization kept.
+grep -qa KHR_draco_mesh_compression re_draco.glb || fail "re_draco.glb lost KHR_draco_mesh_compression"
+grep -qa KHR_mesh_quantization re_gltfpack.glb || fail "re_gltfpack.glb lost KHR_mesh_quantization"
+
+# Simplified: refused with counts and the way out.
+checked=$((checked + 1))
+out=$("$bin" -q reattach optimize_simplify.glb --model fitted.glb -o re_simplify.glb 2>&1)
+rc=$?
+echo "optimize (simplified): exit $rc: $out"
+[ "$rc" = 1 ] || fail "simplified mesh: exit $rc, expected 1"
+grep -qE "^error: optimize_simplify.glb: /meshes/0: [0-9]+ of 962 model vertices have no match within [0-9.e+-]+; the mesh was simplified" <<< "$out" ||
+  fail "simplified mesh: message: $out"
+grep -qF "re-run torqueskin fit on the optimized rig" <<< "$out" || fail "simplified mesh: no advice: $out"
+[ ! -e re_simplify.glb ] || fail "a refused reattach wrote its output"
+
+# A renamed joint: refused naming it.
+"$python" - gltfpack.glb renamed.glb <<'PY'
+import json, struct, sys
+data = open(sys.argv[1], "rb").read()
+n = struct.unpack_from("<I", data, 12)[0]
+doc = json.loads(data[20 : 20 + n])
+for node in doc["nodes"]:
+    if node.get("name") == "elbow":
+        node["name"] = "elbow.001"
+text = json.dumps(doc).encode()
+text += b" " * (-len(text) % 4)
+rest = data[20 + n :]
+out = struct.pack("<III", 0x46546C67, 2, 12 + 8 + len(text) + len(rest)) + struct.pack("<II", len(text), 0x4E4F534A) + text + rest
+open(sys.argv[2], "wb").write(out)
+PY
+checked=$((checked + 1))
+out=$("$bin" -q reattach renamed.glb --model fitted.glb -o re_renamed.glb 2>&1)
+rc=$?
+[ "$rc" = 1 ] && grep -qF "'elbow'" <<< "$out" && grep -qF "/skins/0/joints" <<< "$out" || fail "renamed joint: exit $rc: $out"
+
+# Deterministic bytes; never over an input.
+checked=$((checked + 1))
+"$bin" -q reattach gltfpack.glb --model fitted.glb -o again.glb && cmp -s again.glb re_gltfpack.glb || fail "reattach is not deterministic"
+checked=$((checked + 1))
+cp gltfpack.glb gltfpack_before.glb
+out=$("$bin" -q reattach gltfpack.glb --model fitted.glb -o gltfpack.glb 2>&1)
+rc=$?
+[ "$rc" = 2 ] && cmp -s gltfpack.glb gltfpack_before.glb || fail "-o over the input: exit $rc: $out"
+
+[ "$status" = 0 ] && echo "reattach: ok, $checked checks"
+exit "$status"
