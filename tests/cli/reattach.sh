@@ -14,9 +14,12 @@ set -uo pipefail
 
 # shellcheck source=cli_test_common.sh
 source "${BASH_SOURCE%/*}/cli_test_common.sh"
-here="$src/tests/cli"
+here=$(cd "$src/tests/cli" && pwd)
+tests_dir=$(cd "$scratch/.." && pwd)
+src=$(cd "$src" && pwd)
+bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
 cd "$scratch" || exit 1
-npm_dir=$(cd "$scratch/.." && pwd)/npm
+npm_dir="$tests_dir/npm"
 if [ ! -x "$npm_dir/node_modules/.bin/gltfpack" ] || [ ! -x "$npm_dir/node_modules/.bin/gltf-transform" ] ||
   [ ! -d "$npm_dir/node_modules/gltf-validator" ]; then
   mkdir -p "$npm_dir"
@@ -26,7 +29,7 @@ fi
 gltfpack="$npm_dir/node_modules/.bin/gltfpack"
 gt="$npm_dir/node_modules/.bin/gltf-transform"
 python=python3
-[ -x "$scratch/../pyvenv/bin/python" ] && python="$scratch/../pyvenv/bin/python"
+[ -x "$tests_dir/pyvenv/bin/python" ] && python="$tests_dir/pyvenv/bin/python"
 "$python" -c 'import numpy' 2> /dev/null || { echo "FAIL: numpy is missing (tools/dev/test.sh makes build/tests/pyvenv)" >&2; exit 1; }
 
 "$bin" -q fit "$src/samples/arm/manifest.json" -o fitted.glb || { echo "FAIL: fit samples/arm" >&2; exit 1; }
@@ -44,8 +47,16 @@ check() {
   fi
   echo "$name: $(grep -E 'POSITION|matched|kept' <<< "$out" | tr '\n' ' ')"
   "$bin" lint --fail-on warning "re_$name.glb" > "lint_$name.txt" 2>&1 || { fail "$name: lint: $(head -5 "lint_$name.txt")"; }
-  node "$here/run_gltf_validator.mjs" --modules "$npm_dir" "re_$name.glb" > "validator_$name.txt" 2>&1 ||
-    fail "$name: glTF-Validator: $(tail -5 "validator_$name.txt")"
+  # 0 errors, 0 warnings; except those the tool's own output already has (gltfpack's skinned mesh node
+  # with a transform, under a parent), which reattach keeps as it keeps the rest of the asset.
+  node "$here/run_gltf_validator.mjs" --modules "$npm_dir" "re_$name.glb" > "validator_$name.txt" 2>&1
+  node "$here/run_gltf_validator.mjs" --modules "$npm_dir" "$name.glb" > "validator_in_$name.txt" 2>&1
+  local got had
+  got=$(grep -E '^(re_)?'"$name"'.glb: (ERROR|WARNING)' "validator_$name.txt" | sed 's/^re_//' | sort)
+  had=$(grep -E '^'"$name"'.glb: (ERROR|WARNING)' "validator_in_$name.txt" | sort)
+  grep -qE ': 0 errors, [0-9]+ warnings' "validator_$name.txt" || fail "$name: glTF-Validator: $(tail -3 "validator_$name.txt")"
+  [ "$got" = "$had" ] || fail "$name: glTF-Validator reports what the input did not: $(diff <(echo "$had") <(echo "$got") | head -5)"
+  [ -z "$got" ] || echo "  glTF-Validator: only the input's own: $(tr '\n' ' ' <<< "$got" | cut -c1-200)"
   "$bin" -q pose "re_$name.glb" --pose fitted.glb --torque 0 -o "rest_$name.glb" || { fail "$name: pose at rest"; return; }
   "$bin" -q pose "re_$name.glb" --pose "$pose" --torque 20 -o "posed_$name.glb" || { fail "$name: pose"; return; }
   "$python" "$here/compare_posed_by_position.py" ref_rest.glb "rest_$name.glb" ref_posed.glb "posed_$name.glb" 1e-4 > "compare_$name.txt" ||

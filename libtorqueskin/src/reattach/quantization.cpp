@@ -26,6 +26,24 @@ double integer_step(int component_type, bool normalized) {
   }
 }
 
+// The grid the integers actually sit on, in units of the type: an encoder may quantize to fewer bits
+// than its storage type holds (glTF-Transform's 14-bit positions in SHORT) and round again to store.
+// Per axis the smallest gap between distinct values; the coarsest axis counts; a gap above one unit
+// (double rounding) gets one unit more for the second rounding.
+double grid_units(const std::vector<double>& xyz, double type_step) {
+  double coarsest = 1.0;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<double> v;
+    for (size_t i = c; i < xyz.size(); i += 3) v.push_back(std::round(xyz[i] / type_step));
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    double gap = 0.0;
+    for (size_t i = 1; i < v.size(); ++i) gap = gap == 0.0 ? v[i] - v[i - 1] : std::min(gap, v[i] - v[i - 1]);
+    if (gap > 1.0) coarsest = std::max(coarsest, gap + 1.0);
+  }
+  return coarsest;
+}
+
 // Draco's POSITION quantization step, decoded from the primitive's bitstream with the transform
 // skipped (so the attribute keeps its quantization parameters); 0 when unquantized or unreadable.
 double draco_position_step(const tinygltf::Model& model, const tinygltf::Value& ext) {
@@ -73,7 +91,9 @@ PositionQuantization detect_position_quantization(const tinygltf::Model& model, 
     double step = 0.0;
     if (acc.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
       q.quantized = true;
-      step = integer_step(acc.componentType, acc.normalized);
+      step = integer_step(acc.componentType, acc.normalized) *
+             grid_units(read_accessor_as_double(model, it->second, file + ": /accessors/" + std::to_string(it->second)),
+                        integer_step(acc.componentType, acc.normalized));
     }
     const auto draco = prims[p].extensions.find("KHR_draco_mesh_compression");
     if (draco != prims[p].extensions.end()) {
