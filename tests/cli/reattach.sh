@@ -75,7 +75,31 @@ check() {
 "$gt" optimize fitted.glb optimize_simplify.glb --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
 # The identity: the fitted asset itself.
 cp fitted.glb identity.glb
-for name in identity gltfpack gltfpack_noq weld reorder draco optimize_nosimplify optimize_quantize; do check "$name"; done
+cases=(identity gltfpack gltfpack_noq weld reorder draco optimize_nosimplify optimize_quantize)
+# Blender's import with "merge vertices" and export, when Blender is installed (its glTF importer
+# needs numpy's removed alias np.bool: /work/shared/notes/BUILDING.md).
+if command -v blender > /dev/null; then
+  cat > blender_round_trip.py <<'PY'
+import sys
+import numpy
+if not hasattr(numpy, "bool"):
+    numpy.bool = bool
+import bpy
+src, dst = sys.argv[sys.argv.index("--") + 1 :]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.import_scene.gltf(filepath=src, merge_vertices=True)
+bpy.ops.export_scene.gltf(filepath=dst, export_format="GLB")
+PY
+  if blender -b --factory-startup --python-exit-code 1 --python blender_round_trip.py -- fitted.glb blender.glb > blender.log 2>&1 &&
+    [ -s blender.glb ]; then
+    cases+=(blender)
+  else
+    fail "blender round trip: $(tail -3 blender.log)"
+  fi
+else
+  echo "skip Blender: not installed"
+fi
+for name in "${cases[@]}"; do check "$name"; done
 
 # Each rewrite lost the extension (else the test proves nothing).
 for name in gltfpack weld draco optimize_quantize; do
