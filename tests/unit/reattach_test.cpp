@@ -10,6 +10,7 @@
 #include <torqueskin/pose.h>
 #include <torqueskin/reattach.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <unistd.h>
@@ -42,7 +43,8 @@ uint8_t* accessor_bytes(AssetDocument& doc, int accessor, size_t& element) {
 }
 
 // Reverses the vertex order of mesh 0 (one primitive), reverses the triangle order and rotates each
-// triangle's corners, and drops the extension: what gltfpack's reindexing and cache ordering do.
+// triangle's corners (what gltfpack's reindexing and cache ordering do), reverses the skin's joint
+// order, and drops the extension.
 void rewrite_like_an_optimiser(const std::string& in, const std::string& out) {
   AssetDocument doc = load_asset_document(in);
   ojson& prim = doc.json["meshes"][0]["primitives"][0];
@@ -71,6 +73,19 @@ void rewrite_like_an_optimiser(const std::string& in, const std::string& out) {
       const uint32_t v = static_cast<uint32_t>(n - 1) - idx[3 * (tris - 1 - t) + (c + 1) % 3];
       std::memcpy(p + (3 * t + c) * element, &v, element);
     }
+  // The skin's joints in reverse order: the inverse bind matrices and the JOINTS_0 values follow.
+  ojson& joints = doc.json["skins"][0]["joints"];
+  const size_t nj = joints.size();
+  std::reverse(joints.begin(), joints.end());
+  size_t mat = 0;
+  uint8_t* ibm = accessor_bytes(doc, doc.json["skins"][0]["inverseBindMatrices"].get<int>(), mat);
+  std::vector<uint8_t> ibm_copy(ibm, ibm + nj * mat);
+  for (size_t j = 0; j < nj; ++j) std::memcpy(ibm + j * mat, ibm_copy.data() + (nj - 1 - j) * mat, mat);
+  size_t jelement = 0;
+  const int joints_accessor = prim["attributes"]["JOINTS_0"].get<int>();
+  uint8_t* jp = accessor_bytes(doc, joints_accessor, jelement);
+  EXPECT_EQ(doc.json["accessors"][joints_accessor]["componentType"].get<int>(), 5121);  // UNSIGNED_BYTE
+  for (size_t i = 0; i < 4 * n; ++i) jp[i] = static_cast<uint8_t>(nj - 1 - jp[i]);
   for (auto& node : doc.json["nodes"]) node.erase("extensions");
   doc.json.erase("extensionsUsed");
   save_asset_document(std::move(doc), out);
