@@ -120,6 +120,20 @@ grep -qE "^error: optimize_simplify.glb: /meshes/0: [0-9]+ of 962 model vertices
 grep -qF "re-run torqueskin fit on the optimized rig" <<< "$out" || fail "simplified mesh: no advice: $out"
 [ ! -e re_simplify.glb ] || fail "a refused reattach wrote its output"
 
+# Positions quantized so coarsely that vertices merged (gltfpack -vp 6): refused, naming the step; a
+# --tolerance below the quantization: refused with counts.
+checked=$((checked + 1))
+"$gltfpack" -i fitted.glb -o coarse.glb -vp 6 > /dev/null 2>&1 || fail "gltfpack -vp 6"
+out=$("$bin" -q reattach coarse.glb --model fitted.glb -o re_coarse.glb 2>&1)
+rc=$?
+[ "$rc" = 1 ] && grep -qE "[0-9]+ of 962 model vertices have no match within .*quantized too coarsely" <<< "$out" ||
+  fail "gltfpack -vp 6: exit $rc: $out"
+checked=$((checked + 1))
+out=$("$bin" -q reattach gltfpack.glb --model fitted.glb --tolerance 1e-7 -o re_tight.glb 2>&1)
+rc=$?
+[ "$rc" = 1 ] && grep -qF "962 of 962 model vertices have no match within 1e-07" <<< "$out" || fail "--tolerance 1e-7: exit $rc: $out"
+[ ! -e re_coarse.glb ] && [ ! -e re_tight.glb ] || fail "a refused reattach wrote its output"
+
 # A renamed joint: refused naming it.
 "$python" - gltfpack.glb renamed.glb <<'PY'
 import json, struct, sys

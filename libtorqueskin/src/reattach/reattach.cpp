@@ -176,7 +176,18 @@ ReattachSummary reattach_model(const std::string& optimized, const std::string& 
   if (options.tolerance > 0.0) q.tolerance = options.tolerance;
 
   const std::string where = optimized + ": /meshes/" + std::to_string(g.mesh);
-  const Matched m = match_surface(fa.model, g, new_rest, q.tolerance, where);
+  Matched m;
+  try {
+    m = match_surface(fa.model, g, new_rest, q.tolerance, where);
+  } catch (const Error& e) {
+    // A coarse grid merges distinct vertices: say so rather than only blaming a simplification.
+    if (q.quantized && q.world_step > 1e-3 * q.model_diagonal)
+      throw Error(
+          std::string(e.what()) + " (or POSITION was quantized too coarsely: its step is " + number(q.world_step) +
+          " in the skinned space, " + number(q.world_step / q.model_diagonal) +
+          " of the bounding-box diagonal, and vertices closer than that merged; quantize positions more finely, e.g. gltfpack -vp 14)");
+    throw;
+  }
   try {
     model = carry_over_model(model, m.surface);
   } catch (const Error& e) {
