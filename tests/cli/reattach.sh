@@ -6,7 +6,8 @@
 # 0 errors and 0 warnings, (c) the re-attached asset posed at an example pose and mid torque is within
 # 1e-4 of the bounding-box diagonal of the fitted asset posed alike (vertices paired by position, the
 # two posed at rest). glTF-Transform's `optimize` with its default simplification must be refused with
-# counts. Also: renamed joints refused, the output never over an input, bytes deterministic.
+# counts. Also: the spec's conformance rules (check_tsk_conformance.py), renamed joints and coarse
+# quantization refused, the output never over an input, bytes deterministic.
 # Tools: npm gltfpack and @gltf-transform/cli in SCRATCH_DIR/../npm (installed there when missing, as
 # tools/dev/test.sh does), the validator as schema_and_validator.sh; numpy from the tests' venv.
 # Usage: reattach.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
@@ -100,6 +101,13 @@ else
   echo "skip Blender: not installed"
 fi
 for name in "${cases[@]}"; do check "$name"; done
+
+# The spec's Validation rules (V1-V14), checked independently of the C++ reader.
+checked=$((checked + 1))
+outputs=()
+for name in "${cases[@]}"; do [ -f "re_$name.glb" ] && outputs+=("re_$name.glb"); done
+"$python" "$here/check_tsk_conformance.py" "${outputs[@]}" > conformance.txt 2>&1 ||
+  fail "conformance: $(grep -v '^ok' conformance.txt | head -5)"
 
 # Each rewrite lost the extension (else the test proves nothing).
 for name in gltfpack weld draco optimize_quantize; do
