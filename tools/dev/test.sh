@@ -14,8 +14,4 @@ if [ ! -d build/tests/npm/node_modules/gltf-validator ]; then
   mkdir -p build/tests/npm
   npm install --prefix build/tests/npm --no-audit --no-fund --silent gltf-validator@2.0.0-dev.3.10
 fi
-# The optimisers tests/cli/reattach.sh rewrites the fitted arm with.
-if [ ! -x build/tests/npm/node_modules/.bin/gltfpack ] || [ ! -x build/tests/npm/node_modules/.bin/gltf-transform ]; then
-  npm install --prefix build/tests/npm --no-audit --no-fund --silent gltfpack@1.3.0 @gltf-transform/cli@4.5.1
-fi
 ctest --test-dir build --output-on-failure -j 2
