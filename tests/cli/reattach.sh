@@ -46,6 +46,7 @@ check() {
     fail "$name: reattach: $out"
     return
   fi
+  echo "$out" > "log_$name.txt"
   echo "$name: $(grep -E 'POSITION|matched|kept' <<< "$out" | tr '\n' ' ')"
   "$bin" lint --fail-on warning "re_$name.glb" > "lint_$name.txt" 2>&1 || { fail "$name: lint: $(head -5 "lint_$name.txt")"; }
   # 0 errors, 0 warnings; except those the tool's own output already has (gltfpack's skinned mesh node
@@ -74,9 +75,13 @@ check() {
 "$gt" optimize fitted.glb optimize_nosimplify.glb --simplify false --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
 "$gt" optimize fitted.glb optimize_quantize.glb --simplify false --compress quantize > /dev/null 2>&1 || fail "gltf-transform optimize"
 "$gt" optimize fitted.glb optimize_simplify.glb --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
+# EXT_meshopt_compression (gltfpack -c; glTF-Transform optimize's default compression): read, and
+# written uncompressed with a warning.
+"$gltfpack" -i fitted.glb -o gltfpack_meshopt.glb -c > /dev/null 2>&1 || fail "gltfpack -c"
+"$gt" optimize fitted.glb optimize_meshopt.glb --simplify false > /dev/null 2>&1 || fail "gltf-transform optimize --simplify false"
 # The identity: the fitted asset itself.
 cp fitted.glb identity.glb
-cases=(identity gltfpack gltfpack_noq weld reorder draco optimize_nosimplify optimize_quantize)
+cases=(identity gltfpack gltfpack_noq gltfpack_meshopt weld reorder draco optimize_nosimplify optimize_quantize optimize_meshopt)
 # Blender's import with "merge vertices" and export, when Blender is installed (its glTF importer
 # needs numpy's removed alias np.bool: /work/shared/notes/BUILDING.md).
 if command -v blender > /dev/null; then
@@ -108,6 +113,13 @@ outputs=()
 for name in "${cases[@]}"; do [ -f "re_$name.glb" ] && outputs+=("re_$name.glb"); done
 "$python" "$here/check_tsk_conformance.py" "${outputs[@]}" > conformance.txt 2>&1 ||
   fail "conformance: $(grep -v '^ok' conformance.txt | head -5)"
+
+# Meshopt inputs: the warning says the output is uncompressed, and it is.
+for name in gltfpack_meshopt optimize_meshopt; do
+  checked=$((checked + 1))
+  grep -qF "EXT_meshopt_compression, which reattach does not write" "log_$name.txt" || fail "$name: no warning about meshopt"
+  grep -qa EXT_meshopt_compression "re_$name.glb" && fail "re_$name.glb still declares EXT_meshopt_compression"
+done
 
 # Each rewrite lost the extension (else the test proves nothing).
 for name in gltfpack weld draco optimize_quantize; do

@@ -9,7 +9,8 @@
 // derived from its POSITION quantization of exactly one of the model's welded rest positions, every
 // welded vertex must receive at least one, and the new mesh's triangles, welded, must be the model's.
 // Output: the new asset with the extension on its skinned mesh node, its accessors appended; the mesh
-// data (and its compression) kept as the input stores it. Per glTF vertex data (weld map,
+// data kept as the input stores it (Draco-compressed primitives and quantized attributes stay so;
+// EXT_meshopt_compression views are written decoded, with a warning: there is no meshopt writer). Per glTF vertex data (weld map,
 // representatives) is rebuilt; rest positions and what depends on them (areas, rest frames, factor)
 // are recomputed from the new mesh; predictors and blend polynomials are carried over unchanged.
 #pragma once
@@ -24,7 +25,7 @@ struct PositionQuantization {
   std::string component_type;  // "FLOAT", "UNSIGNED_SHORT", ... ("mixed" when primitives differ)
   bool normalized = false;
   bool quantized = false;     // an integer component type (KHR_mesh_quantization)
-  double step = 0.0;          // one quantization step in accessor units (0 for FLOAT)
+  double step = 0.0;          // the grid step in accessor units (from the type and the data; 0 for FLOAT)
   double world_step = 0.0;    // that step in the skinned (world) space, largest over the skin's joints
   double tolerance = 0.0;     // the matching tolerance used, world units
   double model_diagonal = 0;  // bounding-box diagonal of the model's rest positions
@@ -39,8 +40,8 @@ struct ReattachSummary {
   size_t reordered_triangles = 0;     // welded triangles at a new index or with rotated corners
   double max_match_distance = 0.0;    // largest distance of a matched vertex, world units
   double max_rest_shift = 0.0;        // largest change of a rest position, world units
-  std::vector<std::string> notes;     // what the writer kept or could not keep (Draco, meshopt)
-  std::vector<std::string> warnings;  // loader warnings of either input
+  std::vector<std::string> notes;     // what the writer kept (Draco, quantization)
+  std::vector<std::string> warnings;  // loader warnings of either input; what it could not keep (meshopt)
 };
 
 struct ReattachOptions {

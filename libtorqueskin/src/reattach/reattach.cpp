@@ -138,8 +138,12 @@ void describe_encoding(const tinygltf::Model& gltf, int mesh, ReattachSummary& s
   const auto& used = gltf.extensionsUsed;
   if (std::find(used.begin(), used.end(), "KHR_mesh_quantization") != used.end())
     summary.notes.push_back("kept KHR_mesh_quantization: the quantized attributes are written as the input stores them");
+  // The asset document decodes meshopt views and has no encoder; the optimisers that could compress
+  // again would drop TSK_torque_skinning.
   if (std::find(used.begin(), used.end(), "EXT_meshopt_compression") != used.end())
-    summary.notes.push_back("kept EXT_meshopt_compression: the compressed buffer views are written as the input stores them");
+    summary.warnings.push_back(
+        "the input uses EXT_meshopt_compression, which reattach does not write: the output's buffer views are uncompressed "
+        "(quantized attributes stay quantized); a meshopt pass by gltfpack or glTF-Transform would drop TSK_torque_skinning again");
 }
 
 }  // namespace
