@@ -2,7 +2,7 @@
 include(GoogleTest)
 set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
-  evaluator_alloc_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
+  evaluator_alloc_test gpu_channels_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test morph_weights_test pipeline_test
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
   rotational_regression_test
   runtime_kernels_test stats_test synth_test)
@@ -25,6 +25,11 @@ endforeach()
 if(TARGET gpu_parity_test AND TARGET torqueskin_gpu)
   target_link_libraries(gpu_parity_test PRIVATE torqueskin_gpu)
   target_compile_definitions(gpu_parity_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
+endif()
+# Several torque channels on the GLSL runtime: the same scratch dir, so the rest-linear arm is fitted once.
+if(TARGET gpu_channels_test AND TARGET torqueskin_gpu)
+  target_link_libraries(gpu_channels_test PRIVATE torqueskin_gpu)
+  target_compile_definitions(gpu_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
 endif()
 target_compile_definitions(several_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/several_channels")
 # The render test draws the runtime's output buffer with GL 4.5 itself (EGL, libOpenGL by name: the

@@ -46,23 +46,28 @@ int main(int argc, char** argv) {
     const FittedAsset a = load_fitted_asset(argv[1]);
     const auto poses = benchmark_poses(a, 64);
     std::vector<float> pos(3 * a.geometry.vertex_count()), nrm(pos.size());
-    const double lo = a.model.torque_min, hi = a.model.torque_max;
-    auto torque = [&](int f) { return lo + (hi - lo) * (0.5 + 0.5 * std::sin(0.1 * f)); };
-    std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles\n", argv[1], a.geometry.vertex_count(),
-                a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size());
+    // Every channel swept together (one torque per channel; one value for a one-channel model).
+    std::vector<double> tq(a.model.channel_count());
+    auto torque = [&](int f) {
+      torques_at(a.model, 0.5 + 0.5 * std::sin(0.1 * f), tq.data());
+      return tq.data();
+    };
+    const size_t K = tq.size();
+    std::printf("%s: %zu vertices, %zu triangles, %zu free vertices, %zu active triangles, %zu torque channel(s)\n", argv[1],
+                a.geometry.vertex_count(), a.geometry.triangles.size(), a.model.free_count(), a.model.active_triangles.size(), K);
     if (backends.find("cpu") != std::string::npos) {
       Evaluator ev(a.model, a.geometry, a.skeleton);
-      ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());
-      const double t = ms_per_frame(frames, [&](int f) { ev.evaluate(poses[f % 64].data(), torque(f), pos.data(), nrm.data()); });
+      ev.evaluate(poses[0].data(), torque(0), K, pos.data(), nrm.data());
+      const double t = ms_per_frame(frames, [&](int f) { ev.evaluate(poses[f % 64].data(), torque(f), K, pos.data(), nrm.data()); });
       std::printf("  %-8s %9.3f ms/frame  (CPU reference, one thread)\n", "cpu", t);
     }
     for (GpuBackend b : {GpuBackend::Vulkan, GpuBackend::GL}) {
       if (backends.find(gpu_backend_name(b)) == std::string::npos) continue;
       GpuEvaluator ev(b, a.model, a.geometry, a.skeleton);
-      ev.evaluate(poses[0].data(), lo, pos.data(), nrm.data());  // first dispatch compiles the shaders
+      ev.evaluate(poses[0].data(), torque(0), K, pos.data(), nrm.data());  // first dispatch compiles the shaders
       std::vector<double> pass_sum(gpu::kPassCount, 0.0);
       const double t = ms_per_frame(frames, [&](int f) {
-        ev.evaluate(poses[f % 64].data(), torque(f), pos.data(), nrm.data());
+        ev.evaluate(poses[f % 64].data(), torque(f), K, pos.data(), nrm.data());
         const auto ms = ev.pass_ms();
         for (size_t p = 0; p < ms.size(); ++p) pass_sum[p] += ms[p];
       });

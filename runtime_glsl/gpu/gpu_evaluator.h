@@ -36,7 +36,10 @@ class GpuEvaluator {
 
   // As Evaluator::evaluate: one frame, 3 floats per glTF vertex; normals may be null. Blocks until the
   // device has finished (a reference path; an engine overlaps frames instead).
+  // One-channel models only (a several-channel model throws tsk::Error, as the CPU's).
   void evaluate(const Mat4* local, double torque, float* positions, float* normals);
+  // One torque per channel (model.channel_count(), the model's order; as Evaluator::evaluate).
+  void evaluate(const Mat4* local, const double* torques, size_t count, float* positions, float* normals);
 
   const GpuBlob& blob() const { return blob_; }
   std::string device_name() const;

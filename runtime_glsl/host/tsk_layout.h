@@ -18,6 +18,7 @@
 #define TSK_RUNTIME_GLSL_TSK_LAYOUT_H
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace tsk::gpu {
@@ -27,6 +28,11 @@ constexpr uint32_t kMagic = 0x47'4B'53'54u;  // "TSKG" little-endian
 // 3: the rest formulation (kHdrFormulation 2, kSecRestSkinInverse, kPassRestOffset).
 // 4: the rest-linear formulation (kHdrFormulation 3; a version-3 reader would compose it as "rest").
 constexpr uint32_t kVersion = 4;
+// 5: several torque channels (kHdrChannels > 0, the channel sections, one frame vec4 per channel).
+// A one-channel model still packs as version 4, byte for byte: the channel words sit in header
+// padding that version 4 leaves zero, so an older reader never sees a version-5 blob as its own.
+constexpr uint32_t kVersionChannels = 5;
+constexpr uint32_t kMaxChannels = 16;  // the manifest's limit (TorqueModel kMaxTorqueChannels)
 constexpr uint32_t kHeaderWords = 96;
 constexpr uint32_t kWorkgroupSize = 64;
 constexpr uint32_t kMaxBlendCoefficients = 4;  // blend polynomials up to degree 3
@@ -67,7 +73,7 @@ enum Header : uint32_t {
   kHdrWorkLbs,        // 1 vec4 per welded vertex: its LBS position (kept for the normals pass)
   // The frame buffer (per-frame input), in vec4 units.
   kHdrInVec4s,
-  kHdrInTorque,    // one vec4: (torque, 0, 0, 0)
+  kHdrInTorque,    // one vec4 (torque, 0, 0, 0); several channels: one vec4 (τ_k, f_r,k, f_s,k, 0) per channel
   kHdrInJoints,    // 3 vec4 per skin joint: rows 0..2 of world(joint) · inverse_bind
   kHdrInFeatures,  // 1 vec4 (x, y, z, w) per feature node: its local rotation
   kHdrInNodes,     // 1 vec4 per frame node (paper): R_world(n) · R_rest_world(n)ᵀ as a quaternion
@@ -109,6 +115,48 @@ enum Section : uint32_t {
   kSectionCount,
 };
 static_assert(kHdrSection + kSectionCount + 1 <= kHeaderWords, "header too small");
+
+// Several channels (version 5): after the section table, the channel count K and the offsets of the
+// channel sections (kChannelSectionCount + 1 words, the last = the end of the last one). All zero
+// in a one-channel blob.
+constexpr uint32_t kHdrChannels = kHdrSection + kSectionCount + 1;
+constexpr uint32_t kHdrChannelSection = kHdrChannels + 1;
+enum ChannelSection : uint32_t {
+  kSecChannel = 0,            // f ×12 per channel: τ_min, τ_max, rotation blend c0..c3, scale blend c0..c3, 0, 0
+  kSecTriangleChannelOffset,  // u, active + 1: per active triangle, CSR into kSecTriangleChannel
+  kSecTriangleChannel,        // 2 words per (triangle, channel) entry, channels ascending: u channel, u delta row
+  kSecChannelDelta,           // f ×9F per delta row: B_k of one listed triangle, [row][feature]
+  kChannelSectionCount,
+};
+constexpr uint32_t kChannelWords = 12;
+static_assert(kHdrChannelSection + kChannelSectionCount + 1 <= kHeaderWords, "header too small for the channel table");
+
+// The frame's per-channel vec4s from the blob's channel section: (τ_k, f_r,k(τ̂_k), f_s,k(τ̂_k), 0),
+// τ̂ = (τ − τ_min)/(τ_max − τ_min), the blends clamped Horner polynomials (as the CPU evaluates them,
+// in double). `frame_torque` points at the frame buffer's kHdrInTorque vec4; K = blob[kHdrChannels].
+inline void channel_frame(const uint32_t* blob, const double* torques, float* frame_torque) {
+  const uint32_t k_count = blob[kHdrChannels];
+  const uint32_t* c = blob + blob[kHdrChannelSection + kSecChannel];
+  auto f = [](uint32_t bits) {
+    float v;
+    static_assert(sizeof v == sizeof bits, "binary32");
+    std::memcpy(&v, &bits, 4);
+    return static_cast<double>(v);
+  };
+  auto blend = [&f](const uint32_t* coef, double t) {
+    double v = 0.0;
+    for (int d = 3; d >= 0; --d) v = v * t + f(coef[d]);
+    return v < 0.0 ? 0.0 : v > 1.0 ? 1.0 : v;
+  };
+  for (uint32_t k = 0; k < k_count; ++k, c += kChannelWords) {
+    const double t = (torques[k] - f(c[0])) / (f(c[1]) - f(c[0]));
+    float* out = frame_torque + 4 * k;
+    out[0] = static_cast<float>(torques[k]);
+    out[1] = static_cast<float>(blend(c + 2, t));
+    out[2] = static_cast<float>(blend(c + 2 + kMaxBlendCoefficients, t));
+    out[3] = 0.0f;
+  }
+}
 
 // The passes, in dispatch order. Forward and backward solves are one dispatch per level.
 enum Pass : uint32_t {
@@ -158,7 +206,9 @@ static_assert(sizeof(PassParams) == 120, "push constants must stay ≤ 128 bytes
 #define TSK_PARAMS_SKIN(X) X(sec_bind, uint) X(sec_influence_offset, uint) X(sec_influence, uint) X(work_lbs, uint)
 #define TSK_PARAMS_GRADIENT(X)                                                                      \
   X(sec_active, uint) X(sec_triangle, uint) X(sec_rest_frame_inverse, uint) X(sec_predictor_min, uint) \
-  X(sec_predictor_max, uint) X(sec_triangle_frame, uint) X(feature_count, uint) X(formulation, uint)
+  X(sec_predictor_max, uint) X(sec_triangle_frame, uint) X(feature_count, uint) X(formulation, uint) \
+  X(channel_count, uint) X(sec_triangle_channel_offset, uint) X(sec_triangle_channel, uint)        \
+  X(sec_channel_delta, uint)
 #define TSK_PARAMS_RHS(X)                                                                           \
   X(sec_solve_free, uint) X(sec_incidence_offset, uint) X(sec_incidence, uint) X(sec_active, uint)  \
   X(sec_triangle, uint) X(sec_area, uint) X(sec_rest, uint) X(formulation, uint)
@@ -293,6 +343,10 @@ inline uint32_t pass_params(const uint32_t* header, Pass pass, uint32_t level, c
       p.sec[n::sec_triangle_frame] = s[kSecTriangleFrame];
       p.sec[n::feature_count] = header[kHdrFeatureCount];
       p.sec[n::formulation] = header[kHdrFormulation];
+      p.sec[n::channel_count] = header[kHdrChannels];
+      p.sec[n::sec_triangle_channel_offset] = header[kHdrChannelSection + kSecTriangleChannelOffset];
+      p.sec[n::sec_triangle_channel] = header[kHdrChannelSection + kSecTriangleChannel];
+      p.sec[n::sec_channel_delta] = header[kHdrChannelSection + kSecChannelDelta];
       break;
     }
     case kPassRhs: {

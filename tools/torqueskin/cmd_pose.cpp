@@ -35,14 +35,10 @@ int run_pose(const GlobalArgs& global, const PoseArgs& args) {
       evaluator.evaluate(local.data(), torques.data(), torques.size(), positions.data(), normals.data());
     } else {
 #ifdef TSK_HAVE_GPU
-      if (asset.model.several_channels())
-        return report_error("--backend " + args.backend + ": the GLSL runtime takes one torque channel; this model has " +
-                                std::to_string(asset.model.channels.size()) + " (use --backend cpu)",
-                            2);
       const GpuBackend backend = args.backend == "vulkan" ? GpuBackend::Vulkan : GpuBackend::GL;
       GpuEvaluator evaluator(backend, asset.model, asset.geometry, asset.skeleton);
       if (global.verbose) log_line(global, "backend: " + evaluator.device_name());
-      evaluator.evaluate(local.data(), torques[0], positions.data(), normals.data());
+      evaluator.evaluate(local.data(), torques.data(), torques.size(), positions.data(), normals.data());
 #else
       return report_error("this torqueskin was built without the GLSL runtime (TSK_BUILD_GLSL=OFF or glslc missing); use --backend cpu", 2);
 #endif

@@ -37,11 +37,16 @@ struct GpuFrameScratch {
   std::vector<Mat4> world, rest_world;  // per node; sized by the first call
 };
 
-// The per-frame input of the GLSL runtime for one pose and torque: fills `frame` (blob.frame_bytes()
+// The per-frame input of the GLSL runtime for one pose and torque (one-channel models): fills `frame` (blob.frame_bytes()
 // / 4 floats): the torque, the skinning matrices (3 rows per joint), the feature joints' local rotations
 // and (paper formulation) the frame nodes' world rotations relative to rest. Allocates nothing after
 // the first call with a given `scratch`.
 void gpu_frame_input(const GpuBlob& blob, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const Mat4* local,
                      double torque, GpuFrameScratch& scratch, float* frame);
+// The same with one torque per channel (model.channel_count(), the model's order; as
+// Evaluator::evaluate): several channels get one frame vec4 each (τ_k, f_r,k, f_s,k, 0), from the
+// blob's channel section (tsk::gpu::channel_frame). Throws tsk::Error when `count` does not match.
+void gpu_frame_input(const GpuBlob& blob, const TorqueModel& model, const MeshGeometry& rig, const Skeleton& skeleton, const Mat4* local,
+                     const double* torques, size_t count, GpuFrameScratch& scratch, float* frame);
 
 }  // namespace tsk

@@ -54,6 +54,54 @@ void quat_words(Writer& w, const Quat& q) {
   w.f(q.w());
 }
 
+// Version 5: the channels, their per-triangle lists and their deltas after the version-4 sections
+// (whose table keeps its own end), so the version-4 part is laid out exactly as for one channel.
+void append_channel_sections(const TorqueModel& m, uint32_t na, std::vector<uint32_t>& words) {
+  auto begin = [&words](ChannelSection s) {
+    while (words.size() % 4) words.push_back(0u);
+    words[kHdrChannelSection + s] = static_cast<uint32_t>(words.size());
+  };
+  const uint32_t K = static_cast<uint32_t>(m.channels.size());
+  words[kHdrChannels] = K;
+  begin(kSecChannel);
+  for (const TorqueChannel& c : m.channels) {
+    words.push_back(float_bits(c.min));
+    words.push_back(float_bits(c.max));
+    for (const std::vector<double>* b : {&c.rotation_blend, &c.scale_blend})
+      for (uint32_t d = 0; d < kMaxBlendCoefficients; ++d) words.push_back(d < b->size() ? float_bits((*b)[d]) : 0u);
+    words.push_back(0u);
+    words.push_back(0u);
+  }
+  // Per active triangle its (channel, delta row) entries, channels ascending: the gradient pass sums
+  // them in this order, so every frame adds the same terms in the same order.
+  std::vector<uint32_t> offset(na + 1, 0u), row_base(K, 0u);
+  for (uint32_t k = 0; k < K; ++k) {
+    for (uint32_t t : m.channels[k].triangles) ++offset[t + 1];
+    if (k + 1 < K) row_base[k + 1] = row_base[k] + static_cast<uint32_t>(m.channels[k].triangles.size());
+  }
+  for (uint32_t t = 0; t < na; ++t) offset[t + 1] += offset[t];
+  std::vector<uint32_t> entries(2ull * offset[na]);
+  {
+    std::vector<uint32_t> cursor(offset.begin(), offset.end() - 1);
+    for (uint32_t k = 0; k < K; ++k)
+      for (size_t j = 0; j < m.channels[k].triangles.size(); ++j) {
+        const uint32_t e = cursor[m.channels[k].triangles[j]]++;
+        entries[2 * e] = k;
+        entries[2 * e + 1] = row_base[k] + static_cast<uint32_t>(j);
+      }
+  }
+  begin(kSecTriangleChannelOffset);
+  words.insert(words.end(), offset.begin(), offset.end());
+  begin(kSecTriangleChannel);
+  words.insert(words.end(), entries.begin(), entries.end());
+  begin(kSecChannelDelta);
+  for (const TorqueChannel& c : m.channels)
+    for (float v : c.predictor_delta) words.push_back(float_bits(v));
+  while (words.size() % 4) words.push_back(0u);
+  words[kHdrChannelSection + kChannelSectionCount] = static_cast<uint32_t>(words.size());
+  words[kHdrTotalWords] = static_cast<uint32_t>(words.size());
+}
+
 }  // namespace
 
 GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleton& skeleton) {
@@ -65,16 +113,24 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   const uint32_t nframe = paper ? static_cast<uint32_t>(m.frame_nodes.size()) : 0u;
   const uint32_t nj = static_cast<uint32_t>(g.joints.size());
   auto fail = [](const std::string& what) { throw Error("GPU blob: " + what); };
-  if (m.several_channels())
-    fail("the model has " + std::to_string(m.channels.size()) +
-         " torque channels (layout version 2); the GLSL runtime takes one channel: evaluate it with the CPU runtime");
+  const uint32_t K = static_cast<uint32_t>(m.channels.size());
+  if (K && m.formulation != Formulation::RestLinear) fail("several torque channels need the rest-linear formulation");
+  if (K > kMaxChannels) fail("more than " + std::to_string(kMaxChannels) + " torque channels");
+  for (const TorqueChannel& c : m.channels) {
+    if (c.predictor_delta.size() != 9ull * F * c.triangles.size())
+      fail("a channel's delta predictors do not match its triangles; read the model with read_tsk_extension");
+    if (c.rotation_blend.size() > kMaxBlendCoefficients || c.scale_blend.size() > kMaxBlendCoefficients)
+      fail("a channel's blend polynomials are above degree 3");
+    for (uint32_t k : c.triangles)
+      if (k >= na) fail("a channel's triangle " + std::to_string(k) + " is not an active triangle");
+  }
   if (g.vertex_count() != nv)
     fail("the model was fitted on a mesh of " + std::to_string(nv) + " vertices, this mesh has " + std::to_string(g.vertex_count()) +
          "; pass the model's own rig");
   if (g.influence_offset.size() != g.vertex_count() + 1)
     fail("the mesh has no skin; the GLSL runtime needs the skinned mesh the model was fitted on");
   if (m.weld_map.size() != nv || m.rest_positions.size() != 3ull * nw || m.area.size() != na || m.rest_frame_inverse.size() != 9ull * na ||
-      m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != 9ull * F * na || m.incidence_offset.size() != nf + 1ull ||
+      m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != (K ? 0ull : 9ull * F * na) || m.incidence_offset.size() != nf + 1ull ||
       m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull || m.feature_rest_rotation.size() != nfeat ||
       (paper && m.triangle_frame.size() != na))
     fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " +
@@ -265,10 +321,11 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
     }
   }
   w.finish();
+  if (K) append_channel_sections(m, na, words);
 
   // Header.
   words[kHdrMagic] = kMagic;
-  words[kHdrVersion] = kVersion;
+  words[kHdrVersion] = K ? kVersionChannels : kVersion;
   words[kHdrFormulation] = paper ? 1u : m.formulation == Formulation::Rest ? 2u : m.formulation == Formulation::RestLinear ? 3u : 0u;
   words[kHdrGltfVertices] = nv;
   words[kHdrWelded] = nw;
@@ -304,7 +361,7 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   words[kHdrWorkVec4s] = work;
   uint32_t frame = 0;
   words[kHdrInTorque] = frame;
-  frame += 1;
+  frame += K ? K : 1u;
   words[kHdrInJoints] = frame;
   frame += 3 * nj;
   words[kHdrInFeatures] = frame;
@@ -317,11 +374,22 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
 
 void gpu_frame_input(const GpuBlob& blob, const TorqueModel& m, const MeshGeometry& g, const Skeleton& s, const Mat4* local, double torque,
                      GpuFrameScratch& scratch, float* frame) {
+  gpu_frame_input(blob, m, g, s, local, &torque, 1, scratch, frame);
+}
+
+void gpu_frame_input(const GpuBlob& blob, const TorqueModel& m, const MeshGeometry& g, const Skeleton& s, const Mat4* local,
+                     const double* torques, size_t count, GpuFrameScratch& scratch, float* frame) {
+  if (count != m.channel_count() || blob.words[kHdrChannels] != m.channels.size())
+    throw Error("GPU frame: the model has " + std::to_string(m.channel_count()) + " torque channel(s), " + std::to_string(count) +
+                " torques were given");
   std::vector<Mat4>& world = scratch.world;
   world.resize(s.size());
   compute_world(s, local, world.data());
   std::fill(frame, frame + 4 * blob.header(gpu::kHdrInVec4s), 0.0f);
-  frame[4 * blob.header(gpu::kHdrInTorque)] = static_cast<float>(torque);
+  if (m.several_channels())
+    channel_frame(blob.words.data(), torques, frame + 4 * blob.header(gpu::kHdrInTorque));
+  else
+    frame[4 * blob.header(gpu::kHdrInTorque)] = static_cast<float>(torques[0]);
   float* jm = frame + 4 * blob.header(gpu::kHdrInJoints);
   for (size_t j = 0; j < g.joints.size(); ++j) {
     const Mat4 mj = world[g.joints[j]] * g.inverse_bind[j];
