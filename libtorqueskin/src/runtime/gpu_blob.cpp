@@ -130,9 +130,9 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
   if (g.influence_offset.size() != g.vertex_count() + 1)
     fail("the mesh has no skin; the GLSL runtime needs the skinned mesh the model was fitted on");
   if (m.weld_map.size() != nv || m.rest_positions.size() != 3ull * nw || m.area.size() != na || m.rest_frame_inverse.size() != 9ull * na ||
-      m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != (K ? 0ull : 9ull * F * na) || m.incidence_offset.size() != nf + 1ull ||
-      m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull || m.feature_rest_rotation.size() != nfeat ||
-      (paper && m.triangle_frame.size() != na))
+      m.predictor_min.size() != 9ull * F * na || m.predictor_max.size() != (K ? 0ull : 9ull * F * na) ||
+      m.incidence_offset.size() != nf + 1ull || m.factor_n != nf || m.factor_perm.size() != nf || m.factor_col_ptr.size() != nf + 1ull ||
+      m.feature_rest_rotation.size() != nfeat || (paper && m.triangle_frame.size() != na))
     fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " +
          std::to_string(nf) + "); read it with read_tsk_extension, which validates them");
   if (m.rotation_blend.size() > kMaxBlendCoefficients || m.scale_blend.size() > kMaxBlendCoefficients)
