@@ -8,6 +8,7 @@
 // mixed torques; and the check must fail when one channel's deltas in the blob are zeroed.
 #include <gtest/gtest.h>
 #include <torqueskin/evaluate.h>
+#include <torqueskin/fit.h>
 #include <torqueskin/fitted_asset.h>
 
 #include <algorithm>
@@ -52,17 +53,18 @@ const FittedAsset& base_asset() {
   return *cached;
 }
 
-// K channels on overlapping bands along the arm's longest axis (band k covers [k, k + 2) fifths when
+// K channels on overlapping bands along the free region's longest axis (band k covers [k, k + 2) fifths when
 // K = 4; K = 1: every active triangle with B itself, the model's own range and blends).
 TorqueModel several_channels(const TorqueModel& one, const MeshGeometry& rig, int K) {
   TorqueModel m = one;
   const size_t na = m.active_triangles.size(), F = static_cast<size_t>(m.feature_count());
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
-  for (size_t v = 0; v < m.welded_count(); ++v) {
-    const Vec3 p(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  for (uint32_t t : m.active_triangles)  // the bands span the free region, not the whole mesh
+    for (uint32_t v : m.triangles[t]) {
+      const Vec3 p(m.rest_positions[3 * v], m.rest_positions[3 * v + 1], m.rest_positions[3 * v + 2]);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const double scale[4] = {1.0, 0.7, 1.3, 0.5};
@@ -206,7 +208,10 @@ TEST_P(GpuChannels, MatchesCpuReferenceAtEachChannelAllAndMixedTorques) {
   double moved = 0.0;
   const Deviation d = worst(m, a, *gpu, &moved);
   size_t entries = 0;
-  for (const TorqueChannel& c : m.channels) entries += c.triangles.size();
+  for (const TorqueChannel& c : m.channels) {
+    EXPECT_GT(c.triangles.size(), 0u);
+    entries += c.triangles.size();
+  }
   std::printf(
       "[ channels ] K=%d %s (%s): %zu (triangle, channel) entries over %zu active triangles; torques move the CPU result up to "
       "%.3g x bbox diagonal; GPU max deviation %.3g, max normal angle %.3g deg\n",
@@ -270,6 +275,28 @@ TEST(GpuChannelsBlob, VersionsAndChannelTable) {
   const double t[4] = {0, 0, 0, 0};
   EXPECT_THROW(gpu->evaluate(a.skeleton.rest_local.data(), 0.0, p.data(), n.data()), Error);
   EXPECT_THROW(gpu->evaluate(a.skeleton.rest_local.data(), t, 3, p.data(), n.data()), Error);
+}
+
+// The K = 4 model through the file (layout version 2) and `torqueskin pose --backend vulkan|gl`, one
+// value per channel by joint name; the file is also what the lavapipe timing reads (tsk_gpu_bench).
+TEST(GpuChannelsFile, PosedByTheCliOnEveryBackend) {
+  const FittedAsset& a = base_asset();
+  const TorqueModel m = several_channels(a.model, a.geometry, 4);
+  const fs::path out = fs::path(TSK_SCRATCH_DIR) / "makehuman_arm_4ch.glb";
+  write_fitted_asset((fs::path(TSK_SOURCE_DIR) / "samples" / "makehuman_arm" / "rig.glb").string(), m, out.string());
+  const FittedAsset back = load_fitted_asset(out.string());
+  ASSERT_EQ(back.model.channels.size(), 4u);
+  std::string torques;
+  for (const TorqueChannel& c : m.channels)
+    torques += (torques.empty() ? "" : ",") + a.skeleton.name[c.node] + "=" + std::to_string(0.5 * (c.min + c.max));
+  const std::string pose = (fs::path(TSK_SOURCE_DIR) / "samples" / "makehuman_arm" / "examples" / "003.glb").string();
+  for (const char* backend : {"cpu", "vulkan", "gl"}) {
+    const std::string posed = (fs::path(TSK_SCRATCH_DIR) / (std::string("posed_4ch_") + backend + ".glb")).string();
+    const std::string cmd = std::string(TSK_CLI) + " --quiet pose " + out.string() + " --pose " + pose + " --torque " + torques +
+                            " --backend " + backend + " -o " + posed;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_TRUE(fs::exists(posed)) << backend;
+  }
 }
 
 }  // namespace
