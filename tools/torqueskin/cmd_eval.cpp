@@ -137,7 +137,8 @@ int run_channel_eval(const GlobalArgs& global, const EvalArgs& args, const Examp
     for (const auto& w : held.warnings) warn(w);
   }
   const ChannelStudy c = run_channel_study(set, args.heldout.empty() ? nullptr : &held, opt);
-  const std::string measured = args.heldout.empty() ? "in-sample" : "held-out (" + std::to_string(c.test_examples) + " examples of " + args.heldout + ")";
+  const std::string measured =
+      args.heldout.empty() ? "in-sample" : "held-out (" + std::to_string(c.test_examples) + " examples of " + args.heldout + ")";
   if (args.format == "json") {
     nlohmann::ordered_json j;
     j["manifest"] = set.manifest.path;
@@ -150,7 +151,10 @@ int run_channel_eval(const GlobalArgs& global, const EvalArgs& args, const Examp
     j["mse_over_lbs"] = {{"torque_model", c.model_mse / c.lbs_mse}, {"pose_space_correctives", c.correctives_mse / c.lbs_mse}};
     nlohmann::ordered_json sep = nlohmann::ordered_json::array();
     for (const ChannelSeparation& s : c.separation)
-      sep.push_back({{"channel", s.name}, {"triangles", s.triangles}, {"peak", s.peak}, {"outside", s.outside},
+      sep.push_back({{"channel", s.name},
+                     {"triangles", s.triangles},
+                     {"peak", s.peak},
+                     {"outside", s.outside},
                      {"outside_over_peak", s.peak > 0 ? s.outside / s.peak : 0.0}});
     j["separation"] = sep;
     std::printf("%s\n", j.dump(2).c_str());

@@ -22,7 +22,7 @@
 namespace tsk {
 
 constexpr double kChannelRegionFraction = 0.02;
-constexpr int kChannelRegionRings = 1;  // 2 and 3 rings measured no better separation on makehuman_body
+constexpr int kChannelRegionRings = 1;         // 2 and 3 rings measured no better separation on makehuman_body
 constexpr double kChannelSignificance = 27.9;  // χ²₉ at 99.9%: a channel's effect on a triangle above its noise
 
 struct ChannelFitInput {
