@@ -319,6 +319,24 @@ TEST(GpuBlob, RestFormulationNeedsInvertibleRestSkinning) {
   EXPECT_THROW(pack_gpu_blob(r.asset.model, rig, r.asset.skeleton), Error);
 }
 
+// A mesh another tool rewrote after the fit (same vertex count) is refused as the loader refuses it:
+// an engine packs with the mesh it loaded itself, not through load_fitted_asset.
+TEST(GpuBlob, StaleMeshIsRefused) {
+  const Sample& s = sample("arm");
+  MeshGeometry swapped = s.asset.geometry;  // two vertices' positions exchanged (a reorder)
+  std::swap(swapped.positions[0], swapped.positions[swapped.positions.size() / 2]);
+  try {
+    pack_gpu_blob(s.asset.model, swapped, s.asset.skeleton);
+    ADD_FAILURE() << "a reordered mesh was packed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("TSK_"), std::string::npos) << e.what();
+  }
+  MeshGeometry moved = s.asset.geometry;  // one vertex moved by 1% of the mesh
+  moved.positions[7] += Vec3(0.01, 0.0, 0.0);
+  EXPECT_THROW(pack_gpu_blob(s.asset.model, moved, s.asset.skeleton), Error);
+  EXPECT_NO_THROW(pack_gpu_blob(s.asset.model, s.asset.geometry, s.asset.skeleton));
+}
+
 }  // namespace
 }  // namespace tsk
 

@@ -9,6 +9,8 @@
 #include <torqueskin/mesh_geometry.h>
 #include <torqueskin/skeleton.h>
 
+#include "extension/mesh_consistency.h"
+#include "issues/issue_sink.h"
 #include "model/cholesky_factor.h"
 #include "model/pose_features.h"
 #include "runtime/rest_normals.h"
@@ -135,6 +137,10 @@ GpuBlob pack_gpu_blob(const TorqueModel& m, const MeshGeometry& g, const Skeleto
       m.feature_rest_rotation.size() != nfeat || (paper && m.triangle_frame.size() != na))
     fail("the model's arrays are inconsistent (welded " + std::to_string(nw) + ", active " + std::to_string(na) + ", free " +
          std::to_string(nf) + "); read it with read_tsk_extension, which validates them");
+  // A mesh rewritten after the fit (another tool's reorder, weld or quantization) is refused as the
+  // loader refuses it: an engine may pack a model with a mesh it loaded itself.
+  ThrowingSink stale("GPU blob");
+  check_extension_against_mesh(m, g, skeleton, "the model", stale);
   if (m.rotation_blend.size() > kMaxBlendCoefficients || m.scale_blend.size() > kMaxBlendCoefficients)
     fail("blend polynomials above degree 3 do not fit the header");
   for (uint32_t r : m.representative)
