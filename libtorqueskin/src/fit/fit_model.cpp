@@ -132,20 +132,9 @@ PoissonSystem free_region_system(const ExampleSet& set, const std::vector<Vec3>&
 }
 
 // The asset stores the system's layout and its float32 factor; the report and diagnostics see its size and float64 factor.
-void store_poisson_system(const PoissonSystem& sys, size_t nv, TorqueModel& model, FitReport* report, FitDiagnostics* diagnostics) {
-  const CholeskyFactor<float> f32 = to_float_factor(sys.factor);
-  model.free_vertices = sys.free_vertices;
-  model.active_triangles = sys.active_triangles;
-  model.area.resize(sys.area.size());
-  for (size_t k = 0; k < sys.area.size(); ++k) model.area[k] = to_float(sys.area[k]);
-  model.incidence_offset = sys.incidence_offset;
-  model.incidence_triangle = sys.incidence_triangle;
-  model.incidence_corner = sys.incidence_corner;
-  model.factor_n = f32.n;
-  model.factor_perm = f32.perm;
-  model.factor_col_ptr = f32.col_ptr;
-  model.factor_row_index = f32.row_index;
-  model.factor_values = f32.values;
+void store_and_report_poisson_system(const PoissonSystem& sys, size_t nv, TorqueModel& model, FitReport* report,
+                                     FitDiagnostics* diagnostics) {
+  store_poisson_system(sys, model);
   if (report) {
     report->anchors = nv - sys.free_vertices.size();
     report->free = sys.free_vertices.size();
@@ -474,7 +463,7 @@ TorqueModel fit_model(const ExampleSet& set, const FitOptions& opt, const FitVar
 
   // 2. The Poisson system on the free region, factored once.
   const PoissonSystem sys = free_region_system(set, rest, anchor);
-  store_poisson_system(sys, set.weld.size(), model, report, diagnostics);
+  store_and_report_poisson_system(sys, set.weld.size(), model, report, diagnostics);
   timer.done("factorization");
 
   // 3. Pose features of every training example (and the paper formulation's frames).

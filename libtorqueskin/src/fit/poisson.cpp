@@ -317,4 +317,19 @@ CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor) {
   return out;
 }
 
+void store_poisson_system(const PoissonSystem& sys, TorqueModel& model) {
+  const CholeskyFactor<float> f32 = to_float_factor(sys.factor);
+  model.free_vertices = sys.free_vertices;
+  model.active_triangles = sys.active_triangles;
+  model.area.assign(sys.area.begin(), sys.area.end());  // float32, as stored
+  model.incidence_offset = sys.incidence_offset;
+  model.incidence_triangle = sys.incidence_triangle;
+  model.incidence_corner = sys.incidence_corner;
+  model.factor_n = f32.n;
+  model.factor_perm = f32.perm;
+  model.factor_col_ptr = f32.col_ptr;
+  model.factor_row_index = f32.row_index;
+  model.factor_values = f32.values;
+}
+
 }  // namespace tsk

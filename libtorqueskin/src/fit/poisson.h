@@ -17,6 +17,10 @@
 #include "model/cholesky_factor.h"
 
 namespace tsk {
+struct TorqueModel;
+}
+
+namespace tsk {
 
 using Triangle = std::array<uint32_t, 3>;
 
@@ -50,5 +54,9 @@ void assemble_poisson_rhs(const PoissonSystem& system, const std::vector<Triangl
 
 // The float32 copy of a factor (what the asset stores).
 CholeskyFactor<float> to_float_factor(const CholeskyFactor<double>& factor);
+
+// The model's Poisson fields as the asset stores them (free vertices, active triangles, float32 areas,
+// incidence, the float32 factor): what fit writes and reattach rewrites after re-deriving the system.
+void store_poisson_system(const PoissonSystem& sys, TorqueModel& model);
 
 }  // namespace tsk

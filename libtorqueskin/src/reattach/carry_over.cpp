@@ -34,18 +34,8 @@ TorqueModel carry_over_model(const TorqueModel& old, const SurfaceCorrespondence
   if (sys.free_vertices != old.free_vertices || sys.active_triangles.size() != old.active_triangles.size())
     throw Error("the rewritten mesh's triangles give another free region than the model's (" + std::to_string(sys.active_triangles.size()) +
                 " active triangles, the model has " + std::to_string(old.active_triangles.size()) + ")");
-  const CholeskyFactor<float> f32 = to_float_factor(sys.factor);
-  m.active_triangles = sys.active_triangles;
-  m.incidence_offset = sys.incidence_offset;
-  m.incidence_triangle = sys.incidence_triangle;
-  m.incidence_corner = sys.incidence_corner;
-  m.factor_n = f32.n;
-  m.factor_perm = f32.perm;
-  m.factor_col_ptr = f32.col_ptr;
-  m.factor_row_index = f32.row_index;
-  m.factor_values = f32.values;
+  store_poisson_system(sys, m);  // the free vertices are the model's own (checked above)
   const size_t A = sys.active_triangles.size();
-  m.area.resize(A);
   m.rest_frame_inverse.assign(9 * A, 0.f);
   const size_t block = 9 * static_cast<size_t>(F);
   const bool paper = !old.triangle_frame.empty();
@@ -57,7 +47,6 @@ TorqueModel carry_over_model(const TorqueModel& old, const SurfaceCorrespondence
       throw Error("triangle " + std::to_string(t) + " is active in the rewritten mesh but its model triangle " + std::to_string(t_old) +
                   " is not");
     const size_t k_old = static_cast<size_t>(it - old.active_triangles.begin());
-    m.area[k] = to_float(sys.area[k]);
     const Triangle& tri = m.triangles[t];
     const Mat3 vinv = triangle_frame(rest[tri[0]], rest[tri[1]], rest[tri[2]]).inverse();
     for (int col = 0; col < 3; ++col)
