@@ -30,7 +30,9 @@ set(TSK_RUNTIME_SOURCES
   extension/extension_reader.cpp extension/mesh_consistency.cpp extension/tsk_extension.cpp
   runtime/bench_poses.cpp runtime/evaluator.cpp runtime/fitted_asset.cpp runtime/gpu_blob.cpp runtime/normal_correction.cpp
   runtime/packed_solve.cpp runtime/predictor_basis.cpp runtime/rest_normals.cpp runtime/rest_offset_skinning.cpp runtime/runtime_noexcept.cpp runtime/skin_stream.cpp
-  runtime/triangle_kernel.cpp)
+  runtime/triangle_kernel.cpp
+  animation/animation_pointer.cpp animation/clip_reader.cpp animation/gltf_keyframes.cpp animation/keyframe_interpolation.cpp
+  animation/sample_clip.cpp)
 set(TSK_FIT_SOURCES
   io/manifest.cpp io/draco_compress.cpp
   fit/alternating_fit.cpp fit/channel_fit.cpp fit/anchors.cpp fit/blend_polynomial.cpp fit/blend_weights.cpp fit/example_blend_weights.cpp fit/example_set.cpp fit/fit_model.cpp fit/moving_joints.cpp

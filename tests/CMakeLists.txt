@@ -1,7 +1,7 @@
 # One executable per unit-test file, so each module's tests build and fail on their own.
 include(GoogleTest)
 set(TSK_UNIT_TESTS
-  alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
+  alternating_fit_test anchors_test animation_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_channels_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test meshopt_input_test
   morph_weights_test pipeline_test
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test

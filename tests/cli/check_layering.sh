@@ -16,12 +16,12 @@ forbid() {
     fi
   done
 }
-runtime_side=(model mesh skeleton io issues extension runtime util)
+runtime_side=(model mesh skeleton io issues extension animation runtime util)
 forbid model mesh skeleton io issues extension runtime fit lint eval stats synth
 forbid runtime fit lint eval stats synth
 forbid fit runtime lint eval stats synth
 forbid lint fit eval stats synth
-for f in mesh skeleton io issues extension util; do forbid "$f" fit runtime lint eval stats synth; done
+for f in mesh skeleton io issues extension animation util; do forbid "$f" fit runtime lint eval stats synth; done
 # The runtime target's own folders may include io/ only for the reader's files (the manifest and the
 # Draco encoder are the fit target's).
 for f in "${runtime_side[@]}"; do

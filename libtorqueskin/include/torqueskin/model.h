@@ -6,6 +6,7 @@
 #include <torqueskin/types.h>
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@ struct TorqueChannel {
   int node = -1;
   std::string unit = "N*m";
   double min = 0.0, max = 1.0;
+  std::optional<double> value;  // the channel's current torque (`torques[k].value`); absent: min
   std::vector<double> rotation_blend, scale_blend;
   std::vector<uint32_t> triangles;     // positions in active_triangles, ascending: where B_k is not zero
   std::vector<float> predictor_delta;  // per listed triangle, 9 rows × F features, row-major
@@ -65,6 +67,9 @@ struct TorqueModel {
   int torque_node = -1;
   std::string torque_unit = "N*m";
   double torque_min = 0.0, torque_max = 1.0;
+  // The current torque (`torque.value`, animatable: schemas/README.md "Animating the torque");
+  // absent: torque_min. Read, never written by fit.
+  std::optional<double> torque_value;
 
   // Pose features x(q) (fit/pose_features.h): per feature joint j, with θ̃_j = log(R_local,j(q) · R_rest,jᵀ)
   // (axis-angle of the joint's rotation relative to rest, in its parent's frame), the 9 terms

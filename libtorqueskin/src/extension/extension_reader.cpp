@@ -4,6 +4,7 @@
 #include <cmath>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "model/deformation_gradient.h"
@@ -136,6 +137,9 @@ struct Reader {
   bool version(const json& e);
   bool header(const json& e, int64_t node);
   bool torque(const json& e);
+  // The optional current torque `value` of a torque object: a number inside [min, max] (checked
+  // when the range itself was read).
+  bool current_torque(const json& t, const std::string& tp, bool range_ok, double min, double max, std::optional<double>& value);
   bool features(const json& e);
   bool blend(const json& e);
   bool blend_into(const json& obj, const std::string& p0, std::vector<double>& rotation, std::vector<double>& scale);
@@ -217,7 +221,7 @@ bool Reader::torque(const json& e) {
   const json* torque = props.object(e, ptr, "torque", true);
   if (!torque) return false;
   const std::string tp = pointer_join(ptr, "torque");
-  unknown_properties(*torque, tp, {"joint", "min", "max", "unit"});
+  unknown_properties(*torque, tp, {"joint", "min", "max", "unit", "value"});
   int64_t joint;
   bool ok = props.index(*torque, tp, "joint", true, host.node_count(), joint);
   if (ok) {
@@ -236,7 +240,22 @@ bool Reader::torque(const json& e) {
     ok = false;
   }
   if (torque->contains("unit") && !props.string(*torque, tp, "unit", false, m.torque_unit)) ok = false;
+  if (!current_torque(*torque, tp, lo && hi, m.torque_min, m.torque_max, m.torque_value)) ok = false;
   return ok && lo && hi;
+}
+
+bool Reader::current_torque(const json& t, const std::string& tp, bool range_ok, double min, double max, std::optional<double>& value) {
+  if (!t.contains("value")) return true;
+  double v = 0.0;
+  if (!props.number(t, tp, "value", false, v)) return false;
+  value = v;
+  if (range_ok && (v < min || v > max)) {
+    sink.add(
+        "TSK_TORQUE_VALUE_RANGE", pointer_join(tp, "value"),
+        "value (" + std::to_string(v) + ") is outside the channel's range [" + std::to_string(min) + ", " + std::to_string(max) + "].");
+    return false;
+  }
+  return true;
 }
 
 bool Reader::features(const json& e) {
@@ -624,7 +643,7 @@ bool Reader::torques(const json& e) {
       ok = false;
       continue;
     }
-    unknown_properties(c, cp, {"joint", "min", "max", "unit", "blend", "triangles", "predictors"});
+    unknown_properties(c, cp, {"joint", "min", "max", "unit", "value", "blend", "triangles", "predictors"});
     TorqueChannel ch;
     int64_t joint;
     bool cok = props.index(c, cp, "joint", true, host.node_count(), joint);
@@ -650,6 +669,7 @@ bool Reader::torques(const json& e) {
       cok = false;
     }
     if (c.contains("unit") && !props.string(c, cp, "unit", false, ch.unit)) cok = false;
+    if (!current_torque(c, cp, lo && hi, ch.min, ch.max, ch.value)) cok = false;
     if (!blend_into(c, cp, ch.rotation_blend, ch.scale_blend)) cok = false;
     ok = ok && cok && lo && hi;
     m.channels.push_back(std::move(ch));
@@ -659,6 +679,7 @@ bool Reader::torques(const json& e) {
     m.torque_min = m.channels[0].min;
     m.torque_max = m.channels[0].max;
     m.torque_unit = m.channels[0].unit;
+    m.torque_value = m.channels[0].value;
   }
   return ok;
 }

@@ -4,10 +4,15 @@
 
 #include <tiny_gltf.h>
 
+#include <vector>
+
+#include "animation/clip.h"
+
 namespace tsk {
 
 struct GltfDocument {
   tinygltf::Model model;
+  std::vector<Clip> clips;  // every animation, read and checked against the loaded model (animation/clip_reader.h)
 };
 
 }  // namespace tsk

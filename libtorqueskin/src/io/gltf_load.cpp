@@ -8,6 +8,7 @@
 #include "io/meshopt_asset.h"
 #include "util/json_message.h"
 
+#include <cstring>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -129,10 +130,19 @@ UriReader disk_uri_reader(const std::string& dir) {
   };
 }
 
+// The JSON chunk of a GLB whose structure check_gltf_bytes has passed ("" if it is somehow absent).
+std::string glb_json_chunk(const std::string& glb) {
+  if (glb.size() < 20) return {};
+  uint32_t length = 0;
+  std::memcpy(&length, glb.data() + 12, 4);
+  if (length > glb.size() - 20) return {};
+  return glb.substr(20, length);
+}
+
 // The one path into tinygltf: `bytes` have passed check_gltf_bytes. An EXT_meshopt_compression
 // asset is decoded into a plain GLB first (tinygltf would refuse its uri-less fallback buffer).
 void parse_checked(const std::string& original, const std::string& name, const std::string& dir, tinygltf::Model& model,
-                   std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs, const UriReader& read_uri) {
+                   std::vector<std::string>* warnings, const tinygltf::FsCallbacks& fs, const UriReader& read_uri, std::string* json_text) {
   if (original.size() > 0xFFFFFFFFull) throw Error(name + ": is larger than 4 GiB, more than glTF loaders read");
   const std::optional<std::string> decoded = decode_meshopt_glb(original, name, read_uri);
   const std::string& bytes = decoded ? *decoded : original;
@@ -152,11 +162,10 @@ void parse_checked(const std::string& original, const std::string& name, const s
                 "; export it again (torqueskin lint " + name + " says more)");
   }
   repair_draco_decoding(model, name);
+  if (json_text) *json_text = binary ? glb_json_chunk(bytes) : bytes;
 }
 
-}  // namespace
-
-void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
+void load_gltf_at(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings, std::string* json_text) {
   const std::string bytes =
       read_regular_file(path, path + ": file not found (check the path; manifest paths are relative to the manifest)");
   // The folder tinygltf joins URIs to, as its LoadXFromFile computes it.
@@ -165,7 +174,17 @@ void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std:
   check_gltf_bytes(bytes, path, dir, disk_guard_source());
   DiskFs disk{dir};
   parse_checked(bytes, path, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk},
-                disk_uri_reader(dir));
+                disk_uri_reader(dir), json_text);
+}
+
+}  // namespace
+
+void load_gltf(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings) {
+  load_gltf_at(path, model, warnings, nullptr);
+}
+
+void load_gltf_with_json(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings, std::string& json_text) {
+  load_gltf_at(path, model, warnings, &json_text);
 }
 
 namespace {
@@ -203,7 +222,8 @@ bool reader_no_write(std::string*, const std::string&, const std::vector<unsigne
 }  // namespace
 
 void load_gltf_from_memory(const std::string& bytes, const std::string& name, const std::string& base_dir, tinygltf::Model& model,
-                           std::vector<std::string>* warnings, const std::function<std::string(const std::string&)>* read_file) {
+                           std::vector<std::string>* warnings, const std::function<std::string(const std::string&)>* read_file,
+                           std::string* json_text) {
   if (read_file) {
     ReaderFs fs{read_file, {}};
     GuardSource source;
@@ -221,7 +241,7 @@ void load_gltf_from_memory(const std::string& bytes, const std::string& name, co
       return *b;
     };
     parse_checked(bytes, name, base_dir, model, warnings,
-                  tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs}, read_uri);
+                  tinygltf::FsCallbacks{reader_exists, reader_expand, reader_read, reader_no_write, &fs}, read_uri, json_text);
     return;
   }
   std::string dir = base_dir;
@@ -231,7 +251,7 @@ void load_gltf_from_memory(const std::string& bytes, const std::string& name, co
   check_gltf_bytes(bytes, name, dir, disk_guard_source());
   DiskFs disk{dir};
   parse_checked(bytes, name, dir, model, warnings, tinygltf::FsCallbacks{disk_exists, disk_expand, disk_read, disk_no_write, &disk},
-                disk_uri_reader(dir));
+                disk_uri_reader(dir), json_text);
 }
 
 }  // namespace tsk

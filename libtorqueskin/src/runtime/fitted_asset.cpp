@@ -2,6 +2,7 @@
 
 #include <tiny_gltf.h>
 
+#include "animation/gltf_keyframes.h"
 #include "extension/mesh_consistency.h"
 #include "extension/tsk_extension.h"
 #include "io/gltf_document.h"
@@ -36,8 +37,9 @@ int choose_node(const tinygltf::Model& gltf, const Skeleton& skeleton, const std
               " does not carry TSK_torque_skinning (nodes carrying it: " + (nodes.empty() ? "none" : list()) + ")");
 }
 
-void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAssetOptions& options) {
-  const tinygltf::Model& gltf = a.document->model;
+void read_fitted_asset(FittedAsset& a, GltfDocument& doc, const std::string& json_text, const std::string& path,
+                       const FittedAssetOptions& options) {
+  const tinygltf::Model& gltf = doc.model;
   a.skeleton = read_skeleton(gltf, path);
   a.model = read_tsk_extension(gltf, path, choose_node(gltf, a.skeleton, path, options.node));
   a.geometry = read_mesh_geometry(gltf, a.model.mesh_node, path);
@@ -50,6 +52,8 @@ void read_fitted_asset(FittedAsset& a, const std::string& path, const FittedAsse
   ThrowingSink stale(path);
   check_extension_against_mesh(a.model, a.geometry, a.skeleton,
                                "/nodes/" + std::to_string(a.model.mesh_node) + "/extensions/TSK_torque_skinning", stale);
+  // Every clip, checked once here (a clip that animates the model's morph weights is refused too).
+  doc.clips = read_asset_clips(gltf, json_text, path, a.model);
 }
 
 }  // namespace
@@ -58,9 +62,10 @@ FittedAsset load_fitted_asset(const std::string& path, const FittedAssetOptions&
   FittedAsset a;
   a.file = path;
   auto doc = std::make_shared<GltfDocument>();
-  load_gltf(path, doc->model, &a.warnings);
+  std::string json_text;
+  load_gltf_with_json(path, doc->model, &a.warnings, json_text);
   a.document = doc;
-  read_fitted_asset(a, path, options);
+  read_fitted_asset(a, *doc, json_text, path, options);
   return a;
 }
 
@@ -69,9 +74,10 @@ FittedAsset load_fitted_asset_from_memory(const std::string& bytes, const std::s
   FittedAsset a;
   a.file = name;
   auto doc = std::make_shared<GltfDocument>();
-  load_gltf_from_memory(bytes, name, base_dir, doc->model, &a.warnings);
+  std::string json_text;
+  load_gltf_from_memory(bytes, name, base_dir, doc->model, &a.warnings, nullptr, &json_text);
   a.document = doc;
-  read_fitted_asset(a, name, options);
+  read_fitted_asset(a, *doc, json_text, name, options);
   return a;
 }
 
