@@ -41,7 +41,7 @@ set(TSK_FIT_SOURCES
   reattach/carry_over.cpp reattach/node_mapping.cpp reattach/position_match.cpp reattach/quantization.cpp reattach/reattach.cpp
   reattach/triangle_match.cpp)
 set(TSK_LINT_SOURCES
-  lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
+  lint/accessor_data.cpp lint/animation_checks.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/resource_uris.cpp
   lint/smoke_evaluation.cpp
   facade/lint_facade.cpp)

@@ -124,6 +124,18 @@ factor_column_pointers_flat.glb|1|TSK_FACTOR_STRUCTURE_INVALID|
 factor_pivot_negative.glb|1|TSK_FACTOR_PIVOT_NOT_POSITIVE|
 factor_row_not_ascending.glb|1|TSK_FACTOR_STRUCTURE_INVALID|
 factor_value_perturbed.glb|1|TSK_FACTOR_MISMATCH|
+anim_valid.glb|0|!TSK_ANIMATION_POINTER_TARGET|--fail-on warning
+anim_pointer_channel_missing.glb|1|TSK_ANIMATION_POINTER_TARGET|
+anim_pointer_not_a_form.glb|1|TSK_ANIMATION_POINTER_TARGET|
+anim_pointer_node_without_extension.glb|1|TSK_ANIMATION_POINTER_TARGET|
+anim_torque_output_vec3.glb|1|TSK_ANIMATION_TORQUE_OUTPUT|
+anim_torque_out_of_range.glb|1|TSK_ANIMATION_TORQUE_RANGE|
+anim_torque_nan.glb|1|ACCESSOR_INVALID_FLOAT|
+anim_torque_nan.glb|1|TSK_ANIMATION_OUTPUT_INVALID|
+anim_times_not_increasing.glb|1|TSK_ANIMATION_INPUT_INVALID|
+anim_channel_duplicate.glb|1|TSK_ANIMATION_CHANNEL_DUPLICATE|
+anim_morph_weights.glb|1|TSK_ANIMATION_MORPH_WEIGHTS|
+ext_torque_value_out_of_range.glb|1|TSK_TORQUE_VALUE_RANGE|
 EOF
 )
 
@@ -150,6 +162,19 @@ while IFS='|' read -r name want_rc code args; do
     grep -q " $code " <<< "$out" || { fail "$name ${args:+($args) }: $code not reported"; echo "$out" | head -8 >&2; }
   fi
 done <<< "$expectations"
+
+# The animation cases: lint and the loader agree (lint error <=> load refuses; `inspect` does not
+# load the model, `pose` does).
+for f in "$scratch"/corpus/anim_*.glb "$scratch"/corpus/ext_torque_value_out_of_range.glb; do
+  name=$(basename "$f")
+  "$bin" lint "$f" > /dev/null 2>&1
+  lint_rc=$?
+  timeout 20 "$bin" -q pose "$f" --pose "$scratch/valid.glb" --torque 0 -o "$scratch/agree.glb" > /dev/null 2> "$scratch/agree.txt"
+  pose_rc=$?
+  checked=$((checked + 1))
+  if [ "$lint_rc" = 0 ] && [ "$pose_rc" != 0 ]; then fail "$name: lint passes but the loader refuses: $(cat "$scratch/agree.txt")"; fi
+  if [ "$lint_rc" != 0 ] && [ "$pose_rc" != 1 ]; then fail "$name: lint reports an error but pose exits $pose_rc"; fi
+done
 
 # Every generated case has an expectation, and the corpus is big enough.
 while read -r name; do

@@ -718,6 +718,113 @@ def _(a):
     return a.glb()
 
 
+# --- Animations (KHR_animation_pointer on the torque) -------------------------------------------
+def add_floats(a, values, type_):
+    """Appends a FLOAT accessor over `values` to the asset; returns its index."""
+    while len(a.bin) % 4:
+        a.bin.append(0)
+    offset = len(a.bin)
+    a.bin += struct.pack("<%df" % len(values), *values)
+    a.doc["buffers"][0]["byteLength"] = len(a.bin)
+    a.doc["bufferViews"].append({"buffer": 0, "byteOffset": offset, "byteLength": 4 * len(values)})
+    acc = {"bufferView": len(a.doc["bufferViews"]) - 1, "componentType": 5126, "count": len(values) // COMPONENTS[type_], "type": type_}
+    if type_ == "SCALAR" and all(v == v for v in values):
+        acc["min"], acc["max"] = [min(values)], [max(values)]
+    a.doc["accessors"].append(acc)
+    return len(a.doc["accessors"]) - 1
+
+
+def torque_clip(a, times=(0.0, 1.0), torques=None, pointer=None, output_type="SCALAR", output=None):
+    """A valid clip (the torque joint turning and its torque rising), with one part replaceable."""
+    t = a.ext["torque"]
+    joint = t["joint"]
+    torques = list(torques if torques is not None else [t["min"], t["max"]])
+    rest = a.doc["nodes"][joint].get("rotation", [0, 0, 0, 1])
+    ti = add_floats(a, list(times), "SCALAR")
+    ri = add_floats(a, list(rest) * len(times), "VEC4")
+    qi = add_floats(a, output if output is not None else torques, output_type)
+    pointer = pointer or "/nodes/%d/extensions/%s/torque/value" % (a.node, EXT)
+    a.doc["animations"] = [{
+        "name": "curl",
+        "samplers": [{"input": ti, "output": ri}, {"input": ti, "output": qi}],
+        "channels": [{"sampler": 0, "target": {"node": joint, "path": "rotation"}},
+                     {"sampler": 1, "target": {"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": pointer}}}}],
+    }]
+    used = a.doc.setdefault("extensionsUsed", [])
+    if "KHR_animation_pointer" not in used:
+        used.append("KHR_animation_pointer")
+    return a.doc["animations"][0]
+
+
+@case("anim_valid")
+def _(a):
+    torque_clip(a)
+    return a.glb()
+
+
+@case("anim_pointer_channel_missing")
+def _(a):
+    torque_clip(a, pointer="/nodes/%d/extensions/%s/torques/2/value" % (a.node, EXT))
+    return a.glb()
+
+
+@case("anim_pointer_not_a_form")
+def _(a):
+    torque_clip(a, pointer="/nodes/%d/extensions/%s/torque/max" % (a.node, EXT))
+    return a.glb()
+
+
+@case("anim_pointer_node_without_extension")
+def _(a):
+    torque_clip(a, pointer="/nodes/%d/extensions/%s/torque/value" % (a.ext["torque"]["joint"], EXT))
+    return a.glb()
+
+
+@case("anim_torque_output_vec3")
+def _(a):
+    torque_clip(a, output=[0.0] * 6, output_type="VEC3")
+    return a.glb()
+
+
+@case("anim_torque_out_of_range")
+def _(a):
+    torque_clip(a, torques=[a.ext["torque"]["min"], a.ext["torque"]["max"] + 100.0])
+    return a.glb()
+
+
+@case("anim_torque_nan")
+def _(a):
+    torque_clip(a, torques=[a.ext["torque"]["min"], float("nan")])
+    return a.glb()
+
+
+@case("anim_times_not_increasing")
+def _(a):
+    torque_clip(a, times=(0.0, 1.0, 1.0), torques=[a.ext["torque"]["min"]] * 3)
+    return a.glb()
+
+
+@case("anim_channel_duplicate")
+def _(a):
+    clip = torque_clip(a)
+    clip["channels"].append(copy.deepcopy(clip["channels"][1]))
+    return a.glb()
+
+
+@case("anim_morph_weights")
+def _(a):
+    clip = torque_clip(a)
+    clip["samplers"].append({"input": clip["samplers"][0]["input"], "output": add_floats(a, [0.0, 1.0], "SCALAR")})
+    clip["channels"].append({"sampler": 2, "target": {"node": a.node, "path": "weights"}})
+    return a.glb()
+
+
+@case("ext_torque_value_out_of_range")
+def _(a):
+    a.ext["torque"]["value"] = a.ext["torque"]["max"] + 1.0
+    return a.glb()
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)

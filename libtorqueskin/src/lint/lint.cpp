@@ -14,6 +14,7 @@
 #include "lint/json_checks.h"
 #include "lint/numeric_checks.h"
 #include "lint/resource_uris.h"
+#include "lint/animation_checks.h"
 #include "lint/smoke_evaluation.h"
 
 namespace tsk::lint {
@@ -131,6 +132,7 @@ LintOutcome lint_bytes(const std::string& bytes, const std::string& name, const 
   check_image_uris(doc, base_dir, options.allow_external, report);
   const CoreFacts facts = check_core(doc, data, report);
   const std::vector<ExtensionFinding> findings = check_extension(doc, data, facts, report);
+  check_animations(doc, data, findings, report);
   std::vector<NumericFindings> numbers;
   for (const ExtensionFinding& f : findings) numbers.push_back(check_model_numbers(f, report));
   std::vector<SmokeResult> smoke(findings.size());
