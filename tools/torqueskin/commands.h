@@ -37,8 +37,11 @@ struct FitArgs {
 
 struct PoseArgs {
   std::string model;
-  std::string pose;
-  std::string torque;  // a number, or JOINT=VALUE,... (torque_option.h)
+  std::string pose;       // a pose file; or, instead, `animation`
+  std::string animation;  // a clip of the model (name or index), sampled at `time` or at each of `frames`
+  std::string time;       // seconds (a checked finite number; empty: not given)
+  std::string frames;     // A:B:STEP seconds: one output per frame into the folder `output`
+  std::string torque;     // a number, or JOINT=VALUE,... (torque_option.h); empty: not given
   std::string output;
   std::string backend = "cpu";
   std::string node;  // the node carrying TSK_torque_skinning (name or index); empty: the only one

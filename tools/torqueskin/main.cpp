@@ -171,17 +171,21 @@ void add_pose_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args
   auto* pose_cmd = app.add_subcommand("pose", "Evaluate a fitted asset at a pose and a torque");
   pose_cmd->add_option("model", pose.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->required()->check(CLI::ExistingFile);
   pose_cmd->add_option("--pose", pose.pose, "glTF whose nodes give the joints' local transforms, matched by name")
-      ->required()
       ->check(CLI::ExistingFile);
+  pose_cmd->add_option("--animation", pose.animation,
+                       "Instead of --pose: a clip of the model (name or index) whose joint and torque channels are sampled at --time "
+                       "or at each of --frames");
+  pose_cmd->add_option("--time", pose.time, "With --animation: the time in seconds (clamped to the clip's range)")->check(kFiniteNumber);
+  pose_cmd->add_option("--frames", pose.frames,
+                       "With --animation: A:B:STEP seconds; writes OUT_DIR/frame_0000.glb, ... (at most 100000 frames)");
   pose_cmd
       ->add_option("--torque", pose.torque,
-                   "Torque on the model's torque joint, in the manifest's unit; for several channels JOINT=VALUE,JOINT=VALUE "
-                   "(a channel left out takes its minimum)")
-      ->required()
+                   "Torque on the model's torque joint, in the manifest's unit; for several channels JOINT=VALUE,JOINT=VALUE. "
+                   "Overrides the clip; a channel neither given nor animated takes its value, else its minimum")
       ->check(CLI::Validator([](std::string& text) { return tsk::cli::check_torque_option(text); }, "TORQUE"));
-  pose_cmd->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals)")
-      ->required()
-      ->check(kGltfOutput);
+  pose_cmd
+      ->add_option("-o,--output", pose.output, "Posed mesh as .glb/.gltf (static mesh, world space, with normals); with --frames a folder")
+      ->required();
   pose_cmd->add_option("--node", pose.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
   pose_cmd->add_option("--backend", pose.backend, "cpu (reference), vulkan or gl (the GLSL runtime; lavapipe / llvmpipe without a GPU)")
       ->check(CLI::IsMember({"cpu", "vulkan", "gl"}));

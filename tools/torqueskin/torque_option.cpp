@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <optional>
 
 #include "exit_status.h"
 
@@ -68,16 +69,17 @@ TorqueOption parse_torque_option(const std::string& text) {
 }
 
 std::vector<double> resolve_torques(const TorqueOption& option, const TorqueModel& model, const Skeleton& skeleton,
-                                    std::vector<std::string>& warnings) {
+                                    std::vector<std::string>& warnings, const ClipSample* clip) {
   struct Channel {
     int node;
     double min, max;
+    std::optional<double> value;
   };
   std::vector<Channel> channels;
   if (model.several_channels())
-    for (const TorqueChannel& c : model.channels) channels.push_back({c.node, c.min, c.max});
+    for (const TorqueChannel& c : model.channels) channels.push_back({c.node, c.min, c.max, c.value});
   else
-    channels.push_back({model.torque_node, model.torque_min, model.torque_max});
+    channels.push_back({model.torque_node, model.torque_min, model.torque_max, model.torque_value});
   std::string list;
   for (const Channel& c : channels) list += (list.empty() ? "" : ", ") + channel_name(skeleton, c.node);
   std::vector<double> torques(channels.size());
@@ -98,9 +100,17 @@ std::vector<double> resolve_torques(const TorqueOption& option, const TorqueMode
   }
   for (size_t k = 0; k < channels.size(); ++k) {
     const std::string name = channel_name(skeleton, channels[k].node);
-    if (!given[k]) {
-      torques[k] = channels[k].min;
-      warnings.push_back("--torque: channel '" + name + "' not given; it takes its minimum " + readable_number(channels[k].min));
+    if (!given[k] && clip && k < clip->torques.size() && clip->torque_animated[k]) {
+      torques[k] = clip->torques[k];  // the clip's keys were checked against the range at load
+    } else if (!given[k]) {
+      const std::string why = clip ? "' is neither given by --torque nor animated by the clip" : "' not given";
+      if (channels[k].value) {
+        torques[k] = *channels[k].value;
+        warnings.push_back("--torque: channel '" + name + why + "; it takes its value " + readable_number(*channels[k].value));
+      } else {
+        torques[k] = channels[k].min;
+        warnings.push_back("--torque: channel '" + name + why + "; it takes its minimum " + readable_number(channels[k].min));
+      }
     } else if (torques[k] < channels[k].min || torques[k] > channels[k].max) {
       warnings.push_back("torque " + readable_number(torques[k]) + (channels.size() > 1 ? " of channel '" + name + "'" : std::string()) +
                          " is outside the trained range [" + readable_number(channels[k].min) + ", " + readable_number(channels[k].max) +
