@@ -20,6 +20,7 @@
 #include <unistd.h>
 
 #include "animation/animation_pointer.h"
+#include "animation/clip_reader.h"
 #include "animation/keyframe_interpolation.h"
 
 namespace fs = std::filesystem;
@@ -138,6 +139,84 @@ TEST(AnimationPointer, MalformedTorquePointersAreNamed) {
     EXPECT_EQ(p.kind, PointerKind::Malformed) << bad;
     EXPECT_FALSE(p.problem.empty()) << bad;
   }
+}
+
+// ---- the clip reader on its own: a layout-version-2 model (several channels) ----
+
+// Accessors held in memory: FLOAT data, SCALAR when one component.
+class MemoryKeyframes : public KeyframeData {
+ public:
+  int add(std::vector<double> values, int components) {
+    data_.push_back({std::move(values), components});
+    return static_cast<int>(data_.size()) - 1;
+  }
+  bool describe(int64_t index, KeyframeAccessor& out) const override {
+    if (index < 0 || index >= static_cast<int64_t>(data_.size())) return false;
+    const auto& [v, nc] = data_[static_cast<size_t>(index)];
+    out.component_type = 5126;
+    out.components = nc;
+    out.count = v.size() / static_cast<size_t>(nc);
+    out.has_view = true;
+    return true;
+  }
+  bool read(int64_t index, const std::string&, std::vector<double>& out) const override {
+    out = data_[static_cast<size_t>(index)].first;
+    return true;
+  }
+
+ private:
+  std::vector<std::pair<std::vector<double>, int>> data_;
+};
+
+struct Found : IssueSink {
+  std::vector<std::pair<std::string, std::string>> issues;  // code, pointer
+  void add(const std::string& code, const std::string& pointer, const std::string&) override { issues.emplace_back(code, pointer); }
+};
+
+TEST(ClipReader, SeveralChannelsTakeTheIndexedForm) {
+  MemoryKeyframes keys;
+  const int t = keys.add({0.0, 1.0}, 1), a = keys.add({1.0, 3.0}, 1), b = keys.add({0.0, 15.0}, 1);
+  auto pointer = [](const std::string& p) {
+    return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
+  };
+  const std::string base = "/nodes/0/extensions/TSK_torque_skinning/";
+  json root = {{"nodes", {{{"name", "body"}, {"extensions", {{"TSK_torque_skinning", json::object()}}}}, {{"name", "elbow"}}}},
+               {"animations",
+                {{{"name", "both"},
+                  {"samplers", {{{"input", t}, {"output", a}}, {{"input", t}, {"output", b}}}},
+                  {"channels",
+                   {{{"sampler", 0}, {"target", pointer(base + "torques/0/value")}},
+                    {{"sampler", 1}, {"target", pointer(base + "torques/1/value")}}}}}}}};
+  ClipModelTarget target;
+  target.node = 0;
+  target.several_channels = true;
+  target.ranges = {{0.0, 40.0}, {0.0, 20.0}};
+  Found found;
+  const std::vector<Clip> clips = read_clips(root, target, keys, found);
+  EXPECT_TRUE(found.issues.empty());
+  ASSERT_EQ(clips.size(), 1u);
+  ASSERT_EQ(clips[0].tracks.size(), 2u);
+  EXPECT_EQ(clips[0].tracks[1].target, TrackTarget::Torque);
+  EXPECT_EQ(clips[0].tracks[1].channel, 1);
+  EXPECT_EQ(clips[0].tracks[1].values, (std::vector<double>{0.0, 15.0}));
+
+  // The one-channel form, a channel the model lacks, and a key above channel 1's max of 20.
+  root["animations"][0]["channels"][0]["target"] = pointer(base + "torque/value");
+  root["animations"][0]["channels"][1]["target"] = pointer(base + "torques/2/value");
+  Found bad;
+  read_clips(root, target, keys, bad);
+  ASSERT_EQ(bad.issues.size(), 2u);
+  EXPECT_EQ(bad.issues[0], std::make_pair(std::string("TSK_ANIMATION_POINTER_TARGET"),
+                                          std::string("/animations/0/channels/0/target/extensions/KHR_animation_pointer/pointer")));
+  EXPECT_EQ(bad.issues[1].first, "TSK_ANIMATION_POINTER_TARGET");
+  EXPECT_EQ(bad.issues[1].second, "/animations/0/channels/1/target/extensions/KHR_animation_pointer/pointer");
+  root["animations"][0]["channels"][0]["target"] = pointer(base + "torques/1/value");
+  root["animations"][0]["channels"][1]["target"] = pointer(base + "torques/0/value");  // channel 0 gets b's 15: fine
+  root["animations"][0]["samplers"][0]["output"] = keys.add({0.0, 25.0}, 1);           // channel 1 gets 25 > 20
+  Found range;
+  read_clips(root, target, keys, range);
+  ASSERT_EQ(range.issues.size(), 1u);
+  EXPECT_EQ(range.issues[0], std::make_pair(std::string("TSK_ANIMATION_TORQUE_RANGE"), std::string("/animations/0/samplers/0/output")));
 }
 
 // ---- clips on a fitted arm ----
