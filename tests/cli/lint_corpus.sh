@@ -136,6 +136,9 @@ anim_times_not_increasing.glb|1|TSK_ANIMATION_INPUT_INVALID|
 anim_channel_duplicate.glb|1|TSK_ANIMATION_CHANNEL_DUPLICATE|
 anim_morph_weights.glb|1|TSK_ANIMATION_MORPH_WEIGHTS|
 ext_torque_value_out_of_range.glb|1|TSK_TORQUE_VALUE_RANGE|
+anim_pointer_required.glb|0|TSK_ANIMATION_POINTER_DECLARATION|
+anim_pointer_required.glb|1|TSK_ANIMATION_POINTER_DECLARATION|--fail-on warning
+anim_pointer_undeclared.glb|0|TSK_ANIMATION_POINTER_DECLARATION|
 EOF
 )
 

@@ -819,6 +819,20 @@ def _(a):
     return a.glb()
 
 
+@case("anim_pointer_required")
+def _(a):
+    torque_clip(a)
+    a.doc["extensionsRequired"] = a.doc.get("extensionsRequired", []) + ["KHR_animation_pointer"]
+    return a.glb()
+
+
+@case("anim_pointer_undeclared")
+def _(a):
+    torque_clip(a)
+    a.doc["extensionsUsed"].remove("KHR_animation_pointer")
+    return a.glb()
+
+
 @case("ext_torque_value_out_of_range")
 def _(a):
     a.ext["torque"]["value"] = a.ext["torque"]["max"] + 1.0

@@ -59,6 +59,7 @@ class ClipReader {
       return clips;
     }
     for (size_t i = 0; i < it->size(); ++i) clips.push_back(read_clip((*it)[i], i));
+    if (uses_pointer_) check_declaration();
     return clips;
   }
 
@@ -102,6 +103,24 @@ class ClipReader {
     return clip;
   }
 
+  // KHR_animation_pointer belongs in extensionsUsed and never in extensionsRequired: a viewer
+  // without it must still load the asset and play the joints (a warning: the clip itself is fine).
+  void check_declaration() {
+    auto lists = [&](const char* key) {
+      const auto l = root_.find(key);
+      if (l == root_.end() || !l->is_array()) return false;
+      return std::any_of(l->begin(), l->end(),
+                         [](const json& v) { return v.is_string() && v.get<std::string>() == "KHR_animation_pointer"; });
+    };
+    if (!lists("extensionsUsed"))
+      sink_.add("TSK_ANIMATION_POINTER_DECLARATION", "/extensionsUsed",
+                "Channels use KHR_animation_pointer, but extensionsUsed does not list it.");
+    if (lists("extensionsRequired"))
+      sink_.add("TSK_ANIMATION_POINTER_DECLARATION", "/extensionsRequired",
+                "extensionsRequired lists KHR_animation_pointer: viewers without it would refuse the whole asset instead of "
+                "playing the joints.");
+  }
+
   std::string what_name(const Target& t) const {
     switch (t.what) {
       case TrackTarget::Translation: return "the translation of node " + std::to_string(t.node);
@@ -125,6 +144,7 @@ class ClipReader {
     const std::string tp = pointer_join(cp, "target");
     std::string path;
     if (!props_.string(*target, tp, "path", true, path)) return false;
+    if (path == "pointer") uses_pointer_ = true;
     if (path != "pointer") {
       if (path != "translation" && path != "rotation" && path != "scale" && path != "weights") return false;  // not a glTF path
       const auto nodes = root_.find("nodes");
@@ -370,6 +390,7 @@ class ClipReader {
   IssueSink& sink_;
   lint::Props props_;
   std::string label_;
+  bool uses_pointer_ = false;
 };
 
 }  // namespace
