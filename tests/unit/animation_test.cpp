@@ -180,7 +180,8 @@ TEST(ClipReader, SeveralChannelsTakeTheIndexedForm) {
     return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
   };
   const std::string base = "/nodes/0/extensions/TSK_torque_skinning/";
-  json root = {{"nodes", {{{"name", "body"}, {"extensions", {{"TSK_torque_skinning", json::object()}}}}, {{"name", "elbow"}}}},
+  json root = {{"extensionsUsed", {"TSK_torque_skinning", "KHR_animation_pointer"}},
+               {"nodes", {{{"name", "body"}, {"extensions", {{"TSK_torque_skinning", json::object()}}}}, {{"name", "elbow"}}}},
                {"animations",
                 {{{"name", "both"},
                   {"samplers", {{{"input", t}, {"output", a}}, {{"input", t}, {"output", b}}}},
@@ -217,6 +218,13 @@ TEST(ClipReader, SeveralChannelsTakeTheIndexedForm) {
   read_clips(root, target, keys, range);
   ASSERT_EQ(range.issues.size(), 1u);
   EXPECT_EQ(range.issues[0], std::make_pair(std::string("TSK_ANIMATION_TORQUE_RANGE"), std::string("/animations/0/samplers/0/output")));
+  // Pointer channels with KHR_animation_pointer undeclared: a warning at /extensionsUsed.
+  root["animations"][0]["samplers"][0]["output"] = a;
+  root["extensionsUsed"] = {"TSK_torque_skinning"};
+  Found undeclared;
+  read_clips(root, target, keys, undeclared);
+  ASSERT_EQ(undeclared.issues.size(), 1u);
+  EXPECT_EQ(undeclared.issues[0], std::make_pair(std::string("TSK_ANIMATION_POINTER_DECLARATION"), std::string("/extensionsUsed")));
 }
 
 // ---- clips on a fitted arm ----
