@@ -288,6 +288,12 @@ class ClipReader {
       return false;
     }
     if (!check_output_format(out, output, op, track)) return false;
+    if (out.sparse_count > out.count) {  // more substitutions than elements: refused before anything is allocated for them
+      sink_.add("TSK_ANIMATION_OUTPUT_INVALID", op,
+                label_ + ": accessor " + std::to_string(output) + " substitutes " + std::to_string(out.sparse_count) + " of its " +
+                    std::to_string(out.count) + " values.");
+      return false;
+    }
     const uint64_t per_key = cubic ? 3 : 1;
     const uint64_t keys = in.count * per_key;
     if (track.target == TrackTarget::Weights) {
