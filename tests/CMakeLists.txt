@@ -7,7 +7,7 @@ set(TSK_UNIT_TESTS
   output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
   reattach_test
   rotational_regression_test
-  channel_design_test
+  channel_design_test channel_eval_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)
@@ -45,7 +45,7 @@ if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
 endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
-  check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
+  check_layering check_public_includes eval_channels eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets reattach schema_and_validator
   silent_wrong stats_vs_statsmodels
   makehuman_body_sample

@@ -2,7 +2,7 @@
 # libtorqueskin/src is not on its include path, and tests/cli/check_public_includes.sh checks the sources.
 add_executable(torqueskin_cli main.cpp formulation_option.cpp torque_option.cpp cmd_bench.cpp cmd_eval.cpp cmd_fit.cpp cmd_inspect.cpp cmd_lint.cpp cmd_pose.cpp cmd_reattach.cpp
   exit_status.cpp
-  cmd_stats.cpp cmd_synth.cpp eval_report.cpp eval_summary.cpp preview_launcher.cpp stats_report.cpp)
+  channel_eval.cpp cmd_stats.cpp cmd_synth.cpp eval_protocol.cpp eval_report.cpp eval_summary.cpp preview_launcher.cpp stats_report.cpp)
 set_target_properties(torqueskin_cli PROPERTIES OUTPUT_NAME torqueskin RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(torqueskin_cli PRIVATE torqueskin CLI11::CLI11 nlohmann_json::nlohmann_json)
 tsk_target_warnings(torqueskin_cli)

@@ -13,6 +13,8 @@
 
 #include "commands.h"
 #include "exit_status.h"
+#include "channel_eval.h"
+#include "eval_protocol.h"
 #include "eval_summary.h"
 #include "formulation_option.h"
 #include "log.h"
@@ -123,55 +125,6 @@ std::string json_output(const EvalSummary& s, const DegreeStudy& study, const st
 
 }  // namespace
 
-// Several torque channels: the held-out (or in-sample) comparison and each channel's separability
-// (the degree study and its statistics run on one channel).
-int run_channel_eval(const GlobalArgs& global, const EvalArgs& args, const ExampleSet& set, const FitOptions& opt) {
-  if (args.protocol != "in-sample" || !args.csv.empty() || !args.report_dir.empty() || args.paired)
-    return report_error("eval: " + set.manifest.path + " has " + std::to_string(set.channels.size()) +
-                            " torque channels; for several channels eval measures in-sample or on --heldout only (no --protocol, "
-                            "--csv, --report or --paired yet)",
-                        2);
-  ExampleSet held;
-  if (!args.heldout.empty()) {
-    held = load_example_set(args.heldout, false);
-    for (const auto& w : held.warnings) warn(w);
-  }
-  const ChannelStudy c = run_channel_study(set, args.heldout.empty() ? nullptr : &held, opt);
-  const std::string measured =
-      args.heldout.empty() ? "in-sample" : "held-out (" + std::to_string(c.test_examples) + " examples of " + args.heldout + ")";
-  if (args.format == "json") {
-    nlohmann::ordered_json j;
-    j["manifest"] = set.manifest.path;
-    j["protocol"] = measured;
-    j["formulation"] = formulation_name(opt.formulation);
-    j["training_examples"] = c.training_examples;
-    j["test_examples"] = c.test_examples;
-    j["active_triangles"] = c.active_triangles;
-    j["mse"] = {{"lbs", c.lbs_mse}, {"torque_model", c.model_mse}, {"pose_space_correctives", c.correctives_mse}};
-    j["mse_over_lbs"] = {{"torque_model", c.model_mse / c.lbs_mse}, {"pose_space_correctives", c.correctives_mse / c.lbs_mse}};
-    nlohmann::ordered_json sep = nlohmann::ordered_json::array();
-    for (const ChannelSeparation& s : c.separation)
-      sep.push_back({{"channel", s.name},
-                     {"triangles", s.triangles},
-                     {"peak", s.peak},
-                     {"outside", s.outside},
-                     {"outside_over_peak", s.peak > 0 ? s.outside / s.peak : 0.0}});
-    j["separation"] = sep;
-    std::printf("%s\n", j.dump(2).c_str());
-    return finish_stdout(0);
-  }
-  std::printf("%s: %zu torque channels, %zu training examples, measured %s, formulation %s\n", set.manifest.path.c_str(),
-              set.channels.size(), c.training_examples, measured.c_str(), formulation_name(opt.formulation));
-  std::printf("MSE per welded vertex (relative to LBS): torque model %.4g (%.4f), pose-space correctives %.4g (%.4f), LBS %.4g\n",
-              c.model_mse, c.model_mse / c.lbs_mse, c.correctives_mse, c.correctives_mse / c.lbs_mse, c.lbs_mse);
-  std::printf("each channel alone at its maximum against all at their minimum (largest displacement over the test poses):\n");
-  for (const ChannelSeparation& s : c.separation)
-    std::printf("  %-16s %5zu of %zu triangles  peak %.4g  outside its triangles %.4g (%.3f%% of the peak)\n", s.name.c_str(), s.triangles,
-                c.active_triangles, s.peak, s.outside, s.peak > 0 ? 100.0 * s.outside / s.peak : 0.0);
-  (void)global;
-  return finish_stdout(0);
-}
-
 int run_eval(const GlobalArgs& global, const EvalArgs& args) {
   try {
     const ExampleSet set = load_example_set(args.manifest);
@@ -186,48 +139,16 @@ int run_eval(const GlobalArgs& global, const EvalArgs& args) {
     opt.formulation = resolve_formulation(global, set, opt, args.fit.formulation);
     if (set.several_channels()) return run_channel_eval(global, args, set, opt);
 
-    StudyProtocol protocol = StudyProtocol::InSample;
-    size_t folds = 0;
+    const EvalProtocol parsed = parse_eval_protocol(args, set.examples.size());
+    if (!parsed.error.empty()) return report_error(parsed.error, 2);
+    const StudyProtocol protocol = parsed.protocol;
+    const size_t folds = parsed.folds;
+    std::string protocol_text = parsed.text;
     ExampleSet held;
-    std::string protocol_text = "in-sample";
-    // K of kfold=K / extrapolate-angle=K.
-    auto protocol_k = [&](const std::string& prefix) -> std::optional<size_t> {
-      const std::string digits = args.protocol.substr(prefix.size());
-      if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return std::nullopt;
-      return static_cast<size_t>(std::stoul(digits));
-    };
-    if (!args.heldout.empty() && args.protocol != "in-sample")
-      return report_error("--heldout fits on every example and measures on " + args.heldout + "; it does not combine with --protocol " +
-                              args.protocol + " (drop one of the two)",
-                          2);
-    if (!args.heldout.empty()) {
+    if (protocol == StudyProtocol::HeldOut) {
       held = load_example_set(args.heldout, false);
       for (const auto& w : held.warnings) warn(w);
-      protocol = StudyProtocol::HeldOut;
       protocol_text = "held-out (" + std::to_string(held.examples.size()) + " examples of " + args.heldout + ")";
-    } else if (args.protocol == "loo") {
-      protocol = StudyProtocol::Folds;
-      folds = set.examples.size();
-      protocol_text = "leave-one-out";
-    } else if (args.protocol.rfind("kfold=", 0) == 0) {
-      protocol = StudyProtocol::Folds;
-      const std::optional<size_t> k = protocol_k("kfold=");
-      if (!k) return report_error("--protocol kfold=K needs a whole number K (got '" + args.protocol + "')", 2);
-      folds = *k;
-      protocol_text = args.protocol;
-    } else if (args.protocol.rfind("extrapolate-angle=", 0) == 0) {
-      protocol = StudyProtocol::ExtrapolateAngle;
-      const std::optional<size_t> k = protocol_k("extrapolate-angle=");
-      if (!k)
-        return report_error("--protocol extrapolate-angle=K needs a whole number K of angles to hold out (got '" + args.protocol + "')", 2);
-      folds = *k;
-      protocol_text = args.protocol;
-    } else if (args.protocol == "leave-one-angle-out") {
-      protocol = StudyProtocol::LeaveOneAngleOut;
-      protocol_text = args.protocol;
-    } else if (args.protocol != "in-sample") {
-      return report_error(
-          "--protocol must be in-sample, loo, kfold=K, extrapolate-angle=K or leave-one-angle-out (got '" + args.protocol + "')", 2);
     }
 
     if (!args.csv.empty()) check_output_against_inputs(args.csv);  // before the study, not after it

@@ -43,8 +43,15 @@ int run_fit(const GlobalArgs& global, const FitArgs& args) {
     for (const std::string& w : report.warnings) warn(w);
     if (show_progress) std::fprintf(stderr, "\n");
     if ((auto_fr || auto_fs) && set.several_channels()) {
-      log_line(global, "auto degrees: " + std::to_string(set.channels.size()) +
-                           " torque channels keep degree 2 for every channel (the degree study runs on one channel)");
+      // Per channel, as `eval` decides per channel: its nine cells with the others at degree 2.
+      const std::vector<DegreeRecommendation> r =
+          choose_channel_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);
+      for (size_t k = 0; k < r.size(); ++k) {
+        model = with_channel_blend_degrees(model, report, {k}, r[k].fr, r[k].fs);
+        log_line(global, "auto degrees of channel '" + set.channels[k].name + "' (eval's rule, in-sample, alpha 0.05): f_r " +
+                             std::to_string(r[k].fr) + ", f_s " + std::to_string(r[k].fs) + " (best cell: f_r " +
+                             std::to_string(r[k].best_fr) + ", f_s " + std::to_string(r[k].best_fs) + ")");
+      }
     } else if (auto_fr || auto_fs) {
       const DegreeRecommendation r =
           choose_degrees_in_sample(set, model, report, 0.05, auto_fr ? 0 : opt.fr_degree, auto_fs ? 0 : opt.fs_degree, opt.threads);

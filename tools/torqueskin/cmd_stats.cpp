@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 #include <vector>
+#include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "exit_status.h"
@@ -42,9 +43,9 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
       return report_error(args.csv + ": --factors must name exactly two columns, as A,B (got '" + args.factors + "')", 2);
   }
   const auto t0 = std::chrono::steady_clock::now();
-  stats::TwoWaySamples samples;
+  std::vector<stats::ChannelSamples> layouts;
   try {
-    samples = stats::read_two_way_csv(args.csv, choice);
+    layouts = stats::read_channel_two_way_csv(args.csv, choice);
   } catch (const Error& e) {
     // The reader's messages start with the file name. A file it cannot open or that is not a regular
     // file (a FIFO, a device: refused, never opened) means the command could not run (exit 2), unlike
@@ -53,21 +54,41 @@ int run_stats(const GlobalArgs& global, const StatsArgs& args) {
   }
   const double t_read = seconds_since(t0);
 
-  StatsReport r;
+  // One layout per channel of eval's several-channel CSV; one unnamed layout for any other file.
   const auto t1 = std::chrono::steady_clock::now();
-  try {
-    r = analyse_two_way(args.csv, samples.value_name,
-                        stats::cell_statistics({samples.a.name, samples.a.levels}, {samples.b.name, samples.b.levels}, samples.a.index,
-                                               samples.b.index, samples.value),
-                        args.alpha);
-  } catch (const Error& e) {
-    return report_error(args.csv + ": " + e.what(), 1);
+  std::vector<StatsReport> reports;
+  std::size_t rows = 0;
+  for (const stats::ChannelSamples& layout : layouts) {
+    const stats::TwoWaySamples& samples = layout.samples;
+    rows += samples.value.size();
+    try {
+      reports.push_back(analyse_two_way(args.csv, samples.value_name,
+                                        stats::cell_statistics({samples.a.name, samples.a.levels}, {samples.b.name, samples.b.levels},
+                                                               samples.a.index, samples.b.index, samples.value),
+                                        args.alpha));
+    } catch (const Error& e) {
+      return report_error(args.csv + ": " + (layout.channel.empty() ? "" : "channel '" + layout.channel + "': ") + e.what(), 1);
+    }
   }
   if (global.verbose)
-    log_line(global, "read " + std::to_string(samples.value.size()) + " rows in " + format("%.3f", t_read) + " s, analysis in " +
+    log_line(global, "read " + std::to_string(rows) + " rows in " + format("%.3f", t_read) + " s, analysis in " +
                          format("%.3f", seconds_since(t1)) + " s");
 
-  const std::string out = args.format == "json" ? json_report(r) : text_report(r);
+  std::string out;
+  if (layouts.size() == 1 && layouts.front().channel.empty()) {
+    out = args.format == "json" ? json_report(reports.front()) : text_report(reports.front());
+  } else if (args.format == "json") {
+    nlohmann::ordered_json j;
+    j["file"] = args.csv;
+    j["channels"] = nlohmann::ordered_json::array();
+    for (std::size_t c = 0; c < layouts.size(); ++c)
+      j["channels"].push_back({{"channel", layouts[c].channel}, {"analysis", nlohmann::ordered_json::parse(json_report(reports[c]))}});
+    out = j.dump(2) + "\n";
+  } else {
+    for (std::size_t c = 0; c < layouts.size(); ++c)
+      out += std::string(c ? "\n" : "") + "== channel '" + layouts[c].channel + "' (" + std::to_string(layouts[c].samples.value.size()) +
+             " rows) ==\n\n" + text_report(reports[c]);
+  }
   std::fwrite(out.data(), 1, out.size(), stdout);
   return finish_stdout(0);
 }

@@ -166,6 +166,47 @@ struct ChannelStudy {
 // Throws tsk::Error naming the manifest when the held-out set's rig or channels differ.
 ChannelStudy run_channel_study(const ExampleSet& set, const ExampleSet* heldout, const FitOptions& options);
 
+// Refuses (tsk::Error naming the held-out manifest) a held-out set whose torque channels are not the
+// training manifest's, in number or in order (eval/heldout_rig.cpp).
+void check_heldout_channels(const ExampleSet& training, const ExampleSet& heldout);
+
+// ---- The degree study per torque channel (eval/channel_degree_study.cpp; docs/eval.md "Several
+// torque channels"). One fit per fold; for each channel k, the nine (deg f_r, deg f_s) cells of
+// channel k's polynomials refitted to the fold's per-example weights (FitReport::channel_w_r/_w_s)
+// with every other channel at its fitted degrees; and for each connected group of channels whose
+// triangle sets overlap (in the first fitted fold), the nine cells applied to the whole group at once.
+
+struct ChannelDegreeCells {
+  std::string name;               // the channel's name, or the group's names joined by '+'
+  std::vector<size_t> channels;   // the channels varied (ascending; one for a channel)
+  size_t triangles = 0;           // the triangles they affect (union, first fitted fold)
+  std::vector<DegreeCell> cells;  // 9, f_r-major: rows as ChannelDegreeStudy::example
+  const DegreeCell& cell(int fr, int fs) const { return cells[3 * (fr - 1) + (fs - 1)]; }
+};
+
+struct ChannelDegreeStudy {
+  std::vector<size_t> example, fold;         // per row: the measured example (its manifest's index) and its fold
+  std::vector<ChannelDegreeCells> channels;  // one per torque channel, the manifest's order
+  std::vector<ChannelDegreeCells> groups;    // channels sharing triangles, two or more each; may be empty
+  std::vector<MethodErrors> baselines;       // pose-space correctives (every channel's torque an input), LBS
+  size_t folds = 1;
+  std::vector<StudyFold> plan;
+  std::vector<SkippedFold> skipped;
+  size_t active_triangles = 0;  // first fitted fold
+};
+
+// Protocols: InSample, Folds (2 ≤ K ≤ #examples) and HeldOut (`heldout` non-null, same rig and
+// channels). The angle protocols are refused (tsk::Error naming the manifest): they hold out angles
+// of one torque joint, and a several-channel model has several. Folds whose training examples leave a
+// channel without its minimum or maximum, or with fewer than four distinct torques, are skipped and
+// listed; throws when none can be fitted. `options`' degrees are every channel's fitted degrees.
+ChannelDegreeStudy run_channel_degree_study(const ExampleSet& set, const ExampleSet* heldout, StudyProtocol protocol, size_t folds,
+                                            const FitOptions& options);
+
+// The connected groups of channels whose triangle lists overlap (two or more channels each, each
+// ascending, ordered by their first channel).
+std::vector<std::vector<size_t>> overlapping_channel_groups(const TorqueModel& model);
+
 // ---- Paired per-vertex comparisons (eval/paired_comparison.cpp), `eval --paired`
 //
 // Every cell and baseline against the best cell (the lowest mean of the nine), paired on the units of
@@ -211,6 +252,13 @@ double mean_gltf_vertex_error(const std::vector<std::vector<double>>& squared, c
 // the report holds no weights (a torque-blind fit).
 TorqueModel with_blend_degrees(const TorqueModel& fitted, const FitReport& report, int fr_degree, int fs_degree);
 
+// Several channels: `fitted` with the polynomials of `channels` (indices into model.channels) refitted
+// at the given degrees to report.channel_tau_hat / channel_w_r / channel_w_s, rounded to float32, so
+// the result equals a fit at those degrees (for those channels) bit for bit. Throws tsk::Error as
+// with_blend_degrees, or when a channel index is out of range.
+TorqueModel with_channel_blend_degrees(const TorqueModel& fitted, const FitReport& report, const std::vector<size_t>& channels,
+                                       int fr_degree, int fs_degree);
+
 // Coefficients c_0..c_degree (f(t) = Σ c_d t^d) of the least-squares fit to (t_i, w_i) (the blend
 // polynomials' fit, fit/blend_polynomial.cpp). Throws tsk::Error when there are fewer distinct t_i
 // than degree + 1; also for degree < 0, different lengths, or non-finite values.
@@ -248,6 +296,15 @@ DegreeRecommendation recommend_degrees(const stats::CellGrid& grid, const stats:
 DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted, const FitReport& report, double alpha,
                                               int fixed_fr, int fixed_fs, int threads);
 
+// The grid of any nine cells (f_r-major), as degree_grid.
+stats::CellGrid degree_grid(const std::vector<DegreeCell>& cells, const std::vector<uint32_t>& weld_map, bool per_vertex);
+
+// `fit --fr-degree auto` with several channels: per channel, the rule (unit vertex) on the in-sample
+// errors of channel k's nine cells, the other channels at their fitted degrees, as `eval` decides.
+std::vector<DegreeRecommendation> choose_channel_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted,
+                                                                   const FitReport& report, double alpha, int fixed_fr, int fixed_fs,
+                                                                   int threads);
+
 // One sentence stating the rule with its alpha, for reports.
 std::string recommendation_rule(double alpha);
 
@@ -260,5 +317,10 @@ std::string recommendation_rule(double alpha);
 // naming the file, the line and the column, before writing anything, when an error is not a finite
 // number; tsk::FileError when the file cannot be written.
 void write_degree_csv(const std::string& path, const DegreeStudy& study, const std::vector<uint32_t>& weld_map);
+
+// Several channels: channel,fr_degree,fs_degree,example,vertex,sq_error, the channels' cells in
+// order, then the groups' (`channel` is the group's name, e.g. "elbow+shoulder"; quoted when it
+// holds a comma or a quote). `torqueskin stats` reports such a file per channel. Throws as above.
+void write_channel_degree_csv(const std::string& path, const ChannelDegreeStudy& study, const std::vector<uint32_t>& weld_map);
 
 }  // namespace tsk

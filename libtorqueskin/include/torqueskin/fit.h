@@ -33,6 +33,9 @@ struct FitReport {
   std::vector<std::pair<std::string, double>> stage_seconds;
   size_t anchors = 0, free = 0, active_triangles = 0;
   std::vector<double> tau_hat, w_r, w_s;  // per training example
+  // Several torque channels: per channel (manifest order), the same per training example (tau_hat,
+  // w_r, w_s above hold channel 0's); empty for one channel.
+  std::vector<std::vector<double>> channel_tau_hat, channel_w_r, channel_w_s;
   // The alternating fit of predictors and weights (lbs-relative and rest): its objective per iteration.
   std::vector<double> objective;
   std::vector<std::string> warnings;  // about the fit (each names the manifest)

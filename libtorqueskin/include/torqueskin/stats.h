@@ -158,4 +158,15 @@ struct ColumnChoice {
 // of fields, an empty factor field, a value that is not a finite number, no data rows.
 TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& columns);
 
+// The same layout per channel: when the header's first column is named "channel" (eval's CSV of a
+// several-channel model), the factor columns default to the second and third, and the rows are split
+// by that column's value, one layout per channel in the order the file first names them (each with
+// only the levels it holds). Any other file gives one entry with an empty channel name, exactly
+// read_two_way_csv's. Throws as read_two_way_csv, and when a factor or the value is the channel column.
+struct ChannelSamples {
+  std::string channel;
+  TwoWaySamples samples;
+};
+std::vector<ChannelSamples> read_channel_two_way_csv(const std::string& path, const ColumnChoice& columns);
+
 }  // namespace tsk::stats

@@ -24,14 +24,7 @@ double squared_distance_sum(const std::vector<Vec3>& y, const std::vector<Vec3>&
 ChannelStudy run_channel_study(const ExampleSet& set, const ExampleSet* heldout, const FitOptions& options) {
   if (heldout) check_heldout_rig(set, *heldout);
   const ExampleSet& test = heldout ? *heldout : set;
-  if (heldout && test.channels.size() != set.channels.size())
-    throw Error(heldout->manifest.path + ": has " + std::to_string(test.channels.size()) + " torque channels, the training manifest " +
-                std::to_string(set.channels.size()) + "; list the same channels in both");
-  for (size_t k = 0; heldout && k < set.channels.size(); ++k)
-    if (test.channels[k].node != set.channels[k].node)
-      throw Error(heldout->manifest.path + ": /torques/" + std::to_string(k) + ": channel '" + test.channels[k].name +
-                  "' is not the training manifest's channel " + std::to_string(k) + " ('" + set.channels[k].name +
-                  "'); list the channels in the same order");
+  if (heldout) check_heldout_channels(set, *heldout);
   FitOptions opt = options;
   opt.progress = nullptr;
   ChannelStudy out;

@@ -6,13 +6,18 @@
 
 #include "fit/example_set.h"
 #include "stats/scheffe.h"
+#include "util/parallel.h"
 
 namespace tsk {
 
 stats::CellGrid degree_grid(const DegreeStudy& study, const std::vector<uint32_t>& weld_map, bool per_vertex) {
+  return degree_grid(study.cells, weld_map, per_vertex);
+}
+
+stats::CellGrid degree_grid(const std::vector<DegreeCell>& cells, const std::vector<uint32_t>& weld_map, bool per_vertex) {
   std::vector<uint32_t> la, lb;
   std::vector<double> values;
-  for (const DegreeCell& c : study.cells) {
+  for (const DegreeCell& c : cells) {
     const std::vector<double> v = gltf_vertex_errors(c.squared, weld_map, per_vertex);
     la.insert(la.end(), v.size(), static_cast<uint32_t>(c.fr - 1));
     lb.insert(lb.end(), v.size(), static_cast<uint32_t>(c.fs - 1));
@@ -71,6 +76,25 @@ DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const Torqu
   study.cells = measure_degree_cells(fitted, report, set, set, study.example, threads);
   const stats::CellGrid grid = degree_grid(study, set.weld.weld_map, true);
   return recommend_degrees(grid, stats::two_way_anova(grid), alpha, fixed_fr, fixed_fs);
+}
+
+std::vector<DegreeRecommendation> choose_channel_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted,
+                                                                   const FitReport& report, double alpha, int fixed_fr, int fixed_fs,
+                                                                   int threads) {
+  std::vector<size_t> all(set.examples.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  std::vector<DegreeRecommendation> out;
+  for (size_t k = 0; k < fitted.channels.size(); ++k) {
+    std::vector<DegreeCell> cells(9);
+    parallel_for(9, resolve_threads(threads), [&](size_t c) {
+      cells[c].fr = static_cast<int>(c / 3 + 1);
+      cells[c].fs = static_cast<int>(c % 3 + 1);
+      cells[c].squared = model_squared_errors(with_channel_blend_degrees(fitted, report, {k}, cells[c].fr, cells[c].fs), set, set, all);
+    });
+    const stats::CellGrid grid = degree_grid(cells, set.weld.weld_map, true);
+    out.push_back(recommend_degrees(grid, stats::two_way_anova(grid), alpha, fixed_fr, fixed_fs));
+  }
+  return out;
 }
 
 std::string recommendation_rule(double alpha) {

@@ -44,4 +44,15 @@ void check_heldout_rig(const ExampleSet& training, const ExampleSet& heldout) {
               "; give --heldout a manifest of examples of the same rig (the same rig file and torque joint)");
 }
 
+void check_heldout_channels(const ExampleSet& training, const ExampleSet& heldout) {
+  if (heldout.channels.size() != training.channels.size())
+    throw Error(heldout.manifest.path + ": has " + std::to_string(heldout.channels.size()) + " torque channels, the training manifest " +
+                std::to_string(training.channels.size()) + "; list the same channels in both");
+  for (size_t k = 0; k < training.channels.size(); ++k)
+    if (heldout.channels[k].node != training.channels[k].node)
+      throw Error(heldout.manifest.path + ": /torques/" + std::to_string(k) + ": channel '" + heldout.channels[k].name +
+                  "' is not the training manifest's channel " + std::to_string(k) + " ('" + training.channels[k].name +
+                  "'); list the channels in the same order");
+}
+
 }  // namespace tsk

@@ -38,7 +38,10 @@ std::vector<std::vector<double>> model_squared_errors(const TorqueModel& model, 
   std::vector<std::vector<double>> out;
   for (size_t i : test) {
     const Example& e = test_set.examples[i];
-    ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
+    if (fit_set.several_channels())
+      ev.evaluate(e.local.data(), e.torques.data(), e.torques.size(), pos.data(), nullptr);
+    else
+      ev.evaluate(e.local.data(), e.torque, pos.data(), nullptr);
     out.push_back(squared_errors(ev.welded_positions(), e));
   }
   return out;

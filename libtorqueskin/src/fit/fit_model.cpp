@@ -423,6 +423,11 @@ void fit_several_channels(const ExampleSet& set, const FitOptions& opt, const Ma
     }
     for (auto& v : c.rotation_blend) v = to_float(v);
     for (auto& v : c.scale_blend) v = to_float(v);
+    if (report) {
+      report->channel_tau_hat.push_back(tau);
+      report->channel_w_r.push_back(w_r);
+      report->channel_w_s.push_back(w_s);
+    }
     if (report && k == 0) {
       report->tau_hat = tau;
       report->w_r = w_r;

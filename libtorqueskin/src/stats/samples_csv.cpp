@@ -192,7 +192,12 @@ std::vector<std::size_t> natural_order(const std::vector<std::string>& levels) {
   return order;
 }
 
-TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choice) {
+namespace {
+
+// The reader of both entry points: `channel_rows` non-null splits by a first column named "channel"
+// (its per-row ids and names in order of first appearance go there; left empty for other files).
+TwoWaySamples read_layout(const std::string& path, const ColumnChoice& choice, std::vector<std::uint32_t>* channel_rows,
+                          std::vector<std::string>* channel_names) {
   const std::string text = read_whole_file(path);
   std::string_view body = text;
   if (body.substr(0, 3) == "\xEF\xBB\xBF") body.remove_prefix(3);  // UTF-8 byte-order mark
@@ -208,12 +213,16 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
 
   const bool default_factors = choice.factor_a.empty() && choice.factor_b.empty();
   if (!default_factors && (choice.factor_a.empty() || choice.factor_b.empty())) throw Error(path + ": name both factor columns or neither");
-  if (header.size() < 3 && (default_factors || choice.value.empty()))
-    throw Error(path + ": line 1: the header has " + std::to_string(header.size()) +
-                " column(s); expected two factor columns and a value column");
-  const std::size_t ca = default_factors ? 0 : find_column(path, header, choice.factor_a);
-  const std::size_t cb = default_factors ? 1 : find_column(path, header, choice.factor_b);
+  const bool by_channel = channel_rows && header.front() == "channel";
+  const std::size_t first = by_channel ? 1 : 0;  // the default factors follow the channel column
+  if (header.size() < 3 + first && (default_factors || choice.value.empty()))
+    throw Error(path + ": line 1: the header has " + std::to_string(header.size()) + " column(s); expected " +
+                (by_channel ? "the channel column, " : "") + "two factor columns and a value column");
+  const std::size_t ca = default_factors ? first : find_column(path, header, choice.factor_a);
+  const std::size_t cb = default_factors ? first + 1 : find_column(path, header, choice.factor_b);
   const std::size_t cv = choice.value.empty() ? header.size() - 1 : find_column(path, header, choice.value);
+  if (by_channel && (ca == 0 || cb == 0 || cv == 0))
+    throw Error(path + ": line 1: column 'channel' names the channel each row belongs to; it cannot be a factor or the value column");
   if (ca == cb || ca == cv || cb == cv)
     throw Error(path + ": the two factor columns and the value column must be three different columns (got '" + header[ca] + "', '" +
                 header[cb] + "', '" + header[cv] + "')");
@@ -233,7 +242,7 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
   s.a.index.reserve(rows_hint);
   s.b.index.reserve(rows_hint);
   s.value.reserve(rows_hint);
-  LevelInterner levels_a, levels_b;
+  LevelInterner levels_a, levels_b, channels;
   while (reader.next()) {
     const std::vector<std::string_view>& f = reader.fields();
     if (f.size() != header.size())
@@ -246,6 +255,10 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
     if (!parse_number(f[cv], v))
       throw Error(path + ": line " + std::to_string(reader.line()) + ", column '" + header[cv] + "': " +
                   (trim(f[cv]).empty() ? std::string("the value is empty") : "'" + std::string(f[cv]) + "' is not a finite number"));
+    if (by_channel) {
+      if (f[0].empty()) throw Error(path + ": line " + std::to_string(reader.line()) + ", column 'channel': the channel name is empty");
+      channel_rows->push_back(channels.id(f[0]));
+    }
     s.a.index.push_back(levels_a.id(f[ca]));
     s.b.index.push_back(levels_b.id(f[cb]));
     s.value.push_back(v);
@@ -253,7 +266,53 @@ TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choi
   if (s.value.empty()) throw Error(path + ": no data rows below the header");
   sort_levels(s.a, levels_a.names());
   sort_levels(s.b, levels_b.names());
+  if (by_channel) *channel_names = channels.names();
   return s;
+}
+
+// The rows of channel `c` of `all`, with only the levels they hold (in `all`'s order).
+TwoWaySamples channel_subset(const TwoWaySamples& all, const std::vector<std::uint32_t>& channel_rows, std::uint32_t c) {
+  TwoWaySamples s;
+  s.a.name = all.a.name;
+  s.b.name = all.b.name;
+  s.value_name = all.value_name;
+  std::vector<std::int64_t> new_a(all.a.levels.size(), -1), new_b(all.b.levels.size(), -1);
+  for (std::size_t r = 0; r < all.value.size(); ++r)
+    if (channel_rows[r] == c) new_a[all.a.index[r]] = new_b[all.b.index[r]] = 0;
+  for (std::size_t l = 0; l < new_a.size(); ++l)
+    if (new_a[l] == 0) {
+      new_a[l] = static_cast<std::int64_t>(s.a.levels.size());
+      s.a.levels.push_back(all.a.levels[l]);
+    }
+  for (std::size_t l = 0; l < new_b.size(); ++l)
+    if (new_b[l] == 0) {
+      new_b[l] = static_cast<std::int64_t>(s.b.levels.size());
+      s.b.levels.push_back(all.b.levels[l]);
+    }
+  for (std::size_t r = 0; r < all.value.size(); ++r)
+    if (channel_rows[r] == c) {
+      s.a.index.push_back(static_cast<std::uint32_t>(new_a[all.a.index[r]]));
+      s.b.index.push_back(static_cast<std::uint32_t>(new_b[all.b.index[r]]));
+      s.value.push_back(all.value[r]);
+    }
+  return s;
+}
+
+}  // namespace
+
+TwoWaySamples read_two_way_csv(const std::string& path, const ColumnChoice& choice) { return read_layout(path, choice, nullptr, nullptr); }
+
+std::vector<ChannelSamples> read_channel_two_way_csv(const std::string& path, const ColumnChoice& choice) {
+  std::vector<std::uint32_t> rows;
+  std::vector<std::string> names;
+  TwoWaySamples all = read_layout(path, choice, &rows, &names);
+  std::vector<ChannelSamples> out;
+  if (names.empty()) {
+    out.push_back({"", std::move(all)});
+    return out;
+  }
+  for (std::size_t c = 0; c < names.size(); ++c) out.push_back({names[c], channel_subset(all, rows, static_cast<std::uint32_t>(c))});
+  return out;
 }
 
 }  // namespace tsk::stats

@@ -1,0 +1,3 @@
+// Public: <torqueskin/eval.h>.
+#pragma once
+#include <torqueskin/eval.h>
