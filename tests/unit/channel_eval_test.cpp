@@ -10,10 +10,9 @@
 #include <torqueskin/fit.h>
 #include <torqueskin/stats.h>
 
+#include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "fit/example_set.h"
 #include "fit/unskinned_shape.h"
@@ -161,7 +160,9 @@ TEST(ChannelDegreeStudy, GroupsAreTheChannelsSharingTriangles) {
   const std::vector<std::vector<size_t>> groups = overlapping_channel_groups(fitted);
   ASSERT_EQ(in_sample_study().groups.size(), groups.size());
   for (size_t g = 0; g < groups.size(); ++g) EXPECT_EQ(in_sample_study().groups[g].channels, groups[g]);
-  if (!groups.empty()) EXPECT_EQ(in_sample_study().groups[0].name, "elbow+shoulder");
+  if (!groups.empty()) {
+    EXPECT_EQ(in_sample_study().groups[0].name, "elbow+shoulder");
+  }
 }
 
 TEST(ChannelDegreeStudy, RefusesTheAngleProtocolsAndSkipsFoldsMissingAnEnd) {
