@@ -492,3 +492,47 @@ TEST(SamplesCsv, LineNumbersCountQuotedNewlines) {
 }
 
 }  // namespace
+
+// eval's several-channel CSV: split by the first column "channel" in the order the file names the
+// channels, each with only its own levels; the channel column is never a factor or the value.
+TEST(SamplesCsv, SplitsByChannel) {
+  const std::string path = write_temp("channels.csv",
+                                      "channel,fr_degree,fs_degree,example,vertex,sq_error\n"
+                                      "knee,1,1,0,0,0.5\nknee,2,1,0,0,0.25\n\"a,b\",1,3,0,0,1\nknee,1,1,1,0,2\n\"a,b\",1,2,0,0,4\n");
+  const std::vector<ChannelSamples> c = read_channel_two_way_csv(path, {});
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].channel, "knee");
+  EXPECT_EQ(c[1].channel, "a,b");
+  EXPECT_EQ(c[0].samples.a.name, "fr_degree");
+  EXPECT_EQ(c[0].samples.b.name, "fs_degree");
+  EXPECT_EQ(c[0].samples.value, (std::vector<double>{0.5, 0.25, 2}));
+  EXPECT_EQ(c[0].samples.a.levels, (std::vector<std::string>{"1", "2"}));
+  EXPECT_EQ(c[0].samples.b.levels, (std::vector<std::string>{"1"}));
+  EXPECT_EQ(c[0].samples.a.index, (std::vector<std::uint32_t>{0, 1, 0}));
+  EXPECT_EQ(c[1].samples.value, (std::vector<double>{1, 4}));
+  EXPECT_EQ(c[1].samples.a.levels, (std::vector<std::string>{"1"}));
+  EXPECT_EQ(c[1].samples.b.levels, (std::vector<std::string>{"2", "3"}));
+  EXPECT_EQ(c[1].samples.b.index, (std::vector<std::uint32_t>{1, 0}));
+  // Named factors are honoured, still per channel; the channel column cannot be one of them.
+  const std::vector<ChannelSamples> named = read_channel_two_way_csv(path, {"fs_degree", "example", ""});
+  ASSERT_EQ(named.size(), 2u);
+  EXPECT_EQ(named[0].samples.a.name, "fs_degree");
+  EXPECT_EQ(named[0].samples.b.levels, (std::vector<std::string>{"0", "1"}));
+  try {
+    read_channel_two_way_csv(path, {"channel", "fr_degree", ""});
+    ADD_FAILURE() << "the channel column was accepted as a factor";
+  } catch (const tsk::Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": line 1: column 'channel' names the channel"), std::string::npos) << e.what();
+  }
+  try {
+    read_channel_two_way_csv(write_temp("nochannel.csv", "channel,a,b,y\nknee,1,1,0.5\n,1,2,0.5\n"), {});
+    ADD_FAILURE() << "an empty channel name was accepted";
+  } catch (const tsk::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3, column 'channel': the channel name is empty"), std::string::npos) << e.what();
+  }
+  // Any other file is one unnamed layout; read_two_way_csv ignores a channel column (a factor there).
+  const std::vector<ChannelSamples> plain = read_channel_two_way_csv(write_temp("plain2.csv", "A,B,y\n1,1,0.5\n1,2,1\n"), {});
+  ASSERT_EQ(plain.size(), 1u);
+  EXPECT_EQ(plain[0].channel, "");
+  EXPECT_EQ(read_two_way_csv(path, {}).a.name, "channel");
+}
