@@ -74,4 +74,22 @@ assert [k["fold"] for k in d["skipped_folds"]] == [0, 4], d["skipped_folds"]
 assert "channel 'elbow'" in d["skipped_folds"][0]["reason"], d["skipped_folds"][0]
 assert d["examples_measured"] == 18, d["examples_measured"]
 PY
+# --heldout: a held-out set with the same two channels is measured; one with other channels is refused naming it.
+python3 - "$src/samples/arm/heldout.json" "$work/heldout2.json" "$src/samples/arm" <<'PY' || fail "writing the two-channel held-out manifest"
+import json, os, sys
+m = json.load(open(sys.argv[1]))
+base = os.path.relpath(sys.argv[3], os.path.dirname(os.path.abspath(sys.argv[2])))
+out = {"rig": os.path.join(base, m["rig"]), "mesh": m["mesh"],
+       "torques": [{"joint": "elbow", "min": 0, "max": 40, "unit": "N*m"}, {"joint": "shoulder", "min": 0, "max": 20, "unit": "N*m"}],
+       "examples": [{"file": os.path.join(base, e["file"]), "torque": {"elbow": e["torque"], "shoulder": 5 * (i % 5)}}
+                    for i, e in enumerate(m["examples"])]}
+json.dump(out, open(sys.argv[2], "w"), indent=1)
+PY
+"$tsk" -q eval "$m" --heldout "$work/heldout2.json" > "$work/heldout.txt" 2> "$work/heldout.err" || fail "eval --heldout: $(cat "$work/heldout.err")"
+grep -q "^Degree study per channel: protocol held-out ([0-9]* examples of $work/heldout2.json)" "$work/heldout.txt" ||
+  fail "held-out protocol line: $(grep '^Degree study' "$work/heldout.txt")"
+"$tsk" -q eval "$m" --heldout "$src/samples/arm/heldout.json" > /dev/null 2> "$work/heldout1.err"
+rc=$?
+[ "$rc" = 1 ] && grep -q "samples/arm/heldout.json: has 1 torque channel, the training manifest 2; list the same channels in both" "$work/heldout1.err" ||
+  fail "a one-channel held-out set: exit $rc, $(cat "$work/heldout1.err")"
 echo "eval_channels: OK"

@@ -46,7 +46,8 @@ void check_heldout_rig(const ExampleSet& training, const ExampleSet& heldout) {
 
 void check_heldout_channels(const ExampleSet& training, const ExampleSet& heldout) {
   if (heldout.channels.size() != training.channels.size())
-    throw Error(heldout.manifest.path + ": has " + std::to_string(heldout.channels.size()) + " torque channels, the training manifest " +
+    throw Error(heldout.manifest.path + ": has " + std::to_string(heldout.channels.size()) +
+                (heldout.channels.size() == 1 ? " torque channel" : " torque channels") + ", the training manifest " +
                 std::to_string(training.channels.size()) + "; list the same channels in both");
   for (size_t k = 0; k < training.channels.size(); ++k)
     if (heldout.channels[k].node != training.channels[k].node)
