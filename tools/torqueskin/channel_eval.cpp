@@ -172,7 +172,8 @@ int run_channel_eval(const GlobalArgs& global, const EvalArgs& args, const Examp
   };
   for (size_t k = 0; k < channels.size(); ++k)
     section("channel '" + study.channels[k].name + "' (" + std::to_string(study.channels[k].triangles) + " of " +
-                std::to_string(study.active_triangles) + " active triangles)",
+                std::to_string(study.active_triangles) + " active triangles" +
+                (study.channels[k].triangles ? "" : ": its polynomials move nothing, so its nine cells are equal") + ")",
             channels[k]);
   for (size_t g = 0; g < groups.size(); ++g)
     section("channels " + channel_list(set, study.groups[g].channels) + " together (they share triangles; " +
