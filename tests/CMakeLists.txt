@@ -8,6 +8,7 @@ set(TSK_UNIT_TESTS
   reattach_test
   rotational_regression_test
   channel_design_test
+  dynamics_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)
