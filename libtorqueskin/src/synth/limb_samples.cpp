@@ -92,6 +92,21 @@ int add_indices(GltfBuilder& b, const std::vector<uint32_t>& indices, size_t ver
   return b.add_uint32(indices, "SCALAR", 34963);
 }
 
+// The sample clip's torque-joint rotation keys (times, quaternions x y z w), hemisphere-continuous.
+void clip_keys(const LimbDef& d, std::vector<float>& times, std::vector<float>& rotations) {
+  const int keys = static_cast<int>(std::lround(d.clip_seconds * kClipKeyRate)) + 1;
+  Quat previous = Quat::Identity();
+  for (int k = 0; k < keys; ++k) {
+    const double t = d.clip_seconds * k / (keys - 1);
+    const double flexion = d.clip_peak_deg * kDeg * 0.5 * (1.0 - std::cos(2.0 * kPi * t / d.clip_seconds));
+    Quat q = flexed_rotation(d, flexion);
+    if (k > 0 && q.coeffs().dot(previous.coeffs()) < 0.0) q.coeffs() *= -1.0;
+    previous = q;
+    times.push_back(static_cast<float>(t));
+    rotations.insert(rotations.end(), {float(q.x()), float(q.y()), float(q.z()), float(q.w())});
+  }
+}
+
 void write_rig(const std::string& path, const LimbRig& rig) {
   const LimbDef& d = rig.def;
   const LimbMesh& m = rig.mesh;
@@ -122,6 +137,13 @@ void write_rig(const std::string& path, const LimbRig& rig) {
       for (int r = 0; r < 4; ++r) ibm.push_back(float(inv(r, c)));  // column-major
   }
   const int ibm_acc = b.add_floats(ibm, "MAT4");
+  int clip_times = -1, clip_rotations = -1;
+  if (!d.clip_name.empty()) {
+    std::vector<float> times, rotations;
+    clip_keys(d, times, rotations);
+    clip_times = b.add_floats(times, "SCALAR", 0, true);
+    clip_rotations = b.add_floats(rotations, "VEC4");
+  }
   b.finish();
   doc["meshes"].push_back(
       {{"name", d.mesh_name},
@@ -132,6 +154,11 @@ void write_rig(const std::string& path, const LimbRig& rig) {
                    {"mode", 4}}})}});
   doc["skins"].push_back(
       {{"name", d.limb + "_skin"}, {"inverseBindMatrices", ibm_acc}, {"joints", ojson::array({1, 2, 3})}, {"skeleton", 1}});
+  if (!d.clip_name.empty())  // node 2 is the torque joint
+    doc["animations"] = ojson::array(
+        {ojson{{"name", d.clip_name},
+               {"channels", ojson::array({ojson{{"sampler", 0}, {"target", {{"node", 2}, {"path", "rotation"}}}}})},
+               {"samplers", ojson::array({ojson{{"input", clip_times}, {"interpolation", "LINEAR"}, {"output", clip_rotations}}})}}});
   write_glb_atomic(path, doc, bin);
 }
 
@@ -270,6 +297,11 @@ LimbDef limb_def(Limb which) {
   d.segments = n.segments;
   d.angles = 6;
   d.torques = 5;
+  if (which == Limb::Arm) {  // a biceps curl over the examples' flexion range, for `torqueskin torque`
+    d.clip_name = "curl_10kg";
+    d.clip_peak_deg = d.flex_max_deg;
+    d.clip_seconds = 3.0;
+  }
   finish_limb_def(d);
   return d;
 }

@@ -42,7 +42,13 @@ struct LimbDef {
   double flex_min_deg = 0, flex_max_deg = 0;             // sampled flexion range of the torque joint
   double torque_min = 0, torque_max = 0;                 // N*m
   int rings = 0, segments = 0, angles = 0, torques = 0;  // defaults (the shipped samples)
+  // An animation clip in rig.glb (empty name: none): the torque joint flexes 0 → peak → 0 over the
+  // clip, φ(t) = peak · (1 − cos 2πt/T) / 2, keyed at kClipKeyRate (LINEAR); the other joints at rest,
+  // the pose every training example holds them in. The arm's `curl_10kg` (samples/README.md).
+  std::string clip_name;
+  double clip_peak_deg = 0, clip_seconds = 0;
 };
+constexpr int kClipKeyRate = 30;  // keys per second of a sample clip
 
 LimbDef limb_def(Limb which);
 // Sets the muscle's side from the rig (the torque joint's local +Z, where the child bone folds to) and
