@@ -53,7 +53,7 @@ set(TSK_TOOLS_SOURCES
   synth/makehuman_body_sample.cpp synth/makehuman_gltf.cpp synth/makehuman_rig.cpp synth/channel_design.cpp
   synth/muscle_model.cpp synth/rig_samples.cpp synth/sample_files.cpp synth/twist_sample.cpp
   skeleton/asset_inspection.cpp
-  dynamics/inverse_dynamics.cpp dynamics/mass_properties.cpp dynamics/motion_derivatives.cpp dynamics/surface_caps.cpp
+  dynamics/clip_torque.cpp dynamics/inverse_dynamics.cpp dynamics/mass_properties.cpp dynamics/motion_derivatives.cpp dynamics/surface_caps.cpp
   dynamics/torque_track_writer.cpp dynamics/welded_surface.cpp)
 
 # One static library per part: public headers from include/, the private tree from src/, C++17 as

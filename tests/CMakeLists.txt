@@ -50,7 +50,7 @@ set(TSK_CLI_TESTS
   install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets reattach schema_and_validator
   silent_wrong stats_vs_statsmodels
   makehuman_body_sample
-  synth_reproducible twist_sample uri_confinement
+  synth_reproducible torque_command twist_sample uri_confinement
   meshopt_input)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})

@@ -1,6 +1,6 @@
 # The CLI uses the library through its public headers only (<torqueskin/...>): the private tree
 # libtorqueskin/src is not on its include path, and tests/cli/check_public_includes.sh checks the sources.
-add_executable(torqueskin_cli main.cpp formulation_option.cpp torque_option.cpp cmd_bench.cpp cmd_eval.cpp cmd_fit.cpp cmd_inspect.cpp cmd_lint.cpp cmd_pose.cpp cmd_reattach.cpp
+add_executable(torqueskin_cli main.cpp formulation_option.cpp torque_option.cpp cmd_bench.cpp cmd_eval.cpp cmd_fit.cpp cmd_inspect.cpp cmd_lint.cpp cmd_pose.cpp cmd_reattach.cpp cmd_torque.cpp
   exit_status.cpp
   cmd_stats.cpp cmd_synth.cpp eval_report.cpp eval_summary.cpp preview_launcher.cpp stats_report.cpp)
 set_target_properties(torqueskin_cli PROPERTIES OUTPUT_NAME torqueskin RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

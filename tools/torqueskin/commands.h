@@ -5,6 +5,7 @@
 #include <torqueskin/model.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tsk::cli {
@@ -126,7 +127,21 @@ struct ReattachArgs {
   double tolerance = 0.0;  // world units; 0 = derived from the quantization
 };
 
+// `torqueskin torque MODEL --animation NAME --payload MASS@JOINT -o OUT`: the torque joint's torque
+// over a clip by inverse dynamics, written as the clip's torque track (docs/dynamics.md).
+struct TorqueArgs {
+  std::string model;
+  std::string animation;                                 // clip name or index
+  std::vector<std::pair<double, std::string>> payloads;  // (kg, joint name or index), from --payload MASS@JOINT
+  double density = 1060.0;                               // kg/m³ (muscle)
+  std::string channel;                                   // the torque channel's joint; empty: the only one
+  std::string node;                                      // the node carrying TSK_torque_skinning
+  double rate = 30.0;                                    // frames per second the clip is sampled at
+  std::string output;
+};
+
 int run_inspect(const GlobalArgs&, const InspectArgs&);
+int run_torque(const GlobalArgs&, const TorqueArgs&);
 int run_fit(const GlobalArgs&, const FitArgs&);
 int run_eval(const GlobalArgs&, const EvalArgs&);
 int run_pose(const GlobalArgs&, const PoseArgs&);

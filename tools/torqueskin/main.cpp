@@ -33,6 +33,7 @@ struct CommandArgs {
   InspectArgs inspect;
   PreviewArgs preview;
   ReattachArgs reattach;
+  TorqueArgs torque;
 };
 
 // Numeric options are checked as text before CLI11 converts them: CLI::Range lets NaN through, and an
@@ -211,6 +212,61 @@ void add_reattach_command(CLI::App& app, const GlobalArgs& global, CommandArgs& 
   cmd->callback([&] { rc = run_reattach(global, r); });
 }
 
+// `--payload MASS@JOINT`: a positive finite mass in kg, then the joint (name or node index).
+std::string parse_payload(const std::string& text, std::pair<double, std::string>& out) {
+  const size_t at = text.find('@');
+  if (at == std::string::npos || at == 0 || at + 1 == text.size()) return "needs MASS@JOINT, e.g. 10@wrist (got '" + text + "')";
+  const std::string mass = text.substr(0, at);
+  char* end = nullptr;
+  const double value = std::strtod(mass.c_str(), &end);
+  if (end == mass.c_str() || *end != '\0' || !std::isfinite(value) || !(value > 0.0))
+    return "needs a positive finite mass in kg before '@' (got '" + mass + "')";
+  out = {value, text.substr(at + 1)};
+  return {};
+}
+
+// `torque`: inverse dynamics of a clip, written as its torque track.
+void add_torque_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
+  TorqueArgs& t = args.torque;
+  auto* cmd = app.add_subcommand("torque",
+                                 "Compute the torque joint's torque over an animation clip by inverse dynamics (segment masses from the "
+                                 "skinned mesh, gravity along -Y, a held payload) and write it as the clip's torque track");
+  cmd->add_option("model", t.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning) with the clip")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--animation", t.animation, "The clip, by name or index")->required()->check(kNonEmpty);
+  cmd->add_option_function<std::vector<std::string>>(
+         "--payload",
+         [&t](const std::vector<std::string>& items) {
+           t.payloads.clear();
+           for (const auto& item : items) {
+             std::pair<double, std::string> p;
+             parse_payload(item, p);
+             t.payloads.push_back(p);
+           }
+         },
+         "A held mass, MASS@JOINT (kg at a joint of the chain the torque joint drives, by name or node index); repeat for several")
+      ->allow_extra_args(false)
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            std::pair<double, std::string> p;
+            return parse_payload(text, p);
+          },
+          "MASS@JOINT"));
+  cmd->add_option("--density", t.density, "Density of every segment, kg/m^3 (default 1060, muscle)")
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(1e-12, 1e9));
+  cmd->add_option("--channel", t.channel, "The torque channel, by its joint's name or index (needed when the model has several)");
+  cmd->add_option("--node", t.node, "The node carrying TSK_torque_skinning, by name or index (needed when several do)");
+  cmd->add_option("--rate", t.rate, "Frames per second the clip is sampled at (and keyed at in the track)")
+      ->check(kFiniteNumber)
+      ->check(CLI::Range(1.0, 1000.0));
+  cmd->add_option("-o,--output", t.output, "Output asset .glb/.gltf: the input with the clip's torque track")
+      ->required()
+      ->check(kGltfOutput);
+  cmd->callback([&] { rc = run_torque(global, t); });
+}
+
 // `bench`: per-frame evaluation time against LBS.
 void add_bench_command(CLI::App& app, const GlobalArgs& global, CommandArgs& args, int& rc) {
   BenchArgs& bench = args.bench;
@@ -333,7 +389,7 @@ int main(int argc, char** argv) {
 
   CommandArgs args;
   for (auto* add_command : {add_fit_command, add_eval_command, add_pose_command, add_bench_command, add_synth_command, add_stats_command,
-                            add_lint_command, add_inspect_command, add_preview_command, add_reattach_command})
+                            add_lint_command, add_inspect_command, add_preview_command, add_reattach_command, add_torque_command})
     add_command(app, global, args, rc);
 
   try {

@@ -89,11 +89,10 @@ JointTorque joint_torque(const Skeleton& skeleton, const std::vector<int>& segme
     if (!std::isfinite(p.mass) || !(p.mass > 0.0))
       throw Error("inverse dynamics: payload mass " + dynamics::number_text(p.mass) + " kg is not a positive finite number");
     if (p.node < 0 || static_cast<size_t>(p.node) >= skeleton.size() || !in_chain[p.node])
-      throw Error(
-          "inverse dynamics: the payload's joint " +
-          (p.node >= 0 && static_cast<size_t>(p.node) < skeleton.size() ? "'" + skeleton.label(p.node) + "'" : std::to_string(p.node)) +
-          " is not in the chain the torque joint '" + skeleton.label(torque_node) +
-          "' drives (the joint and its descendants); hold the payload at one of those joints");
+      throw Error("inverse dynamics: the payload's joint " +
+                  (p.node >= 0 && static_cast<size_t>(p.node) < skeleton.size() ? skeleton.label(p.node) : std::to_string(p.node)) +
+                  " is not in the chain the torque joint " + skeleton.label(torque_node) +
+                  " drives (the joint and its descendants); hold the payload at one of those joints");
   }
   const size_t n = motion.times.size();
   JointTorque out;
@@ -163,8 +162,8 @@ JointTorque joint_torque(const Skeleton& skeleton, const std::vector<int>& segme
     Vec3 mean = Vec3::Zero();
     for (size_t k = 0; k < n; ++k) mean += parent_rotation[k].transpose() * out.moment[k];
     out.axis_parent = mean.norm() > 0.0 ? Vec3(mean.normalized()) : Vec3::UnitX();
-    out.warnings.push_back("the torque joint '" + skeleton.label(torque_node) +
-                           "' does not turn in this motion; its torque is the moment's component along the mean moment's direction");
+    out.warnings.push_back("the torque joint " + skeleton.label(torque_node) +
+                           " does not turn in this motion; its torque is the moment's component along the mean moment's direction");
   }
   out.torque.resize(n);
   for (size_t k = 0; k < n; ++k) out.torque[k] = out.moment[k].dot(parent_rotation[k] * out.axis_parent);

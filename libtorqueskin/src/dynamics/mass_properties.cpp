@@ -52,8 +52,7 @@ double weight_of(const SkinnedSurface& s, uint32_t vertex, size_t segment) {
 }
 
 std::string segment_label(const SkinnedSurface& s, size_t k) {
-  return k < s.segment_names.size() && !s.segment_names[k].empty() ? "segment '" + s.segment_names[k] + "'"
-                                                                   : "segment " + std::to_string(k);
+  return k < s.segment_names.size() && !s.segment_names[k].empty() ? "segment " + s.segment_names[k] : "segment " + std::to_string(k);
 }
 
 // The segment's frame: origin at the weighted centroid of its vertices, s along their principal direction.
