@@ -5,6 +5,7 @@
 #include <torqueskin/dynamics.h>
 #include <torqueskin/output_safety.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -17,6 +18,8 @@ namespace tsk {
 namespace {
 
 using dynamics::number_text;
+
+constexpr double kSmoothingHalfSpan = 1.0 / 15.0;  // s: the derivative fit's half-window
 
 struct Channel {
   int index = -1;  // −1: layout version 1 (`torque`), else the index in `torques`
@@ -148,7 +151,11 @@ ClipTorqueReport write_clip_torque(const std::string& model_path, const std::str
     motion.times[k] = t;
     motion.locals[k] = sample_clip(asset, clip, t).locals;
   }
-  const JointTorque jt = joint_torque(asset.skeleton, asset.geometry.joints, masses, ch.node, payloads, motion);
+  // The smoothing window spans the same time at every rate (2 frames either side at 30 fps): sampled
+  // faster than a LINEAR clip's keys, a narrower window would differentiate the kinks at the keys.
+  DynamicsOptions dyn;
+  dyn.smoothing_half_width = std::max(2, static_cast<int>(std::lround(options.rate * kSmoothingHalfSpan)));
+  const JointTorque jt = joint_torque(asset.skeleton, asset.geometry.joints, masses, ch.node, payloads, motion, dyn);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const auto& w : jt.warnings) r.warnings.push_back(asset.file + ": clip '" + info.name + "': " + w);
   const std::vector<bool> in_chain = [&] {
