@@ -134,6 +134,24 @@ TEST(MassProperties, RefusesInsideOutMesh) {
                Error);
 }
 
+TEST(MassProperties, RefusesASurfaceThatIsNotAnOrientedManifold) {
+  SkinnedSurface s = tube(Vec3::Zero(), Vec3(0, 1, 0), 0.1, 16, 4, true, 1, [](double) { return uint16_t(0); });
+  s.triangles.push_back(s.triangles[3]);  // one edge now used twice in the same direction
+  EXPECT_THROW(mass_properties(s, kMuscleDensity, "dup"), Error);
+  // Two holes that touch at one vertex (ring 2, side 1): the triangles of quads (1, 0) and (2, 1)
+  // that meet only there, removed; that vertex starts two boundary edges.
+  SkinnedSurface holes = tube(Vec3::Zero(), Vec3(0, 1, 0), 0.1, 16, 4, true, 1, [](double) { return uint16_t(0); });
+  holes.triangles.erase(holes.triangles.begin() + 2 * (2 * 16 + 1));
+  holes.triangles.erase(holes.triangles.begin() + 2 * (1 * 16 + 0));
+  EXPECT_THROW(mass_properties(holes, kMuscleDensity, "holes"), Error);
+  // One hole alone is capped: the volume is the prism's again.
+  SkinnedSurface hole = tube(Vec3::Zero(), Vec3(0, 1, 0), 0.1, 16, 4, true, 1, [](double) { return uint16_t(0); });
+  hole.triangles.erase(hole.triangles.begin() + 2 * (1 * 16 + 0));
+  const MassProperties m = mass_properties(hole, kMuscleDensity, "hole");
+  EXPECT_EQ(m.boundary_loops, 1u);
+  EXPECT_NEAR(m.closed_volume, prism_volume(0.1, 16, 1.0), 1e-12);
+}
+
 // Shoulder at the origin, upper arm hanging along −Y, the elbow at (0, −0.33, 0), the wrist 0.27 further
 // along the forearm; the elbow flexes about its local +X.
 constexpr double kUpper = 0.33, kFore = 0.27;
