@@ -4,7 +4,7 @@ set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_channels_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test meshopt_input_test
   morph_weights_test pipeline_test
-  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
+  output_safety_test poisson_test polar_test preview_channels_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
   reattach_test
   rotational_regression_test
   channel_design_test
@@ -37,6 +37,7 @@ if(TARGET gpu_channels_test AND TARGET torqueskin_gpu)
   target_compile_definitions(gpu_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
 endif()
 target_compile_definitions(several_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/several_channels")
+target_compile_definitions(preview_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/preview_channels")
 # The render test draws the runtime's output buffer with GL 4.5 itself (EGL, libOpenGL by name: the
 # OpenGL:: targets live in runtime_glsl's scope) and writes PNGs with stb (compiled into the test itself).
 if(TARGET gpu_render_test AND TARGET torqueskin_gpu)

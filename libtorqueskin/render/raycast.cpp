@@ -41,27 +41,24 @@ std::vector<V3> smooth_normals(const RenderMesh& m) {
 
 }  // namespace
 
-Camera frame_meshes(const std::vector<const RenderMesh*>& meshes, double aspect, double margin) {
-  V3 mean = V3::Zero();
+namespace {
+
+// The mean of every mesh's vertices; false when there are none.
+bool mean_of(const std::vector<const RenderMesh*>& meshes, V3& mean) {
+  mean = V3::Zero();
   size_t count = 0;
   for (const RenderMesh* m : meshes)
     for (size_t v = 0; v + 2 < m->positions.size(); v += 3, ++count) mean += V3(m->positions[v], m->positions[v + 1], m->positions[v + 2]);
-  Camera cam;
-  if (!count) return cam;
+  if (!count) return false;
   mean /= static_cast<double>(count);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const RenderMesh* m : meshes)
-    for (size_t v = 0; v + 2 < m->positions.size(); v += 3) {
-      const V3 d = V3(m->positions[v], m->positions[v + 1], m->positions[v + 2]) - mean;
-      cov += d * d.transpose();
-    }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
-  V3 forward = eig.eigenvectors().col(0), right = eig.eigenvectors().col(2);
-  // Fixed signs, so the view does not flip with the eigen solver's choice.
-  if (forward.z() > 0 || (forward.z() == 0 && forward.y() > 0)) forward = -forward;
-  if (right.x() < 0) right = -right;
-  const V3 up = right.cross(forward).normalized();
-  right = forward.cross(up);
+  return true;
+}
+
+// The camera looking along `forward` with `up` up (orthonormal), centred on the meshes' extent in
+// the image plane and sized to hold it in a panel of the given aspect.
+Camera frame_along(const std::vector<const RenderMesh*>& meshes, const V3& mean, const V3& forward, const V3& up, const V3& right,
+                   double aspect, double margin) {
+  Camera cam;
   double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300;
   for (const RenderMesh* m : meshes)
     for (size_t v = 0; v + 2 < m->positions.size(); v += 3) {
@@ -76,6 +73,36 @@ Camera frame_meshes(const std::vector<const RenderMesh*>& meshes, double aspect,
   cam.half_height = margin * 0.5 * std::max(hi_y - lo_y, (hi_x - lo_x) / aspect);
   if (!(cam.half_height > 0)) cam.half_height = 1.0;
   return cam;
+}
+
+}  // namespace
+
+Camera frame_meshes(const std::vector<const RenderMesh*>& meshes, double aspect, double margin) {
+  V3 mean;
+  if (!mean_of(meshes, mean)) return Camera{};
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const RenderMesh* m : meshes)
+    for (size_t v = 0; v + 2 < m->positions.size(); v += 3) {
+      const V3 d = V3(m->positions[v], m->positions[v + 1], m->positions[v + 2]) - mean;
+      cov += d * d.transpose();
+    }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  V3 forward = eig.eigenvectors().col(0), right = eig.eigenvectors().col(2);
+  // Fixed signs, so the view does not flip with the eigen solver's choice.
+  if (forward.z() > 0 || (forward.z() == 0 && forward.y() > 0)) forward = -forward;
+  if (right.x() < 0) right = -right;
+  const V3 up = right.cross(forward).normalized();
+  right = forward.cross(up);
+  return frame_along(meshes, mean, forward, up, right, aspect, margin);
+}
+
+Camera frame_meshes_facing(const std::vector<const RenderMesh*>& meshes, double aspect, const std::array<double, 3>& forward,
+                           const std::array<double, 3>& up, double margin) {
+  V3 mean;
+  if (!mean_of(meshes, mean)) return Camera{};
+  const V3 f = v3(forward).normalized();
+  const V3 u = (v3(up) - v3(up).dot(f) * f).normalized();  // made perpendicular to the view direction
+  return frame_along(meshes, mean, f, u, f.cross(u), aspect, margin);
 }
 
 void render_mesh(const RenderMesh& mesh, const Camera& cam, Image& img, int x0, int y0, int w, int h) {

@@ -2,6 +2,7 @@
 // Lambert shading with a head light, per-vertex colours interpolated across each triangle, 2×2
 // samples per pixel. Deterministic for a given Embree build (one ray per sample, fixed order).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct Camera {
 // direction in which the points spread least (the normal of a bent limb's plane) with the longest
 // spread horizontal in the image, for panels of the given aspect (width / height).
 Camera frame_meshes(const std::vector<const RenderMesh*>& meshes, double aspect, double margin = 1.08);
+
+// A camera that frames every mesh seen along `forward` with `up` (made perpendicular to it) up in
+// the image: a fixed view, such as a standing body's front (glTF: +Y up, the front faces +Z).
+Camera frame_meshes_facing(const std::vector<const RenderMesh*>& meshes, double aspect, const std::array<double, 3>& forward,
+                           const std::array<double, 3>& up, double margin = 1.08);
 
 // Renders into the w×h rectangle of `img` at (x0, y0); background pixels are left as they are.
 void render_mesh(const RenderMesh& mesh, const Camera& camera, Image& img, int x0, int y0, int w, int h);

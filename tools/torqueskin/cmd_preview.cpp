@@ -1,13 +1,16 @@
 // torqueskin-preview (run as `torqueskin preview`): ray-cast renders of a fitted asset at several
 // torques side by side, tinted by how far each panel moved from the first torque's shape (the
-// analog of the paper's Figs. 7–8); with --error-against, the per-vertex squared error against an
-// example as a heat map with a colour bar. `--job FILE` draws the images of `eval --report`.
+// analog of the paper's Figs. 7–8; for a several-channel model: every channel at its minimum, at its
+// maximum, one side loaded); with --channel-heat, each channel's reach as a heat map; with
+// --error-against, the per-vertex squared error against an example as a heat map with a colour bar.
+// `--job FILE` draws the images of `eval --report`.
 // A separate executable: it links Embree and OpenImageIO, which the other commands must not load.
 #include <CLI/CLI.hpp>
 #include <render/colormap.h>  // torqueskin_render's public headers
 #include <render/image.h>
 #include <render/plot.h>
 #include <render/raycast.h>
+#include <render/sheet.h>
 #include <render/text.h>
 #include <torqueskin/evaluate.h>
 #include <torqueskin/examples.h>
@@ -16,6 +19,7 @@
 #include <torqueskin/pose.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -24,6 +28,7 @@
 #include <sstream>
 
 #include "exit_status.h"
+#include "preview_torque_panels.h"
 
 namespace {
 
@@ -46,7 +51,9 @@ void save_image_safely(const Image& img, const std::string& path) {
 }
 
 struct Options {
-  std::string model, pose, torques, error_against, output, job;
+  std::string model, pose, error_against, output, job, view;
+  std::vector<std::string> torques;  // --torques, each occurrence (preview_torque_panels.h)
+  bool channel_heat = false;
   int width = 0, height = 0;   // the sheet; 0 = default
   double tint_scale_mm = 0.0;  // displacement shown at full tint; 0 = the sheet's largest
   bool builtin_font = false, quiet = false;
@@ -57,7 +64,7 @@ const Rgb kBlack{0.f, 0.f, 0.f};
 // Embree aborts on a non-finite or huge vertex and reads out of bounds on a bad index: every mesh is
 // checked before it is rendered. 1e6 m bounds any limb; beyond it the camera's arithmetic breaks down.
 constexpr double kMaxCoordinate = 1e6;
-constexpr size_t kMaxPanels = 16;  // a sheet of 16 panels is 4096 px wide; more is a slow unreadable strip
+constexpr size_t kMaxPanels = tsk::cli::kMaxPreviewPanels;
 
 void check_render_mesh(const RenderMesh& m, const std::string& what) {
   if (m.positions.size() % 3 != 0 || m.triangles.size() % 3 != 0)
@@ -83,30 +90,6 @@ RenderMesh mesh_of(const std::vector<float>& positions, const MeshGeometry& g) {
   return m;
 }
 
-std::vector<double> parse_torques(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream ss(list);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && item[used] == ' ') ++used;
-    if (used != item.size() || !std::isfinite(v))
-      throw Error("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120)");
-    out.push_back(v);
-  }
-  if (out.empty()) throw Error("--torques: the list is empty");
-  if (out.size() > kMaxPanels)
-    throw Error("--torques: " + std::to_string(out.size()) + " torques; a sheet holds at most " + std::to_string(kMaxPanels) +
-                " panels: give fewer (or render several sheets)");
-  return out;
-}
-
 // The example's shape per glTF vertex (world space), its pose, and its torque from asset.extras when present.
 ExampleShape example_shape(const std::string& path, const FittedAsset& asset, std::vector<float>& positions, double* torque) {
   ExampleShape ex = load_example_shape(path, asset.skeleton, asset.skeleton.name[asset.model.mesh_node], asset.geometry);
@@ -116,106 +99,221 @@ ExampleShape example_shape(const std::string& path, const FittedAsset& asset, st
   return ex;
 }
 
-std::string torque_label(double t, const std::string& unit) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "torque %g %s", t, unit.c_str());
-  return buf;
+// The torques of a panel for messages: "torque 60 N*m" (one channel), "elbow=25, shoulder=7" (several).
+std::string torques_text(const FittedAsset& asset, const std::vector<double>& torques) {
+  if (!asset.model.several_channels()) return tsk::cli::torque_label(torques[0], asset.model.torque_unit);
+  std::string out;
+  for (size_t k = 0; k < torques.size(); ++k)
+    out += (k ? ", " : "") + tsk::cli::channel_joint_name(asset.model, asset.skeleton, k) + "=" + tsk::cli::readable_number(torques[k]);
+  return out;
+}
+
+// The model evaluated at one torque per channel, checked for rendering (`what` names the pose).
+RenderMesh posed_mesh(Evaluator& ev, const FittedAsset& asset, const std::vector<Mat4>& local, const std::vector<double>& torques,
+                      const std::string& what) {
+  std::vector<float> pos(3 * asset.geometry.vertex_count());
+  ev.evaluate(local.data(), torques.data(), torques.size(), pos.data(), nullptr);
+  RenderMesh m = mesh_of(pos, asset.geometry);
+  check_render_mesh(m, asset.file + " posed by " + what + " at " + torques_text(asset, torques));
+  return m;
+}
+
+// Per vertex: how far `m` moved from `reference` (same vertices).
+std::vector<double> displacement(const RenderMesh& m, const RenderMesh& reference) {
+  std::vector<double> d(m.positions.size() / 3);
+  for (size_t v = 0; v < d.size(); ++v) {
+    double s = 0.0;
+    for (int c = 0; c < 3; ++c) s += std::pow(double(m.positions[3 * v + c]) - reference.positions[3 * v + c], 2);
+    d[v] = std::sqrt(s);
+  }
+  return d;
+}
+
+// Grey to warm by displacement, `full` (m) at full tint; 0 = no tint.
+void tint(RenderMesh& m, const std::vector<double>& disp, double full) {
+  const Rgb base{0.78f, 0.78f, 0.78f}, warm{0.95f, 0.33f, 0.08f};
+  for (double d : disp) {
+    const float t = full > 0 ? static_cast<float>(std::min(1.0, d / full)) : 0.f;
+    for (int c = 0; c < 3; ++c) m.colors.push_back(base[c] + t * (warm[c] - base[c]));
+  }
+}
+
+SheetView sheet_view(const Options& o, const FittedAsset& asset) {
+  if (o.view == "front") return SheetView::front;
+  if (o.view == "side") return SheetView::side;
+  if (o.view == "back") return SheetView::back;
+  if (o.view == "fit") return SheetView::fit;
+  // A several-channel model is a figure (a body): seen from the front, standing.
+  return asset.model.several_channels() ? SheetView::front : SheetView::fit;
+}
+
+// The sheet's size: --width / --height, else `panel_width` per column and a height for the view.
+SheetOptions sheet_options(const Options& o, SheetView view, int columns, int rows, int extra_width = 0) {
+  SheetOptions s;
+  s.view = view;
+  s.columns = columns;
+  s.width = o.width ? o.width : 256 * columns + extra_width;
+  s.height = o.height ? o.height : (view == SheetView::fit ? 320 : 480) * rows;
+  s.style = TextStyle{12, o.builtin_font};
+  return s;
+}
+
+// --error-against: the squared error per vertex against an example, as a heat map with a colour bar.
+void error_map(const Options& o, const FittedAsset& asset, Evaluator& ev, std::vector<Mat4> local, std::vector<std::string>& warnings) {
+  const TextStyle style{12, o.builtin_font};
+  double torque = std::numeric_limits<double>::quiet_NaN();
+  std::vector<float> target;
+  const ExampleShape ex = example_shape(o.error_against, asset, target, &torque);
+  std::vector<double> torques;
+  std::vector<std::string> label;
+  if (!asset.model.several_channels()) {
+    if (!o.torques.empty()) torque = tsk::cli::torque_panels(o.torques, asset.model, asset.skeleton, warnings).front().torques[0];
+    if (std::isnan(torque)) throw Error(o.error_against + ": has no asset.extras.torque; give the example's torque with --torques T");
+    torques = {torque};
+    label = {tsk::cli::torque_label(torque, asset.model.torque_unit) + " vs example"};
+  } else {
+    // An example of a several-channel model names one torque per channel: given on the command line.
+    if (o.torques.empty())
+      throw Error(o.error_against + ": the model has " + std::to_string(asset.model.channel_count()) +
+                  " torque channels; give the example's torques as one panel, --torques JOINT=VALUE[,JOINT=VALUE...]");
+    const auto panels = tsk::cli::torque_panels(o.torques, asset.model, asset.skeleton, warnings);
+    if (panels.size() != 1)
+      throw Error("--torques: " + std::to_string(panels.size()) + " panels; --error-against compares one setting: give one");
+    torques = panels[0].torques;
+    label = {"vs example"};
+    for (const std::string& l : panels[0].label) label.push_back(l);
+  }
+  if (o.pose.empty()) {
+    local = ex.local;
+    warnings.insert(warnings.end(), ex.pose_warnings.begin(), ex.pose_warnings.end());
+  }
+  RenderMesh m = posed_mesh(ev, asset, local, torques, o.pose.empty() ? o.error_against : o.pose);
+  std::vector<double> err(asset.geometry.vertex_count());
+  double hi = 0.0;
+  for (size_t v = 0; v < err.size(); ++v) {
+    double s = 0.0;
+    for (int c = 0; c < 3; ++c)
+      s += (double(m.positions[3 * v + c]) - target[3 * v + c]) * (double(m.positions[3 * v + c]) - target[3 * v + c]);
+    err[v] = s;
+    hi = std::max(hi, s);
+  }
+  for (double e : err) {
+    const Rgb c = heat_color(hi > 0 ? e / hi : 0.0);
+    m.colors.insert(m.colors.end(), c.begin(), c.end());
+  }
+  const int W = o.width ? o.width : 420, H = o.height ? o.height : 320, bar = std::min(110, W / 3);
+  Image img(W, H);
+  const int top = static_cast<int>(label.size()) * (style.size + 4) + 2;
+  if (H - top < 1)
+    throw Error("a " + std::to_string(W) + "x" + std::to_string(H) + " image has no room for its labels: give a larger --height");
+  const double aspect = double(W - bar) / (H - top);
+  const SheetView view = sheet_view(o, asset);
+  std::array<double, 3> forward, up;
+  const Camera cam = sheet_view_axes(view, forward, up) ? frame_meshes_facing({&m}, aspect, forward, up) : frame_meshes({&m}, aspect);
+  render_mesh(m, cam, img, 0, top, W - bar, H - top);
+  for (size_t i = 0; i < label.size(); ++i) draw_text(img, 4, 2 + static_cast<int>(i) * (style.size + 4), label[i], kBlack, style);
+  draw_color_bar(img, W - bar + 6, 2, 14, H - 4, 0.0, hi, "sq. err. m^2", style);
+  save_image_safely(img, o.output);
+}
+
+// The torque sheet: one panel per torque setting, tinted by how far it moved from the first panel.
+void torque_sheet(const Options& o, const FittedAsset& asset, Evaluator& ev, const std::vector<Mat4>& local,
+                  std::vector<std::string>& warnings) {
+  const std::vector<tsk::cli::TorquePanel> panels = tsk::cli::torque_panels(o.torques, asset.model, asset.skeleton, warnings);
+  std::vector<RenderMesh> meshes;
+  for (const auto& p : panels) meshes.push_back(posed_mesh(ev, asset, local, p.torques, o.pose.empty() ? "its rest pose" : o.pose));
+  // Tint: displacement from the first panel's shape, one scale for the sheet.
+  double dmax = 0.0;
+  std::vector<std::vector<double>> disp;
+  for (const RenderMesh& m : meshes) {
+    disp.push_back(displacement(m, meshes[0]));
+    for (double d : disp.back()) dmax = std::max(dmax, d);
+  }
+  const double full = o.tint_scale_mm > 0 ? 1e-3 * o.tint_scale_mm : dmax;
+  for (size_t k = 0; k < meshes.size(); ++k) tint(meshes[k], disp[k], full);
+  const int n = static_cast<int>(meshes.size());
+  SheetOptions s = sheet_options(o, sheet_view(o, asset), n, 1);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "tint: moved vs first, max %.2f mm", 1000.0 * dmax);  // (keeps its meaning with --tint-scale)
+  s.caption = buf;
+  std::vector<SheetPanel> sheet;
+  for (int k = 0; k < n; ++k) sheet.push_back({&meshes[k], panels[k].label});
+  save_image_safely(draw_sheet(sheet, s), o.output);
+}
+
+// --channel-heat: one panel per channel at its maximum (the others at their minimum), coloured by how
+// far it moved from every channel at its minimum, on one scale for the sheet: where each channel acts.
+void channel_heat_sheet(const Options& o, const FittedAsset& asset, Evaluator& ev, const std::vector<Mat4>& local) {
+  const TorqueModel& model = asset.model;
+  const std::string what = o.pose.empty() ? "its rest pose" : o.pose;
+  const std::vector<double> lows = torques_at(model, 0.0), highs = torques_at(model, 1.0);
+  const RenderMesh reference = posed_mesh(ev, asset, local, lows, what);
+  std::vector<RenderMesh> meshes;
+  std::vector<std::vector<double>> disp;
+  std::vector<double> peak;
+  double dmax = 0.0;
+  for (size_t k = 0; k < model.channel_count(); ++k) {
+    std::vector<double> t = lows;
+    t[k] = highs[k];
+    meshes.push_back(posed_mesh(ev, asset, local, t, what));
+    disp.push_back(displacement(meshes.back(), reference));
+    peak.push_back(*std::max_element(disp.back().begin(), disp.back().end()));
+    dmax = std::max(dmax, peak.back());
+  }
+  // Each panel on its own peak, so a small channel's reach shows beside a large one's (the peaks are
+  // in the labels); --tint-scale puts every panel on one scale in millimetres.
+  const bool one_scale = o.tint_scale_mm > 0;
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    const double full = one_scale ? 1e-3 * o.tint_scale_mm : peak[k];
+    for (double d : disp[k]) {
+      const Rgb c = heat_color(full > 0 ? d / full : 0.0);
+      meshes[k].colors.insert(meshes[k].colors.end(), c.begin(), c.end());
+    }
+  }
+  // A figure seen from the front or the back gets both rows: a muscle's bulge may face either way.
+  const SheetView view = sheet_view(o, asset);
+  const bool both = view == SheetView::front || view == SheetView::back;
+  const int n = static_cast<int>(meshes.size()), bar = 110;
+  SheetOptions s = sheet_options(o, view, n, both ? 2 : 1, bar);
+  s.color_bar = true;
+  s.bar_width = std::min(bar, s.width / 3);
+  s.bar = one_scale ? ColorBar{0.0, o.tint_scale_mm, "moved, mm"} : ColorBar{0.0, 1.0, "of its peak"};
+  char caption[128];
+  std::snprintf(caption, sizeof caption, "heat: each channel at its maximum vs all at minimum; largest peak %.2f mm", 1000.0 * dmax);
+  s.caption = caption;
+  std::vector<SheetPanel> sheet;
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "peak %.2f mm", 1000.0 * peak[k]);
+    const std::string unit = model.several_channels() ? model.channels[k].unit : model.torque_unit;
+    sheet.push_back(
+        {&meshes[k],
+         {tsk::cli::channel_joint_name(model, asset.skeleton, k), "at " + tsk::cli::readable_number(highs[k]) + " " + unit, buf}});
+  }
+  if (both) {
+    const SheetView opposite = view == SheetView::front ? SheetView::back : SheetView::front;
+    for (size_t k = 0; k < meshes.size(); ++k)
+      sheet.push_back(
+          {&meshes[k],
+           {tsk::cli::channel_joint_name(model, asset.skeleton, k), opposite == SheetView::back ? "from behind" : "from the front"},
+           true,
+           opposite});
+  }
+  save_image_safely(draw_sheet(sheet, s), o.output);
 }
 
 int preview(const Options& o) {
   const FittedAsset asset = load_fitted_asset(o.model);
-  if (asset.model.several_channels())
-    throw Error(o.model + ": the model has " + std::to_string(asset.model.channels.size()) +
-                " torque channels; preview draws one-channel models so far (pose it with `torqueskin pose --torque JOINT=T,...`)");
   std::vector<std::string> warnings = asset.warnings;
-  const TextStyle style{12, o.builtin_font};
   Evaluator ev(asset.model, asset.geometry, asset.skeleton);
-  std::vector<float> pos(3 * asset.geometry.vertex_count());
   std::vector<Mat4> local = asset.skeleton.rest_local;
   if (!o.pose.empty()) local = load_pose(o.pose, asset.skeleton, &warnings);
-
-  if (!o.error_against.empty()) {
-    double torque = std::numeric_limits<double>::quiet_NaN();
-    std::vector<float> target;
-    const ExampleShape ex = example_shape(o.error_against, asset, target, &torque);
-    if (!o.torques.empty()) torque = parse_torques(o.torques).front();
-    if (std::isnan(torque)) throw Error(o.error_against + ": has no asset.extras.torque; give the example's torque with --torques T");
-    if (o.pose.empty()) {
-      local = ex.local;
-      warnings.insert(warnings.end(), ex.pose_warnings.begin(), ex.pose_warnings.end());
-    }
-    ev.evaluate(local.data(), torque, pos.data(), nullptr);
-    RenderMesh m = mesh_of(pos, asset.geometry);
-    check_render_mesh(
-        m, o.model + " posed by " + (o.pose.empty() ? o.error_against : o.pose) + " at " + torque_label(torque, asset.model.torque_unit));
-    std::vector<double> err(asset.geometry.vertex_count());
-    double hi = 0.0;
-    for (size_t v = 0; v < err.size(); ++v) {
-      double s = 0.0;
-      for (int c = 0; c < 3; ++c) s += (double(pos[3 * v + c]) - target[3 * v + c]) * (double(pos[3 * v + c]) - target[3 * v + c]);
-      err[v] = s;
-      hi = std::max(hi, s);
-    }
-    for (double e : err) {
-      const Rgb c = heat_color(hi > 0 ? e / hi : 0.0);
-      m.colors.insert(m.colors.end(), c.begin(), c.end());
-    }
-    const int W = o.width ? o.width : 420, H = o.height ? o.height : 320, bar = std::min(110, W / 3);
-    Image img(W, H);
-    const int top = style.size + 6;
-    render_mesh(m, frame_meshes({&m}, double(W - bar) / (H - top)), img, 0, top, W - bar, H - top);
-    draw_text(img, 4, 2, torque_label(torque, asset.model.torque_unit) + " vs example", kBlack, style);
-    draw_color_bar(img, W - bar + 6, 2, 14, H - 4, 0.0, hi, "sq. err. m^2", style);
-    save_image_safely(img, o.output);
-  } else {
-    std::vector<double> torques;
-    if (o.torques.empty()) {
-      const double lo = asset.model.torque_min, hi = asset.model.torque_max;
-      torques = {lo, 0.5 * (lo + hi), hi};
-    } else {
-      torques = parse_torques(o.torques);
-    }
-    std::vector<RenderMesh> meshes;
-    for (double t : torques) {
-      ev.evaluate(local.data(), t, pos.data(), nullptr);
-      meshes.push_back(mesh_of(pos, asset.geometry));
-      check_render_mesh(meshes.back(), o.model + " posed by " + (o.pose.empty() ? "its rest pose" : o.pose) + " at " +
-                                           torque_label(t, asset.model.torque_unit));
-    }
-    // Tint: displacement from the first panel's shape, one scale for the sheet.
-    double dmax = 0.0;
-    std::vector<std::vector<double>> disp(meshes.size(), std::vector<double>(pos.size() / 3));
-    for (size_t k = 0; k < meshes.size(); ++k)
-      for (size_t v = 0; v < disp[k].size(); ++v) {
-        double s = 0.0;
-        for (int c = 0; c < 3; ++c) s += std::pow(double(meshes[k].positions[3 * v + c]) - meshes[0].positions[3 * v + c], 2);
-        disp[k][v] = std::sqrt(s);
-        dmax = std::max(dmax, disp[k][v]);
-      }
-    const Rgb base{0.78f, 0.78f, 0.78f}, warm{0.95f, 0.33f, 0.08f};
-    for (size_t k = 0; k < meshes.size(); ++k)
-      for (double d : disp[k]) {
-        const double full = o.tint_scale_mm > 0 ? 1e-3 * o.tint_scale_mm : dmax;
-        const float t = full > 0 ? static_cast<float>(std::min(1.0, d / full)) : 0.f;
-        for (int c = 0; c < 3; ++c) meshes[k].colors.push_back(base[c] + t * (warm[c] - base[c]));
-      }
-    const int n = static_cast<int>(meshes.size());
-    const int W = o.width ? o.width : 256 * n, H = o.height ? o.height : 320, pw = W / n;
-    const int top = style.size + 6, bottom = style.size + 6;
-    Image img(W, H);
-    std::vector<const RenderMesh*> all;
-    for (const auto& m : meshes) all.push_back(&m);
-    const Camera cam = frame_meshes(all, double(pw) / (H - top - bottom));
-    for (int k = 0; k < n; ++k) {
-      render_mesh(meshes[k], cam, img, k * pw, top, pw, H - top - bottom);
-      draw_text(img, k * pw + 4, 2, torque_label(torques[k], asset.model.torque_unit), kBlack, style);
-      if (k) fill_rect(img, k * pw, 0, 1, H, {0.6f, 0.6f, 0.6f});
-    }
-    char buf[96];
-    std::snprintf(buf, sizeof buf, "tint: moved vs first, max %.2f mm", 1000.0 * dmax);  // (keeps its meaning with --tint-scale)
-    draw_text(img, 4, H - bottom + 3, buf, kBlack, style);
-    save_image_safely(img, o.output);
-  }
+  if (!o.error_against.empty())
+    error_map(o, asset, ev, local, warnings);
+  else if (o.channel_heat)
+    channel_heat_sheet(o, asset, ev, local);
+  else
+    torque_sheet(o, asset, ev, local, warnings);
   if (!o.quiet)
     for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   return 0;
@@ -309,10 +407,23 @@ int main(int argc, char** argv) {
   app.add_option("model", o.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->check(CLI::ExistingFile);
   app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")
       ->check(CLI::ExistingFile);
-  app.add_option("--torques", o.torques, "Comma-separated torques, one panel each (default: min, middle, max of the trained range)");
+  app.add_option("--torques", o.torques,
+                 "Torques, one panel each: a one-channel model takes numbers, min or max separated by commas (default: min, middle, max "
+                 "of the trained range); a several-channel model takes panels separated by ';' (or the option repeated), each min (every "
+                 "channel at its minimum), max, or JOINT=V[,JOINT=V...] (the others at their minimum) (default: min;max;the left side at "
+                 "maximum)")
+      ->allow_extra_args(false);
+  auto* heat = app.add_flag("--channel-heat", o.channel_heat,
+                            "One panel per torque channel at its maximum (the others at their minimum), coloured by how far it moved from "
+                            "every channel at its minimum, each panel on its own peak (--tint-scale MM: all on one scale)");
+  app.add_option("--view", o.view,
+                 "fit: along the direction the meshes spread least (default for one channel); front / back / side: a standing figure, "
+                 "glTF's +Y up, seen from +Z / -Z / +X (its left) (default front for several channels)")
+      ->check(CLI::IsMember({"fit", "front", "back", "side"}));
   app.add_option("--error-against", o.error_against,
                  "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingFile)
+      ->excludes(heat);
   app.add_option("-o,--output", o.output, "Output image: .png, .exr, ... (OpenImageIO picks the format by extension)");
   app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
   app.add_option("--height", o.height, "Sheet height in pixels (default 320)")->check(CLI::Range(16, 16384));
