@@ -96,3 +96,77 @@ assert r["torque_model"] <= 0.005, f"torque model held-out MSE / LBS {r['torque_
 assert all(s["peak"] > 0 for s in j["separation"]), "a channel that moves nothing"
 PY
 echo "PASS"
+
+# ---- preview (issue 15): the body at every channel's minimum, every channel's maximum and the left
+# side loaded, side by side, and the heat map per channel (front and back rows), written as PPM (read
+# back and checked here: the loaded side, each channel's side and limb) and as PNG (to look at).
+if [ -x "$(dirname "$tsk")/torqueskin-preview" ]; then
+  t0=$(date +%s.%N)
+  "$tsk" -q preview "$work/fit.glb" --builtin-font -o "$work/preview_torques.ppm" 2>"$work/preview.txt" || fail "preview: $(cat "$work/preview.txt")"
+  t1=$(date +%s.%N)
+  "$tsk" -q preview "$work/fit.glb" --channel-heat --builtin-font -o "$work/preview_heat.ppm" 2>"$work/preview.txt" ||
+    fail "preview --channel-heat: $(cat "$work/preview.txt")"
+  t2=$(date +%s.%N)
+  for f in torques heat; do
+    args=(); [ "$f" = heat ] && args=(--channel-heat)
+    "$tsk" -q preview "$work/fit.glb" "${args[@]}" -o "$work/preview_$f.png" || fail "preview -o preview_$f.png"
+  done
+  python3 -c "import sys; a, b, c = map(float, sys.argv[1:]); print(f'preview: torque sheet {b - a:.1f} s, channel heat {c - b:.1f} s (wall)')" "$t0" "$t1" "$t2"
+  python3 - "$work/preview_torques.ppm" "$work/preview_heat.ppm" "$sample/manifest.json" <<'PY' || fail "the preview images do not show what they claim"
+import json, sys
+
+def ppm(path):
+    data = open(path, "rb").read()
+    parts = data.split(maxsplit=4)
+    assert parts[0] == b"P6" and parts[3] == b"255", path
+    w, h = int(parts[1]), int(parts[2])
+    px = parts[4]
+    assert len(px) == 3 * w * h, path
+    return w, h, lambda x, y: px[3 * (y * w + x):3 * (y * w + x) + 3]
+
+def centre(get, x0, x1, y0, y1):
+    """Mid x of the body's extent (non-white pixels) in rows y0..y1 of a panel."""
+    xs = [x for y in range(y0, y1, 4) for x in range(x0, x1) if min(get(x, y)) < 235]
+    return 0.5 * (min(xs) + max(xs))
+
+# Torque sheet: 3 panels of 256 x 480; warm tint = red well above blue.
+w, h, get = ppm(sys.argv[1])
+assert (w, h) == (3 * 256, 480), (w, h)
+warm = [[(x, y) for y in range(h) for x in range(256 * k, 256 * (k + 1)) if get(x, y)[0] > get(x, y)[2] + 40] for k in range(3)]
+mid = [centre(get, 256 * k, 256 * (k + 1), 200, 440) for k in range(3)]
+assert not warm[0], "the all-minimum panel (the reference) is tinted"
+right = lambda k: sum(x > mid[k] for x, _ in warm[k])
+assert right(1) > 100 and len(warm[1]) - right(1) > 100, f"all-maximum: warm pixels {right(1)} right, {len(warm[1]) - right(1)} left"
+assert len(warm[2]) > 100 and right(2) >= 0.98 * len(warm[2]), f"left side loaded: {right(2)} of {len(warm[2])} warm pixels on the body's left"
+print(f"  torque sheet: warm pixels all-max {len(warm[1])}, left loaded {len(warm[2])} ({100 * right(2) / len(warm[2]):.1f}% on the body's left)")
+
+# Channel heat: 8 channels x (front, back) rows + a 110-px colour bar; hot = viridis' top end (green over blue).
+w, h, get = ppm(sys.argv[2])
+joints = [c["joint"] for c in json.load(open(sys.argv[3]))["torques"]]
+assert (w, h) == (256 * len(joints) + 110, 2 * 480), (w, h)
+cell = (h - 18) // 2
+for k, joint in enumerate(joints):
+    left = joint.endswith("_l")
+    arm = joint.startswith(("upperarm", "lowerarm"))
+    ys = []
+    for row in range(2):
+        x0, y0 = 256 * k, row * cell
+        mid = centre(get, x0, x0 + 256, y0 + 200, y0 + 440)
+        hot = [(x, y) for y in range(y0, y0 + cell) for x in range(x0, x0 + 256)
+               if get(x, y)[1] > 80 and get(x, y)[1] > 1.3 * get(x, y)[2]]
+        if len(hot) < 10:
+            continue
+        mx = sum(x for x, _ in hot) / len(hot)
+        # Front row: the body's left is the image's right; back row: its left.
+        on_left = mx > mid if row == 0 else mx < mid
+        assert on_left == left, f"{joint}: hot pixels on the wrong side ({'front' if row == 0 else 'back'} row)"
+        ys.append(sum(y for _, y in hot) / len(hot) - y0)
+    assert ys, f"{joint}: no hot pixels in either row"
+    assert (max(ys) < 230) if arm else (min(ys) > 230), f"{joint}: hot pixels at rows {ys}, not on its limb"
+print(f"  channel heat: {len(joints)} channels, each hot on its own side and limb")
+PY
+  echo "preview: $work/preview_torques.png, $work/preview_heat.png"
+else
+  echo "NOTE: torqueskin-preview not built: preview skipped"
+fi
+echo "PASS (with preview)"
