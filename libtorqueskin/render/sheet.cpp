@@ -42,8 +42,8 @@ Image draw_sheet(const std::vector<SheetPanel>& panels, const SheetOptions& o) {
   const int top = static_cast<int>(lines) * line + 2, bottom = o.style.size + 6;
   const int pw = (W - bar) / columns, cell = (H - bottom) / rows;
   if (pw < 1 || cell - top < 1)
-    throw Error("a " + std::to_string(W) + "x" + std::to_string(H) + " sheet has no room for " + std::to_string(n) + " panels of " +
-                std::to_string(lines) + " label lines: give a larger --width / --height");
+    throw FileError("a " + std::to_string(W) + "x" + std::to_string(H) + " sheet has no room for " + std::to_string(n) + " panels of " +
+                    std::to_string(lines) + " label lines: give a larger --width / --height");
   std::vector<const RenderMesh*> all;
   for (const SheetPanel& p : panels) all.push_back(p.mesh);
   const double aspect = double(pw) / (cell - top);

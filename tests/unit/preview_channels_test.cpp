@@ -207,7 +207,7 @@ TEST(PreviewChannels, BadPanelSpecsAreNamed) {
   };
   for (const Case& c : cases) {
     const Outcome r = preview("--torques " + c.torques + " -o " + out);
-    EXPECT_NE(r.rc, 0) << c.torques;
+    EXPECT_EQ(r.rc, 2) << c.torques;  // a bad option
     for (const std::string& f : c.fragments) EXPECT_NE(r.err.find(f), std::string::npos) << c.torques << ": " << r.err;
     EXPECT_FALSE(fs::exists(out)) << c.torques;
   }

@@ -178,7 +178,7 @@ void error_map(const Options& o, const FittedAsset& asset, Evaluator& ev, std::v
                   " torque channels; give the example's torques as one panel, --torques JOINT=VALUE[,JOINT=VALUE...]");
     const auto panels = tsk::cli::torque_panels(o.torques, asset.model, asset.skeleton, warnings);
     if (panels.size() != 1)
-      throw Error("--torques: " + std::to_string(panels.size()) + " panels; --error-against compares one setting: give one");
+      throw FileError("--torques: " + std::to_string(panels.size()) + " panels; --error-against compares one setting: give one");
     torques = panels[0].torques;
     label = {"vs example"};
     for (const std::string& l : panels[0].label) label.push_back(l);
@@ -205,7 +205,7 @@ void error_map(const Options& o, const FittedAsset& asset, Evaluator& ev, std::v
   Image img(W, H);
   const int top = static_cast<int>(label.size()) * (style.size + 4) + 2;
   if (H - top < 1)
-    throw Error("a " + std::to_string(W) + "x" + std::to_string(H) + " image has no room for its labels: give a larger --height");
+    throw FileError("a " + std::to_string(W) + "x" + std::to_string(H) + " image has no room for its labels: give a larger --height");
   const double aspect = double(W - bar) / (H - top);
   const SheetView view = sheet_view(o, asset);
   std::array<double, 3> forward, up;
@@ -426,7 +426,8 @@ int main(int argc, char** argv) {
       ->excludes(heat);
   app.add_option("-o,--output", o.output, "Output image: .png, .exr, ... (OpenImageIO picks the format by extension)");
   app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
-  app.add_option("--height", o.height, "Sheet height in pixels (default 320)")->check(CLI::Range(16, 16384));
+  app.add_option("--height", o.height, "Sheet height in pixels (default 320 per row; 480 seen front, back or side)")
+      ->check(CLI::Range(16, 16384));
   app.add_option("--tint-scale", o.tint_scale_mm, "Displacement (mm) drawn at full tint (default: the sheet's largest), to compare sheets")
       ->check(CLI::Validator(
           [](std::string& text) {

@@ -49,9 +49,9 @@ bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-std::string with_unit(double v, const std::string& unit) {
+std::string with_unit(double v, const std::string& unit, int significant = 6) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, "%g %s", v, unit.c_str());
+  std::snprintf(buf, sizeof buf, "%.*g %s", significant, v, unit.c_str());
   return buf;
 }
 
@@ -73,7 +73,7 @@ std::vector<TorquePanel> one_channel_panels(const std::vector<std::string>& opti
         char* end = nullptr;
         v = std::strtod(item.c_str(), &end);
         if (item.empty() || *end != '\0' || !std::isfinite(v))
-          throw Error("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120, or min / max)");
+          throw FileError("--torques: '" + item + "' is not a number (give a comma-separated list, e.g. 0,60,120, or min / max)");
       }
       out.push_back({{v}, {torque_label(v, m.torque_unit)}});
     }
@@ -88,13 +88,13 @@ TorquePanel several_channel_panel(const std::string& spec, size_t number, const 
   if (spec == "max") return {all_at(m, true), {"all at maximum"}};
   std::string list;
   for (size_t k = 0; k < m.channel_count(); ++k) list += (k ? ", " : "") + channel_joint_name(m, skeleton, k);
-  if (spec.empty()) throw Error(where + ": is empty; give min, max or JOINT=VALUE[,JOINT=VALUE...] (channels: " + list + ")");
+  if (spec.empty()) throw FileError(where + ": is empty; give min, max or JOINT=VALUE[,JOINT=VALUE...] (channels: " + list + ")");
   const std::string syntax = check_torque_option(spec);
-  if (!syntax.empty()) throw Error(where + ": " + syntax + "; or min / max (channels: " + list + ")");
+  if (!syntax.empty()) throw FileError(where + ": " + syntax + "; or min / max (channels: " + list + ")");
   const TorqueOption parsed = parse_torque_option(spec);
   if (parsed.bare)
-    throw Error(where + ": the model has " + std::to_string(m.channel_count()) + " torque channels (" + list +
-                "); give JOINT=VALUE[,JOINT=VALUE...], min or max");
+    throw FileError(where + ": the model has " + std::to_string(m.channel_count()) + " torque channels (" + list +
+                    "); give JOINT=VALUE[,JOINT=VALUE...], min or max");
   std::vector<std::string> ignored;  // "left out, at its minimum": the label says which channels are loaded
   std::vector<double> torques;
   try {
@@ -102,7 +102,7 @@ TorquePanel several_channel_panel(const std::string& spec, size_t number, const 
   } catch (const Error& e) {
     std::string why = e.what();
     if (why.rfind("--torque: ", 0) == 0) why = why.substr(10);
-    throw Error(where + ": " + why);
+    throw FileError(where + ": " + why);
   }
   TorquePanel p{torques, {}};
   for (const auto& [name, value] : parsed.named) {
@@ -121,7 +121,9 @@ TorquePanel several_channel_panel(const std::string& spec, size_t number, const 
 
 }  // namespace
 
-std::string torque_label(double torque, const std::string& unit) { return "torque " + with_unit(torque, unit); }
+std::string torque_label(double torque, const std::string& unit, int significant) {
+  return "torque " + with_unit(torque, unit, significant);
+}
 
 std::string channel_joint_name(const TorqueModel& m, const Skeleton& skeleton, size_t k) {
   const int node = m.several_channels() ? m.channels[k].node : m.torque_node;
@@ -130,7 +132,7 @@ std::string channel_joint_name(const TorqueModel& m, const Skeleton& skeleton, s
 }
 
 std::vector<std::string> loaded_channel_lines(const TorqueModel& m, const Skeleton& skeleton, const std::vector<double>& torques,
-                                              size_t max_lines) {
+                                              size_t max_lines, int significant) {
   std::vector<size_t> loaded;
   for (size_t k = 0; k < torques.size(); ++k)
     if (torques[k] > channel_range(m, k).min) loaded.push_back(k);
@@ -140,7 +142,8 @@ std::vector<std::string> loaded_channel_lines(const TorqueModel& m, const Skelet
       lines.push_back("+" + std::to_string(loaded.size() - i) + " more channels loaded");
       break;
     }
-    lines.push_back(channel_joint_name(m, skeleton, loaded[i]) + " " + with_unit(torques[loaded[i]], channel_range(m, loaded[i]).unit));
+    lines.push_back(channel_joint_name(m, skeleton, loaded[i]) + " " +
+                    with_unit(torques[loaded[i]], channel_range(m, loaded[i]).unit, significant));
   }
   return lines;
 }
@@ -183,10 +186,10 @@ std::vector<TorquePanel> torque_panels(const std::vector<std::string>& option, c
       for (const std::string& spec : split(occurrence, ";"))
         out.push_back(several_channel_panel(spec, out.size() + 1, m, skeleton, warnings));
   }
-  if (out.empty()) throw Error("--torques: the list is empty");
+  if (out.empty()) throw FileError("--torques: the list is empty");
   if (out.size() > kMaxPreviewPanels)
-    throw Error("--torques: " + std::to_string(out.size()) + " panels; a sheet holds at most " + std::to_string(kMaxPreviewPanels) +
-                " panels: give fewer (or render several sheets)");
+    throw FileError("--torques: " + std::to_string(out.size()) + " panels; a sheet holds at most " + std::to_string(kMaxPreviewPanels) +
+                    " panels: give fewer (or render several sheets)");
   return out;
 }
 

@@ -28,16 +28,17 @@ struct TorquePanel {
 std::vector<TorquePanel> torque_panels(const std::vector<std::string>& option, const TorqueModel& model, const Skeleton& skeleton,
                                        std::vector<std::string>& warnings);
 
-// The label of a one-channel torque ("torque 60 N*m"), as the one-channel sheets always drew it.
-std::string torque_label(double torque, const std::string& unit);
+// The label of a one-channel torque ("torque 60 N*m", %g with `significant` digits), as the
+// one-channel sheets always drew it.
+std::string torque_label(double torque, const std::string& unit, int significant = 6);
 
 // A channel's name: its joint's node name, or its node index for an unnamed joint.
 std::string channel_joint_name(const TorqueModel& model, const Skeleton& skeleton, size_t channel);
 
-// One line per channel whose torque is above its minimum ("lowerarm_l 40 N*m"), at most `max_lines`
-// (the rest summed up in a last line).
+// One line per channel whose torque is above its minimum ("lowerarm_l 40 N*m", `significant` digits),
+// at most `max_lines` (the rest summed up in a last line).
 std::vector<std::string> loaded_channel_lines(const TorqueModel& model, const Skeleton& skeleton, const std::vector<double>& torques,
-                                              size_t max_lines = 6);
+                                              size_t max_lines = 6, int significant = 6);
 
 // The channels of "one side loaded": those whose joint names say left (`_l`, `.l`, `-l` at the end,
 // or `left` anywhere, any case); when none does, the first half. `left` tells which rule applied.
