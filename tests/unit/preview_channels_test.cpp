@@ -66,7 +66,7 @@ const std::string& two_channel_model() {
     o.threads = 2;
     const fs::path dir = fs::path(TSK_SCRATCH_DIR);
     fs::create_directories(dir);
-    const std::string out = (dir / "two_channels.glb").string();
+    std::string out = (dir / "two_channels.glb").string();
     write_fitted_asset(set.manifest.rig, fit_model(set, o), out);
     return out;
   }();
