@@ -104,11 +104,13 @@ TorquePanel several_channel_panel(const std::string& spec, size_t number, const 
     if (why.rfind("--torque: ", 0) == 0) why = why.substr(10);
     throw FileError(where + ": " + why);
   }
-  TorquePanel p{torques, {}};
+  // The channels left out sit at their minimum (not at the asset's current `value`): a sheet compares settings.
+  TorquePanel p{all_at(m, false), {}};
   for (const auto& [name, value] : parsed.named) {
     for (size_t k = 0; k < m.channel_count(); ++k) {
       if (channel_joint_name(m, skeleton, k) != name && std::to_string(m.channels[k].node) != name) continue;
       const Range r = channel_range(m, k);
+      p.torques[k] = torques[k];
       p.label.push_back(channel_joint_name(m, skeleton, k) + " " + with_unit(value, r.unit));
       if (value < r.min || value > r.max)
         warnings.push_back(where + ": torque " + readable_number(value) + " of channel '" + name + "' is outside the trained range [" +
