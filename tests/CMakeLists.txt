@@ -47,7 +47,7 @@ endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
   check_layering check_public_includes eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
-  install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_golden real_assets reattach schema_and_validator
+  install_consumer lint_corpus lint_samples makehuman_sample output_safety preview_animation preview_golden real_assets reattach schema_and_validator
   silent_wrong stats_vs_statsmodels
   makehuman_body_sample
   synth_reproducible twist_sample uri_confinement

@@ -11,7 +11,7 @@ if(TARGET torqueskin_gpu)
 endif()
 # cmd_preview.cpp is torqueskin-preview's (it links Embree and OpenImageIO); the main CLI execs it.
 if(TARGET torqueskin_render)
-  add_executable(torqueskin_preview cmd_preview.cpp exit_status.cpp preview_torque_panels.cpp torque_option.cpp)
+  add_executable(torqueskin_preview cmd_preview.cpp exit_status.cpp preview_frames.cpp preview_torque_panels.cpp torque_option.cpp)
   set_target_properties(torqueskin_preview PROPERTIES OUTPUT_NAME torqueskin-preview RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_link_libraries(torqueskin_preview PRIVATE torqueskin_render torqueskin CLI11::CLI11 nlohmann_json::nlohmann_json)
   tsk_target_warnings(torqueskin_preview)

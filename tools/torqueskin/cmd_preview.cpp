@@ -12,6 +12,7 @@
 #include <render/raycast.h>
 #include <render/sheet.h>
 #include <render/text.h>
+#include <torqueskin/animation.h>
 #include <torqueskin/evaluate.h>
 #include <torqueskin/examples.h>
 #include <torqueskin/fitted_asset.h>
@@ -28,6 +29,7 @@
 #include <sstream>
 
 #include "exit_status.h"
+#include "preview_frames.h"
 #include "preview_torque_panels.h"
 
 namespace {
@@ -52,6 +54,7 @@ void save_image_safely(const Image& img, const std::string& path) {
 
 struct Options {
   std::string model, pose, error_against, output, job, view;
+  std::string animation, frames;     // --animation CLIP [--frames A:B:STEP]: a contact sheet
   std::vector<std::string> torques;  // --torques, each occurrence (preview_torque_panels.h)
   bool channel_heat = false;
   int width = 0, height = 0;   // the sheet; 0 = default
@@ -302,13 +305,68 @@ void channel_heat_sheet(const Options& o, const FittedAsset& asset, Evaluator& e
   save_image_safely(draw_sheet(sheet, s), o.output);
 }
 
+// A contact-sheet panel's label: its time and the torques the clip gives there.
+std::vector<std::string> clip_panel_label(const FittedAsset& asset, double time, const ClipSample& s) {
+  std::vector<std::string> label{"t = " + tsk::cli::readable_number(time) + " s"};
+  bool animated = false;
+  for (bool a : s.torque_animated) animated = animated || a;
+  const TorqueModel& m = asset.model;
+  if (!m.several_channels()) {
+    label.push_back(tsk::cli::torque_label(s.torques[0], m.torque_unit, 3));
+  } else {
+    const std::vector<std::string> loaded = tsk::cli::loaded_channel_lines(m, asset.skeleton, s.torques, 6, 3);
+    if (loaded.empty()) label.push_back("all at minimum");
+    label.insert(label.end(), loaded.begin(), loaded.end());
+  }
+  if (!animated) label.push_back("(torque not animated)");
+  return label;
+}
+
+// --animation: a contact sheet of a clip, one panel per sampled time (row by row), each posed and
+// torqued as the clip gives it, tinted by how far the torque moved it from the same pose at every
+// channel's minimum (the muscle, not the motion), one scale for the sheet.
+void clip_sheet(const Options& o, const FittedAsset& asset, Evaluator& ev) {
+  const size_t clip = find_clip(asset, o.animation);
+  ClipInfo info;
+  for (const ClipInfo& c : list_clips(asset))
+    if (c.index == clip) info = c;
+  const std::string name = info.name.empty() ? std::to_string(clip) : info.name;
+  const std::vector<double> times = tsk::cli::contact_sheet_times(o.frames, name, info.start, info.end);
+  const std::vector<double> lows = torques_at(asset.model, 0.0);
+  std::vector<RenderMesh> meshes;
+  std::vector<std::vector<double>> disp;
+  std::vector<std::vector<std::string>> labels;
+  double dmax = 0.0;
+  for (double t : times) {
+    const ClipSample s = sample_clip(asset, clip, t);
+    const std::string what = "clip '" + name + "' at " + tsk::cli::readable_number(t) + " s";
+    meshes.push_back(posed_mesh(ev, asset, s.locals, s.torques, what));
+    disp.push_back(displacement(meshes.back(), posed_mesh(ev, asset, s.locals, lows, what)));
+    for (double d : disp.back()) dmax = std::max(dmax, d);
+    labels.push_back(clip_panel_label(asset, t, s));
+  }
+  const double full = o.tint_scale_mm > 0 ? 1e-3 * o.tint_scale_mm : dmax;
+  for (size_t k = 0; k < meshes.size(); ++k) tint(meshes[k], disp[k], full);
+  const int n = static_cast<int>(meshes.size()), columns = std::min(n, tsk::cli::kContactColumns);
+  SheetOptions s = sheet_options(o, sheet_view(o, asset), columns, (n + columns - 1) / columns);
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "clip '%s'; tint: moved by the torque vs the same pose at minimum, max %.2f mm", name.c_str(),
+                1000.0 * dmax);
+  s.caption = buf;
+  std::vector<SheetPanel> sheet;
+  for (int k = 0; k < n; ++k) sheet.push_back({&meshes[k], labels[k]});
+  save_image_safely(draw_sheet(sheet, s), o.output);
+}
+
 int preview(const Options& o) {
   const FittedAsset asset = load_fitted_asset(o.model);
   std::vector<std::string> warnings = asset.warnings;
   Evaluator ev(asset.model, asset.geometry, asset.skeleton);
   std::vector<Mat4> local = asset.skeleton.rest_local;
   if (!o.pose.empty()) local = load_pose(o.pose, asset.skeleton, &warnings);
-  if (!o.error_against.empty())
+  if (!o.animation.empty())
+    clip_sheet(o, asset, ev);
+  else if (!o.error_against.empty())
     error_map(o, asset, ev, local, warnings);
   else if (o.channel_heat)
     channel_heat_sheet(o, asset, ev, local);
@@ -405,14 +463,17 @@ int main(int argc, char** argv) {
   CLI::App app{"torqueskin preview: ray-cast renders of a fitted asset at several torques (PNG/EXR by extension), or an error heat map"};
   Options o;
   app.add_option("model", o.model, "Fitted asset (.glb/.gltf with TSK_torque_skinning)")->check(CLI::ExistingFile);
-  app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--torques", o.torques,
-                 "Torques, one panel each: a one-channel model takes numbers, min or max separated by commas (default: min, middle, max "
-                 "of the trained range); a several-channel model takes panels separated by ';' (or the option repeated), each min (every "
-                 "channel at its minimum), max, or JOINT=V[,JOINT=V...] (the others at their minimum) (default: min;max;the left side at "
-                 "maximum)")
-      ->allow_extra_args(false);
+  auto* pose =
+      app.add_option("--pose", o.pose, "glTF whose nodes give the pose (default: the rest pose; with --error-against: the example's)")
+          ->check(CLI::ExistingFile);
+  auto* torques =
+      app.add_option(
+             "--torques", o.torques,
+             "Torques, one panel each: a one-channel model takes numbers, min or max separated by commas (default: min, middle, max "
+             "of the trained range); a several-channel model takes panels separated by ';' (or the option repeated), each min (every "
+             "channel at its minimum), max, or JOINT=V[,JOINT=V...] (the others at their minimum) (default: min;max;the left side at "
+             "maximum)")
+          ->allow_extra_args(false);
   auto* heat = app.add_flag("--channel-heat", o.channel_heat,
                             "One panel per torque channel at its maximum (the others at their minimum), coloured by how far it moved from "
                             "every channel at its minimum, each panel on its own peak (--tint-scale MM: all on one scale)");
@@ -420,10 +481,18 @@ int main(int argc, char** argv) {
                  "fit: along the direction the meshes spread least (default for one channel); front / back / side: a standing figure, "
                  "glTF's +Y up, seen from +Z / -Z / +X (its left) (default front for several channels)")
       ->check(CLI::IsMember({"fit", "front", "back", "side"}));
-  app.add_option("--error-against", o.error_against,
-                 "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
-      ->check(CLI::ExistingFile)
-      ->excludes(heat);
+  auto* error = app.add_option("--error-against", o.error_against,
+                               "Example .glb: render the squared error per vertex against it (torque from its asset.extras or --torques)")
+                    ->check(CLI::ExistingFile)
+                    ->excludes(heat);
+  auto* animation = app.add_option("--animation", o.animation,
+                                   "A contact sheet of this clip (name or index): one panel per --frames time, posed and torqued as the "
+                                   "clip gives it, tinted by how far the torque moved it");
+  app.add_option("--frames", o.frames,
+                 "With --animation: A:B:STEP, the times (seconds) of the panels, within the clip's range, at most 16 (4 per row) "
+                 "(default: 8 times spread over the clip)")
+      ->needs(animation);
+  animation->excludes(pose)->excludes(torques)->excludes(heat)->excludes(error);  // the clip gives pose and torques
   app.add_option("-o,--output", o.output, "Output image: .png, .exr, ... (OpenImageIO picks the format by extension)");
   app.add_option("--width", o.width, "Sheet width in pixels (default 256 per panel)")->check(CLI::Range(16, 16384));
   app.add_option("--height", o.height, "Sheet height in pixels (default 320 per row; 480 seen front, back or side)")
