@@ -1,11 +1,12 @@
-"""Adds animation clips to a fitted one-channel asset (.glb) for the preview contact-sheet test.
+"""Adds animation clips to a fitted asset (.glb) for the preview contact-sheet test.
 
 Usage: preview_make_clip.py FITTED.glb EXAMPLES_DIR JOINT OUT.glb
 
 Clip 0 "curl": JOINT's rotation from its rest rotation to that of the most flexed example in
-EXAMPLES_DIR and back (keys at 0, 1.5, 3 s, LINEAR), and the torque channel
-(KHR_animation_pointer at /nodes/N/extensions/TSK_torque_skinning/torque/value) from the minimum to
-the maximum and back at the same keys. Clip 1 "hold": the torque alone, STEP, at the maximum from 1 s.
+EXAMPLES_DIR and back (keys at 0, 1.5, 3 s, LINEAR), and the torque (KHR_animation_pointer at
+/nodes/N/extensions/TSK_torque_skinning/torque/value, or every .../torques/K/value of a layout-2
+model) from the minimum to the maximum and back at the same keys. Clip 1 "hold": the torque alone,
+STEP, at the maximum from 1 s.
 Written with this script's own GLB writer (tsk_gltf reads it), independent of torqueskin.
 """
 
@@ -41,8 +42,11 @@ def main():
                key=lambda q: quat_angle(q, rest))
     node = next(i for i, n in enumerate(doc["nodes"]) if "TSK_torque_skinning" in n.get("extensions", {}))
     joint_node = next(i for i, n in enumerate(doc["nodes"]) if n.get("name") == joint)
-    torque = doc["nodes"][node]["extensions"]["TSK_torque_skinning"]["torque"]
-    lo, hi = torque["min"], torque["max"]
+    ext = doc["nodes"][node]["extensions"]["TSK_torque_skinning"]
+    # Layout version 1: the one `torque`; version 2: every channel of `torques`, all driven alike.
+    base = f"/nodes/{node}/extensions/TSK_torque_skinning"
+    channels = ([(f"{base}/torque/value", ext["torque"])] if "torque" in ext else
+                [(f"{base}/torques/{k}/value", c) for k, c in enumerate(ext["torques"])])
 
     data = bytearray(asset.buffers[0][: doc["buffers"][0]["byteLength"]])
 
@@ -59,22 +63,20 @@ def main():
         doc.setdefault("accessors", []).append(acc)
         return len(doc["accessors"]) - 1
 
-    pointer = f"/nodes/{node}/extensions/TSK_torque_skinning/torque/value"
     keys = accessor([0.0, 1.5, 3.0], "SCALAR")
     rotations = accessor(rest + bent + rest, "VEC4")
-    torques = accessor([lo, hi, lo], "SCALAR")
     hold_keys = accessor([0.0, 1.0, 2.0], "SCALAR")
-    hold = accessor([lo, hi, hi], "SCALAR")
-    ptr = lambda s: {"sampler": s, "target": {"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": pointer}}}}
-    doc["animations"] = [
-        {"name": "curl",
-         "samplers": [{"input": keys, "output": rotations, "interpolation": "LINEAR"},
-                      {"input": keys, "output": torques, "interpolation": "LINEAR"}],
-         "channels": [{"sampler": 0, "target": {"node": joint_node, "path": "rotation"}}, ptr(1)]},
-        {"name": "hold",
-         "samplers": [{"input": hold_keys, "output": hold, "interpolation": "STEP"}],
-         "channels": [ptr(0)]},
-    ]
+    ptr = lambda s, p: {"sampler": s, "target": {"path": "pointer", "extensions": {"KHR_animation_pointer": {"pointer": p}}}}
+    curl = {"name": "curl", "samplers": [{"input": keys, "output": rotations, "interpolation": "LINEAR"}],
+            "channels": [{"sampler": 0, "target": {"node": joint_node, "path": "rotation"}}]}
+    hold = {"name": "hold", "samplers": [], "channels": []}
+    for pointer, c in channels:
+        lo, hi = c["min"], c["max"]
+        curl["samplers"].append({"input": keys, "output": accessor([lo, hi, lo], "SCALAR"), "interpolation": "LINEAR"})
+        curl["channels"].append(ptr(len(curl["samplers"]) - 1, pointer))
+        hold["samplers"].append({"input": hold_keys, "output": accessor([lo, hi, hi], "SCALAR"), "interpolation": "STEP"})
+        hold["channels"].append(ptr(len(hold["samplers"]) - 1, pointer))
+    doc["animations"] = [curl, hold]
     used = doc.setdefault("extensionsUsed", [])
     if "KHR_animation_pointer" not in used:
         used.append("KHR_animation_pointer")

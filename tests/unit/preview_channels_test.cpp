@@ -249,3 +249,23 @@ TEST(PreviewChannels, ErrorAgainst) {
   EXPECT_NE(two.rc, 0);
   EXPECT_NE(two.err.find("give one"), std::string::npos) << two.err;
 }
+
+// --animation on a several-channel model: tests/cli/preview_make_clip.py adds a clip bending the elbow
+// and driving both channels (torques/K/value) from their minimum to their maximum and back over 3 s.
+TEST(PreviewChannels, AnimationContactSheet) {
+  if (!preview_built()) GTEST_SKIP() << "torqueskin-preview not built (TSK_BUILD_RENDER=OFF)";
+  const std::string clip = scratch("two_channels_clip.glb"), out = scratch("clip.ppm");
+  ASSERT_EQ(std::system(("python3 " + std::string(TSK_SOURCE_DIR) + "/tests/cli/preview_make_clip.py " + two_channel_model() + " " + kArm +
+                         "/examples elbow " + clip)
+                            .c_str()),
+            0);
+  const std::string cli =
+      std::string(TSK_CLI) + " preview " + clip + " --builtin-font --view fit --animation curl --frames 0:3:1.5 -o " + out;
+  ASSERT_EQ(std::system(cli.c_str()), 0) << cli;
+  const Ppm img = read_ppm(out);
+  ASSERT_EQ(img.width, 3 * 256);
+  // Torques at their minimum at 0 s and 3 s (no tint), at their maximum at 1.5 s.
+  EXPECT_EQ(warm_pixels(img, 0, 256), 0);
+  EXPECT_GT(warm_pixels(img, 256, 512), 200);
+  EXPECT_EQ(warm_pixels(img, 512, 768), 0);
+}
