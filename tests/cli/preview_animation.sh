@@ -86,13 +86,13 @@ refuse() {
   grep -qF -- "$fragment" "$work/bad.txt" || fail "preview $*: message lacks '$fragment': $(cat "$work/bad.txt")"
   [ ! -e "$work/bad.png" ] || fail "preview $* wrote a sheet"
 }
-refuse 2 "is not A:B:STEP" --animation curl --frames 0:3
-refuse 2 "is not A:B:STEP" --animation curl --frames a:b:c
-refuse 2 "is not A:B:STEP" --animation curl --frames 0:nan:1
-refuse 2 "is not A:B:STEP" --animation curl --frames 0:1:2:3
-refuse 2 "must be above 0" --animation curl --frames 0:3:0
-refuse 2 "must be above 0" --animation curl --frames 0:3:-1
-refuse 2 "after its end" --animation curl --frames 3:0:1
+refuse 2 "needs A:B:STEP" --animation curl --frames 0:3
+refuse 2 "needs A:B:STEP" --animation curl --frames a:b:c
+refuse 2 "needs A:B:STEP" --animation curl --frames 0:nan:1
+refuse 2 "needs A:B:STEP" --animation curl --frames 0:1:2:3
+refuse 2 "STEP must be greater than 0" --animation curl --frames 0:3:0
+refuse 2 "STEP must be greater than 0" --animation curl --frames 0:3:-1
+refuse 2 "B must not be before A" --animation curl --frames 3:0:1
 refuse 2 "clip 'curl' runs from 0 s to 3 s" --animation curl --frames 0:10:1
 refuse 2 "runs from 0 s to 3 s" --animation curl --frames=-1:3:1
 refuse 2 "at most 16" --animation curl --frames 0:3:0.1

@@ -1,5 +1,5 @@
 // `preview --animation CLIP --frames A:B:STEP`: the times of a contact sheet's panels, A, A+STEP, ...
-// up to B (B itself when the steps reach it), within the clip's time range.
+// up to B, read as `pose --frames` reads them (frame_range.h), within the clip's time range.
 #pragma once
 #include <string>
 #include <vector>
