@@ -24,7 +24,7 @@ std::vector<double> contact_sheet_times(const std::string& frames, const std::st
     for (int i = 0; i < 8; ++i) t.push_back(i == 7 ? end : start + (end - start) * i / 7.0);
     return t;
   }
-  const std::vector<double> t = parse_frame_range(frames);  // the syntax and bounds of `pose --frames`
+  std::vector<double> t = parse_frame_range(frames);  // the syntax and bounds of `pose --frames`
   // A millionth of the clip's length absorbs the decimal spelling of its key times.
   const double slack = 1e-6 * std::max(1.0, end - start);
   if (t.front() < start - slack || t.back() > end + slack) throw FileError("--frames: " + frames + " reaches outside the clip: " + range);
