@@ -4,7 +4,8 @@
 # torques cycle independently): the text has one degree-study section per channel and the per-channel
 # summary line, the JSON one entry per channel, the CSV a channel column, and `torqueskin stats` on the
 # CSV reproduces every channel's ANOVA as eval computed it (unit vertex-example); the angle protocols,
-# --paired and --report are refused naming the reason; kfold skips the folds that miss a channel's end.
+# --paired and --report are refused naming the reason; kfold skips the folds that miss a channel's end;
+# `fit` refuses to write the shoulder channel, which moves no triangle.
 set -uo pipefail
 tsk="$1"; src="$2"; work="$3"
 rm -rf "$work"; mkdir -p "$work"
@@ -92,4 +93,10 @@ grep -q "^Degree study per channel: protocol held-out ([0-9]* examples of $work/
 rc=$?
 [ "$rc" = 1 ] && grep -q "samples/arm/heldout.json: has 1 torque channel, the training manifest 2; list the same channels in both" "$work/heldout1.err" ||
   fail "a one-channel held-out set: exit $rc, $(cat "$work/heldout1.err")"
+# `fit` of the same manifest writes nothing: the shoulder channel moves no triangle, and its
+# accessors would have count 0, which glTF forbids.
+"$tsk" -q fit "$m" -o "$work/two.glb" > /dev/null 2> "$work/fit.err"
+rc=$?
+[ "$rc" = 1 ] && [ ! -e "$work/two.glb" ] && grep -q "two.glb: not written: torque channel 1 (joint 'shoulder') affects no triangle" "$work/fit.err" ||
+  fail "fit with a channel that moves no triangle: exit $rc, $(cat "$work/fit.err")"
 echo "eval_channels: OK"

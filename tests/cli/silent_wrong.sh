@@ -22,12 +22,12 @@ expect_refusal() {
   local name=$1 expect=$2 outfile=$3
   shift 3
   rm -rf "$outfile"
-  local out rc
+  local out rc want=${EXPECT_RC:-1}  # 1: bad content; EXPECT_RC=2 for a bad option
   out=$(timeout 60 "$@" 2>&1 < /dev/null)
   rc=$?
   checked=$((checked + 1))
   local what="$name: ${*:2}"
-  [ "$rc" = 1 ] || { fail "$what: exit $rc, expected 1"; echo "$out" | tail -3 >&2; }
+  [ "$rc" = "$want" ] || { fail "$what: exit $rc, expected $want"; echo "$out" | tail -3 >&2; }
   grep -qF -- "$name" <<< "$out" || { fail "$what: the message does not name the file"; echo "$out" | tail -3 >&2; }
   grep -qF -- "$expect" <<< "$out" || { fail "$what: the message lacks '$expect'"; echo "$out" | tail -3 >&2; }
   ! grep -qE "$library_text" <<< "$out" || { fail "$what: library text in the message"; echo "$out" | tail -3 >&2; }
@@ -101,7 +101,7 @@ out=$("$bin" pose "$scratch/valid.glb" --pose "$scratch/corpus/joint_renamed.glb
 # torqueskin-preview: --torques is capped, and a --job file is checked before anything is rendered.
 if [ "$have_preview" = 1 ]; then
   many=$(seq -s, 0 16)
-  expect_refusal --torques "at most 16" "$scratch/many.png" "$bin" preview "$scratch/valid.glb" --torques "$many" -o "$scratch/many.png"
+  EXPECT_RC=2 expect_refusal --torques "at most 16" "$scratch/many.png" "$bin" preview "$scratch/valid.glb" --torques "$many" -o "$scratch/many.png"
   job() {  # name json expect
     printf '%s' "$2" > "$scratch/$1.json"
     expect_refusal "$1.json" "$3" "$scratch/job.png" "$bin" preview --job "$scratch/$1.json"

@@ -6,11 +6,33 @@
 #include "io/draco_compress.h"
 
 namespace tsk {
+namespace {
+
+// A channel that moves no triangle would be written as zero-count accessors, which glTF forbids
+// (accessor.count ≥ 1): refused before any byte is written. Its torque had no significant effect on
+// the examples' shapes (the screening of docs/method.md §13), so the model does not need it.
+void refuse_channels_without_triangles(const TorqueModel& model, const ojson& json, const std::string& output) {
+  for (size_t k = 0; k < model.channels.size(); ++k) {
+    if (!model.channels[k].triangles.empty()) continue;
+    const int node = model.channels[k].node;
+    std::string joint = "node " + std::to_string(node);
+    if (json.contains("nodes") && node >= 0 && static_cast<size_t>(node) < json["nodes"].size() &&
+        json["nodes"][node].contains("name") && json["nodes"][node]["name"].is_string())
+      joint = "'" + json["nodes"][node]["name"].get<std::string>() + "'";
+    throw Error(output + ": not written: torque channel " + std::to_string(k) + " (joint " + joint +
+                ") affects no triangle: its torque has no significant effect on the examples' shapes "
+                "(docs/method.md §13); remove it from the manifest's \"torques\" (and from each example's "
+                "\"torque\"), or give examples whose shapes change with it");
+  }
+}
+
+}  // namespace
 
 FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const TorqueModel& model, const std::string& output,
                                            const FittedAssetWriteOptions& options) {
   FittedAssetWriteSummary summary;
   AssetDocument doc = load_asset_document(rig_path);
+  refuse_channels_without_triangles(model, doc.json, output);
   GltfBuilder builder(doc.json, doc.bin, 0);
   try {
     write_tsk_extension(doc.json, builder, model);
