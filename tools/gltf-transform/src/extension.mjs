@@ -27,6 +27,8 @@
 // - Accessors are written dense (the spec forbids `sparse`), in their own buffer views with no target
 //   and no byteStride; one that a command made shared with mesh data (dedup) is split off again.
 
+import { KHR_ANIMATION_POINTER, TRACK_TOLERANCE, channelOf, compareTracks, readPointerChannels, trackState } from './animation_pointer.mjs';
+
 export const TSK_TORQUE_SKINNING = 'TSK_torque_skinning';
 
 // The fields of layout version 1 that hold accessor indices (schemas/README.md).
@@ -51,12 +53,18 @@ const ACCESSOR_FIELDS = [
   ['predictors', 'frames', 'triangleFrames'],
 ];
 
-// The properties of layout version 1, per object. Anything else is an addition this plugin does not
-// know: it may hold accessor or node indices it cannot renumber, so it is dropped with a warning
-// (every addition is optional by the spec's versioning rule, so the rest stays a valid model).
+// The fields of each `torques[k]` of layout version 2 that hold accessor indices.
+const CHANNEL_ACCESSOR_FIELDS = ['triangles', 'predictors'];
+
+// The properties of layout versions 1 and 2, per object ('torques/*': every channel of version 2).
+// Anything else is an addition this plugin does not know: it may hold accessor or node indices it
+// cannot renumber, so it is dropped with a warning (every addition is optional by the spec's
+// versioning rule, so the rest stays a valid model).
 const KNOWN = {
-  '': ['version', 'formulation', 'skin', 'torque', 'features', 'blend', 'surface', 'poisson', 'predictors', 'extras'],
-  torque: ['joint', 'min', 'max', 'unit', 'extras'],
+  '': ['version', 'formulation', 'skin', 'torque', 'torques', 'features', 'blend', 'surface', 'poisson', 'predictors', 'extras'],
+  torque: ['joint', 'min', 'max', 'unit', 'value', 'extras'],
+  'torques/*': ['joint', 'min', 'max', 'unit', 'value', 'blend', 'triangles', 'predictors', 'extras'],
+  'torques/*/blend': ['rotation', 'scaleShear', 'extras'],
   features: ['terms', 'joints', 'restRotations', 'extras'],
   blend: ['rotation', 'scaleShear', 'extras'],
   surface: ['vertexCount', 'weldMap', 'representatives', 'restPositions', 'triangles', 'extras'],
@@ -65,6 +73,9 @@ const KNOWN = {
   predictors: ['featureCount', 'restFrameInverses', 'min', 'max', 'frames', 'extras'],
   'predictors/frames': ['nodes', 'triangleFrames', 'extras'],
 };
+
+// The layout versions this plugin reads.
+const VERSIONS = [1, 2];
 
 export const REATTACH_HINT =
   'Run the command without the TSK_torque_skinning config (it then drops the extension) and re-attach the model: ' +
@@ -77,15 +88,24 @@ function setPath(obj, path, value) {
   o[path[path.length - 1]] = value;
 }
 
+// The objects at a KNOWN path ('*' matches every element of an array), with their paths.
+function objectsAt(def, parts, prefix = []) {
+  if (!parts.length) return [[prefix.join('/'), def]];
+  const [head, ...rest] = parts;
+  if (head === '*') return Array.isArray(def) ? def.flatMap((d, i) => objectsAt(d, rest, [...prefix, i])) : [];
+  return def && typeof def === 'object' && !Array.isArray(def) && head in def ? objectsAt(def[head], rest, [...prefix, head]) : [];
+}
+
 function dropUnknown(def, logger) {
   const dropped = [];
   for (const [where, keys] of Object.entries(KNOWN)) {
-    const obj = where === '' ? def : getPath(def, where.split('/'));
-    if (!obj || typeof obj !== 'object' || Array.isArray(obj)) continue;
-    for (const key of Object.keys(obj)) {
-      if (!keys.includes(key)) {
-        dropped.push((where ? `${where}/` : '') + key);
-        delete obj[key];
+    for (const [at, obj] of objectsAt(def, where ? where.split('/') : [])) {
+      if (!obj || typeof obj !== 'object' || Array.isArray(obj)) continue;
+      for (const key of Object.keys(obj)) {
+        if (!keys.includes(key)) {
+          dropped.push((at ? `${at}/` : '') + key);
+          delete obj[key];
+        }
       }
     }
   }
@@ -377,6 +397,61 @@ export function createTorqueSkinning(core) {
     }
   }
 
+  // On an animation channel whose KHR_animation_pointer animates a torque value of the node the
+  // channel targets (animation_pointer.mjs): the pointer's tail and the track as read.
+  class TorqueValuePointer extends ExtensionProperty {
+    static EXTENSION_NAME = TSK_TORQUE_SKINNING;
+
+    init() {
+      this.extensionName = TSK_TORQUE_SKINNING;
+      this.propertyType = 'TorqueValuePointer';
+      this.parentTypes = [PropertyType.ANIMATION_CHANNEL];
+    }
+
+    getDefaults() {
+      return Object.assign(super.getDefaults(), { suffix: '', track: null });
+    }
+
+    /** 'torque/value' (layout version 1) or 'torques/K/value' (version 2). */
+    getSuffix() {
+      return this.get('suffix');
+    }
+    setSuffix(suffix) {
+      return this.set('suffix', suffix);
+    }
+    /** The track as read: { interpolation, times, values, ... } (animation_pointer.mjs, trackState). */
+    getTrack() {
+      return this.get('track');
+    }
+    setTrack(track) {
+      return this.set('track', track);
+    }
+  }
+
+  // Marks KHR_animation_pointer as known, so that the reader does not warn it is missing: the pointer
+  // channels themselves are read and written by TSKTorqueSkinning (it needs the nodes' extension
+  // objects, which are read after this one). Without TSK_torque_skinning in the file, a pointer
+  // channel is removed with a warning (glTF-Transform would write it without its pointer).
+  class TSKAnimationPointer extends Extension {
+    static EXTENSION_NAME = KHR_ANIMATION_POINTER;
+    extensionName = KHR_ANIMATION_POINTER;
+
+    read(context) {
+      const json = context.jsonDoc.json;
+      if ((json.extensionsUsed || []).includes(TSK_TORQUE_SKINNING)) return this;
+      readPointerChannels(context, new Map(), new Set(), () => {}, this.document.getLogger());
+      return this;
+    }
+
+    write(context) {
+      // TSKTorqueSkinning.write (later: extensions write in name order) lists it when it wrote a pointer.
+      const json = context.jsonDoc.json;
+      json.extensionsUsed = (json.extensionsUsed || []).filter((e) => e !== KHR_ANIMATION_POINTER);
+      json.extensionsRequired = (json.extensionsRequired || []).filter((e) => e !== KHR_ANIMATION_POINTER);
+      return this;
+    }
+  }
+
   class TSKTorqueSkinning extends Extension {
     static EXTENSION_NAME = TSK_TORQUE_SKINNING;
     extensionName = TSK_TORQUE_SKINNING;
@@ -412,14 +487,19 @@ export function createTorqueSkinning(core) {
     read(context) {
       const logger = this.document.getLogger();
       const json = context.jsonDoc.json;
+      const carriers = new Map(); // node index -> extension definition, for the pointer channels
+      const unsupported = new Set();
       (json.nodes || []).forEach((nodeDef, nodeIndex) => {
         const src = nodeDef.extensions && nodeDef.extensions[TSK_TORQUE_SKINNING];
         if (!src) return;
         const where = `/nodes/${nodeIndex}/extensions/${TSK_TORQUE_SKINNING}`;
-        if (src.version !== 1) {
+        if (!VERSIONS.includes(src.version)) {
           logger.warn(`${TSK_TORQUE_SKINNING}: ${where}: layout version ${src.version} is not supported by this plugin; the extension is dropped.`);
+          unsupported.add(nodeIndex);
           return;
         }
+        if (src.version === 2 && (!Array.isArray(src.torques) || !src.torques.length || src.torques.some((t) => !t || typeof t !== 'object' || Array.isArray(t))))
+          throw new Error(`${TSK_TORQUE_SKINNING}: ${where}/torques: layout version 2 needs an array of torque channel objects.`);
         const def = JSON.parse(JSON.stringify(src));
         dropUnknown(def, logger);
         const prop = this.createTorqueSkinning();
@@ -438,11 +518,21 @@ export function createTorqueSkinning(core) {
           if (i === undefined) continue;
           prop.setAccessor(path.join('/'), accessorAt(i, path.join('/')));
         }
+        (def.version === 2 ? def.torques : []).forEach((channel, k) => {
+          for (const field of CHANNEL_ACCESSOR_FIELDS) {
+            const key = `torques/${k}/${field}`;
+            if (channel[field] !== undefined) prop.setAccessor(key, accessorAt(channel[field], key));
+          }
+        });
         const skin = Number.isInteger(def.skin) ? context.skins[def.skin] : undefined;
         if (!skin) throw new Error(`${TSK_TORQUE_SKINNING}: ${where}/skin: ${def.skin} is not a skin index.`);
         prop.setSkin(skin);
         const named = [];
-        if (def.torque && def.torque.joint !== undefined) named.push(prop.setNodeRef('torque/joint', nodeAt(def.torque.joint, 'torque/joint')).getNodeRef('torque/joint'));
+        const nameNode = (key, j) => named.push(prop.setNodeRef(key, nodeAt(j, key)).getNodeRef(key));
+        if (def.version === 1 && def.torque && def.torque.joint !== undefined) nameNode('torque/joint', def.torque.joint);
+        (def.version === 2 ? def.torques : []).forEach((channel, k) => {
+          if (channel.joint !== undefined) nameNode(`torques/${k}/joint`, channel.joint);
+        });
         ((def.features && def.features.joints) || []).forEach((j, k) => {
           named.push(prop.setNodeRef(`features/joints/${k}`, nodeAt(j, `features/joints/${k}`)).getNodeRef(`features/joints/${k}`));
         });
@@ -455,7 +545,22 @@ export function createTorqueSkinning(core) {
         const node = context.nodes[nodeIndex];
         prop.setSnapshot(new Snapshot(node, named));
         node.setExtension(TSK_TORQUE_SKINNING, prop);
+        carriers.set(nodeIndex, def);
       });
+      this._pointers = [];
+      readPointerChannels(
+        context,
+        carriers,
+        unsupported,
+        (channel, suffix, track) => {
+          const pointer = new TorqueValuePointer(this.document.getGraph()).setSuffix(suffix).setTrack(track);
+          channel.setExtension(TSK_TORQUE_SKINNING, pointer);
+          const animation = channel.listParents().find((p) => p.propertyType === PropertyType.ANIMATION);
+          const a = this.document.getRoot().listAnimations().indexOf(animation);
+          this._pointers.push({ pointer, channel, label: `animation ${a}${animation && animation.getName() ? ` '${animation.getName()}'` : ''}, torque channel ${suffix}` });
+        },
+        logger,
+      );
       return this;
     }
 
@@ -511,6 +616,52 @@ export function createTorqueSkinning(core) {
         if (problems.length) logger.warn(`${TSK_TORQUE_SKINNING}: TEST ONLY: writing a stale model on ${label} (${problems[0]}).`);
         if (repaired) logger.info(`${TSK_TORQUE_SKINNING}: ${label}: ${repaired}; the model follows (weld map, representatives${repaired.includes('triangles') ? ', triangles and the per-triangle data' : ''}).`);
         this._prepareAccessors(prop);
+      }
+      this._checkPointers();
+    }
+
+    // The torque tracks (animation_pointer.mjs): each pointer channel read must still be in its clip,
+    // target a node carrying the extension with that torque channel, and give the same torques within
+    // TRACK_TOLERANCE of the channel's range; keys a command moved further are put back. Their
+    // accessors are written dense and not normalized, as the contract has it. (To drop a torque
+    // channel through the API, dispose its TorqueValuePointer too: channel.getExtension(TSK_torque_skinning).)
+    _checkPointers() {
+      const logger = this.document.getLogger();
+      for (const { pointer, channel, label } of this._pointers || []) {
+        if (pointer.isDisposed()) continue;
+        const fail = (what) => {
+          throw new Error(
+            `${TSK_TORQUE_SKINNING}: refusing to write ${label}: ${what}, so the clip's torque would be lost. ` +
+              'Leave this command out of the pipeline for this asset, or run it before adding the torque track (`torqueskin torque`).',
+          );
+        };
+        if (channel.isDisposed() || !channel.listParents().some((p) => p.propertyType === PropertyType.ANIMATION)) fail('this command removed its channel');
+        const node = channel.getTargetNode();
+        const prop = node ? node.getExtension(TSK_TORQUE_SKINNING) : null;
+        if (!prop) fail(node ? `node '${node.getName() || '?'}' it animates no longer carries the extension` : 'this command removed the node it animates');
+        const torque = channelOf(prop.getDefinition(), pointer.getSuffix());
+        if (!torque) fail(`node '${node.getName() || '?'}' has no such torque channel any more`);
+        const sampler = channel.getSampler();
+        if (!sampler) fail('its channel lost its sampler');
+        const before = pointer.getTrack();
+        const now = trackState(sampler);
+        const tolerance = TRACK_TOLERANCE * Math.abs(torque.max - torque.min);
+        const change = compareTracks(before, now, tolerance);
+        if (change) {
+          const buffer = (sampler.getOutput() && sampler.getOutput().getBuffer()) || this.document.getRoot().listBuffers()[0];
+          const input = this.document.createAccessor().setType(before.inputAccessorType).setArray(before.times.slice()).setBuffer(buffer);
+          const output = this.document
+            .createAccessor()
+            .setType(before.outputAccessorType)
+            .setArray(before.values.slice())
+            .setNormalized(before.normalized)
+            .setBuffer(buffer);
+          sampler.setInput(input).setOutput(output).setInterpolation(before.interpolation);
+          logger.warn(`${TSK_TORQUE_SKINNING}: ${label}: this command changed the torque track (${change}); its ${before.times.length} original keys are kept.`);
+        } else if (now.times.length !== before.times.length) {
+          logger.info(`${TSK_TORQUE_SKINNING}: ${label}: ${before.times.length} → ${now.times.length} keys, the torque within ${tolerance.toPrecision(3)} at every key time.`);
+        }
+        for (const accessor of [sampler.getInput(), sampler.getOutput()]) if (accessor.getSparse()) accessor.setSparse(false);
       }
     }
 
@@ -584,6 +735,18 @@ export function createTorqueSkinning(core) {
         gather('predictors/min', 9 * F);
         gather('predictors/max', 9 * F);
         gather('predictors/frames/triangleFrames', 1);
+        // Layout version 2: each channel's triangles (positions in activeTriangles, ascending) and
+        // its delta predictors, one 9 x F block per listed triangle, follow the active triangles.
+        (prop.getDefinition().torques || []).forEach((_, k) => {
+          const listKey = `torques/${k}/triangles`, predKey = `torques/${k}/predictors`;
+          if (!prop.getAccessor(listKey) || !prop.getAccessor(predKey)) return;
+          const list = arr(listKey), pred = arr(predKey), width = 9 * F;
+          const order = Array.from(list, (k0, i) => [sigmaInv[k0], i]).sort((x, y) => x[0] - y[0]);
+          const newPred = new pred.constructor(pred.length);
+          order.forEach(([, i], j) => newPred.set(pred.subarray(i * width, i * width + width), j * width));
+          this._replaceArray(prop, listKey, list.constructor.from(order, ([k2]) => k2));
+          this._replaceArray(prop, predKey, newPred);
+        });
         // Each free vertex's incidences, renumbered and in ascending triangle order (torqueskin's
         // reader requires that order).
         const offsets = arr('poisson/incidenceOffsets');
@@ -630,9 +793,40 @@ export function createTorqueSkinning(core) {
         nodeDef.extensions = nodeDef.extensions || {};
         nodeDef.extensions[TSK_TORQUE_SKINNING] = def;
       }
+      this._writePointers(context);
+      return this;
+    }
+
+    // Each torque channel as the contract has it: no target.node; the pointer with the index the
+    // node was written at. KHR_animation_pointer in extensionsUsed (never required) when one was.
+    _writePointers(context) {
+      const json = context.jsonDoc.json;
+      let written = 0;
+      for (const animation of this.document.getRoot().listAnimations()) {
+        const animationDef = json.animations && json.animations[context.animationIndexMap.get(animation)];
+        if (!animationDef) continue;
+        animation.listChannels().forEach((channel, c) => {
+          const pointer = channel.getExtension(TSK_TORQUE_SKINNING);
+          if (!pointer) return;
+          const node = channel.getTargetNode();
+          const nodeIndex = node ? context.nodeIndexMap.get(node) : undefined;
+          if (nodeIndex === undefined) throw new Error(`${TSK_TORQUE_SKINNING}: animation '${animation.getName()}' channel ${c}: its node was not written`);
+          animationDef.channels[c].target = {
+            path: 'pointer',
+            extensions: { [KHR_ANIMATION_POINTER]: { pointer: `/nodes/${nodeIndex}/extensions/${TSK_TORQUE_SKINNING}/${pointer.getSuffix()}` } },
+          };
+          ++written;
+        });
+      }
+      const used = (json.extensionsUsed || []).filter((e) => e !== KHR_ANIMATION_POINTER);
+      if (written) used.push(KHR_ANIMATION_POINTER);
+      json.extensionsUsed = used.sort();
+      const required = (json.extensionsRequired || []).filter((e) => e !== KHR_ANIMATION_POINTER);
+      if (required.length) json.extensionsRequired = required;
+      else delete json.extensionsRequired;
       return this;
     }
   }
 
-  return { TSKTorqueSkinning, TorqueSkinning };
+  return { TSKTorqueSkinning, TorqueSkinning, TSKAnimationPointer, TorqueValuePointer };
 }
