@@ -23,6 +23,8 @@ ACCESSORS = {"weldMap", "representatives", "restPositions", "triangles", "freeVe
              "incidenceOffsets", "incidenceTriangles", "incidenceCorners", "permutation", "columnPointers",
              "rowIndices", "values", "restFrameInverses", "min", "max", "triangleFrames"}
 NODES = {("torque", "joint"), ("features", "joints"), ("frames", "nodes")}
+# Layout version 2: each torques[k] names its joint and holds two accessors.
+CHANNEL_ACCESSORS = {"triangles", "predictors"}
 
 
 def load(path):
@@ -117,18 +119,26 @@ def same_model(orig_path, exp_path):
             for k in a:
                 walk(a[k], b[k], path + (k,))
             return
+        if isinstance(a, list) and a and isinstance(a[0], dict):  # torques (layout version 2)
+            if not isinstance(b, list) or len(a) != len(b):
+                problems.append(f"{'/'.join(path)}: {len(a)} entries -> {len(b) if isinstance(b, list) else b!r}")
+                return
+            for k, (x, y) in enumerate(zip(a, b)):
+                walk(x, y, path + (str(k),))
+            return
         key = path[-1]
+        channel = path[0] == "torques"
         if path == ("skin",):
             if a != no.get("skin") or b != ne.get("skin"):
                 problems.append(f"skin reference {a} -> {b} is not the node's skin")
-        elif path[-2:] in NODES:
+        elif path[-2:] in NODES or (channel and key == "joint"):
             la = a if isinstance(a, list) else [a]
             lb = b if isinstance(b, list) else [b]
             na = [node_name(jo, i) for i in la]
             nb = [node_name(je, i) for i in lb]
             if na != nb:
                 problems.append(f"{'/'.join(path)}: names {na} -> {nb}")
-        elif key in ACCESSORS and path[0] in ("surface", "poisson", "predictors"):
+        elif (key in ACCESSORS and path[0] in ("surface", "poisson", "predictors")) or (channel and key in CHANNEL_ACCESSORS):
             xa, xb = accessor_bytes(jo, bo, a), accessor_bytes(je, be, b)
             counted[0] += 1
             if xa != xb:

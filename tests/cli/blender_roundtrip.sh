@@ -19,7 +19,12 @@
 #   (d) import with "Merge Vertices" -> export fails with the add-on's message, and writes no file; with the
 #       add-on's "On mismatch: Drop the extension" it exports, without the extension;
 #   (e) a vertex moved in Blender (a .blend edit) -> export refused; a referenced bone renamed -> refused;
-#   (f) without the add-on, Blender's export drops the extension (the documented behaviour it fixes).
+#   (f) without the add-on, Blender's export drops the extension (the documented behaviour it fixes);
+#   (g) torque tracks (issue 17's KHR_animation_pointer channels, tests/cli/make_torque_track.py: LINEAR,
+#       STEP and CUBICSPLINE clips), which Blender's importer drops, on the arm and on a two-channel model
+#       (layout version 2, tests/cli/make_two_channel_set.py): import -> export keeps the extension
+#       (checks (b), (c)) and every track, in its clip, pointing at the node's new index, with the same
+#       keys (tests/cli/check_torque_track.py).
 # ctest label blender. Without a `blender` command: skipped (exit 77, ctest's SKIP_RETURN_CODE), and a
 # failure instead when TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it) or, when that
 # is unset, TSK_REQUIRE_SHARED_DATA=1 (set by .ci/run): CI fails rather than skips.
@@ -187,6 +192,28 @@ if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*the skin's joints are \[.*'elbow
 else
   echo "ok   refused: $(grep -o "the skin's joints are [^:]*" "$last_log" | head -1)"
 fi
+
+# --- (g) torque tracks, layout version 2 ------------------------------------------------------------------------
+echo "== (g) arm with torque tracks, and a two-channel model (layout version 2) with them: import, export"
+python3 "$src/tests/cli/make_torque_track.py" "$work/arm_fitted.glb" "$work/arm_tracks.glb" --value || fail "adding torque tracks to the arm"
+python3 "$src/tests/cli/make_two_channel_set.py" "$src/samples/arm" "$work/two_channel_set" || fail "making the two-channel set"
+"$tsk" -q fit "$work/two_channel_set/manifest.json" -o "$work/two_fitted.glb" || fail "fit of the two-channel set"
+python3 "$src/tests/cli/make_torque_track.py" "$work/two_fitted.glb" "$work/two_tracks.glb" --value || fail "adding torque tracks to the two-channel model"
+two_torque=$(python3 -c 'import json,sys; e=json.load(open(sys.argv[1]))["examples"][7]["torque"]; print(",".join(f"{k}={v:g}" for k, v in e.items()))' "$work/two_channel_set/manifest.json")
+for pair in "arm_tracks:$arm_torque" "two_tracks:$two_torque"; do
+  name=${pair%%:*}
+  if run_blender "$addon" roundtrip "$work/$name.glb" "$work/${name}_blender.glb"; then
+    grep -q "torque track(s) written back" "$last_log" || fail "$name: no 'torque track(s) written back' line in $last_log"
+    checks_of "$work/$name.glb" "$work/${name}_blender.glb" "$arm_pose" "${pair#*:}"
+    if python3 "$src/tests/cli/check_torque_track.py" "$work/$name.glb" "$work/${name}_blender.glb" > "$work/$name.tracks" 2>&1; then
+      echo "ok   $(wc -l < "$work/$name.tracks") torque tracks kept: $(head -1 "$work/$name.tracks")"
+    else
+      fail "$name: torque tracks: $(tail -3 "$work/$name.tracks")"
+    fi
+  else
+    fail "$name import/export with the add-on: $(tail -5 "$last_log")"
+  fi
+done
 
 # --- (f) without the add-on --------------------------------------------------------------------------------------
 echo "== (f) without the add-on"

@@ -10,6 +10,13 @@
 # node/skin references renumbered; when they do not, the export fails with a message saying what changed
 # (or, with the scene setting "On mismatch: drop", the extension is left out and an error is logged).
 #
+# Torque tracks (issue 17): Blender's importer drops KHR_animation_pointer channels. Those that animate
+# this node's torque values are kept in the record (key times and values, the clip's name and time range)
+# and written back, when the extension is, into the exported clip of the same name (or a clip of their
+# own when Blender exports none by that name), with the pointer naming the node's new index and
+# KHR_animation_pointer in extensionsUsed. A clip Blender exports over another time range than the
+# imported one's (frame range or keys edited) fails the export, as a mesh mismatch does.
+#
 # Hooks: the glTF add-on calls the hooks of every enabled add-on module that defines
 # glTF2ImportUserExtension / glTF2ExportUserExtension, and swallows their exceptions (it prints one line).
 # The hooks here catch everything themselves, log it with a traceback, and the export's post-export
@@ -131,7 +138,10 @@ class glTF2ImportUserExtension:
                 log("WARNING", f"object '{obj.name}': the mesh has {v} vertices after import, the model was fitted to "
                     f"{fitted} glTF vertices (was 'Merge Vertices' on?): the extension is kept, but exporting it will be refused")
             else:
-                log("INFO", f"object '{obj.name}': extension kept ({len(text)} bytes of record)")
+                tracks = rec.loads(text)["tracks"]
+                clips = f" in clips {', '.join(sorted(set(t['clip'] for t in tracks)))}" if tracks else ""
+                log("INFO", f"object '{obj.name}': extension kept ({len(text)} bytes of record), with {len(tracks)} torque "
+                    f"track(s){clips} (Blender's importer drops them; the add-on writes them back)")
 
 
 def _node_name(gltf, i):
@@ -175,9 +185,34 @@ def _decode(gltf, i):
     return _as_float(BinaryData.decode_accessor(gltf, i), a.component_type, a.normalized)
 
 
+def _tracks(gltf, idx, ext):
+    """The torque tracks of node idx's extension in the imported clips (see record.py, tracks)."""
+    tracks = []
+    for a, anim in enumerate(gltf.data.animations or []):
+        name = anim.name or f"animation_{a}"
+        times = [_decode(gltf, s.input).ravel() for s in anim.samplers or []]
+        clip_range = (min(float(t[0]) for t in times if len(t)), max(float(t[-1]) for t in times if len(t))) if times else (0.0, 0.0)
+        for c, ch in enumerate(anim.channels or []):
+            target = ch.target
+            if target is None or target.path != "pointer":
+                continue
+            pointer = ((target.extensions or {}).get("KHR_animation_pointer") or {}).get("pointer")
+            try:
+                tail = rec.pointer_tail(pointer, idx, ext)
+            except rec.RecordError as e:
+                raise rec.RecordError(f"clip '{name}', channel {c}: {e}")
+            if tail is None:
+                continue
+            sampler = anim.samplers[ch.sampler]
+            tracks.append(rec.make_track(name, clip_range, tail, sampler.interpolation or "LINEAR",
+                                         _decode(gltf, sampler.input).ravel(), _decode(gltf, sampler.output).ravel()))
+    return tracks
+
+
 def _capture(gltf, idx, pynode, ext):
     notes = []
     extension, accessors = rec.replace_references(ext, lambda i: _accessor_bytes(gltf, i), lambda i: _node_name(gltf, i), notes)
+    tracks = _tracks(gltf, idx, ext)
     if pynode.mesh is None or pynode.skin is None:
         raise rec.RecordError("the node has no mesh or no skin")
     if ext.get("skin") != pynode.skin:
@@ -249,14 +284,14 @@ def _capture(gltf, idx, pynode, ext):
     import os
     source = {"file": os.path.basename(getattr(gltf, "filename", "") or ""), "node": pynode.name,
               "generator": getattr(gltf.data.asset, "generator", None)}
-    return rec.dumps(rec.make_record(extension, accessors, mesh_rec, skin_rec, source)), notes
+    return rec.dumps(rec.make_record(extension, accessors, mesh_rec, skin_rec, source, tracks)), notes
 
 
 # --- export ----------------------------------------------------------------------------------------------
 
 
 def _state(export_settings):
-    return export_settings.setdefault(_STATE, {"pending": [], "errors": [], "written": []})
+    return export_settings.setdefault(_STATE, {"pending": [], "errors": [], "written": [], "pointers": []})
 
 
 def _fail_on_mismatch():
@@ -302,11 +337,85 @@ class glTF2ExportUserExtension:
                 problems = [str(e)]
             except Exception:
                 problems = ["export hook failed:\n" + traceback.format_exc()]
+            if not problems:
+                try:
+                    problems = self._write_tracks(node, rec.loads(text), animations, state)
+                except Exception:
+                    problems = ["writing the torque tracks failed:\n" + traceback.format_exc()]
+                if problems:  # the extension without its tracks would silently lose them: take it out again
+                    del node.extensions[rec.EXTENSION]
             if problems:
                 state["errors"].append(f"object '{obj_name}': not writing {rec.EXTENSION} back: " + "; ".join(problems))
             else:
                 state["written"].append(obj_name)
                 log("INFO", f"object '{obj_name}': extension written back on node '{node.name}'")
+
+    def _write_tracks(self, node, record, animations, state):
+        """Adds the record's torque tracks to the exported clips; the pointers get the node's index in
+        gather_gltf_extensions_hook, once the exporter has numbered the nodes."""
+        from io_scene_gltf2.io.com import gltf2_io
+        from io_scene_gltf2.io.exp.gltf2_io_binary_data import BinaryData
+        tracks = record.get("tracks", [])
+        if not tracks:
+            return []
+        try:
+            fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base
+        except Exception:
+            fps = 24.0
+        by_name = {a.name: a for a in animations}
+        problems, added = [], []
+        for t in tracks:
+            anim = by_name.get(t["clip"])
+            if anim is None:
+                anim = gltf2_io.Animation(channels=[], extensions=None, extras=None, name=t["clip"], samplers=[])
+                animations.append(anim)
+                by_name[t["clip"]] = anim
+            elif anim.samplers:
+                inputs = [s.input for s in anim.samplers if getattr(s.input, "min", None) and getattr(s.input, "max", None)]
+                lo, hi = min(i.min[0] for i in inputs), max(i.max[0] for i in inputs)
+                want = t["clipRange"]
+                if abs(lo - want[0]) > 0.5 / fps or abs(hi - want[1]) > 0.5 / fps:
+                    problems.append(f"clip '{t['clip']}' is exported over [{lo:g}, {hi:g}] s, its torque track was made for "
+                                    f"[{want[0]:g}, {want[1]:g}] s (frame range or keys edited)")
+                    continue
+            times = rec.unb64(t["times"], "<f4")
+            values = rec.unb64(t["values"], "<f4")
+
+            def accessor(a, bounds):
+                return gltf2_io.Accessor(
+                    buffer_view=BinaryData(np.ascontiguousarray(a).tobytes()), byte_offset=None, component_type=5126,
+                    count=int(len(a)), extensions=None, extras=None, max=[float(a.max())] if bounds else None,
+                    min=[float(a.min())] if bounds else None, name=None, normalized=None, sparse=None, type="SCALAR")
+
+            anim.samplers.append(gltf2_io.AnimationSampler(extensions=None, extras=None, input=accessor(times, True),
+                                                           interpolation=t["interpolation"], output=accessor(values, False)))
+            payload = {"pointer": None}  # filled in gather_gltf_extensions_hook
+            target = gltf2_io.AnimationChannelTarget(
+                extensions={"KHR_animation_pointer": self.Extension("KHR_animation_pointer", payload, required=False)},
+                extras=None, node=None, path="pointer")
+            anim.channels.append(gltf2_io.AnimationChannel(extensions=None, extras=None, sampler=len(anim.samplers) - 1, target=target))
+            added.append((node, payload, t["pointer"], t["clip"]))
+        if problems:
+            # Nothing half-written: take the tracks added for this node out again.
+            for _, payload, _, clip in added:
+                anim = by_name[clip]
+                anim.channels = [c for c in anim.channels
+                                 if not (c.target.extensions and c.target.extensions.get("KHR_animation_pointer")
+                                         and c.target.extensions["KHR_animation_pointer"].extension is payload)]
+            return problems
+        state["pointers"].extend(added)
+        return []
+
+    def gather_gltf_extensions_hook(self, gltf2_plan, export_settings):
+        state = _state(export_settings)
+        for node, payload, tail, clip in state["pointers"]:
+            index = next((i for i, n in enumerate(gltf2_plan.nodes or []) if n is node), None)
+            if index is None:
+                state["errors"].append(f"clip '{clip}': the node carrying {rec.EXTENSION} was not exported, its torque track cannot point at it")
+                continue
+            payload["pointer"] = f"/nodes/{index}{rec.POINTER_PREFIX}{tail}"
+        if state["pointers"]:
+            log("INFO", f"{len(state['pointers'])} torque track(s) written back")
 
     def _write_back(self, node, text, scenes, export_settings):
         from io_scene_gltf2.io.com import gltf2_io

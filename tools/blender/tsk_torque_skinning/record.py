@@ -12,8 +12,12 @@
 #               influences (per vertex, joint number and weight), the primitives' vertex counts
 #   skin        the skin's joints (Blender names, in skin order), inverse bind matrices, the joints' local
 #               and world rest matrices (column-major 4 x 4, float64)
+#   tracks      the torque tracks of the clips (KHR_animation_pointer channels whose pointer is this node's
+#               `torque/value` or `torques/K/value`, which Blender's importer drops): per track the clip's
+#               name and time range (of all its channels), the pointer's tail, the interpolation, and the
+#               key times and values (float32, base64)
 #
-# Which properties of the extension are accessor or node references is layout version 1 of
+# Which properties of the extension are accessor or node references is layout version 1 or 2 of
 # schemas/README.md (the TSK_torque_skinning spec). Properties this module does not know are dropped on
 # import (with a warning): the spec's versioning rule makes every later addition optional, so the
 # extension without them is still a valid (coarser or identical) model, whereas carrying them could
@@ -26,17 +30,17 @@ import numpy as np
 EXTENSION = "TSK_torque_skinning"
 RECORD_FORMAT = "tsk-blender-record"
 RECORD_VERSION = 1
-SUPPORTED_LAYOUT = 1
+SUPPORTED_LAYOUTS = (1, 2)
 
 # Layout version 1, as a tree: a leaf "accessor" / "node" / "nodes" / "skin" marks a reference, "value" a
-# plain JSON value. Every object may also hold "extras" (kept verbatim) and "extensions" (dropped: an
+# plain JSON value, a one-element list an array of objects laid out as its element. Every object may also hold "extras" (kept verbatim) and "extensions" (dropped: an
 # unknown extension could hold references this module cannot renumber).
 ACCESSOR, NODE, NODES, SKIN, VALUE = "accessor", "node", "nodes", "skin", "value"
 LAYOUT_V1 = {
     "version": VALUE,
     "formulation": VALUE,
     "skin": SKIN,
-    "torque": {"joint": NODE, "min": VALUE, "max": VALUE, "unit": VALUE},
+    "torque": {"joint": NODE, "min": VALUE, "max": VALUE, "unit": VALUE, "value": VALUE},
     "features": {"terms": VALUE, "joints": NODES, "restRotations": VALUE},
     "blend": {"rotation": VALUE, "scaleShear": VALUE},
     "surface": {"vertexCount": VALUE, "weldMap": ACCESSOR, "representatives": ACCESSOR, "restPositions": ACCESSOR,
@@ -52,6 +56,14 @@ LAYOUT_V1 = {
         "frames": {"nodes": NODES, "triangleFrames": ACCESSOR},
     },
 }
+
+# Layout version 2 (several torque channels): `torques` instead of `torque` and `blend`, each channel with
+# its own triangles and delta predictors; no `predictors.max`.
+LAYOUT_V2 = {k: v for k, v in LAYOUT_V1.items() if k not in ("torque", "blend")}
+LAYOUT_V2["torques"] = [{"joint": NODE, "min": VALUE, "max": VALUE, "unit": VALUE, "value": VALUE,
+                         "blend": {"rotation": VALUE, "scaleShear": VALUE}, "triangles": ACCESSOR, "predictors": ACCESSOR}]
+LAYOUT_V2["predictors"] = {k: v for k, v in LAYOUT_V1["predictors"].items() if k != "max"}
+LAYOUTS = {1: LAYOUT_V1, 2: LAYOUT_V2}
 
 DTYPE = {5120: "<i1", 5121: "<u1", 5122: "<i2", 5123: "<u2", 5125: "<u4", 5126: "<f4"}
 COMPONENTS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
@@ -83,15 +95,16 @@ def unb64(text, dtype, shape=None):
 
 
 def replace_references(ext, accessor_bytes, node_name, warnings):
-    """Copies `ext` (layout version 1) with its references replaced by placeholders.
+    """Copies `ext` (layout version 1 or 2) with its references replaced by placeholders.
 
     accessor_bytes(index) -> (componentType, type, count, bytes); node_name(index) -> Blender name.
     Unknown properties are dropped, with a line in `warnings`."""
     if not isinstance(ext, dict):
         raise RecordError(f"{EXTENSION} is not a JSON object")
-    if ext.get("version") != SUPPORTED_LAYOUT:
-        raise RecordError(f"{EXTENSION} layout version {ext.get('version')!r} is not supported by this add-on "
-                          f"(it knows version {SUPPORTED_LAYOUT})")
+    version = ext.get("version")
+    if version not in SUPPORTED_LAYOUTS or isinstance(version, bool):
+        raise RecordError(f"{EXTENSION} layout version {version!r} is not supported by this add-on "
+                          f"(it knows versions {', '.join(map(str, SUPPORTED_LAYOUTS))})")
     accessors = []
 
     def accessor(i, where):
@@ -118,9 +131,13 @@ def replace_references(ext, accessor_bytes, node_name, warnings):
             if key == "extras":
                 out[key] = value
             elif kind is None:
-                warnings.append(f"{here}: property not in layout version {SUPPORTED_LAYOUT}, not carried over")
+                warnings.append(f"{here}: property not in layout version {version}, not carried over")
             elif isinstance(kind, dict):
                 out[key] = walk(value, kind, here)
+            elif isinstance(kind, list):
+                if not isinstance(value, list) or not value:
+                    raise RecordError(f"{here} is not a non-empty array")
+                out[key] = [walk(v, kind[0], f"{here}/{i}") for i, v in enumerate(value)]
             elif kind == ACCESSOR:
                 out[key] = accessor(value, here)
             elif kind == NODE:
@@ -135,11 +152,43 @@ def replace_references(ext, accessor_bytes, node_name, warnings):
                 out[key] = value
         return out
 
-    return walk(ext, LAYOUT_V1, f"/extensions/{EXTENSION}"), accessors
+    return walk(ext, LAYOUTS[version], f"/extensions/{EXTENSION}"), accessors
 
 
-def make_record(extension, accessors, mesh, skin, source):
+POINTER_PREFIX = f"/extensions/{EXTENSION}/"
+
+
+def pointer_tail(pointer, node_index, extension):
+    """The tail ('torque/value' or 'torques/K/value') of a KHR_animation_pointer pointer to a torque value
+    of node `node_index`'s extension object, None when the pointer is about something else; RecordError
+    when it names a channel the extension does not have."""
+    head = f"/nodes/{node_index}{POINTER_PREFIX}"
+    if not isinstance(pointer, str) or not pointer.startswith(head):
+        return None
+    tail = pointer[len(head):]
+    if extension.get("version") == 1 and tail == "torque/value":
+        return tail
+    parts = tail.split("/")
+    if (extension.get("version") == 2 and len(parts) == 3 and parts[0] == "torques" and parts[2] == "value"
+            and parts[1].isdigit() and int(parts[1]) < len(extension.get("torques", []))):
+        return tail
+    raise RecordError(f"pointer {pointer!r} names a torque channel that node {node_index}'s extension does not have")
+
+
+def make_track(clip, clip_range, tail, interpolation, times, values):
+    times = np.asarray(times, dtype="<f4")
+    values = np.asarray(values, dtype="<f4")
+    want = len(times) * (3 if interpolation == "CUBICSPLINE" else 1)
+    if len(times) < 1 or len(values) != want or np.any(np.diff(times) <= 0):
+        raise RecordError(f"clip '{clip}', torque channel {tail}: {len(times)} key times (strictly increasing) and "
+                          f"{len(values)} values expected {want} ({interpolation})")
+    return {"clip": clip, "clipRange": [float(clip_range[0]), float(clip_range[1])], "pointer": tail,
+            "interpolation": interpolation, "times": b64(times), "values": b64(values)}
+
+
+def make_record(extension, accessors, mesh, skin, source, tracks=()):
     return {
+        "tracks": list(tracks),
         "format": RECORD_FORMAT,
         "formatVersion": RECORD_VERSION,
         "source": source,
