@@ -9,6 +9,8 @@
 #   edit IN.blend OUT.blend           open the .blend, move one vertex of the mesh by 1% of its size, save
 #   rename-bone IN.blend OUT.blend OLD NEW
 #                                     open the .blend, rename a bone (Blender renames its vertex group), save
+#   retime IN.glb OUT.glb             import, play every action twice as slowly (keyframes and handles at
+#                                     twice their frame), export
 #   roundtrip IN.glb OUT.glb [merge] [drop]
 #                                     import and export in one process ("drop": the add-on's "On mismatch"
 #                                     scene setting set to "Drop the extension")
@@ -83,6 +85,16 @@ def main(argv):
         do_import(args[0], merge)
         if "drop" in args[2:]:
             bpy.context.scene.tsk_torque_skinning_on_mismatch = "DROP"
+        return do_export(args[1])
+    if step == "retime":
+        do_import(args[0], False)
+        for action in bpy.data.actions:
+            for fc in action.fcurves:
+                for k in fc.keyframe_points:
+                    k.co.x *= 2
+                    k.handle_left.x *= 2
+                    k.handle_right.x *= 2
+                fc.update()
         return do_export(args[1])
     if step == "edit":
         do_open(args[0])

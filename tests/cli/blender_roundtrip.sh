@@ -24,7 +24,8 @@
 #       STEP and CUBICSPLINE clips), which Blender's importer drops, on the arm and on a two-channel model
 #       (layout version 2, tests/cli/make_two_channel_set.py): import -> export keeps the extension
 #       (checks (b), (c)) and every track, in its clip, pointing at the node's new index, with the same
-#       keys (tests/cli/check_torque_track.py).
+#       keys (tests/cli/check_torque_track.py); the arm's clips played twice as slowly in Blender -> export
+#       refused (the tracks would no longer match the clips' time).
 # ctest label blender. Without a `blender` command: skipped (exit 77, ctest's SKIP_RETURN_CODE), and a
 # failure instead when TSK_REQUIRE_BLENDER=1 (tools/dev/test.sh installs Blender and sets it) or, when that
 # is unset, TSK_REQUIRE_SHARED_DATA=1 (set by .ci/run): CI fails rather than skips.
@@ -214,6 +215,16 @@ for pair in "arm_tracks:$arm_torque" "two_tracks:$two_torque"; do
     fail "$name import/export with the add-on: $(tail -5 "$last_log")"
   fi
 done
+
+echo "== (g) the arm's clips retimed in Blender, export"
+run_blender "$addon" retime "$work/arm_tracks.glb" "$work/arm_tracks_retimed.glb"
+rc=$?
+if [ $rc -ne 3 ] || ! grep -q "EXPORT FAILED: .*clip '[a-z]*' is exported over \[0, 6\] s, its torque track was made for \[0, 3\] s" "$last_log"; then
+  fail "export of retimed clips: exit $rc, expected a refusal naming the clip's time range: $(grep -m1 'EXPORT FAILED' "$last_log")"
+else
+  echo "ok   refused: $(grep -o "clip '[a-z]*' is exported over [^(]*" "$last_log" | head -1)"
+fi
+[ -e "$work/arm_tracks_retimed.glb" ] && fail "the refused export wrote arm_tracks_retimed.glb"
 
 # --- (f) without the add-on --------------------------------------------------------------------------------------
 echo "== (f) without the add-on"
