@@ -41,12 +41,12 @@ set(TSK_FIT_SOURCES
   reattach/carry_over.cpp reattach/node_mapping.cpp reattach/position_match.cpp reattach/quantization.cpp reattach/reattach.cpp
   reattach/triangle_match.cpp)
 set(TSK_LINT_SOURCES
-  lint/accessor_data.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
+  lint/accessor_data.cpp lint/animation_checks.cpp lint/core_skin_checks.cpp lint/draco_checks.cpp lint/extension_checks.cpp
   lint/glb_container.cpp lint/json_checks.cpp lint/lint.cpp lint/numeric_checks.cpp lint/report.cpp lint/resource_uris.cpp
   lint/smoke_evaluation.cpp
   facade/lint_facade.cpp)
 set(TSK_TOOLS_SOURCES
-  eval/angle_groups.cpp eval/blend_degrees.cpp eval/channel_study.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp
+  eval/angle_groups.cpp eval/blend_degrees.cpp eval/channel_degree_study.cpp eval/channel_study.cpp eval/degree_choice.cpp eval/degree_csv.cpp eval/degree_study.cpp
   eval/formulation_choice.cpp eval/heldout_rig.cpp eval/method_comparison.cpp eval/paired_comparison.cpp eval/study_folds.cpp
   stats/anova.cpp stats/f_distribution.cpp stats/paired_t_test.cpp stats/samples_csv.cpp stats/scheffe.cpp
   synth/dual_quaternion_skinning.cpp synth/limb_mesh.cpp synth/limb_samples.cpp synth/makehuman_sample.cpp
