@@ -4,10 +4,11 @@ set(TSK_UNIT_TESTS
   alternating_fit_test anchors_test animation_test blend_polynomial_test blend_weights_test deformation_gradient_test eval_test
   evaluator_alloc_test gpu_channels_test gpu_parity_test gpu_render_test lbs_baseline_test lint_test load_guard_test manifest_errors_test meshopt_input_test
   morph_weights_test pipeline_test
-  output_safety_test poisson_test polar_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
+  output_safety_test poisson_test polar_test preview_channels_test public_api_test real_assets_test rest_formulation_test rest_linear_test ridge_regression_test several_channels_test
   reattach_test
   rotational_regression_test
   channel_design_test channel_eval_test
+  dynamics_test
   runtime_kernels_test stats_test synth_test)
 foreach(test_name ${TSK_UNIT_TESTS})
   add_executable(${test_name} unit/${test_name}.cpp)
@@ -37,6 +38,7 @@ if(TARGET gpu_channels_test AND TARGET torqueskin_gpu)
   target_compile_definitions(gpu_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/gpu_parity")
 endif()
 target_compile_definitions(several_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/several_channels")
+target_compile_definitions(preview_channels_test PRIVATE TSK_SCRATCH_DIR="${CMAKE_CURRENT_BINARY_DIR}/preview_channels")
 # The render test draws the runtime's output buffer with GL 4.5 itself (EGL, libOpenGL by name: the
 # OpenGL:: targets live in runtime_glsl's scope) and writes PNGs with stb (compiled into the test itself).
 if(TARGET gpu_render_test AND TARGET torqueskin_gpu)
@@ -46,10 +48,10 @@ endif()
 # CLI and cross-tool tests: cli/<name>.sh TORQUESKIN SOURCE_DIR SCRATCH_DIR.
 set(TSK_CLI_TESTS
   check_layering check_public_includes eval_channels eval_cli eval_paired_vs_scipy exit_codes fit_draco fit_pose_cli gltf_transform_pipeline gpu_pose hostile_inputs input_registration
-  install_consumer lint_corpus lint_samples makehuman_sample output_safety pose_animation preview_golden real_assets reattach schema_and_validator
+  install_consumer lint_corpus lint_samples makehuman_sample output_safety pose_animation preview_animation preview_golden real_assets reattach schema_and_validator
   silent_wrong stats_vs_statsmodels
   makehuman_body_sample
-  synth_reproducible twist_sample uri_confinement
+  synth_reproducible torque_command twist_sample uri_confinement
   meshopt_input threejs_load)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
