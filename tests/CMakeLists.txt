@@ -52,7 +52,7 @@ set(TSK_CLI_TESTS
   silent_wrong stats_vs_statsmodels
   makehuman_body_sample
   synth_reproducible torque_command twist_sample uri_confinement
-  meshopt_input threejs_load)
+  meshopt_input threejs_load animation_roundtrip)
 foreach(test_name ${TSK_CLI_TESTS})
   add_test(NAME cli_${test_name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${test_name}.sh $<TARGET_FILE:torqueskin_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${test_name})
 endforeach()
