@@ -5,8 +5,7 @@
 #
 # The fitted arm with torque tracks (KHR_animation_pointer channels in extensionsUsed, not required:
 # make_torque_track.py, per the issue's contract), as written and after `gltf-transform copy` with the
-# project's plugin, and, when this torqueskin has the `torque` command, its output for the arm's clip
-# curl_10kg: three.js' GLTFLoader (npm `three`, pinned below; GLTFLoader.parse in Node,
+# project's plugin, and `torqueskin torque`'s output for the arm's clip curl_10kg: three.js' GLTFLoader (npm `three`, pinned below; GLTFLoader.parse in Node,
 # threejs_load.mjs) parses it without an error, lists the clips, and has the skinned mesh with its
 # skeleton; the clips play. The Khronos glTF-Validator reports no error and no warning.
 #
@@ -60,14 +59,10 @@ unset GLTF_TRANSFORM_CLI
 python3 "$HERE/make_torque_track.py" "$WORK/fitted.glb" "$WORK/tracks.glb" || die "adding torque tracks"
 "$GT" copy "$WORK/tracks.glb" "$WORK/tracks_copy.glb" --config "$CONFIG" >"$WORK/copy.log" 2>&1 || fail "gltf-transform copy: $(tail -3 "$WORK/copy.log")"
 cases=("tracks.glb curl hold swing creep" "tracks_copy.glb curl hold swing creep")
-if "$TSK" --help 2>/dev/null | grep -qE '^  torque +'; then
-  if "$TSK" -q torque "$WORK/fitted.glb" --animation curl_10kg --payload 10@wrist -o "$WORK/curl_10kg.glb" 2>"$WORK/torque.log"; then
-    cases+=("curl_10kg.glb curl_10kg")
-  else
-    fail "torqueskin torque on the fitted arm: $(tail -3 "$WORK/torque.log")"
-  fi
+if "$TSK" -q torque "$WORK/fitted.glb" --animation curl_10kg --payload 10@wrist -o "$WORK/curl_10kg.glb" 2>"$WORK/torque.log"; then
+  cases+=("curl_10kg.glb curl_10kg")
 else
-  echo "(this torqueskin has no \`torque\` command: its output is not loaded here)"
+  fail "torqueskin torque on the fitted arm: $(tail -3 "$WORK/torque.log")"
 fi
 
 for c in "${cases[@]}"; do
