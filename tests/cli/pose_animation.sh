@@ -60,7 +60,8 @@ ls "$scratch/frames" | grep -q tmp && fail "temporaries left in the frames folde
 
 # 3. Bad options and clips.
 expect_error 1 "'linear' (0), 'step' (1), 'cubic' (2)" -- "$bin" pose "$scratch/anim.glb" --animation walk --time 0 -o "$scratch/x.glb"
-expect_error 1 "has no animations" -- "$bin" pose "$scratch/fitted.glb" --animation 0 --time 0 -o "$scratch/x.glb"
+python3 "$clip_py" strip "$scratch/fitted.glb" "$scratch/noclips.glb" || fail "stripping the clips"
+expect_error 1 "has no animations" -- "$bin" pose "$scratch/noclips.glb" --animation 0 --time 0 -o "$scratch/x.glb"
 expect_error 2 "STEP must be greater than 0" -- "$bin" pose "$scratch/anim.glb" --animation linear --frames 0:1:0 -o "$scratch/fr"
 expect_error 2 "STEP must be greater than 0" -- "$bin" pose "$scratch/anim.glb" --animation linear --frames 0:1:-1 -o "$scratch/fr"
 expect_error 2 "more than 100000 frames" -- "$bin" pose "$scratch/anim.glb" --animation linear --frames 0:1000:0.001 -o "$scratch/fr"

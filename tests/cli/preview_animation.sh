@@ -104,6 +104,7 @@ refuse 2 "--animation" --frames 0:3:1
 "$tsk" -q preview "$work/clip.glb" --animation nosuch -o "$work/bad.png" 2>"$work/bad.txt" && fail "--animation nosuch was accepted"
 grep -q "curl" "$work/bad.txt" && grep -q "hold" "$work/bad.txt" || fail "--animation nosuch does not list the clips: $(cat "$work/bad.txt")"
 "$tsk" -q preview "$work/clip.glb" --animation 2 -o "$work/bad.png" 2>"$work/bad.txt" && fail "--animation 2 (of 2 clips) was accepted"
-"$tsk" -q preview "$work/arm.glb" --animation 0 -o "$work/bad.png" 2>"$work/bad.txt" && fail "--animation on an asset without clips was accepted"
+python3 "$src/tests/cli/lib/animation_clip.py" strip "$work/arm.glb" "$work/noclips.glb" || fail "stripping the clips"
+"$tsk" -q preview "$work/noclips.glb" --animation 0 -o "$work/bad.png" 2>"$work/bad.txt" && fail "--animation on an asset without clips was accepted"
 [ ! -e "$work/bad.png" ] || fail "a refused clip wrote a sheet"
 echo "preview --animation: contact sheets OK ($work/curl.png)"

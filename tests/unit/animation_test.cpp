@@ -296,7 +296,12 @@ class ArmClips : public ::testing::Test {
 
   static const std::string* fitted_;
 
-  Glb glb() const { return Glb(*fitted_); }
+  // Without the sample's own clip (curl_10kg): each test adds the clips it checks.
+  Glb glb() const {
+    Glb g(*fitted_);
+    g.doc.erase("animations");
+    return g;
+  }
   static int node_named(const Glb& g, const std::string& name) {
     for (size_t i = 0; i < g.doc["nodes"].size(); ++i)
       if (g.doc["nodes"][i].value("name", "") == name) return static_cast<int>(i);

@@ -5,6 +5,7 @@ bytes as `pose --animation CLIP --time t` (tests/cli/pose_animation.sh).
   animation_clip.py add FITTED.glb OUT.glb          clips "linear", "step", "cubic" on the torque joint
   animation_clip.py sample OUT.glb CLIP TIME POSE.gltf   writes the pose at TIME, prints the torque
   animation_clip.py bad OUT.glb CASE BAD.glb        one broken clip (CASE: pointer_channel, torque_range, weights, step_zero)
+  animation_clip.py strip FITTED.glb OUT.glb        the asset without its clips (the arm sample carries curl_10kg)
 
 The sampling follows the glTF 2.0 spec (Appendix C) in double precision from the float32 keys, in the
 operation order the spec's formulas give, so that a correct implementation agrees to the last bit.
@@ -223,5 +224,9 @@ if __name__ == "__main__":
         sample(sys.argv[2], sys.argv[3], sys.argv[4], sys.argv[5])
     elif cmd == "bad":
         bad(sys.argv[2], sys.argv[3], sys.argv[4])
+    elif cmd == "strip":
+        doc, bin_ = read_glb(sys.argv[2])
+        doc.pop("animations", None)
+        write_glb(sys.argv[3], doc, bin_)
     else:
         raise SystemExit(__doc__)
