@@ -16,8 +16,8 @@ void refuse_channels_without_triangles(const TorqueModel& model, const ojson& js
     if (!model.channels[k].triangles.empty()) continue;
     const int node = model.channels[k].node;
     std::string joint = "node " + std::to_string(node);
-    if (json.contains("nodes") && node >= 0 && static_cast<size_t>(node) < json["nodes"].size() &&
-        json["nodes"][node].contains("name") && json["nodes"][node]["name"].is_string())
+    if (json.contains("nodes") && node >= 0 && static_cast<size_t>(node) < json["nodes"].size() && json["nodes"][node].contains("name") &&
+        json["nodes"][node]["name"].is_string())
       joint = "'" + json["nodes"][node]["name"].get<std::string>() + "'";
     throw Error(output + ": not written: torque channel " + std::to_string(k) + " (joint " + joint +
                 ") affects no triangle: its torque has no significant effect on the examples' shapes "
