@@ -7,7 +7,8 @@
 # 1e-4 of the bounding-box diagonal of the fitted asset posed alike (vertices paired by position, the
 # two posed at rest). glTF-Transform's `optimize` with its default simplification must be refused with
 # counts. Also: the spec's conformance rules (check_tsk_conformance.py), renamed joints and coarse
-# quantization refused, the output never over an input, bytes deterministic.
+# quantization refused, the output never over an input, bytes deterministic; a two-channel (layout
+# version 2) model through gltfpack -noq and reorder.
 # Tools: npm gltfpack and @gltf-transform/cli in SCRATCH_DIR/../npm (installed there when missing, as
 # tools/dev/test.sh does), the validator as schema_and_validator.sh; numpy from the tests' venv.
 # Usage: reattach.sh TORQUESKIN_BINARY SOURCE_DIR SCRATCH_DIR
@@ -173,6 +174,28 @@ checked=$((checked + 1))
 out=$("$bin" -q reattach renamed.glb --model fitted.glb -o re_renamed.glb 2>&1)
 rc=$?
 [ "$rc" = 1 ] && grep -qF "'elbow'" <<< "$out" && grep -qF "/skins/0/joints" <<< "$out" || fail "renamed joint: exit $rc: $out"
+
+# Several torque channels (layout version 2): each channel's triangle list and delta predictors follow
+# the rewritten triangle order. A two-channel arm (make_two_channel_set.py: elbow and a shoulder bump)
+# through gltfpack -noq (reorders) and glTF-Transform reorder; posed with both channels loaded.
+"$python" "$here/make_two_channel_set.py" "$src/samples/arm" two_set > /dev/null || fail "making the two-channel set"
+"$bin" -q fit two_set/manifest.json -o two.glb || fail "fit of the two-channel set"
+"$bin" -q pose two.glb --pose two.glb --torque elbow=0,shoulder=0 -o two_ref_rest.glb || fail "two: pose at rest"
+"$bin" -q pose two.glb --pose "$pose" --torque elbow=20,shoulder=20 -o two_ref_posed.glb || fail "two: pose"
+"$gltfpack" -i two.glb -o two_gltfpack_noq.glb -noq > /dev/null 2>&1 || fail "gltfpack -noq of the two-channel arm"
+"$gt" reorder two.glb two_reorder.glb > /dev/null 2>&1 || fail "gltf-transform reorder of the two-channel arm"
+for name in two_gltfpack_noq two_reorder; do
+  checked=$((checked + 1))
+  grep -qa TSK_torque_skinning "$name.glb" && { fail "$name.glb still carries the extension"; continue; }
+  out=$("$bin" -q reattach "$name.glb" --model two.glb -o "re_$name.glb" 2>&1) || { fail "$name: reattach: $out"; continue; }
+  "$bin" lint --fail-on warning "re_$name.glb" > "lint_$name.txt" 2>&1 || fail "$name: lint: $(head -5 "lint_$name.txt")"
+  grep -qa '"torques"' "re_$name.glb" || fail "re_$name.glb has no torque channels"
+  "$bin" -q pose "re_$name.glb" --pose two.glb --torque elbow=0,shoulder=0 -o "rest_$name.glb" || { fail "$name: pose at rest"; continue; }
+  "$bin" -q pose "re_$name.glb" --pose "$pose" --torque elbow=20,shoulder=20 -o "posed_$name.glb" || { fail "$name: pose"; continue; }
+  "$python" "$here/compare_posed_by_position.py" two_ref_rest.glb "rest_$name.glb" two_ref_posed.glb "posed_$name.glb" 1e-4 > "compare_$name.txt" ||
+    fail "$name: posed result differs: $(cat "compare_$name.txt")"
+  echo "$name: $(cat "compare_$name.txt")"
+done
 
 # Deterministic bytes; never over an input.
 checked=$((checked + 1))

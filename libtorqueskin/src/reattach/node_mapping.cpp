@@ -51,6 +51,7 @@ void remap_model_nodes(TorqueModel& model, const NodeMapping& map, const Skeleto
   };
   std::vector<int> needed = fitted_joints;
   needed.push_back(model.torque_node);
+  for (const TorqueChannel& c : model.channels) needed.push_back(c.node);
   needed.insert(needed.end(), model.feature_nodes.begin(), model.feature_nodes.end());
   for (int n : needed)
     if (!in_new_skin(n)) {
@@ -66,6 +67,7 @@ void remap_model_nodes(TorqueModel& model, const NodeMapping& map, const Skeleto
       throw Error(file + ": /nodes: the model's frame node " + fitted.label(f) +
                   " has no node of the same (unique) name here; keep node names when optimizing, or fit again on this rig");
   model.torque_node = map.node[model.torque_node];
+  for (TorqueChannel& c : model.channels) c.node = map.node[c.node];
   for (int& n : model.feature_nodes) n = map.node[n];
   for (int& n : model.frame_nodes)
     if (n >= 0) n = map.node[n];

@@ -152,9 +152,6 @@ ReattachSummary reattach_model(const std::string& optimized, const std::string& 
                                const ReattachOptions& options) {
   ReattachSummary summary;
   const FittedAsset fa = load_fitted_asset(fitted, {options.fitted_node});
-  if (fa.model.several_channels())
-    throw Error(fitted + ": the model has " + std::to_string(fa.model.channels.size()) +
-                " torque channels (layout version 2); reattach carries one-channel models so far: fit the rewritten rig again");
   summary.warnings = fa.warnings;
   tinygltf::Model gltf;
   load_gltf(optimized, gltf, &summary.warnings);
