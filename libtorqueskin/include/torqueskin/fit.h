@@ -50,12 +50,18 @@ struct FittedAssetWriteOptions {
   // glTF vertex order the extension is keyed to is kept). Throws tsk::Error when a primitive
   // cannot be compressed faithfully (morph targets, shared accessors, ...).
   bool draco = false;
+  // Compress again, with EXT_meshopt_compression, the bufferViews the rig file had compressed with it
+  // (same mode, filter NONE, lossless; a uri-less fallback buffer holds the uncompressed layout); the
+  // extension's own views stay plain. Without it a meshopt rig is written uncompressed.
+  bool meshopt = false;
 };
 
 struct FittedAssetWriteSummary {
   int draco_primitives = 0;     // primitives compressed (with draco)
   size_t bin_bytes_before = 0;  // the binary buffer before and after compression (with draco)
   size_t bin_bytes_after = 0;
+  size_t meshopt_views = 0;             // views written compressed (with meshopt)
+  size_t meshopt_unfiltered_views = 0;  // of those, views the rig had filtered (now filter NONE)
 };
 
 // Writes the fitted asset: the rig file `rig_path` kept as it is (every buffer merged into one,

@@ -49,7 +49,11 @@ FittedAssetWriteSummary write_fitted_asset(const std::string& rig_path, const To
     summary.bin_bytes_before = d.bin_bytes_before;
     summary.bin_bytes_after = d.bin_bytes_after;
   }
-  save_asset_document(std::move(doc), output);
+  AssetSaveOptions save;
+  save.meshopt = options.meshopt;
+  const MeshoptEncodeSummary m = save_asset_document(std::move(doc), output, save);
+  summary.meshopt_views = m.views;
+  summary.meshopt_unfiltered_views = m.unfiltered;
   return summary;
 }
 

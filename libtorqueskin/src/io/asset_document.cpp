@@ -35,6 +35,15 @@ std::string lower_ext(const std::string& path) {
   return e;
 }
 
+// Where EXT_meshopt_compression stands in doc[list], or -1.
+int64_t name_position(const ojson& doc, const char* list) {
+  if (!doc.contains(list) || !doc[list].is_array()) return -1;
+  const ojson& names = doc[list];
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == kMeshoptExtension) return static_cast<int64_t>(i);
+  return -1;
+}
+
 }  // namespace
 
 std::vector<uint8_t> decode_base64(const std::string& text, const std::string& what) {
@@ -133,8 +142,13 @@ AssetDocument load_asset_document(const std::string& path) {
       data.resize(len);
       datas.push_back(std::move(data));
     }
-    // An output written from this document is uncompressed (it may still be quantized).
-    if (uses_meshopt(doc.json)) decode_meshopt_buffers(doc.json, datas, path, true);
+    // An output written from this document is uncompressed (it may still be quantized) unless its writer
+    // asks save_asset_document to compress again: remember how.
+    if (uses_meshopt(doc.json)) {
+      doc.meshopt_used_at = name_position(doc.json, "extensionsUsed");
+      doc.meshopt_required_at = name_position(doc.json, "extensionsRequired");
+      decode_meshopt_buffers(doc.json, datas, path, true, &doc.meshopt_views);
+    }
     for (const std::string& data : datas) {
       while (doc.bin.size() % 16 != 0) doc.bin.push_back(0);
       base.push_back(doc.bin.size());
@@ -156,7 +170,11 @@ AssetDocument load_asset_document(const std::string& path) {
   return doc;
 }
 
-void save_asset_document(AssetDocument doc, const std::string& path) {
+MeshoptEncodeSummary save_asset_document(AssetDocument doc, const std::string& path, const AssetSaveOptions& options) {
+  MeshoptEncodeSummary summary;
+  summary.bytes_before = summary.bytes_after = doc.bin.size();
+  if (options.meshopt && !doc.meshopt_views.empty())
+    summary = encode_meshopt_buffers(doc.json, doc.bin, doc.meshopt_views, doc.meshopt_used_at, doc.meshopt_required_at);
   while (doc.bin.size() % 4 != 0) doc.bin.push_back(0);
   doc.json["buffers"][0]["byteLength"] = doc.bin.size();
   const std::string ext = lower_ext(path);
@@ -168,6 +186,7 @@ void save_asset_document(AssetDocument doc, const std::string& path) {
   } else {
     throw FileError(path + ": the output must end in .glb or .gltf");
   }
+  return summary;
 }
 
 }  // namespace tsk

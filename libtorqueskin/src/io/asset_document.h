@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/meshopt_asset.h"
 #include "util/gltf_builder.h"
 
 namespace tsk {
@@ -15,14 +16,27 @@ struct AssetDocument {
   ojson json;
   std::vector<uint8_t> bin;  // the bytes of buffer 0 (all buffers merged)
   std::string source_dir;    // folder of the source file, for relative URIs
+  // The input's EXT_meshopt_compression, decoded at load: how each compressed view was compressed, and
+  // where the extension stood in extensionsUsed / extensionsRequired (-1: not there). Only
+  // save_asset_document with AssetSaveOptions::meshopt uses them.
+  std::vector<MeshoptViewRecord> meshopt_views;
+  int64_t meshopt_used_at = -1;
+  int64_t meshopt_required_at = -1;
+};
+
+struct AssetSaveOptions {
+  // Compress again the views the input had compressed with EXT_meshopt_compression (same mode,
+  // filter NONE: the decoded values, losslessly; io/meshopt_asset.h encode_meshopt_buffers), the
+  // uncompressed layout in a uri-less fallback buffer; views added since stay plain.
+  bool meshopt = false;
 };
 
 // Reads a .gltf or .glb, embedding its external images. Throws tsk::Error naming the file and what is wrong.
 AssetDocument load_asset_document(const std::string& path);
 
 // Writes `doc` as .glb (one file) or .gltf (+ its .bin, io/gltf_pair_output.h), chosen by the extension
-// of `path`, atomically.
-void save_asset_document(AssetDocument doc, const std::string& path);
+// of `path`, atomically. Without options the views are written as they are (uncompressed).
+MeshoptEncodeSummary save_asset_document(AssetDocument doc, const std::string& path, const AssetSaveOptions& options = {});
 
 // Standard base64 (RFC 4648) decoding of a data URI's payload; throws tsk::Error on bad input.
 std::vector<uint8_t> decode_base64(const std::string& text, const std::string& what);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstring>
 #include <string_view>
+#include <utility>
 
 #include "io/asset_document.h"  // decode_base64
 #include "io/meshopt_decode.h"
@@ -51,7 +52,8 @@ bool uses_meshopt(const ojson& doc) {
   return false;
 }
 
-void decode_meshopt_buffers(ojson& doc, std::vector<std::string>& buffers, const std::string& name, bool drop_declarations) {
+void decode_meshopt_buffers(ojson& doc, std::vector<std::string>& buffers, const std::string& name, bool drop_declarations,
+                            std::vector<MeshoptViewRecord>* records) {
   const std::string file = name + ": ";
   if (!doc.contains("bufferViews") || !doc["bufferViews"].is_array()) return;
   if (!doc.contains("buffers")) doc["buffers"] = ojson::array();
@@ -103,6 +105,7 @@ void decode_meshopt_buffers(ojson& doc, std::vector<std::string>& buffers, const
                              reinterpret_cast<unsigned char*>(decoded.data()), problem))
       throw Error(file + ptr + problem.pointer + ": " + problem.message + kRedo);
     buffers.push_back(std::move(decoded));  // after the decode: `source` refers into `buffers`
+    if (records) records->push_back(MeshoptViewRecord{i, mv.mode, mv.filter, mv.count, mv.byte_stride});
     jbuffers.push_back(ojson{{"byteLength", mv.decoded_size()}});
     v["buffer"] = buffers.size() - 1;
     v.erase("byteOffset");
@@ -138,6 +141,117 @@ void decode_meshopt_buffers(ojson& doc, std::vector<std::string>& buffers, const
     erase_name(doc, "extensionsUsed");
     erase_name(doc, "extensionsRequired");
   }
+}
+
+namespace {
+
+const char* mode_name(MeshoptMode m) {
+  switch (m) {
+    case MeshoptMode::Triangles: return "TRIANGLES";
+    case MeshoptMode::Indices: return "INDICES";
+    case MeshoptMode::Attributes: break;
+  }
+  return "ATTRIBUTES";
+}
+
+// The next offset at or after `at` with the same remainder modulo 16 as `old`.
+size_t same_alignment(size_t at, size_t old) {
+  const size_t want = old % 16;
+  while (at % 16 != want) ++at;
+  return at;
+}
+
+void insert_name(ojson& doc, const char* list, int64_t at) {
+  if (!doc.contains(list) || !doc[list].is_array()) doc[list] = ojson::array();
+  ojson& names = doc[list];
+  if (std::find(names.begin(), names.end(), ojson(kMeshoptExtension)) != names.end()) return;
+  const auto pos = static_cast<std::ptrdiff_t>(std::min<uint64_t>(static_cast<uint64_t>(std::max<int64_t>(at, 0)), names.size()));
+  names.insert(names.begin() + pos, ojson(kMeshoptExtension));
+}
+
+}  // namespace
+
+MeshoptEncodeSummary encode_meshopt_buffers(ojson& doc, std::vector<uint8_t>& bin, const std::vector<MeshoptViewRecord>& records,
+                                            int64_t used_at, int64_t required_at) {
+  MeshoptEncodeSummary summary;
+  summary.bytes_before = summary.bytes_after = bin.size();
+  if (records.empty() || !doc.contains("bufferViews") || !doc["bufferViews"].is_array() || !doc.contains("buffers") ||
+      !doc["buffers"].is_array() || doc["buffers"].empty())
+    return summary;
+  ojson& views = doc["bufferViews"];
+  // Every view must be in buffer 0 and inside `bin` (as load_asset_document leaves them); else nothing is moved.
+  std::vector<std::pair<size_t, size_t>> range(views.size());
+  for (size_t i = 0; i < views.size(); ++i) {
+    uint64_t b = 0, offset = 0, length = 0;
+    if (!index_of(views[i], "buffer", b) || b != 0 || !index_of(views[i], "byteLength", length)) return summary;
+    index_of(views[i], "byteOffset", offset);
+    if (offset > bin.size() || length > bin.size() - offset) return summary;
+    range[i] = {static_cast<size_t>(offset), static_cast<size_t>(length)};
+  }
+  std::vector<std::string> encoded(views.size());
+  std::vector<const MeshoptViewRecord*> record_of(views.size(), nullptr);
+  for (const MeshoptViewRecord& r : records) {
+    if (r.view >= views.size() || record_of[r.view]) {
+      ++summary.left_plain;
+      continue;
+    }
+    const ojson& v = views[r.view];
+    uint64_t view_stride = 0;
+    const bool has_stride = index_of(v, "byteStride", view_stride);
+    // The view must still hold exactly count x stride bytes (a writer may have changed it since).
+    const bool fits = r.stride > 0 && r.count > 0 && r.count <= range[r.view].second / r.stride &&
+                      r.count * r.stride == range[r.view].second && (!has_stride || view_stride == r.stride);
+    if (!fits || !encode_meshopt_view(r.mode, r.count, r.stride, bin.data() + range[r.view].first, encoded[r.view])) {
+      encoded[r.view].clear();
+      ++summary.left_plain;
+      continue;
+    }
+    record_of[r.view] = &r;
+  }
+  if (std::all_of(encoded.begin(), encoded.end(), [](const std::string& e) { return e.empty(); })) return summary;
+  std::vector<uint8_t> packed;
+  size_t fallback_length = 0;
+  for (size_t i = 0; i < views.size(); ++i) {
+    ojson& v = views[i];
+    const auto [offset, length] = range[i];
+    if (encoded[i].empty()) {
+      packed.resize(same_alignment(packed.size(), offset), 0);
+      v["byteOffset"] = packed.size();
+      packed.insert(packed.end(), bin.begin() + static_cast<std::ptrdiff_t>(offset),
+                    bin.begin() + static_cast<std::ptrdiff_t>(offset + length));
+      continue;
+    }
+    const MeshoptViewRecord& r = *record_of[i];
+    fallback_length = same_alignment(fallback_length, offset);
+    packed.resize((packed.size() + 3) / 4 * 4, 0);
+    ojson ext = ojson::object();
+    ext["buffer"] = 0;
+    ext["byteOffset"] = packed.size();
+    ext["byteLength"] = encoded[i].size();
+    ext["byteStride"] = r.stride;
+    ext["mode"] = mode_name(r.mode);
+    ext["count"] = r.count;
+    packed.insert(packed.end(), encoded[i].begin(), encoded[i].end());
+    v["buffer"] = 1;
+    v["byteOffset"] = fallback_length;
+    fallback_length += length;
+    v["extensions"][kMeshoptExtension] = std::move(ext);
+    ++summary.views;
+    if (r.filter != MeshoptFilter::None) ++summary.unfiltered;
+  }
+  while (packed.size() % 4 != 0) packed.push_back(0);
+  ojson& buffers = doc["buffers"];
+  buffers[0]["byteLength"] = packed.size();
+  ojson fallback = ojson::object();
+  fallback["byteLength"] = fallback_length;
+  fallback["extensions"][kMeshoptExtension]["fallback"] = true;
+  buffers.erase(buffers.begin() + 1, buffers.end());
+  buffers.push_back(std::move(fallback));
+  insert_name(doc, "extensionsUsed", used_at);
+  if (required_at >= 0) insert_name(doc, "extensionsRequired", required_at);
+  bin = std::move(packed);
+  summary.bytes_after = bin.size();
+  return summary;
 }
 
 std::optional<std::string> decode_meshopt_glb(const std::string& bytes, const std::string& name,

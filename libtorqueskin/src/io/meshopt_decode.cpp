@@ -3,6 +3,10 @@
 #include <meshoptimizer.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
 namespace tsk {
 
 namespace {
@@ -170,6 +174,54 @@ bool decode_meshopt_view(const MeshoptView& view, const unsigned char* compresse
     case MeshoptFilter::Quaternion: meshopt_decodeFilterQuat(out, count, stride); break;
     case MeshoptFilter::Exponential: meshopt_decodeFilterExp(out, count, stride); break;
   }
+  return true;
+}
+
+bool encode_meshopt_view(MeshoptMode mode, uint64_t count, uint64_t stride, const unsigned char* data, std::string& out) {
+  out.clear();
+  if (count == 0 || count > kMaxCount) return false;
+  if (mode == MeshoptMode::Attributes ? (stride == 0 || stride % 4 != 0 || stride > 256) : (stride != 2 && stride != 4)) return false;
+  if (mode == MeshoptMode::Triangles && count % 3 != 0) return false;
+  const size_t n = static_cast<size_t>(count), size = static_cast<size_t>(stride);
+  std::vector<unsigned char> encoded;
+  if (mode == MeshoptMode::Attributes) {
+    meshopt_encodeVertexVersion(0);
+    encoded.resize(meshopt_encodeVertexBufferBound(n, size));
+    encoded.resize(meshopt_encodeVertexBuffer(encoded.data(), encoded.size(), data, n, size));
+  } else {
+    std::vector<unsigned int> indices(n);
+    size_t vertices = 1;
+    for (size_t i = 0; i < n; ++i) {
+      uint32_t v = 0;
+      if (size == 2) {
+        uint16_t h = 0;
+        std::memcpy(&h, data + 2 * i, 2);
+        v = h;
+      } else {
+        std::memcpy(&v, data + 4 * i, 4);
+      }
+      indices[i] = v;
+      vertices = std::max<size_t>(vertices, static_cast<size_t>(v) + 1);
+    }
+    meshopt_encodeIndexVersion(1);
+    if (mode == MeshoptMode::Triangles) {
+      encoded.resize(meshopt_encodeIndexBufferBound(n, vertices));
+      encoded.resize(meshopt_encodeIndexBuffer(encoded.data(), encoded.size(), indices.data(), n));
+    } else {
+      encoded.resize(meshopt_encodeIndexSequenceBound(n, vertices));
+      encoded.resize(meshopt_encodeIndexSequence(encoded.data(), encoded.size(), indices.data(), n));
+    }
+  }
+  if (encoded.empty()) return false;
+  MeshoptView view;
+  view.mode = mode;
+  view.count = count;
+  view.byte_stride = stride;
+  view.byte_length = encoded.size();
+  std::vector<unsigned char> back(n * size);
+  MeshoptProblem problem;
+  if (!decode_meshopt_view(view, encoded.data(), back.data(), problem) || std::memcmp(back.data(), data, back.size()) != 0) return false;
+  out.assign(reinterpret_cast<const char*>(encoded.data()), encoded.size());
   return true;
 }
 

@@ -53,6 +53,13 @@ bool read_meshopt_view(const Json& view_json, uint64_t buffer_count, MeshoptView
 // applies the filter. False with `problem` set when the bitstream is malformed (the library's verdict).
 bool decode_meshopt_view(const MeshoptView& view, const unsigned char* compressed, unsigned char* out, MeshoptProblem& problem);
 
+// Encodes `count` elements of `stride` bytes at `data` in `mode` (vertex codec version 0, index codec
+// version 1, as the extension's bitstream specifies) into `out`, and decodes the result again: true only
+// when it decodes to exactly the same bytes (so a writer never stores data that reads back otherwise,
+// e.g. a TRIANGLES stream whose corners the codec would rotate). No filter is applied. Refuses (false)
+// strides and counts the mode does not allow.
+bool encode_meshopt_view(MeshoptMode mode, uint64_t count, uint64_t stride, const unsigned char* data, std::string& out);
+
 // Whether the bufferView object carries the extension.
 template <class Json>
 bool has_meshopt_extension(const Json& view_json);

@@ -138,12 +138,23 @@ void describe_encoding(const tinygltf::Model& gltf, int mesh, ReattachSummary& s
   const auto& used = gltf.extensionsUsed;
   if (std::find(used.begin(), used.end(), "KHR_mesh_quantization") != used.end())
     summary.notes.push_back("kept KHR_mesh_quantization: the quantized attributes are written as the input stores them");
-  // The asset document decodes meshopt views and has no encoder; the optimisers that could compress
-  // again would drop TSK_torque_skinning.
-  if (std::find(used.begin(), used.end(), "EXT_meshopt_compression") != used.end())
+  // EXT_meshopt_compression: written again by write_fitted_asset (its note is added after the write).
+}
+
+// What the writer did with the input's EXT_meshopt_compression.
+void describe_meshopt(const FittedAssetWriteSummary& written, ReattachSummary& summary) {
+  if (written.meshopt_views == 0) {
     summary.warnings.push_back(
-        "the input uses EXT_meshopt_compression, which reattach does not write: the output's buffer views are uncompressed "
-        "(quantized attributes stay quantized); a meshopt pass by gltfpack or glTF-Transform would drop TSK_torque_skinning again");
+        "the input uses EXT_meshopt_compression but none of its buffer views could be compressed again losslessly: the output's "
+        "buffer views are uncompressed (quantized attributes stay quantized)");
+    return;
+  }
+  std::string note = "kept EXT_meshopt_compression on " + std::to_string(written.meshopt_views) +
+                     " buffer views as the input compressed them (same modes; TSK_torque_skinning's own views are plain)";
+  if (written.meshopt_unfiltered_views > 0)
+    note += "; " + std::to_string(written.meshopt_unfiltered_views) +
+            " of them had a filter and are written with filter NONE: their decoded values, compressed losslessly";
+  summary.notes.push_back(note);
 }
 
 }  // namespace
@@ -211,7 +222,12 @@ ReattachSummary reattach_model(const std::string& optimized, const std::string& 
   describe_encoding(gltf, g.mesh, summary);
 
   check_output_against_inputs(output);
-  write_fitted_asset(optimized, model, output);
+  const auto& used = gltf.extensionsUsed;
+  const bool meshopt = std::find(used.begin(), used.end(), "EXT_meshopt_compression") != used.end();
+  FittedAssetWriteOptions write_options;
+  write_options.meshopt = meshopt;
+  const FittedAssetWriteSummary written = write_fitted_asset(optimized, model, output, write_options);
+  if (meshopt) describe_meshopt(written, summary);
   return summary;
 }
 
