@@ -77,7 +77,7 @@ check() {
 "$gt" optimize fitted.glb optimize_quantize.glb --simplify false --compress quantize > /dev/null 2>&1 || fail "gltf-transform optimize"
 "$gt" optimize fitted.glb optimize_simplify.glb --compress false > /dev/null 2>&1 || fail "gltf-transform optimize"
 # EXT_meshopt_compression (gltfpack -c; glTF-Transform optimize's default compression): read, and
-# written uncompressed with a warning.
+# written compressed again (same modes, filter NONE).
 "$gltfpack" -i fitted.glb -o gltfpack_meshopt.glb -c > /dev/null 2>&1 || fail "gltfpack -c"
 "$gt" optimize fitted.glb optimize_meshopt.glb --simplify false > /dev/null 2>&1 || fail "gltf-transform optimize --simplify false"
 # The identity: the fitted asset itself.
@@ -111,16 +111,46 @@ for name in "${cases[@]}"; do check "$name"; done
 # The spec's Validation rules (V1-V14), checked independently of the C++ reader.
 checked=$((checked + 1))
 outputs=()
-for name in "${cases[@]}"; do [ -f "re_$name.glb" ] && outputs+=("re_$name.glb"); done
+# (The checker reads no EXT_meshopt_compression: the meshopt outputs' uncompressed counterparts,
+# re_gltfpack and re_optimize_quantize, carry the same extension data.)
+for name in "${cases[@]}"; do [[ $name != *meshopt ]] && [ -f "re_$name.glb" ] && outputs+=("re_$name.glb"); done
 "$python" "$here/check_tsk_conformance.py" "${outputs[@]}" > conformance.txt 2>&1 ||
   fail "conformance: $(grep -v '^ok' conformance.txt | head -5)"
 
-# Meshopt inputs: the warning says the output is uncompressed, and it is.
+# Meshopt inputs: the output is compressed again (check above: lint --fail-on warning, validator, posed
+# results, our own reader through `torqueskin pose`), says so in a note, declares the extension where the
+# input did, and is smaller than the re-attached output of the same tool without meshopt.
 for name in gltfpack_meshopt optimize_meshopt; do
   checked=$((checked + 1))
-  grep -qF "EXT_meshopt_compression, which reattach does not write" "log_$name.txt" || fail "$name: no warning about meshopt"
-  grep -qa EXT_meshopt_compression "re_$name.glb" && fail "re_$name.glb still declares EXT_meshopt_compression"
+  [ -f "re_$name.glb" ] || { fail "$name: no output"; continue; }
+  grep -qE "kept EXT_meshopt_compression on [0-9]+ buffer views" "log_$name.txt" || fail "$name: no note about meshopt: $(cat "log_$name.txt")"
+  grep -qiE "warning.*meshopt" "log_$name.txt" && fail "$name: still warns about meshopt"
+  "$python" - "$name.glb" "re_$name.glb" > "meshopt_$name.txt" 2>&1 <<'PY' || fail "$name: $(cat "meshopt_$name.txt")"
+import json, struct, sys
+def doc(path):
+    data = open(path, "rb").read()
+    n = struct.unpack_from("<I", data, 12)[0]
+    return json.loads(data[20 : 20 + n])
+src, out = doc(sys.argv[1]), doc(sys.argv[2])
+ext = "EXT_meshopt_compression"
+for key in ("extensionsUsed", "extensionsRequired"):
+    if (ext in src.get(key, [])) != (ext in out.get(key, [])):
+        sys.exit(f"{key}: the input {'has' if ext in src.get(key, []) else 'lacks'} {ext}, the output does not follow")
+views = [v for v in out["bufferViews"] if ext in v.get("extensions", {})]
+if not views:
+    sys.exit("no compressed bufferView in the output")
+fallback = [i for i, b in enumerate(out["buffers"]) if b.get("extensions", {}).get(ext, {}).get("fallback") and "uri" not in b]
+if fallback != [1]:
+    sys.exit(f"expected one uri-less fallback buffer 1, got {fallback}")
+print(f"{len(views)} compressed views")
+PY
 done
+before=$(stat -c %s re_gltfpack.glb) after=$(stat -c %s re_gltfpack_meshopt.glb)
+echo "gltfpack: re-attached uncompressed $before bytes, gltfpack -c re-attached $after bytes"
+[ "$after" -lt "$before" ] || fail "re_gltfpack_meshopt.glb ($after bytes) is not smaller than re_gltfpack.glb ($before bytes)"
+before=$(stat -c %s re_optimize_quantize.glb) after=$(stat -c %s re_optimize_meshopt.glb)
+echo "optimize: re-attached quantized $before bytes, meshopt re-attached $after bytes"
+[ "$after" -lt "$before" ] || fail "re_optimize_meshopt.glb ($after bytes) is not smaller than re_optimize_quantize.glb ($before bytes)"
 
 # Each rewrite lost the extension (else the test proves nothing).
 for name in gltfpack weld draco optimize_quantize; do

@@ -444,3 +444,72 @@ TEST(MeshoptLint, CompressedFittedArmIsCleanAndDamageIsNamed) {
     tsk::lint::lint_bytes(damaged, "d.glb", "", tsk::lint::LintOptions{false});
   }
 }
+
+// The writer's side: a document loaded from a compressed rig and saved with AssetSaveOptions::meshopt
+// is compressed again (same modes, a uri-less fallback buffer, the declarations restored), smaller
+// than the uncompressed save, deterministic, and reads back as the same mesh; saved without the
+// option it is uncompressed as before; a remembered view that no longer fits its record stays plain.
+TEST(MeshoptWrite, CompressedRigIsWrittenCompressedAgain) {
+  const std::string plain = arm_rig(), packed = compress_glb(plain);
+  const fs::path dir = fs::temp_directory_path() / ("tsk_meshopt_write_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "packed.glb", std::ios::binary) << packed;
+  const tsk::AssetDocument doc = tsk::load_asset_document((dir / "packed.glb").string());
+  ASSERT_FALSE(doc.meshopt_views.empty());
+  tsk::AssetSaveOptions keep;
+  keep.meshopt = true;
+  const tsk::MeshoptEncodeSummary s = tsk::save_asset_document(doc, (dir / "again.glb").string(), keep);
+  tsk::save_asset_document(doc, (dir / "again2.glb").string(), keep);
+  tsk::save_asset_document(doc, (dir / "plain.glb").string());
+  const std::string again = read_file(dir / "again.glb"), uncompressed = read_file(dir / "plain.glb");
+  EXPECT_EQ(again, read_file(dir / "again2.glb"));
+  EXPECT_EQ(s.views, doc.meshopt_views.size());
+  EXPECT_EQ(s.left_plain, 0u);
+  EXPECT_LT(again.size(), uncompressed.size());
+  EXPECT_EQ(uncompressed.find("EXT_meshopt_compression"), std::string::npos);
+
+  json out;
+  std::string bin;
+  split_glb(again, out, bin);
+  EXPECT_EQ(out["extensionsUsed"], json::array({"EXT_meshopt_compression"}));
+  EXPECT_EQ(out["extensionsRequired"], json::array({"EXT_meshopt_compression"}));
+  ASSERT_EQ(out["buffers"].size(), 2u);
+  EXPECT_FALSE(out["buffers"][1].contains("uri"));
+  EXPECT_TRUE(tsk::is_meshopt_fallback_buffer(out["buffers"][1]));
+  size_t compressed = 0;
+  for (const json& v : out["bufferViews"])
+    if (tsk::has_meshopt_extension(v)) {
+      ++compressed;
+      tsk::MeshoptView mv;
+      tsk::MeshoptProblem problem;
+      ASSERT_TRUE(tsk::read_meshopt_view(v, 2, mv, problem)) << problem.message;
+      EXPECT_EQ(mv.filter, tsk::MeshoptFilter::None);
+      EXPECT_EQ(v["buffer"], 1);
+    } else {
+      EXPECT_EQ(v["buffer"], 0);
+    }
+  EXPECT_EQ(compressed, s.views);
+
+  // Read back: the same mesh as the document held (bit for bit: the encoder's output decodes exactly).
+  tinygltf::Model a, b;
+  const tsk::MeshGeometry ga = mesh_of(packed, a), gb = mesh_of(again, b);
+  EXPECT_EQ(ga.positions, gb.positions);
+  EXPECT_EQ(ga.normals, gb.normals);
+  EXPECT_EQ(ga.triangles, gb.triangles);
+  EXPECT_EQ(ga.influence_joint, gb.influence_joint);
+  EXPECT_EQ(ga.influence_weight, gb.influence_weight);
+  const tsk::lint::LintOutcome lint = tsk::lint::lint_bytes(again, "again.glb", "", tsk::lint::LintOptions{false});
+  EXPECT_EQ(lint.messages.errors(), 0u) << lint_codes(lint);
+
+  // A writer changed a remembered view's length: that view stays plain, the rest are compressed.
+  tsk::AssetDocument changed = doc;
+  const size_t first = changed.meshopt_views.at(0).view;
+  changed.json["bufferViews"][first]["byteLength"] = changed.json["bufferViews"][first]["byteLength"].get<size_t>() - 4;
+  const tsk::MeshoptEncodeSummary c = tsk::save_asset_document(changed, (dir / "changed.glb").string(), keep);
+  EXPECT_EQ(c.left_plain, 1u);
+  EXPECT_EQ(c.views + 1, doc.meshopt_views.size());
+  json cj;
+  split_glb(read_file(dir / "changed.glb"), cj, bin);
+  EXPECT_FALSE(tsk::has_meshopt_extension(cj["bufferViews"][first]));
+  fs::remove_all(dir);
+}
