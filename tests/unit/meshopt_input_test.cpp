@@ -499,7 +499,11 @@ TEST(MeshoptWrite, CompressedRigIsWrittenCompressedAgain) {
   EXPECT_EQ(ga.influence_joint, gb.influence_joint);
   EXPECT_EQ(ga.influence_weight, gb.influence_weight);
   const tsk::lint::LintOutcome lint = tsk::lint::lint_bytes(again, "again.glb", "", tsk::lint::LintOptions{false});
-  EXPECT_EQ(lint.messages.errors(), 0u) << lint_codes(lint);
+  // A rig, not a fitted asset: TSK_EXTENSION_MISSING is its one error; the compression is fine.
+  EXPECT_EQ(lint.messages.errors(), 1u) << lint_codes(lint);
+  EXPECT_TRUE(lint_has(lint, "TSK_EXTENSION_MISSING")) << lint_codes(lint);
+  EXPECT_FALSE(lint_has(lint, "TSK_MESHOPT_INVALID")) << lint_codes(lint);
+  EXPECT_FALSE(lint_has(lint, "BUFFER_NON_FIRST_GLB")) << lint_codes(lint);
 
   // A writer changed a remembered view's length: that view stays plain, the rest are compressed.
   tsk::AssetDocument changed = doc;
