@@ -26,6 +26,8 @@ m="$work/manifest.json"
 for c in elbow shoulder; do
   grep -q "^== channel '$c' (" "$work/eval.txt" || fail "no degree-study section for channel $c"
 done
+grep -q "^== channel 'elbow' ([0-9]* of [0-9]* active triangles; on [0-9]* of [0-9]* vertices: channel elbow's region) ==" "$work/eval.txt" ||
+  fail "the elbow's section does not say how many vertices it measures: $(grep "^== channel 'elbow'" "$work/eval.txt")"
 [ "$(grep -c '^Recommendation: --fr-degree [123] --fs-degree [123]' "$work/eval.txt")" -ge 2 ] || fail "fewer than two recommendations"
 grep -q "^Per channel (in-sample): elbow f_r [123], f_s [123]; shoulder f_r [123], f_s [123]\." "$work/eval.txt" ||
   fail "no per-channel summary line: $(tail -2 "$work/eval.txt")"
@@ -43,11 +45,15 @@ expected = study["channels"] + study["groups"]
 names = [c["name"] for c in expected]
 assert names[:2] == ["elbow", "shoulder"], names
 assert [c["channel"] for c in s["channels"]] == names, ([c["channel"] for c in s["channels"]], names)
-rows = collections.Counter(); vertices = set()
+rows = collections.Counter(); vertices = collections.defaultdict(set)
 for line in open(sys.argv[3]).read().splitlines()[1:]:
-    f = line.split(","); rows[f[0]] += 1; vertices.add(int(f[4]))
-for c in expected:
-    assert rows[c["name"]] == 9 * 30 * len(vertices), (c["name"], rows[c["name"]], len(vertices))
+    f = line.split(","); rows[f[0]] += 1; vertices[f[0]].add(int(f[4]))
+for c in expected:  # each channel's rows: its region only (the vertices its triangles touch)
+    n = c["vertices_measured"]
+    assert 0 < n <= c["vertices"] and len(vertices[c["name"]]) == n, (c["name"], n, c["vertices"], len(vertices[c["name"]]))
+    assert n == c["vertices"] or c["triangles"] > 0, c["name"]
+    assert rows[c["name"]] == 9 * 30 * n, (c["name"], rows[c["name"]], n)
+    assert c["anova"]["input"]["n"] == 9 * 30 * n, (c["name"], c["anova"]["input"]["n"])
     assert c["recommendation"]["fr_degree"] in (1, 2, 3) and c["recommendation"]["fs_degree"] in (1, 2, 3)
 for got, want in zip(s["channels"], expected):
     a, b = got["analysis"], want["anova"]

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "fit/example_set.h"
 #include "fit/unskinned_shape.h"
@@ -80,8 +81,9 @@ const ChannelDegreeStudy& in_sample_study() {
   return s;
 }
 
+// As eval: on the channel's region.
 DegreeRecommendation recommend(const ChannelDegreeCells& c) {
-  const stats::CellGrid grid = degree_grid(c.cells, two_channels().weld.weld_map, true);
+  const stats::CellGrid grid = degree_grid(c.cells, region_weld_map(c, two_channels().weld.weld_map), true);
   return recommend_degrees(grid, stats::two_way_anova(grid), 0.05);
 }
 
@@ -143,6 +145,51 @@ TEST(ChannelDegreeStudy, AQuadraticChannelGetsAQuadraticAndALinearOneALine) {
   EXPECT_LT(study.channels[1].cell(2, 2).mean(), study.baselines[1].mean());
 }
 
+// A channel's region is the glTF vertices whose welded vertex is a corner of one of its triangles (a
+// group's: the union), and measured there the quadratic shoulder is told apart more sharply than on
+// the whole mesh.
+TEST(ChannelDegreeStudy, EachChannelIsMeasuredOnTheVerticesItsTrianglesTouch) {
+  const ExampleSet& set = two_channels();
+  const ChannelDegreeStudy& study = in_sample_study();
+  const TorqueModel fitted = fit_model(set, rest_linear());
+  const std::vector<uint32_t>& weld = set.weld.weld_map;
+  auto corners_of = [&](const std::vector<size_t>& channels) {
+    std::set<uint32_t> welded;
+    for (size_t k : channels)
+      for (uint32_t t : fitted.channels[k].triangles) {
+        const Triangle& tri = fitted.triangles[fitted.active_triangles[t]];
+        welded.insert(tri.begin(), tri.end());
+      }
+    std::vector<uint32_t> gltf;  // mapped back to every glTF vertex welded onto them
+    for (size_t v = 0; v < weld.size(); ++v)
+      if (welded.count(weld[v])) gltf.push_back(static_cast<uint32_t>(v));
+    return gltf;
+  };
+  std::vector<ChannelDegreeCells> all = study.channels;
+  all.insert(all.end(), study.groups.begin(), study.groups.end());
+  for (const ChannelDegreeCells& c : all) {
+    ASSERT_GT(c.triangles, 0u) << c.name;
+    const std::vector<uint32_t> expected = corners_of(c.channels);
+    EXPECT_EQ(c.region, expected) << c.name;
+    EXPECT_EQ(channel_region(fitted, c.channels), expected) << c.name;
+    EXPECT_FALSE(c.region.empty()) << c.name;
+    EXPECT_LT(c.region.size(), weld.size()) << c.name << ": the region is the whole mesh";
+    const std::vector<uint32_t> sub = region_weld_map(c, weld);
+    ASSERT_EQ(sub.size(), c.region.size());
+    for (size_t i = 0; i < sub.size(); ++i) EXPECT_EQ(sub[i], weld[c.region[i]]);
+  }
+  // The quadratic shoulder is still told apart, with a larger F for its degrees on its region than on
+  // every vertex (whose residual carries the elbow's errors and the unmoved vertices).
+  const ChannelDegreeCells& shoulder = study.channels[1];
+  const DegreeRecommendation r = recommend(shoulder);
+  EXPECT_GE(std::max(r.fr, r.fs), 2) << "f_r " << r.fr << ", f_s " << r.fs;
+  const stats::AnovaTable on_region = stats::two_way_anova(degree_grid(shoulder.cells, region_weld_map(shoulder, weld), true));
+  const stats::AnovaTable everywhere = stats::two_way_anova(degree_grid(shoulder.cells, weld, true));
+  EXPECT_LT(on_region.n, everywhere.n);
+  EXPECT_LT(std::min(on_region.a.p, on_region.b.p), 0.05);
+  EXPECT_GT(std::max(on_region.a.F, on_region.b.F), std::max(everywhere.a.F, everywhere.b.F));
+}
+
 TEST(ChannelDegreeStudy, GroupsAreTheChannelsSharingTriangles) {
   TorqueModel m;
   m.active_triangles.resize(8);
@@ -199,7 +246,8 @@ TEST(ChannelDegreeStudy, CsvRoundTripsPerChannel) {
     EXPECT_EQ(s.a.name, "fr_degree");
     EXPECT_EQ(s.b.name, "fs_degree");
     const stats::CellGrid from_csv = stats::cell_statistics({s.a.name, s.a.levels}, {s.b.name, s.b.levels}, s.a.index, s.b.index, s.value);
-    const stats::CellGrid direct = degree_grid(cells.cells, set.weld.weld_map, false);
+    const stats::CellGrid direct = degree_grid(cells.cells, region_weld_map(cells, set.weld.weld_map), false);
+    EXPECT_EQ(s.value.size(), 9 * study.example.size() * cells.region.size()) << cells.name;  // the region's rows only
     ASSERT_EQ(from_csv.cells.size(), 9u);
     for (size_t i = 0; i < 9; ++i) {
       EXPECT_EQ(from_csv.cells[i].n, direct.cells[i].n);

@@ -23,7 +23,8 @@ double gltf_mean(const std::vector<std::vector<double>>& squared, const std::vec
 
 // One channel's (or group's) study in the form the one-channel reports print.
 EvalSummary cells_summary(const EvalArgs& args, const ExampleSet& set, const ChannelDegreeStudy& study, const ChannelDegreeCells& c) {
-  const std::vector<uint32_t>& weld = set.weld.weld_map;
+  // The channel's region only: the glTF vertices its triangles touch (ChannelDegreeCells::region).
+  const std::vector<uint32_t> weld = region_weld_map(c, set.weld.weld_map);
   EvalSummary s;
   s.manifest = args.manifest;
   s.unit = args.unit;
@@ -51,6 +52,8 @@ nlohmann::ordered_json cells_json(const ExampleSet& set, const ChannelDegreeCell
   for (size_t k : c.channels) names.push_back(set.channels[k].name);
   j["channels"] = names;
   j["triangles"] = c.triangles;
+  j["vertices_measured"] = c.region.size();
+  j["vertices"] = set.weld.weld_map.size();
   j["anova"] = nlohmann::ordered_json::parse(json_report(s.anova));
   j["methods"] = nlohmann::ordered_json::array();
   for (const MethodRow& m : s.methods) {
@@ -166,19 +169,24 @@ int run_channel_eval(const GlobalArgs& global, const EvalArgs& args, const Examp
   }
   out += "\nDegree study per channel: protocol " + protocol_text + "; " + std::to_string(study.example.size()) +
          " examples measured; unit " + args.unit + "; each channel's nine (deg f_r, deg f_s) cells with every other channel at " + fitted +
-         " (the fitted degrees)\n";
+         " (the fitted degrees), measured on the vertices its triangles touch\n";
+  const std::string of_vertices = " of " + std::to_string(set.weld.weld_map.size()) + " vertices: ";
+  auto on = [&](const ChannelDegreeCells& c, const std::string& whose) {
+    return "on " + std::to_string(c.region.size()) + of_vertices + (c.triangles ? whose : "it moves no triangle, so every vertex");
+  };
   auto section = [&](const std::string& title, const EvalSummary& s) {
     out += "\n== " + title + " ==\n\n" + text_report(s.anova) + "\n" + method_table_text(s) + "\n" + recommendation_text(s);
   };
   for (size_t k = 0; k < channels.size(); ++k)
     section("channel '" + study.channels[k].name + "' (" + std::to_string(study.channels[k].triangles) + " of " +
                 std::to_string(study.active_triangles) + " active triangles" +
-                (study.channels[k].triangles ? "" : ": its polynomials move nothing, so its nine cells are equal") + ")",
+                (study.channels[k].triangles ? "" : ": its polynomials move nothing, so its nine cells are equal") + "; " +
+                on(study.channels[k], "channel " + study.channels[k].name + "'s region") + ")",
             channels[k]);
   for (size_t g = 0; g < groups.size(); ++g)
     section("channels " + channel_list(set, study.groups[g].channels) + " together (they share triangles; " +
                 std::to_string(study.groups[g].triangles) + " of " + std::to_string(study.active_triangles) +
-                " active triangles): the nine cells applied to all of them at once",
+                " active triangles): the nine cells applied to all of them at once, " + on(study.groups[g], "their regions' union"),
             groups[g]);
   out += "\nPer channel (" + protocol_text + "):";
   for (size_t k = 0; k < channels.size(); ++k)

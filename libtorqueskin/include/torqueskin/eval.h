@@ -182,7 +182,18 @@ struct ChannelDegreeCells {
   size_t triangles = 0;           // the triangles they affect (union, first fitted fold)
   std::vector<DegreeCell> cells;  // 9, f_r-major: rows as ChannelDegreeStudy::example
   const DegreeCell& cell(int fr, int fs) const { return cells[3 * (fr - 1) + (fs - 1)]; }
+  // The glTF vertices the study measures (ascending): those whose welded vertex is a corner of one of
+  // the channels' triangles (first fitted fold), every glTF vertex when they have none. The ANOVA, the
+  // method table and the CSV rows cover these vertices only (region_weld_map).
+  std::vector<uint32_t> region;
 };
+
+// The glTF vertices whose welded vertex is a corner of a triangle of any of `channels` (ascending).
+std::vector<uint32_t> channel_region(const TorqueModel& model, const std::vector<size_t>& channels);
+
+// The welded vertex of each of `c.region`'s glTF vertices, in order: a weld map for degree_grid and
+// mean_gltf_vertex_error that covers the region only.
+std::vector<uint32_t> region_weld_map(const ChannelDegreeCells& c, const std::vector<uint32_t>& weld_map);
 
 struct ChannelDegreeStudy {
   std::vector<size_t> example, fold;         // per row: the measured example (its manifest's index) and its fold
@@ -320,7 +331,8 @@ void write_degree_csv(const std::string& path, const DegreeStudy& study, const s
 
 // Several channels: channel,fr_degree,fs_degree,example,vertex,sq_error, the channels' cells in
 // order, then the groups' (`channel` is the group's name, e.g. "elbow+shoulder"; quoted when it
-// holds a comma or a quote). `torqueskin stats` reports such a file per channel. Throws as above.
+// holds a comma or a quote), each with the rows of its region only (ChannelDegreeCells::region).
+// `torqueskin stats` reports such a file per channel. Throws as above.
 void write_channel_degree_csv(const std::string& path, const ChannelDegreeStudy& study, const std::vector<uint32_t>& weld_map);
 
 }  // namespace tsk

@@ -73,10 +73,16 @@ std::vector<MethodErrors> channel_baselines(const ExampleSet& set, const std::ve
   return out;
 }
 
-ChannelDegreeCells empty_cells(const std::string& name, std::vector<size_t> channels, size_t triangles) {
-  ChannelDegreeCells c{name, std::move(channels), triangles, {}};
+// The channels' cells, measured on their region (every glTF vertex when they affect no triangle).
+ChannelDegreeCells empty_cells(const TorqueModel& fitted, const std::string& name, std::vector<size_t> channels, size_t triangles) {
+  ChannelDegreeCells c{name, std::move(channels), triangles, {}, {}};
   for (int fr = 1; fr <= 3; ++fr)
     for (int fs = 1; fs <= 3; ++fs) c.cells.push_back({fr, fs, {}});
+  c.region = channel_region(fitted, c.channels);
+  if (c.region.empty()) {
+    c.region.resize(fitted.weld_map.size());
+    std::iota(c.region.begin(), c.region.end(), uint32_t{0});
+  }
   return c;
 }
 
@@ -103,6 +109,24 @@ std::vector<DegreeCell> measure_channel_cells(const TorqueModel& fitted, const F
 }
 
 }  // namespace
+
+std::vector<uint32_t> channel_region(const TorqueModel& model, const std::vector<size_t>& channels) {
+  std::vector<char> corner(model.rest_positions.size() / 3, 0);
+  for (size_t k : channels)
+    for (uint32_t t : model.channels[k].triangles)
+      for (uint32_t w : model.triangles.at(model.active_triangles.at(t))) corner.at(w) = 1;
+  std::vector<uint32_t> region;
+  for (size_t v = 0; v < model.weld_map.size(); ++v)
+    if (corner[model.weld_map[v]]) region.push_back(static_cast<uint32_t>(v));
+  return region;
+}
+
+std::vector<uint32_t> region_weld_map(const ChannelDegreeCells& c, const std::vector<uint32_t>& weld_map) {
+  std::vector<uint32_t> out;
+  out.reserve(c.region.size());
+  for (uint32_t v : c.region) out.push_back(weld_map[v]);
+  return out;
+}
 
 std::vector<std::vector<size_t>> overlapping_channel_groups(const TorqueModel& model) {
   const size_t K = model.channels.size();
@@ -173,11 +197,11 @@ ChannelDegreeStudy run_channel_degree_study(const ExampleSet& set, const Example
       // between folds; the grouping must not).
       study.active_triangles = fitted.active_triangles.size();
       for (size_t k = 0; k < set.channels.size(); ++k)
-        study.channels.push_back(empty_cells(set.channels[k].name, {k}, fitted.channels[k].triangles.size()));
+        study.channels.push_back(empty_cells(fitted, set.channels[k].name, {k}, fitted.channels[k].triangles.size()));
       for (const std::vector<size_t>& g : overlapping_channel_groups(fitted)) {
         std::string name;
         for (size_t k : g) name += (name.empty() ? "" : "+") + set.channels[k].name;
-        study.groups.push_back(empty_cells(name, g, union_size(fitted, g)));
+        study.groups.push_back(empty_cells(fitted, name, g, union_size(fitted, g)));
       }
       first = false;
     }

@@ -53,8 +53,8 @@ void write_channel_degree_csv(const std::string& path, const ChannelDegreeStudy&
       const std::string name = csv_field(ch.name) + ",";
       for (const DegreeCell& c : ch.cells)
         for (size_t r = 0; r < c.squared.size(); ++r)
-          for (size_t v = 0; v < weld_map.size(); ++v) {
-            const double e = c.squared[r][weld_map[v]];
+          for (const uint32_t v : ch.region) {  // the channel's region only (docs/eval.md)
+            const double e = c.squared[r][weld_map.at(v)];
             ++line_number;
             if (!std::isfinite(e))
               throw Error(non_finite_output_message(
@@ -63,7 +63,7 @@ void write_channel_degree_csv(const std::string& path, const ChannelDegreeStudy&
                       std::to_string(c.fs) + ", example " + std::to_string(study.example[r]) + ", vertex " + std::to_string(v) +
                       "), column sq_error",
                   e, "the fit of that cell gave no finite position there; check the manifest's examples with `torqueskin inspect`"));
-            std::snprintf(line, sizeof line, "%d,%d,%zu,%zu,%.17g\n", c.fr, c.fs, study.example[r], v, e);
+            std::snprintf(line, sizeof line, "%d,%d,%zu,%zu,%.17g\n", c.fr, c.fs, study.example[r], static_cast<size_t>(v), e);
             csv += name;
             csv += line;
           }
