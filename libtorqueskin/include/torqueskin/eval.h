@@ -311,7 +311,8 @@ DegreeRecommendation choose_degrees_in_sample(const ExampleSet& set, const Torqu
 stats::CellGrid degree_grid(const std::vector<DegreeCell>& cells, const std::vector<uint32_t>& weld_map, bool per_vertex);
 
 // `fit --fr-degree auto` with several channels: per channel, the rule (unit vertex) on the in-sample
-// errors of channel k's nine cells, the other channels at their fitted degrees, as `eval` decides.
+// errors of channel k's nine cells on its region (channel_region), the other channels at their fitted
+// degrees, as `eval` decides.
 std::vector<DegreeRecommendation> choose_channel_degrees_in_sample(const ExampleSet& set, const TorqueModel& fitted,
                                                                    const FitReport& report, double alpha, int fixed_fr, int fixed_fs,
                                                                    int threads);

@@ -91,7 +91,12 @@ std::vector<DegreeRecommendation> choose_channel_degrees_in_sample(const Example
       cells[c].fs = static_cast<int>(c % 3 + 1);
       cells[c].squared = model_squared_errors(with_channel_blend_degrees(fitted, report, {k}, cells[c].fr, cells[c].fs), set, set, all);
     });
-    const stats::CellGrid grid = degree_grid(cells, set.weld.weld_map, true);
+    // Measured on the channel's region, as eval's per-channel study measures it: elsewhere its degrees
+    // change nothing, and the whole mesh would drown the effect (docs/eval.md "Several torque channels").
+    std::vector<uint32_t> region_map;
+    for (uint32_t v : channel_region(fitted, {k})) region_map.push_back(set.weld.weld_map[v]);
+    if (region_map.empty()) region_map = set.weld.weld_map;  // a channel that moves no triangle
+    const stats::CellGrid grid = degree_grid(cells, region_map, true);
     out.push_back(recommend_degrees(grid, stats::two_way_anova(grid), alpha, fixed_fr, fixed_fs));
   }
   return out;
