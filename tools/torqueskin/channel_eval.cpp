@@ -55,19 +55,9 @@ nlohmann::ordered_json cells_json(const ExampleSet& set, const ChannelDegreeCell
   j["vertices_measured"] = c.region.size();
   j["vertices"] = set.weld.weld_map.size();
   j["anova"] = nlohmann::ordered_json::parse(json_report(s.anova));
-  j["methods"] = nlohmann::ordered_json::array();
-  for (const MethodRow& m : s.methods) {
-    nlohmann::ordered_json row{{"method", m.method}};
-    if (m.fr) row["fr_degree"] = m.fr, row["fs_degree"] = m.fs;
-    row["mse"] = m.mse;
-    row["ratio_to_lbs"] = m.mse / s.lbs_mse();
-    row["rms_over_length"] = std::sqrt(m.mse) / s.length;
-    j["methods"].push_back(row);
-  }
+  j["methods"] = method_rows_json(s);
   const DegreeRecommendation& r = s.recommendation;
-  nlohmann::ordered_json p = nlohmann::ordered_json::array();
-  for (int cell = 0; cell < 9; ++cell)
-    p.push_back({{"fr_degree", cell / 3 + 1}, {"fs_degree", cell % 3 + 1}, {"p_vs_best", r.p_vs_best[cell]}});
+  const nlohmann::ordered_json p = scheffe_json(r);
   j["recommendation"] = {{"fr_degree", r.fr},           {"fs_degree", r.fs}, {"best_fr_degree", r.best_fr},
                          {"best_fs_degree", r.best_fs}, {"alpha", r.alpha},  {"scheffe", p}};
   return j;

@@ -99,18 +99,9 @@ std::string json_output(const EvalSummary& s, const DegreeStudy& study, const st
   j["fold_plan"] = fold_plan_json(study);
   j["length"] = s.length;
   j["anova"] = nlohmann::ordered_json::parse(json_report(s.anova));
-  j["methods"] = nlohmann::ordered_json::array();
-  for (const auto& m : s.methods) {
-    nlohmann::ordered_json row{{"method", m.method}};
-    if (m.fr) row["fr_degree"] = m.fr, row["fs_degree"] = m.fs;
-    row["mse"] = m.mse;
-    row["ratio_to_lbs"] = m.mse / s.lbs_mse();
-    row["rms_over_length"] = std::sqrt(m.mse) / s.length;
-    j["methods"].push_back(row);
-  }
+  j["methods"] = method_rows_json(s);
   const DegreeRecommendation& r = s.recommendation;
-  nlohmann::ordered_json p = nlohmann::ordered_json::array();
-  for (int c = 0; c < 9; ++c) p.push_back({{"fr_degree", c / 3 + 1}, {"fs_degree", c % 3 + 1}, {"p_vs_best", r.p_vs_best[c]}});
+  const nlohmann::ordered_json p = scheffe_json(r);
   j["recommendation"] = {{"fr_degree", r.fr},
                          {"fs_degree", r.fs},
                          {"best_fr_degree", r.best_fr},

@@ -54,4 +54,23 @@ std::string paired_text(const PairedComparisons& paired, const std::string& unit
   return out;
 }
 
+nlohmann::ordered_json method_rows_json(const EvalSummary& s) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const MethodRow& m : s.methods) {
+    nlohmann::ordered_json row{{"method", m.method}};
+    if (m.fr) row["fr_degree"] = m.fr, row["fs_degree"] = m.fs;
+    row["mse"] = m.mse;
+    row["ratio_to_lbs"] = m.mse / s.lbs_mse();
+    row["rms_over_length"] = std::sqrt(m.mse) / s.length;
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::ordered_json scheffe_json(const DegreeRecommendation& r) {
+  nlohmann::ordered_json p = nlohmann::ordered_json::array();
+  for (int c = 0; c < 9; ++c) p.push_back({{"fr_degree", c / 3 + 1}, {"fs_degree", c % 3 + 1}, {"p_vs_best", r.p_vs_best[c]}});
+  return p;
+}
+
 }  // namespace tsk::cli

@@ -6,6 +6,8 @@
 #include <torqueskin/eval.h>
 #include <torqueskin/examples.h>
 
+#include <nlohmann/json.hpp>
+
 #include "stats_report.h"
 
 namespace tsk::cli {
@@ -29,6 +31,10 @@ struct EvalSummary {
 // Every line of the comparison table and the recommendation as text (shared by text and Markdown).
 std::string method_table_text(const EvalSummary& s);
 std::string recommendation_text(const EvalSummary& s);
+// The same for `--format json` (one- and several-channel eval): the method rows, and the Scheffé p of
+// each of the nine cells against the best.
+nlohmann::ordered_json method_rows_json(const EvalSummary& s);
+nlohmann::ordered_json scheffe_json(const DegreeRecommendation& r);
 // `eval --paired`: the paired t-tests against the best cell; `unit` is the ANOVA unit they pair on.
 std::string paired_text(const PairedComparisons& paired, const std::string& unit);
 
